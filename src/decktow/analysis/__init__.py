@@ -1,0 +1,5 @@
+"""Safety metrics of traction runs: peaks, ranges and flag intervals from the result Dataset."""
+
+from decktow.analysis.metrics import intervals, summary
+
+__all__ = ["intervals", "summary"]

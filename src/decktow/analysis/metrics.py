@@ -1,0 +1,222 @@
+"""Safety metrics of a traction run, computed from the result Dataset.
+
+The Dataset contract (names users' scripts rely on):
+
+- coordinate ``time`` [s] and element coordinates ``winch``, ``gear``, ``tire``, ``direction``
+  (``longitudinal``, ``lateral``, ``vertical``), ``axis`` (``x``, ``y``, ``z``), ``dof``;
+- data variables ``rope_tension`` (time, winch) [N], ``gear_force`` (time, gear) [N],
+  ``tire_force`` (time, tire, direction) [N], ``tire_deflection`` (time, tire, direction) [m],
+  ``sideslip`` / ``off_ground`` (time, tire) 0/1, ``capstan_slip`` (time, winch) 0/1,
+  ``cg_position`` (time, axis) [m], ``cg_velocity``, ``euler_angles``, ``deck_motion``;
+- attributes ``traction_start_s``, ``complete``, ``scenario_name``.
+
+Any variable may be absent (a tractor scenario has no ropes): the metrics that need it are then
+omitted, never filled with zeros.
+
+References
+----------
+../shared/papers/000_6729f3d8dd7ea967.txt, section 3: peak front rope force (Fig. 12), landing gear
+force range after the self-balance stage (Fig. 13a), centroid displacement (Fig. 14a), maximum lateral
+tire deformation and force (Figs. 20, 21), sideslip and off-ground intervals (Figs. 22, 23).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+__all__ = ["intervals", "summary"]
+
+TIME = "time"
+
+
+def intervals(time: np.ndarray, flag: np.ndarray) -> list[list[float]]:
+    """Contiguous intervals in which a 0/1 flag is set.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Sample times, 1-D, increasing [s].
+    flag : numpy.ndarray
+        Flag per sample, same shape as `time`; a sample is flagged when its value is > 0 (i.e. 1).
+
+    Returns
+    -------
+    list of list of float
+        One ``[t0, t1]`` pair per run of consecutive flagged samples [s], in time order. ``t0`` is the
+        time of the first flagged sample of the run and ``t1`` the time of its last flagged sample, so
+        a run of a single sample gives ``t0 == t1`` and the intervals are *not* widened by the output
+        interval (use :func:`summary`'s ``*_time_s`` for durations). Empty list when no sample is
+        flagged.
+
+    Raises
+    ------
+    ValueError
+        If `time` and `flag` are not 1-D arrays of the same length.
+
+    Examples
+    --------
+    >>> intervals(np.array([0.0, 0.1, 0.2, 0.3, 0.4]), np.array([1, 0, 1, 1, 0]))
+    [[0.0, 0.0], [0.2, 0.3]]
+    """
+    t = np.asarray(time, dtype=float)
+    f = np.asarray(flag)
+    if t.ndim != 1 or f.shape != t.shape:
+        raise ValueError(f"time and flag must be 1-D of the same length, got {t.shape} and {f.shape}")
+    on = np.zeros(t.size + 2, dtype=np.int8)
+    on[1:-1] = f > 0
+    edges = np.diff(on)
+    starts = np.flatnonzero(edges == 1)
+    ends = np.flatnonzero(edges == -1) - 1
+    return [[float(t[i0]), float(t[i1])] for i0, i1 in zip(starts, ends, strict=True)]
+
+
+def _finite_or_none(value: float) -> float | None:
+    """``float(value)``, or None when it is NaN or infinite (keeps the summary strict JSON)."""
+    v = float(value)
+    return v if math.isfinite(v) else None
+
+
+def _element_dim(da: xr.DataArray) -> str:
+    """Name of the single non-time dimension of `da`."""
+    others = [d for d in da.dims if d != TIME]
+    if len(others) != 1:
+        raise ValueError(f"{da.name!r}: expected exactly one dimension besides time, got {da.dims}")
+    return others[0]
+
+
+def _labels(da: xr.DataArray, dim: str) -> list[str]:
+    """Coordinate values of `dim` as strings (indices when the dimension has no coordinate)."""
+    return [str(v) for v in da[dim].values]
+
+
+def _per_element(da: xr.DataArray):
+    """Yield ``(label, samples along time)`` for each element of a (time, element) array."""
+    dim = _element_dim(da)
+    da = da.transpose(TIME, dim)
+    values = np.asarray(da.values, dtype=float)
+    for j, label in enumerate(_labels(da, dim)):
+        yield label, values[:, j]
+
+
+def _nanmax(x: np.ndarray) -> float | None:
+    """Largest finite-comparable value, ignoring NaN; None when empty or all NaN."""
+    if x.size == 0 or np.all(np.isnan(x)):
+        return None
+    return _finite_or_none(np.nanmax(x))
+
+
+def _component(ds: xr.Dataset, name: str, direction: str) -> xr.DataArray | None:
+    """``ds[name].sel(direction=direction)`` or None when the variable or direction is missing."""
+    if name not in ds.data_vars or "direction" not in ds[name].dims:
+        return None
+    if "direction" not in ds[name].coords or direction not in ds[name]["direction"].values:
+        return None
+    return ds[name].sel(direction=direction, drop=True)
+
+
+def _output_interval(time: np.ndarray) -> float:
+    """Output sampling interval [s]: the median sample spacing, 0 for fewer than two samples."""
+    if time.size < 2:
+        return 0.0
+    return float(np.median(np.diff(time)))
+
+
+def summary(ds: xr.Dataset) -> dict[str, Any]:
+    """Safety metrics of one run, as a JSON-serialisable dict of plain Python values.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result Dataset following the contract in the module docstring.
+
+    Returns
+    -------
+    dict
+        Keys (each omitted when its source variable or attribute is absent):
+
+        - ``max_rope_tension_N`` : {winch: float} peak of ``rope_tension`` [N].
+        - ``time_of_max_rope_tension_s`` : {winch: float} time of that peak (first one on ties) [s].
+        - ``max_abs_lateral_tire_force_N`` : {tire: float} peak of ``|tire_force|`` lateral [N].
+        - ``max_abs_lateral_tire_deflection_m`` : {tire: float} peak of ``|tire_deflection|``
+          lateral [m].
+        - ``gear_force_range_N`` : {gear: [min, max]} of ``gear_force`` over ``time >=
+          traction_start_s``, i.e. after the self-balance (settling) stage; over all samples when the
+          attribute is missing or no sample lies there [N].
+        - ``sideslip_intervals_s``, ``off_ground_intervals_s`` : {tire: [[t0, t1], ...]} as
+          returned by :func:`intervals` [s].
+        - ``sideslip_time_s``, ``off_ground_time_s`` : {tire: float} number of flagged samples times
+          the output interval (median sample spacing) [s].
+        - ``cg_displacement_m`` : [dx, dy, dz] last minus first sample of ``cg_position``, in the
+          order of the ``axis`` coordinate [m].
+        - ``capstan_slip`` : {winch: bool} whether the rope slipped on the capstan at any sample.
+        - ``complete`` : bool, from the ``complete`` attribute.
+        - ``final_time_s`` : float, last sample time [s].
+
+        Peaks and ranges ignore NaN samples; a value that cannot be computed (all NaN, no samples) is
+        None, so the dict stays strict JSON.
+    """
+    out: dict[str, Any] = {}
+    time = np.asarray(ds[TIME].values, dtype=float)
+
+    if "rope_tension" in ds.data_vars:
+        peaks: dict[str, float | None] = {}
+        times: dict[str, float | None] = {}
+        for label, x in _per_element(ds["rope_tension"]):
+            peaks[label] = _nanmax(x)
+            times[label] = None if peaks[label] is None else float(time[int(np.nanargmax(x))])
+        out["max_rope_tension_N"] = peaks
+        out["time_of_max_rope_tension_s"] = times
+
+    for name, key in (
+        ("tire_force", "max_abs_lateral_tire_force_N"),
+        ("tire_deflection", "max_abs_lateral_tire_deflection_m"),
+    ):
+        lateral = _component(ds, name, "lateral")
+        if lateral is not None:
+            out[key] = {label: _nanmax(np.abs(x)) for label, x in _per_element(lateral)}
+
+    if "gear_force" in ds.data_vars:
+        gear = ds["gear_force"]
+        start = ds.attrs.get("traction_start_s")
+        if start is not None:
+            after = time >= float(start)
+            if after.any():
+                gear = gear.isel({TIME: np.flatnonzero(after)})
+        ranges: dict[str, list[float | None]] = {}
+        for label, x in _per_element(gear):
+            if x.size == 0 or np.all(np.isnan(x)):
+                ranges[label] = [None, None]
+            else:
+                ranges[label] = [_finite_or_none(np.nanmin(x)), _finite_or_none(np.nanmax(x))]
+        out["gear_force_range_N"] = ranges
+
+    dt = _output_interval(time)
+    for name in ("sideslip", "off_ground"):
+        if name in ds.data_vars:
+            runs: dict[str, list[list[float]]] = {}
+            durations: dict[str, float] = {}
+            for label, x in _per_element(ds[name]):
+                runs[label] = intervals(time, x)
+                durations[label] = float(np.count_nonzero(x > 0)) * dt
+            out[f"{name}_intervals_s"] = runs
+            out[f"{name}_time_s"] = durations
+
+    if "cg_position" in ds.data_vars and ds.sizes.get(TIME, 0) > 0:
+        cg = ds["cg_position"]
+        cg = cg.transpose(TIME, _element_dim(cg))
+        out["cg_displacement_m"] = [_finite_or_none(v) for v in (cg.values[-1] - cg.values[0])]
+
+    if "capstan_slip" in ds.data_vars:
+        out["capstan_slip"] = {label: bool(np.any(x > 0)) for label, x in _per_element(ds["capstan_slip"])}
+
+    if "complete" in ds.attrs:
+        out["complete"] = bool(int(ds.attrs["complete"]))
+
+    if time.size > 0:
+        out["final_time_s"] = float(time[-1])
+
+    return out

@@ -1,0 +1,282 @@
+"""Scenario -> Model: frozen float/int arrays per element type, the state layout and y0.
+
+This is the only place that knows both worlds: it reads the pydantic scenario (SI floats) and
+writes the flat arrays the numba kernel reads (column layouts in physics/layout.py). Like
+MuJoCo's mjModel, a Model is constant during a run; the state vector is separate, so many
+states can share one model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..physics import layout as L
+from ..physics import ship as S
+from ..physics.frames import cardan_matrix, matmul, matrix_to_quat, matvec, vadd
+from ..physics.winch import capstan_capacity
+from ..physics.wind import WIND_LAW_DRAG, WIND_LAW_WINCH_PAPER
+from ..scenario.schema import Scenario
+
+__all__ = ["Model", "compile_model"]
+
+
+@dataclass(frozen=True)
+class Model:
+    """Constant arrays of one scenario plus the names that map them back to elements."""
+
+    arrays: tuple  # (glob, ship, bodies_f, bodies_i, gears_f, gears_i, winch_f, winch_i, path_f, path_i, pts)
+    y0: np.ndarray
+    dt: float
+    nsteps: int
+    stride: int
+    body_names: list[str]
+    gear_names: list[str]
+    gear_body: list[int]
+    winch_names: list[str]
+    path_names: list[str]
+    state_names: list[str]
+    traction_start: float
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def nstate(self) -> int:
+        return self.y0.shape[0]
+
+    def element_name(self, code: int) -> str:
+        """Human-readable name of a kernel element code (1000 * kind + index)."""
+        if code < 0:
+            return "(none)"
+        kind, idx = divmod(int(code), 1000)
+        if kind == L.ELEMENT_GEAR:
+            return f"tire of {self.gear_names[idx]}"
+        if kind == L.ELEMENT_BODY:
+            return f"body {self.body_names[idx]}"
+        return f"state {self.state_names[idx]}"
+
+
+def _freeze(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+def compile_model(sc: Scenario) -> Model:
+    """Translate a validated scenario into a :class:`Model`."""
+    state_names: list[str] = []
+
+    def alloc(prefix: str, names: list[str]) -> int:
+        start = len(state_names)
+        state_names.extend(f"{prefix}.{n}" for n in names)
+        return start
+
+    # --- globals and ship ----------------------------------------------------------------------
+    glob = np.zeros(L.G_NPARAM)
+    glob[L.G_GRAVITY] = 9.80665
+    glob[L.G_TRACTION_START] = sc.traction_start
+    glob[L.G_WIND_SPEED] = sc.wind.speed
+    glob[L.G_WIND_DIR] = sc.wind.direction
+    glob[L.G_WIND_LAW] = WIND_LAW_WINCH_PAPER if sc.wind.law == "winch-paper" else WIND_LAW_DRAG
+    glob[L.G_AIR_DENSITY] = sc.wind.air_density
+
+    ship = np.zeros(S.SHIP_NPARAM)
+    for base, h in ((S.SHIP_ROLL_AMP, sc.ship.roll), (S.SHIP_PITCH_AMP, sc.ship.pitch),
+                    (S.SHIP_HEAVE_AMP, sc.ship.heave)):  # fmt: skip
+        ship[base], ship[base + 1], ship[base + 2] = h.amplitude, h.period, h.phase
+    ship[S.SHIP_DECK_X : S.SHIP_DECK_Z + 1] = sc.ship.deck_origin
+    ship[S.SHIP_SPEED] = sc.ship.speed
+
+    # --- bodies ----------------------------------------------------------------------------------
+    bodies = [sc.aircraft]
+    body_names = [b.name for b in bodies]
+    bf = np.zeros((len(bodies), L.B_NF))
+    bi = np.zeros((len(bodies), L.B_NI), dtype=np.int64)
+    for k, b in enumerate(bodies):
+        bf[k, L.B_MASS] = b.mass
+        bf[k, L.B_IXX : L.B_IZZ + 1] = b.inertia
+        bf[k, L.B_WIND_AREA] = b.wind_area
+        bf[k, L.B_CD] = b.drag_coefficient
+        bi[k, L.BI_STATE] = alloc(b.name, ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz",
+                                           "wx", "wy", "wz"])  # fmt: skip
+
+    # --- gears -------------------------------------------------------------------------------------
+    gears = [(k, g) for k, b in enumerate(bodies) for g in b.gears]
+    gf = np.zeros((len(gears), L.GF_N))
+    gi = np.zeros((len(gears), L.GI_N), dtype=np.int64)
+    gear_names = [g.name for _, g in gears]
+    for j, (k, g) in enumerate(gears):
+        body = bodies[k]
+        t = g.tire
+        gf[j, L.GF_X], gf[j, L.GF_Y] = g.position
+        gf[j, L.GF_Z] = 0.0  # set below from the parked static configuration
+        gf[j, L.GF_AX : L.GF_AZ + 1] = (0.0, 0.0, 1.0)  # vertical strut in body axes, wheel -> fuselage
+        gf[j, L.GF_KS], gf[j, L.GF_CS], gf[j, L.GF_MW] = g.strut_stiffness, g.strut_damping, g.wheel_mass
+        gf[j, L.GF_R] = t.radius
+        gf[j, L.GF_KZ], gf[j, L.GF_CZ] = t.vertical_stiffness, t.vertical_damping
+        gf[j, L.GF_KX], gf[j, L.GF_CX] = t.longitudinal_stiffness, t.longitudinal_damping
+        gf[j, L.GF_KY], gf[j, L.GF_CY] = t.lateral_stiffness, t.lateral_damping
+        gf[j, L.GF_MUX], gf[j, L.GF_MUY] = t.friction_longitudinal, t.friction_lateral
+        gf[j, L.GF_MUR], gf[j, L.GF_JW] = t.rolling_resistance, t.spin_inertia
+        gi[j, L.GI_BODY] = k
+        gi[j, L.GI_STATE] = alloc(g.name, ["strut_compression", "strut_rate", "deflection_x",
+                                           "deflection_y", "spin"])  # fmt: skip
+        gi[j, L.GI_STEER_STATE] = -1
+
+    # parked configuration (Table 1: CG at cg_height above the deck, fuselage level): static loads
+    static = {}
+    for k, b in enumerate(bodies):
+        idx = [j for j, (kk, _) in enumerate(gears) if kk == k]
+        strut_load = _static_gear_loads(b.mass * glob[L.G_GRAVITY], gf[idx, L.GF_X], gf[idx, L.GF_Y],
+                                        gf[idx, L.GF_KS], gf[idx, L.GF_KZ])  # fmt: skip
+        tire_comp = (strut_load + gf[idx, L.GF_MW] * glob[L.G_GRAVITY]) / gf[idx, L.GF_KZ]
+        strut_comp = strut_load / gf[idx, L.GF_KS]
+        # wheel centre at static: R - tire_comp above the deck; at zero strut compression: strut_comp lower
+        gf[idx, L.GF_Z] = (gf[idx, L.GF_R] - tire_comp) - b.cg_height - strut_comp
+        static[k] = (idx, tire_comp, strut_comp, strut_load)
+
+    # --- winches -------------------------------------------------------------------------------------
+    wf = np.zeros((len(sc.winches), L.WF_N))
+    wi = np.zeros((len(sc.winches), L.WI_N), dtype=np.int64)
+    for k, w in enumerate(sc.winches):
+        body = bodies[body_names.index(w.body)]
+        wf[k, L.WF_DX : L.WF_DZ + 1] = w.deck_point
+        wf[k, L.WF_AX], wf[k, L.WF_AY] = w.attachment[0], w.attachment[1]
+        wf[k, L.WF_AZ] = w.attachment[2] - body.cg_height  # height above deck -> body axes
+        wf[k, L.WF_EA], wf[k, L.WF_TAU] = w.rope.axial_stiffness, w.rope.damping_time
+        wf[k, L.WF_MU], wf[k, L.WF_WRAP], wf[k, L.WF_TAIL] = (w.capstan.friction, w.capstan.wrap_angle,
+                                                            w.capstan.tail_tension)  # fmt: skip
+        wf[k, L.WF_MEQ] = w.drum.inertia / w.drum.radius**2
+        wf[k, L.WF_CAPACITY] = capstan_capacity(w.capstan.tail_tension, w.capstan.friction, w.capstan.wrap_angle)
+        c = w.control
+        wf[k, L.WF_SPEED], wf[k, L.WF_TENSION] = c.speed, c.tension
+        wf[k, L.WF_KP], wf[k, L.WF_KI], wf[k, L.WF_KD], wf[k, L.WF_TF] = c.kp, c.ki, c.kd, c.derivative_filter
+        wf[k, L.WF_FMAX] = c.max_force
+        wi[k, L.WI_BODY] = body_names.index(w.body)
+        wi[k, L.WI_MODE] = L.WINCH_MODE_SPEED if c.mode == "speed" else L.WINCH_MODE_TENSION
+        wi[k, L.WI_STATE] = alloc(f"winch_{w.name}", ["free_length", "drum_speed", "pid_integral",
+                                                      "pid_filter"])  # fmt: skip
+
+    # --- path followers ----------------------------------------------------------------------------------
+    paths = [sc.path] if sc.path is not None else []
+    maxpts = max([len(p.control_points) for p in paths], default=2)
+    pf = np.zeros((len(paths), L.PF_N))
+    pi = np.zeros((len(paths), L.PI_N), dtype=np.int64)
+    pts = np.zeros((len(paths), maxpts, 2))
+    path_names = []
+    for p, path in enumerate(paths):
+        k = body_names.index(path.body)
+        body = bodies[k]
+        steer_j = gear_names.index(path.steer_gear)
+        fixed_x = [g.position[0] for g in body.gears if g.name != path.steer_gear and not g.steerable]
+        steer_x = body.gears[[g.name for g in body.gears].index(path.steer_gear)].position[0]
+        wheelbase = abs(steer_x - (sum(fixed_x) / len(fixed_x) if fixed_x else 0.0))
+        pf[p, L.PF_LOOKAHEAD] = path.lookahead
+        pf[p, L.PF_WHEELBASE] = wheelbase
+        pf[p, L.PF_MAX_STEER] = path.max_steer
+        pf[p, L.PF_STEER_TAU] = path.steer_time_constant
+        pf[p, L.PF_GAIN] = 5.0  # [1/s] pull of u toward the nearest point; see docs/assumptions.md
+        pi[p, L.PI_BODY] = k
+        pi[p, L.PI_NPTS] = len(path.control_points)
+        pts[p, : len(path.control_points)] = path.control_points
+        name = f"path_{body.name}"
+        path_names.append(name)
+        pi[p, L.PI_STATE] = alloc(name, ["u", "steer"])
+        gi[steer_j, L.GI_STEER_STATE] = pi[p, L.PI_STATE] + 1
+
+    # --- initial state: bodies at rest on the deck at t = 0, ropes taut at zero tension ----------------
+    y0 = np.zeros(len(state_names))
+    Rs, Os, Vs, ws, _ = S.ship_state(ship, 0.0)
+    for k, b in enumerate(bodies):
+        idx, tire_comp, strut_comp, _ = static[k]
+        if sc.initial_state == "static":  # parked: level, CG at cg_height, each gear at its static load
+            _place_body(y0, bi[k, L.BI_STATE], b, idx, gf, gi, ship, rise=np.zeros(len(idx)), tire_comp=tire_comp)
+        else:  # struts extended, tires just touching: the body then settles on its gears
+            _place_body(y0, bi[k, L.BI_STATE], b, idx, gf, gi, ship, rise=tire_comp + strut_comp,
+                        tire_comp=np.zeros(len(idx)))  # fmt: skip
+    for k in range(len(sc.winches)):
+        b = wi[k, L.WI_BODY]
+        s = bi[b, L.BI_STATE]
+        R = _quat_matrix(y0[s + 3 : s + 7])
+        att = tuple(wf[k, L.WF_AX : L.WF_AZ + 1])
+        pa = vadd(tuple(y0[s : s + 3]), matvec(R, att))
+        pw, _ = S.deck_point(ship, Rs, Os, ws, Vs, tuple(wf[k, L.WF_DX : L.WF_DZ + 1]))
+        y0[wi[k, L.WI_STATE]] = math.dist(pa, pw)  # taut, zero tension
+    for p in range(len(paths)):
+        k = pi[p, L.PI_BODY]
+        y0[pi[p, L.PI_STATE]] = _nearest_u(pts[p, : pi[p, L.PI_NPTS]], bodies[k].initial_position)
+
+    dt = sc.time_step
+    nsteps = int(round(sc.duration / dt))
+    stride = int(round(sc.output_step / dt))
+    nsteps -= nsteps % stride  # end on a sample
+    arrays = tuple(_freeze(a) for a in (glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts))
+    return Model(
+        arrays=arrays, y0=y0, dt=dt, nsteps=nsteps, stride=stride, body_names=body_names,
+        gear_names=gear_names, gear_body=[k for k, _ in gears], winch_names=[w.name for w in sc.winches],
+        path_names=path_names, state_names=state_names, traction_start=sc.traction_start,
+        meta={"scenario_name": sc.name},
+    )  # fmt: skip
+
+
+def _mat_t_vec(m, v):
+    return (m[0] * v[0] + m[3] * v[1] + m[6] * v[2], m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
+            m[2] * v[0] + m[5] * v[1] + m[8] * v[2])  # fmt: skip
+
+
+def _quat_matrix(q):
+    from ..physics.frames import quat_to_matrix
+
+    return quat_to_matrix(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+
+
+def _nearest_u(points: np.ndarray, p) -> float:
+    from ..physics.path import bezier_point
+
+    us = np.linspace(0.0, 1.0, 2001)
+    d = [(bezier_point(points, len(points), u)[0] - p[0]) ** 2 + (bezier_point(points, len(points), u)[1] - p[1]) ** 2
+         for u in us]  # fmt: skip
+    return float(us[int(np.argmin(d))])
+
+
+def _static_gear_loads(weight, xs, ys, ks, kz):
+    """Static strut loads [N] of a body's gears on a level deck.
+
+    Gear j (at x_j, y_j from the CG [m]) is a strut spring k_s in series with a tire spring k_z. The
+    loads solve sum F_j = W, sum F_j y_j = 0, sum F_j x_j = 0 with F_j = k_j (a + b y_j + c x_j), the
+    compatible rigid-body deflection: for three gears this is plain statics (for the winch paper's
+    aircraft: nose m g 2/6.6, each main m g 4.6/13.2), for more gears it shares by stiffness.
+    """
+    keff = ks * kz / (ks + kz)
+    A = np.array([[np.sum(keff), np.sum(keff * ys), np.sum(keff * xs)],
+                  [np.sum(keff * ys), np.sum(keff * ys * ys), np.sum(keff * ys * xs)],
+                  [np.sum(keff * xs), np.sum(keff * xs * ys), np.sum(keff * xs * xs)]])  # fmt: skip
+    a, b, c = np.linalg.solve(A, np.array([weight, 0.0, 0.0]))
+    return keff * (a + b * ys + c * xs)
+
+
+def _place_body(y0, s, body, gear_idx, gf, gi, ship, rise, tire_comp):
+    """Place a body at t = 0: lifted by ``rise`` [m] at each gear (a plane fit gives height, roll and
+    pitch), then set each strut compression so its tire has compression ``tire_comp`` [m]."""
+    xs = gf[gear_idx, L.GF_X]
+    ys = gf[gear_idx, L.GF_Y]
+    # a body point (x, y) rises by z + y sin(phi) - x sin(theta) under A(phi) A(theta) (Eq. 17)
+    P = np.column_stack([np.ones_like(xs), ys, -xs])
+    (z, phi, theta), *_ = np.linalg.lstsq(P, rise, rcond=None)
+    Rs, Os, Vs, ws, _ = S.ship_state(ship, 0.0)
+    r, v = S.deck_point(ship, Rs, Os, ws, Vs, (body.initial_position[0], body.initial_position[1],
+                                                body.cg_height + z))  # fmt: skip
+    R = matmul(Rs, cardan_matrix(phi, theta, body.initial_heading))
+    y0[s : s + 3] = r
+    y0[s + 3 : s + 7] = matrix_to_quat(R)
+    y0[s + 7 : s + 10] = v
+    y0[s + 10 : s + 13] = _mat_t_vec(R, ws)
+    n = (Rs[2], Rs[5], Rs[8])
+    Od, _ = S.deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
+    for local, j in enumerate(gear_idx):
+        rho0 = matvec(R, (gf[j, L.GF_X], gf[j, L.GF_Y], gf[j, L.GF_Z]))
+        axis = matvec(R, tuple(gf[j, L.GF_AX : L.GF_AZ + 1]))
+        h0 = sum(n[i] * (r[i] + rho0[i] - Od[i]) for i in range(3))
+        ah = sum(n[i] * axis[i] for i in range(3))
+        y0[gi[j, L.GI_STATE]] = (gf[j, L.GF_R] - tire_comp[local] - h0) / ah

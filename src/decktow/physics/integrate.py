@@ -1,0 +1,103 @@
+"""Classic fixed-step RK4 over the whole state vector, with output sampling and divergence stops.
+
+References
+----------
+Winch paper, section 3: "The set of governing equations was solved using the fourth-order
+Runge-Kutta method".
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .layout import ELEMENT_STATE, STATUS_NONFINITE, STATUS_OK
+from .system import rhs
+
+_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy")
+
+
+@njit(**_JIT)
+def _copy_out(out, rec, i):
+    gear_out, winch_out, body_out, ship_out, path_out = out
+    rg, rw, rb, rs, rp = rec
+    rg[i] = gear_out
+    rw[i] = winch_out
+    rb[i] = body_out
+    rs[i] = ship_out
+    rp[i] = path_out
+
+
+@njit(**_JIT)
+def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
+    """Integrate from ``t0`` [s] for ``nsteps`` steps of ``dt`` [s]; sample every ``stride`` steps.
+
+    Parameters
+    ----------
+    model : tuple of ndarray
+        Frozen model arrays (see model.compile).
+    y0 : ndarray
+        Initial state; not modified.
+    work, out : tuple of ndarray
+        Scratch and per-evaluation output arrays (see system.rhs).
+    rec : tuple of ndarray
+        Sample buffers, leading dimension ``nsteps // stride + 1``; sample i is time t0 + i stride dt.
+    rec_state : ndarray (nsamples, nstate)
+        The state at each sample.
+
+    Returns
+    -------
+    nsamples : int
+        Samples written (all of them unless the run stopped early).
+    status : int
+        layout.STATUS_* of the stop (STATUS_OK when complete).
+    element : int
+        Offending element code (1000 * kind + index), -1 if none.
+    t_stop : float
+        Time of the last good state [s].
+    y : ndarray
+        Last good state.
+    """
+    n = y0.shape[0]
+    y = y0.copy()
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    t = t0
+    isample = 0
+    half = 0.5 * dt
+    for step in range(nsteps + 1):
+        t = t0 + step * dt
+        sample = step % stride == 0
+        status, element = rhs(t, y, k1, model, work, out, sample)
+        if sample:
+            _copy_out(out, rec, isample)
+            rec_state[isample] = y
+            isample += 1
+        if status != STATUS_OK:
+            return isample, status, element, t, y
+        if step == nsteps:
+            break
+        for i in range(n):
+            tmp[i] = y[i] + half * k1[i]
+        rhs(t + half, tmp, k2, model, work, out, False)
+        for i in range(n):
+            tmp[i] = y[i] + half * k2[i]
+        rhs(t + half, tmp, k3, model, work, out, False)
+        for i in range(n):
+            tmp[i] = y[i] + dt * k3[i]
+        rhs(t + dt, tmp, k4, model, work, out, False)
+        bad = -1
+        for i in range(n):
+            tmp[i] = y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            if not math.isfinite(tmp[i]):
+                bad = i
+        if bad >= 0:  # keep the last good state
+            return isample, STATUS_NONFINITE, ELEMENT_STATE * 1000 + bad, t, y
+        for i in range(n):
+            y[i] = tmp[i]
+    return isample, STATUS_OK, -1, t, y

@@ -1,0 +1,57 @@
+"""Column layouts of the model arrays and the per-element output arrays.
+
+``model/compile.py`` writes the model arrays with these columns; the kernel reads them; the
+result builder reads the output columns. Plain module-level ints: numba freezes them as constants.
+"""
+
+# global parameters ---------------------------------------------------------------------------
+G_GRAVITY, G_TRACTION_START, G_WIND_SPEED, G_WIND_DIR, G_WIND_LAW, G_AIR_DENSITY = 0, 1, 2, 3, 4, 5
+G_NPARAM = 6
+
+# bodies --------------------------------------------------------------------------------------
+B_MASS, B_IXX, B_IYY, B_IZZ, B_WIND_AREA, B_CD = 0, 1, 2, 3, 4, 5
+B_NF = 6
+BI_STATE = 0
+B_NI = 1
+BODY_NSTATE = 13  # r(3) inertial, q(4) body->frame, v(3) inertial, omega(3) body axes
+
+# gears (strut + wheel + tire) ---------------------------------------------------------------
+(GF_X, GF_Y, GF_Z, GF_AX, GF_AY, GF_AZ, GF_KS, GF_CS, GF_MW, GF_R, GF_KZ, GF_CZ,
+ GF_KX, GF_CX, GF_KY, GF_CY, GF_MUX, GF_MUY, GF_MUR, GF_JW) = range(20)  # fmt: skip
+GF_N = 20
+GI_BODY, GI_STATE, GI_STEER_STATE = 0, 1, 2
+GI_N = 3
+GEAR_NSTATE = 5  # d1, dd1/dt, delta_x, delta_y, Omega
+
+# winches (rope + capstan + drum + controller) ------------------------------------------------
+(WF_DX, WF_DY, WF_DZ, WF_AX, WF_AY, WF_AZ, WF_EA, WF_TAU, WF_MU, WF_WRAP, WF_TAIL, WF_MEQ,
+ WF_SPEED, WF_TENSION, WF_KP, WF_KI, WF_KD, WF_TF, WF_FMAX, WF_CAPACITY) = range(20)  # fmt: skip
+WF_N = 20
+WI_BODY, WI_STATE, WI_MODE = 0, 1, 2
+WI_N = 3
+WINCH_MODE_SPEED, WINCH_MODE_TENSION = 0, 1
+WINCH_NSTATE = 4  # L0, v_drum, PID integral, PID filter
+
+# path followers ----------------------------------------------------------------------------
+PF_LOOKAHEAD, PF_WHEELBASE, PF_MAX_STEER, PF_STEER_TAU, PF_GAIN = 0, 1, 2, 3, 4
+PF_N = 5
+PI_BODY, PI_STATE, PI_NPTS = 0, 1, 2
+PI_N = 3
+PATH_NSTATE = 2  # Bezier parameter u, steering angle
+
+# outputs, written by every right-hand-side evaluation ---------------------------------------
+(GO_STRUT, GO_FX, GO_FY, GO_FN, GO_DX, GO_DY, GO_DZ, GO_SIDESLIP, GO_OFFGROUND, GO_LONGSLIP,
+ GO_STEER) = range(11)  # fmt: skip
+GO_N = 11
+WO_TENSION, WO_SLIP, WO_FREE_LENGTH, WO_DRUM_SPEED, WO_MOTOR, WO_LENGTH = range(6)
+WO_N = 6
+(BO_PX, BO_PY, BO_PZ, BO_VX, BO_VY, BO_VZ, BO_ROLL, BO_PITCH, BO_YAW, BO_IX, BO_IY, BO_IZ) = range(12)
+BO_N = 12
+SO_ROLL, SO_PITCH, SO_HEAVE = 0, 1, 2
+SO_N = 3
+PO_STEER_CMD, PO_CROSS_TRACK, PO_U = 0, 1, 2
+PO_N = 3
+
+# status codes --------------------------------------------------------------------------------
+STATUS_OK, STATUS_NONFINITE, STATUS_PENETRATION, STATUS_SINGULAR = 0, 1, 2, 3
+ELEMENT_STATE, ELEMENT_GEAR, ELEMENT_BODY = 0, 1, 2

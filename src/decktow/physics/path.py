@@ -1,0 +1,141 @@
+"""Bezier path (winch paper section 2.4, Eqs. 25-27) and nose-wheel steering toward it."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+# no allocation inside the kernel: without NRT there are no reference-count operations
+_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
+
+
+@njit(**_JIT)
+def _binom(n, k):
+    r = 1.0
+    for j in range(1, k + 1):
+        r = r * (n - k + j) / j
+    return r
+
+
+@njit(**_JIT)
+def bernstein(i, n, u):
+    """Bernstein basis B_{i,n}(u) = n! / (i! (n-i)!) u^i (1-u)^(n-i) (Eq. 26)."""
+    return _binom(n, i) * u**i * (1.0 - u) ** (n - i)
+
+
+@njit(**_JIT)
+def bezier_point(points, npts, u):
+    """Point and derivative of a Bezier curve of degree npts-1 at parameter u.
+
+    Parameters
+    ----------
+    points : ndarray (>= npts, 2)
+        Control points P_i in deck axes [m].
+    npts : int
+        Number of control points (degree + 1), >= 2.
+    u : float
+        Curve parameter. Outside [0, 1] the curve is continued along its end tangents.
+
+    Returns
+    -------
+    (x, y, dx/du, dy/du) : tuple of float
+        [m], [m].
+
+    Notes
+    -----
+    ``P(u) = sum_i P_i B_{i,n}(u)`` and ``P'(u) = n sum_i (P_{i+1} - P_i) B_{i,n-1}(u)``.
+
+    References
+    ----------
+    Winch paper, section 2.4, Eqs. 25-27.
+    """
+    n = npts - 1
+    uc = min(1.0, max(0.0, u))
+    omu = 1.0 - uc
+    x = 0.0
+    y = 0.0
+    dx = 0.0
+    dy = 0.0
+    if omu == 0.0:
+        x, y = points[n, 0], points[n, 1]
+        dx = n * (points[n, 0] - points[n - 1, 0])
+        dy = n * (points[n, 1] - points[n - 1, 1])
+    else:
+        # Bernstein weights by recurrence: B_{i+1,n} = B_{i,n} (n - i) / (i + 1) * u / (1 - u)
+        ratio = uc / omu
+        b = 1.0
+        for _ in range(n):
+            b *= omu
+        bd = b / omu  # B_{0,n-1}
+        for i in range(npts):
+            x += points[i, 0] * b
+            y += points[i, 1] * b
+            if i < n:
+                dx += (points[i + 1, 0] - points[i, 0]) * bd
+                dy += (points[i + 1, 1] - points[i, 1]) * bd
+                bd *= ratio * (n - 1 - i) / (i + 1)
+            b *= ratio * (n - i) / (i + 1)
+        dx *= n
+        dy *= n
+    if u != uc:
+        x += (u - uc) * dx
+        y += (u - uc) * dy
+    return x, y, dx, dy
+
+
+@njit(**_JIT)
+def path_progress_rate(points, npts, u, px, py, vx, vy, gain):
+    """du/dt that keeps u at the point of the curve nearest the body.
+
+    ``du/dt = (v . P'(u) + gain (p - P(u)) . P'(u)) / |P'(u)|^2``: the projection of the body's
+    velocity on the tangent, plus a first-order pull (gain [1/s]) toward the orthogonal foot point.
+    p, v are the CG position [m] and velocity [m/s] in deck axes.
+    """
+    x, y, dx, dy = bezier_point(points, npts, u)
+    t2 = dx * dx + dy * dy
+    if t2 < 1e-12:
+        return 0.0
+    return (vx * dx + vy * dy + gain * ((px - x) * dx + (py - y) * dy)) / t2
+
+
+@njit(**_JIT)
+def pursuit_steer_angle(points, npts, u, px, py, heading_x, heading_y, lookahead, wheelbase, max_steer):
+    """Nose-wheel steering command [rad] toward a look-ahead target point on the path.
+
+    The target point is the curve point about ``lookahead`` [m] beyond the nearest point u. The
+    heading error alpha is the angle from the body heading (unit vector heading_x, heading_y in deck
+    axes) to the vector from the CG
+    (px, py) [m] to the target (the paper's 'vector difference between the aircraft's centre of
+    mass and the target position'). Pure-pursuit law: ``delta = atan(2 l sin(alpha) / L_d)`` with
+    wheelbase l [m], clamped to +-max_steer [rad].
+
+    Returns
+    -------
+    (delta_cmd, cross_track) : tuple of float
+        Command [rad]; signed distance from the nearest curve point, positive to the left [m].
+
+    References
+    ----------
+    Winch paper, section 2.4 (last paragraph); pure pursuit: Coulter, CMU-RI-TR-92-01 (1992).
+    """
+    x, y, dx, dy = bezier_point(points, npts, u)
+    speed = math.sqrt(dx * dx + dy * dy)
+    ut = u + lookahead / max(speed, 1e-9)
+    tx, ty, _, _ = bezier_point(points, npts, ut)
+    # sin(alpha) from the cross product of the heading and the CG->target vector (no atan2 needed)
+    ddx = tx - px
+    ddy = ty - py
+    dist = math.sqrt(ddx * ddx + ddy * ddy)
+    sin_alpha = 0.0
+    if dist > 1e-9:
+        sin_alpha = (heading_x * ddy - heading_y * ddx) / dist
+        if heading_x * ddx + heading_y * ddy < 0.0:  # target behind: steer fully toward it
+            sin_alpha = 1.0 if sin_alpha >= 0.0 else -1.0
+    delta = math.atan(2.0 * wheelbase * sin_alpha / lookahead)
+    if delta > max_steer:
+        delta = max_steer
+    elif delta < -max_steer:
+        delta = -max_steer
+    cross = ((px - x) * (-dy) + (py - y) * dx) / max(speed, 1e-9)
+    return delta, cross

@@ -1,0 +1,447 @@
+"""The right-hand side: loops over the element arrays and sums forces on the bodies.
+
+``rhs(t, y, dy, model, work, out)`` evaluates dy/dt for the whole state vector. ``model`` is the
+tuple of frozen arrays built by :mod:`decktow.model.compile`; ``work`` holds scratch arrays;
+``out`` receives per-element outputs (forces, flags) of this evaluation, so the integrator can
+sample them without a second evaluation.
+
+Order of evaluation: ship kinematics -> body poses -> gears (strut, tire) -> winches (rope,
+capstan, drum, controller) -> wind -> path followers (steering) -> body solves.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .body import add_wheel, init_body_system, solve_spd6
+from .control import pid
+from .frames import (
+    cardan_angles,
+    matTmat,
+    matTvec,
+    matvec,
+    quat_derivative,
+    quat_to_matrix,
+    vadd,
+    vcross,
+    vdot,
+    vnorm,
+    vscale,
+    vsub,
+)
+from .gear import strut_force
+from .layout import (
+    B_CD,
+    B_IXX,
+    B_IYY,
+    B_IZZ,
+    B_MASS,
+    B_WIND_AREA,
+    BI_STATE,
+    BO_IX,
+    BO_IY,
+    BO_IZ,
+    BO_PITCH,
+    BO_PX,
+    BO_PY,
+    BO_PZ,
+    BO_ROLL,
+    BO_VX,
+    BO_VY,
+    BO_VZ,
+    BO_YAW,
+    ELEMENT_BODY,
+    ELEMENT_GEAR,
+    G_AIR_DENSITY,
+    G_GRAVITY,
+    G_TRACTION_START,
+    G_WIND_DIR,
+    G_WIND_LAW,
+    G_WIND_SPEED,
+    GF_AX,
+    GF_AY,
+    GF_AZ,
+    GF_CS,
+    GF_CX,
+    GF_CY,
+    GF_CZ,
+    GF_JW,
+    GF_KS,
+    GF_KX,
+    GF_KY,
+    GF_KZ,
+    GF_MUR,
+    GF_MUX,
+    GF_MUY,
+    GF_MW,
+    GF_R,
+    GF_X,
+    GF_Y,
+    GF_Z,
+    GI_BODY,
+    GI_STATE,
+    GI_STEER_STATE,
+    GO_DX,
+    GO_DY,
+    GO_DZ,
+    GO_FN,
+    GO_FX,
+    GO_FY,
+    GO_LONGSLIP,
+    GO_OFFGROUND,
+    GO_SIDESLIP,
+    GO_STEER,
+    GO_STRUT,
+    PF_GAIN,
+    PF_LOOKAHEAD,
+    PF_MAX_STEER,
+    PF_STEER_TAU,
+    PF_WHEELBASE,
+    PI_BODY,
+    PI_NPTS,
+    PI_STATE,
+    PO_CROSS_TRACK,
+    PO_STEER_CMD,
+    PO_U,
+    SO_HEAVE,
+    SO_PITCH,
+    SO_ROLL,
+    STATUS_PENETRATION,
+    STATUS_SINGULAR,
+    WF_AX,
+    WF_AY,
+    WF_AZ,
+    WF_CAPACITY,
+    WF_DX,
+    WF_DY,
+    WF_DZ,
+    WF_EA,
+    WF_FMAX,
+    WF_KD,
+    WF_KI,
+    WF_KP,
+    WF_MEQ,
+    WF_SPEED,
+    WF_TAIL,
+    WF_TAU,
+    WF_TENSION,
+    WF_TF,
+    WI_BODY,
+    WI_MODE,
+    WI_STATE,
+    WINCH_MODE_SPEED,
+    WO_DRUM_SPEED,
+    WO_FREE_LENGTH,
+    WO_LENGTH,
+    WO_MOTOR,
+    WO_SLIP,
+    WO_TENSION,
+)  # fmt: skip
+from .path import path_progress_rate, pursuit_steer_angle
+from .rope import rope_tension
+from .ship import SHIP_SPEED, deck_point, deck_velocity_at, ship_state_cached
+from .tire import spin_acceleration, stick_slip, tire_normal_force
+from .winch import capstan_rope, drum_acceleration
+from .wind import wind_force
+
+# no allocation inside the kernel: without NRT there are no reference-count operations
+_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
+
+
+@njit(**_JIT)
+def _body_pose(y, s):
+    R = quat_to_matrix(y[s + 3], y[s + 4], y[s + 5], y[s + 6])
+    r = (y[s], y[s + 1], y[s + 2])
+    v = (y[s + 7], y[s + 8], y[s + 9])
+    w = (y[s + 10], y[s + 11], y[s + 12])
+    return R, r, v, w
+
+
+@njit(**_JIT)
+def _store_pose(pose, b, R, r, v, w):
+    for i in range(9):
+        pose[b, i] = R[i]
+    for i in range(3):
+        pose[b, 9 + i] = r[i]
+        pose[b, 12 + i] = v[i]
+        pose[b, 15 + i] = w[i]
+
+
+@njit(**_JIT)
+def _pose(pose, b):
+    p = pose[b]
+    R = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8])
+    return R, (p[9], p[10], p[11]), (p[12], p[13], p[14]), (p[15], p[16], p[17])
+
+
+@njit(**_JIT)
+def rhs(t, y, dy, model, work, out, record):
+    """Evaluate dy/dt [state units / s] at time t [s]; if ``record``, fill ``out`` with element outputs.
+
+    Returns a status code (layout.STATUS_*) and the index of the offending element (or -1).
+    """
+    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts = model
+    bM, brhs, bforce, bmoment, gwork, pose, ship_cache = work
+    gear_out, winch_out, body_out, ship_out, path_out = out
+    nb = bf.shape[0]
+    ng = gf.shape[0]
+    nw = wf.shape[0]
+    npath = pf.shape[0]
+    grav = glob[G_GRAVITY]
+    active = t >= glob[G_TRACTION_START]
+    status = 0
+    culprit = -1
+
+    # --- ship ------------------------------------------------------------------------------
+    Rs, Os, Vs, ws, angles = ship_state_cached(ship, t, ship_cache)
+    if record:
+        ship_out[SO_ROLL] = angles[0]
+        ship_out[SO_PITCH] = angles[1]
+        ship_out[SO_HEAVE] = angles[2]
+    Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
+    n = (Rs[2], Rs[5], Rs[8])  # deck normal, frame components
+
+    # --- bodies: reset force and moment accumulators (body axes) with the body's weight -------
+    for b in range(nb):
+        s = bi[b, BI_STATE]
+        R, r, v, w = _body_pose(y, s)
+        _store_pose(pose, b, R, r, v, w)
+        g_b = matTvec(R, (0.0, 0.0, -grav))
+        m = bf[b, B_MASS]
+        bforce[b, 0] = m * g_b[0]
+        bforce[b, 1] = m * g_b[1]
+        bforce[b, 2] = m * g_b[2]
+        bmoment[b, 0] = 0.0
+        bmoment[b, 1] = 0.0
+        bmoment[b, 2] = 0.0
+        # wind at the CG (winch paper Eq. 12)
+        fw = wind_force(glob[G_WIND_SPEED], glob[G_WIND_DIR], ship[SHIP_SPEED], bf[b, B_WIND_AREA], bf[b, B_CD],
+                        glob[G_AIR_DENSITY], int(glob[G_WIND_LAW]))  # fmt: skip
+        fwb = matTvec(R, fw)
+        bforce[b, 0] += fwb[0]
+        bforce[b, 1] += fwb[1]
+        bforce[b, 2] += fwb[2]
+        if record:  # outputs: pose relative to the deck
+            rel = matTvec(Rs, vsub(r, Od))
+            vrel = matTvec(Rs, vsub(v, deck_velocity_at(Os, Vs, ws, r)))
+            eul = cardan_angles(matTmat(Rs, R))
+            body_out[b, BO_PX] = rel[0]
+            body_out[b, BO_PY] = rel[1]
+            body_out[b, BO_PZ] = rel[2]
+            body_out[b, BO_VX] = vrel[0]
+            body_out[b, BO_VY] = vrel[1]
+            body_out[b, BO_VZ] = vrel[2]
+            body_out[b, BO_ROLL] = eul[0]
+            body_out[b, BO_PITCH] = eul[1]
+            body_out[b, BO_YAW] = eul[2]
+            body_out[b, BO_IX] = r[0]
+            body_out[b, BO_IY] = r[1]
+            body_out[b, BO_IZ] = r[2]
+        init_body_system(bM[b], brhs[b], m, bf[b, B_IXX], bf[b, B_IYY], bf[b, B_IZZ],
+                         (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), w)  # fmt: skip
+
+    # --- gears: strut (Eq. 8), tire vertical (Eq. 9) and horizontal (Eq. 10) ------------------
+    for j in range(ng):
+        b = gi[j, GI_BODY]
+        R, r, v, w = _pose(pose, b)
+        s = gi[j, GI_STATE]
+        d1 = y[s]
+        d1d = y[s + 1]
+        dlx = y[s + 2]
+        dly = y[s + 3]
+        spin = y[s + 4]
+        axis = (gf[j, GF_AX], gf[j, GF_AY], gf[j, GF_AZ])
+        rho = (gf[j, GF_X] + axis[0] * d1, gf[j, GF_Y] + axis[1] * d1, gf[j, GF_Z] + axis[2] * d1)
+        pw = vadd(r, matvec(R, rho))
+        vw = vadd(v, matvec(R, vadd(vcross(w, rho), vscale(axis, d1d))))
+        radius = gf[j, GF_R]
+        height = vdot(n, vsub(pw, Od))
+        comp = radius - height
+        pc = vsub(pw, vscale(n, height))
+        vrel = vsub(vw, deck_velocity_at(Os, Vs, ws, pc))
+        comp_rate = -vdot(n, vrel)
+        fn = tire_normal_force(comp, comp_rate, gf[j, GF_KZ], gf[j, GF_CZ])
+        if comp > radius:
+            status = STATUS_PENETRATION
+            culprit = j
+        # wheel heading: body x turned by the steering angle about the strut axis (Rodrigues)
+        steer = 0.0
+        e_b = (1.0, 0.0, 0.0)
+        ss = gi[j, GI_STEER_STATE]
+        if ss >= 0:
+            steer = y[ss]
+            cd, sd = math.cos(steer), math.sin(steer)
+            ax_x = vcross(axis, (1.0, 0.0, 0.0))
+            e_b = (cd + axis[0] * axis[0] * (1.0 - cd) + sd * ax_x[0],
+                   axis[1] * axis[0] * (1.0 - cd) + sd * ax_x[1],
+                   axis[2] * axis[0] * (1.0 - cd) + sd * ax_x[2])  # fmt: skip
+        e_i = matvec(R, e_b)
+        e_roll = vsub(e_i, vscale(n, vdot(e_i, n)))
+        e_roll = vscale(e_roll, 1.0 / vnorm(e_roll))
+        e_lat = vcross(n, e_roll)
+        w_i = matvec(R, w)
+        vs = vsub(vrel, vscale(vcross(w_i, n), height))  # contact material point, spin excluded
+        slip_x = vdot(e_roll, vs) - radius * spin
+        slip_y = vdot(e_lat, vs)
+        fx, dlx_rate, slide_x = stick_slip(dlx, slip_x, gf[j, GF_KX], gf[j, GF_CX], gf[j, GF_MUX] * fn)
+        fy, dly_rate, slide_y = stick_slip(dly, slip_y, gf[j, GF_KY], gf[j, GF_CY], gf[j, GF_MUY] * fn)
+        spin_acc = spin_acceleration(fx, fn, spin, radius, gf[j, GF_MUR], gf[j, GF_JW])
+        f_i = vadd(vadd(vscale(e_roll, fx), vscale(e_lat, fy)), vscale(n, fn))
+        f_b = matTvec(R, f_i)
+        e_roll_b = matTvec(R, e_roll)
+        m_b = vadd(vcross(rho, f_b), vscale(e_roll_b, height * fy))
+        fs = strut_force(d1, d1d, gf[j, GF_KS], gf[j, GF_CS])
+        mw = gf[j, GF_MW]
+        g_b = matTvec(R, (0.0, 0.0, -grav))
+        wheel_ext = vadd(f_b, vscale(g_b, mw))
+        bias = vadd(vcross(w, vcross(w, rho)), vscale(vcross(w, axis), 2.0 * d1d))
+        h = vdot(axis, wheel_ext) - fs - mw * vdot(axis, bias)
+        gwork[j, 0] = h
+        m_b = vadd(m_b, vcross(rho, vscale(g_b, mw)))  # the wheel's weight acts at its centre
+        bforce[b, 0] += wheel_ext[0]
+        bforce[b, 1] += wheel_ext[1]
+        bforce[b, 2] += wheel_ext[2]
+        bmoment[b, 0] += m_b[0]
+        bmoment[b, 1] += m_b[1]
+        bmoment[b, 2] += m_b[2]
+        add_wheel(bM[b], brhs[b], mw, rho, axis, h, bias)
+        dy[s] = d1d
+        dy[s + 2] = dlx_rate
+        dy[s + 3] = dly_rate
+        dy[s + 4] = spin_acc
+        if record:
+            gear_out[j, GO_STRUT] = fs
+            gear_out[j, GO_FX] = fx
+            gear_out[j, GO_FY] = fy
+            gear_out[j, GO_FN] = fn
+            gear_out[j, GO_DX] = dlx
+            gear_out[j, GO_DY] = dly
+            gear_out[j, GO_DZ] = comp if comp > 0.0 else 0.0
+            gear_out[j, GO_SIDESLIP] = slide_y
+            gear_out[j, GO_OFFGROUND] = 1.0 if fn <= 0.0 else 0.0
+            gear_out[j, GO_LONGSLIP] = slide_x
+            gear_out[j, GO_STEER] = steer
+
+    # --- winches: rope (Eq. 7), capstan (Eq. 6), drum, PID (section 2.3) ---------------------
+    for k in range(nw):
+        b = wi[k, WI_BODY]
+        R, r, v, w = _pose(pose, b)
+        s = wi[k, WI_STATE]
+        free_length = y[s]
+        drum_speed = y[s + 1] if active else 0.0
+        att = (wf[k, WF_AX], wf[k, WF_AY], wf[k, WF_AZ])
+        pa = vadd(r, matvec(R, att))
+        va = vadd(v, matvec(R, vcross(w, att)))
+        pwch, vwch = deck_point(ship, Rs, Os, ws, Vs, (wf[k, WF_DX], wf[k, WF_DY], wf[k, WF_DZ]))
+        d = vsub(pa, pwch)
+        length = vnorm(d)
+        e = vscale(d, 1.0 / length)
+        length_rate = vdot(e, vsub(va, vwch))
+        trial, kr, cr = rope_tension(length, length_rate, free_length, -drum_speed, wf[k, WF_EA], wf[k, WF_TAU])
+        capacity = wf[k, WF_CAPACITY]  # F2 exp(mu alpha), precomputed by model.compile (Eq. 6)
+        tension, free_rate, slipping = capstan_rope(trial, length_rate, drum_speed, length, free_length,
+                                                    kr, cr, capacity)  # fmt: skip
+        f_b = matTvec(R, vscale(e, -tension))
+        mt = vcross(att, f_b)
+        bforce[b, 0] += f_b[0]
+        bforce[b, 1] += f_b[1]
+        bforce[b, 2] += f_b[2]
+        bmoment[b, 0] += mt[0]
+        bmoment[b, 1] += mt[1]
+        bmoment[b, 2] += mt[2]
+        motor = 0.0
+        d_int = 0.0
+        d_filt = 0.0
+        drum_acc = 0.0
+        if active:
+            if wi[k, WI_MODE] == WINCH_MODE_SPEED:
+                err = wf[k, WF_SPEED] + length_rate  # set reel-in speed - traction-point speed (Eq. 24)
+                motor, d_int, d_filt = pid(err, y[s + 2], y[s + 3], wf[k, WF_KP], wf[k, WF_KI], wf[k, WF_KD],
+                                           wf[k, WF_TF], wf[k, WF_FMAX])  # fmt: skip
+            else:
+                motor = min(wf[k, WF_TENSION] - wf[k, WF_TAIL], wf[k, WF_FMAX])
+            drum_acc = drum_acceleration(motor, tension, wf[k, WF_TAIL], wf[k, WF_MEQ])
+        dy[s] = free_rate
+        dy[s + 1] = drum_acc
+        dy[s + 2] = d_int
+        dy[s + 3] = d_filt
+        if record:
+            winch_out[k, WO_TENSION] = tension
+            winch_out[k, WO_SLIP] = slipping
+            winch_out[k, WO_FREE_LENGTH] = free_length
+            winch_out[k, WO_DRUM_SPEED] = drum_speed
+            winch_out[k, WO_MOTOR] = motor
+            winch_out[k, WO_LENGTH] = length
+
+    # --- path followers: Bezier progress and nose-wheel steering (section 2.4) -----------------
+    for p in range(npath):
+        b = pi[p, PI_BODY]
+        R, r, v, w = _pose(pose, b)
+        s = pi[p, PI_STATE]
+        u = y[s]
+        steer = y[s + 1]
+        rel = matTvec(Rs, vsub(r, Od))
+        vrel = matTvec(Rs, vsub(v, deck_velocity_at(Os, Vs, ws, r)))
+        hx = matTvec(Rs, (R[0], R[3], R[6]))
+        hn = math.sqrt(hx[0] * hx[0] + hx[1] * hx[1])
+        npts = pi[p, PI_NPTS]
+        du = path_progress_rate(pts[p], npts, u, rel[0], rel[1], vrel[0], vrel[1], pf[p, PF_GAIN])
+        cmd, cross = pursuit_steer_angle(pts[p], npts, u, rel[0], rel[1], hx[0] / hn, hx[1] / hn, pf[p, PF_LOOKAHEAD],
+                                         pf[p, PF_WHEELBASE], pf[p, PF_MAX_STEER])  # fmt: skip
+        dy[s] = du
+        dy[s + 1] = (cmd - steer) / pf[p, PF_STEER_TAU]
+        if record:
+            path_out[p, PO_STEER_CMD] = cmd
+            path_out[p, PO_CROSS_TRACK] = cross
+            path_out[p, PO_U] = u
+
+    # --- body solves: Newton-Euler with the strut-guided wheels --------------------------------
+    for b in range(nb):
+        s = bi[b, BI_STATE]
+        R, r, v, w = _pose(pose, b)
+        brhs[b, 0] += bforce[b, 0]
+        brhs[b, 1] += bforce[b, 1]
+        brhs[b, 2] += bforce[b, 2]
+        brhs[b, 3] += bmoment[b, 0]
+        brhs[b, 4] += bmoment[b, 1]
+        brhs[b, 5] += bmoment[b, 2]
+        if not solve_spd6(bM[b], brhs[b]):
+            status = STATUS_SINGULAR
+            culprit = b
+        acc_b = (brhs[b, 0], brhs[b, 1], brhs[b, 2])
+        alpha = (brhs[b, 3], brhs[b, 4], brhs[b, 5])
+        acc = matvec(R, acc_b)
+        qd = quat_derivative(y[s + 3], y[s + 4], y[s + 5], y[s + 6], w[0], w[1], w[2])
+        dy[s] = v[0]
+        dy[s + 1] = v[1]
+        dy[s + 2] = v[2]
+        dy[s + 3] = qd[0]
+        dy[s + 4] = qd[1]
+        dy[s + 5] = qd[2]
+        dy[s + 6] = qd[3]
+        dy[s + 7] = acc[0]
+        dy[s + 8] = acc[1]
+        dy[s + 9] = acc[2]
+        dy[s + 10] = alpha[0]
+        dy[s + 11] = alpha[1]
+        dy[s + 12] = alpha[2]
+
+    # --- strut accelerations -------------------------------------------------------------------
+    for j in range(ng):
+        b = gi[j, GI_BODY]
+        s = gi[j, GI_STATE]
+        d1 = y[s]
+        axis = (gf[j, GF_AX], gf[j, GF_AY], gf[j, GF_AZ])
+        rho = (gf[j, GF_X] + axis[0] * d1, gf[j, GF_Y] + axis[1] * d1, gf[j, GF_Z] + axis[2] * d1)
+        sj = vcross(rho, axis)
+        acc_b = (brhs[b, 0], brhs[b, 1], brhs[b, 2])
+        alpha = (brhs[b, 3], brhs[b, 4], brhs[b, 5])
+        dy[s + 1] = gwork[j, 0] / gf[j, GF_MW] - vdot(axis, acc_b) - vdot(sj, alpha)
+
+    if status == STATUS_PENETRATION:
+        return status, ELEMENT_GEAR * 1000 + culprit
+    if status == STATUS_SINGULAR:
+        return status, ELEMENT_BODY * 1000 + culprit
+    return status, -1

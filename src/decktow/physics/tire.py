@@ -1,0 +1,115 @@
+"""Tire forces: vertical spring-damper to the deck (Eq. 9) and horizontal stick-slip (Eq. 10).
+
+Each horizontal direction is a spring-damper (k, c) in series with a Coulomb slider of capacity
+mu * Fn: the deflection ``delta`` is a state. While the trial force stays inside the cap the
+tire sticks and ``d delta/dt`` equals the contact slip velocity; outside it the tire slides, the
+force is the cap and ``d delta/dt`` follows from ``k delta + c d delta/dt = +-mu Fn``. The switch is
+continuous in the state, so fixed-step RK4 stays accurate across it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+# no allocation inside the kernel: without NRT there are no reference-count operations
+_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
+
+
+@njit(**_JIT)
+def tire_normal_force(compression, compression_rate, stiffness, damping):
+    """Unilateral vertical tire force Fn [N] (a tire never pulls the deck).
+
+    Parameters
+    ----------
+    compression : float
+        d2, tire radius minus wheel-centre height above the deck [m]; <= 0 means no contact.
+    compression_rate : float
+        d d2/dt [m/s].
+    stiffness : float
+        kz [N/m].
+    damping : float
+        cz [N s/m].
+
+    Returns
+    -------
+    float
+        ``max(0, kz d2 + cz dd2/dt)`` if ``d2 > 0`` else 0 [N].
+
+    References
+    ----------
+    Winch paper, section 2.1.3, Eq. 9 (Table 2 values).
+    """
+    if compression <= 0.0:
+        return 0.0
+    f = stiffness * compression + damping * compression_rate
+    return f if f > 0.0 else 0.0
+
+
+@njit(**_JIT)
+def stick_slip(deflection, slip_velocity, stiffness, damping, capacity):
+    """Force, deflection rate and slide flag of a spring-damper with a Coulomb cap.
+
+    Parameters
+    ----------
+    deflection : float
+        delta, the tire's horizontal deflection in this direction [m].
+    slip_velocity : float
+        Velocity of the tire's contact material point relative to the deck [m/s].
+    stiffness, damping : float
+        k [N/m], c [N s/m] (Table 2: 1e6 N/m, 1e4 N s/m).
+    capacity : float
+        mu * Fn [N] (0 off the ground).
+
+    Returns
+    -------
+    force : float
+        Force on the tire from the deck [N], ``-(k delta + c d delta/dt)``.
+    rate : float
+        d delta / dt [m/s].
+    sliding : float
+        1.0 when the deflection demand ``delta + (c/k) v`` exceeds ``capacity / k`` (for the lateral
+        direction this is the paper's sideslip criterion L_y > L_y,max = mu_y Fn / k_ty), else 0.0.
+
+    References
+    ----------
+    Winch paper, section 2.1.3, Eq. 10 and the L_y,max criterion below it.
+    """
+    trial = stiffness * deflection + damping * slip_velocity
+    if abs(trial) <= capacity:
+        return -trial, slip_velocity, 0.0
+    cap = capacity if trial > 0.0 else -capacity
+    return -cap, (cap - stiffness * deflection) / damping, 1.0
+
+
+@njit(**_JIT)
+def spin_acceleration(longitudinal_force, normal_force, spin_rate, radius, rolling_resistance, spin_inertia):
+    """Wheel spin acceleration d Omega/dt [rad/s^2] of a free-rolling wheel.
+
+    ``J dOmega/dt = -R Fx - mu_r Fn R sgn(Omega R)``: the deck's longitudinal force spins the wheel
+    up, rolling resistance mu_r Fn acts at the contact. The sign is regularised near standstill as
+    ``x / sqrt(x^2 + v0^2)`` with v0 = 0.01 m/s (an algebraic form: no transcendental call).
+
+    Parameters
+    ----------
+    longitudinal_force : float
+        Fx on the tire along its rolling direction [N].
+    normal_force : float
+        Fn [N].
+    spin_rate : float
+        Omega, positive rolling forward [rad/s].
+    radius : float
+        R [m].
+    rolling_resistance : float
+        mu_r [-].
+    spin_inertia : float
+        J [kg m^2].
+
+    References
+    ----------
+    Rolling resistance and wheel spin are not in the winch paper; see docs/assumptions.md.
+    """
+    x = spin_rate * radius
+    rr = rolling_resistance * normal_force * radius * x / math.sqrt(x * x + 1.0e-4)
+    return (-radius * longitudinal_force - rr) / spin_inertia

@@ -1,0 +1,385 @@
+"""Figures of a traction run: small reusable axes functions and the paper's figure set.
+
+Every function works on the result Dataset (see :mod:`decktow.analysis.metrics` for the contract) and
+draws only what exists in it: a figure whose variables are absent is skipped, never drawn from zeros.
+
+References
+----------
+../shared/papers/000_6729f3d8dd7ea967.txt, section 3: Fig. 12 (front winch rope force), Fig. 13
+(landing gear and tire forces), Fig. 14 (centroid displacement, velocity, Euler angles), Figs. 22 and
+23 (sideslip and off-ground flags), and the ship motion of section 2 (roll, pitch, heave).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+__all__ = ["time_series", "component_panels", "save_figure", "paper_figures"]
+
+TIME = "time"
+DPI = 150
+#: Figure sizes [in]; kept modest because rendering and PNG encoding time scale with the pixel count.
+SINGLE_SIZE = (7.0, 3.6)
+PANEL_WIDTH = 7.0
+PANEL_HEIGHT = 1.8
+#: Units of the ``deck_motion`` components as fixed by the Dataset contract (one ``units`` attribute
+#: cannot describe a mixed deg/deg/m variable).
+DECK_UNITS = {"roll": "deg", "pitch": "deg", "heave": "m"}
+
+
+def _units_label(da: xr.DataArray, units: str | None = None) -> str:
+    """``"long_name [units]"`` from the attributes of `da` (units may be overridden)."""
+    name = da.attrs.get("long_name", da.name or "")
+    units = units if units is not None else da.attrs.get("units")
+    return f"{name} [{units}]" if units else str(name)
+
+
+def _traction_start(ds: xr.Dataset) -> float | None:
+    """The finite ``traction_start_s`` attribute, or None."""
+    value = ds.attrs.get("traction_start_s")
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        return None
+    return value if math.isfinite(value) else None
+
+
+def time_series(
+    ax,
+    ds: xr.Dataset,
+    var: str | xr.DataArray,
+    *,
+    select: Mapping[str, Any] | None = None,
+    label_dim: str | None = None,
+    ylabel: str | None = None,
+    **plot_kwargs,
+) -> list:
+    """Plot one variable against time, one line per element of its non-time dimension(s).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    ds : xarray.Dataset
+        Result Dataset; supplies ``time`` and the ``traction_start_s`` attribute.
+    var : str or xarray.DataArray
+        Name of the variable in `ds`, or an array on the same ``time`` (e.g. a derived quantity).
+    select : mapping, optional
+        Label selection applied first, e.g. ``{"direction": "lateral"}`` or ``{"tire": ["tire_1"]}``.
+    label_dim : str, optional
+        Dimension whose coordinate values label the lines. Default: the only non-time dimension;
+        with several, each line is labelled by all its coordinate values joined with ", ".
+    ylabel : str, optional
+        Y axis label; default ``"long_name [units]"`` from the variable's attributes.
+    **plot_kwargs
+        Passed to :meth:`matplotlib.axes.Axes.plot` (e.g. ``drawstyle="steps-post"``).
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        The data lines, in the order of the coordinate values (the traction start line excluded).
+
+    Notes
+    -----
+    Adds x label ``"time [s]"``, a grid, a vertical dotted line labelled ``"traction start"`` at the
+    ``traction_start_s`` attribute when present, and a legend.
+    """
+    da = ds[var] if isinstance(var, str) else var
+    if select:
+        da = da.sel(dict(select))
+    others = [d for d in da.dims if d != TIME]
+    if label_dim is not None and label_dim not in others:
+        raise ValueError(f"label_dim {label_dim!r} is not a non-time dimension of {da.name!r}: {da.dims}")
+    if label_dim is not None:
+        others = [label_dim] + [d for d in others if d != label_dim]
+    t = np.asarray(ds[TIME].values if TIME not in da.coords else da[TIME].values, dtype=float)
+
+    lines = []
+    if not others:
+        lines += ax.plot(t, np.asarray(da.values), label=da.attrs.get("long_name", da.name), **plot_kwargs)
+    else:
+        da = da.transpose(TIME, *others)
+        values = np.asarray(da.values).reshape(da.sizes[TIME], -1)
+        labels = [np.asarray(da[d].values) for d in others]
+        grids = np.meshgrid(*labels, indexing="ij")
+        names = [", ".join(str(g.flat[j]) for g in grids) for j in range(values.shape[1])]
+        for j, name in enumerate(names):
+            lines += ax.plot(t, values[:, j], label=name, **plot_kwargs)
+
+    start = _traction_start(ds)
+    if start is not None:
+        ax.axvline(start, color="0.3", linestyle=":", linewidth=1.2, label="traction start")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(ylabel if ylabel is not None else _units_label(da))
+    ax.grid(True, alpha=0.4)
+    ax.legend(loc="upper right", fontsize="small")
+    return lines
+
+
+def component_panels(
+    ds: xr.Dataset,
+    var: str | xr.DataArray,
+    dim: str,
+    *,
+    units: Mapping[str, str] | None = None,
+    **plot_kwargs,
+):
+    """One stacked panel per element of `dim`, sharing the time axis.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result Dataset.
+    var : str or xarray.DataArray
+        Variable with dimensions (time, `dim`).
+    dim : str
+        Dimension split into panels (e.g. ``"axis"``, ``"dof"``).
+    units : mapping, optional
+        Units per coordinate value, overriding the variable's ``units`` attribute.
+    **plot_kwargs
+        Passed to :func:`time_series`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure; only the bottom panel keeps its x label.
+    """
+    da = ds[var] if isinstance(var, str) else var
+    labels = [str(v) for v in da[dim].values]
+    fig, axes = plt.subplots(
+        len(labels), 1, sharex=True, figsize=(PANEL_WIDTH, PANEL_HEIGHT * len(labels) + 0.5), squeeze=False
+    )
+    name = da.attrs.get("long_name", da.name)
+    for ax, value, label in zip(axes[:, 0], da[dim].values, labels, strict=True):
+        unit = (units or {}).get(label, da.attrs.get("units"))
+        ylabel = f"{label} [{unit}]" if unit else label
+        time_series(
+            ax, ds, da.sel({dim: value}, drop=True).rename(f"{name} {label}"), ylabel=ylabel, **plot_kwargs
+        )
+        ax.get_legend().remove()
+    for ax in axes[:-1, 0]:
+        ax.set_xlabel("")
+    axes[0, 0].legend(loc="upper right", fontsize="small")
+    return fig
+
+
+def save_figure(fig, path: Path) -> Path:
+    """Save `fig` as PNG atomically, then close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        Figure to write.
+    path : pathlib.Path
+        Target file; written first to ``path.name + ".tmp.png"`` in the same directory and moved into
+        place with :func:`os.replace`, so a reader never sees a partial PNG.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp.png")
+    try:
+        # zlib level 1: ~10 % larger files, noticeably faster than the default level 6
+        fig.savefig(tmp, dpi=DPI, bbox_inches="tight", format="png", pil_kwargs={"compress_level": 1})
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def _has(ds: xr.Dataset, name: str, **coords: str) -> bool:
+    """Whether `ds` has variable `name` with every given coordinate value."""
+    if name not in ds.data_vars:
+        return False
+    da = ds[name]
+    return all(dim in da.coords and value in da[dim].values for dim, value in coords.items())
+
+
+def _single(ds: xr.Dataset, var: str, title: str, **kwargs):
+    """Figure with one time-series axes."""
+    fig, ax = plt.subplots(figsize=SINGLE_SIZE)
+    time_series(ax, ds, var, **kwargs)
+    fig.suptitle(title)
+    return fig
+
+
+def _rope_figure(ds: xr.Dataset):
+    """Rope tension of all winches, the front winch highlighted (paper Fig. 12)."""
+    fig, ax = plt.subplots(figsize=SINGLE_SIZE)
+    da = ds["rope_tension"]
+    dim = next(d for d in da.dims if d != TIME)
+    names = [str(v) for v in da[dim].values]
+    front = "front" if "front" in names else names[0]
+    lines = time_series(ax, ds, "rope_tension", label_dim=dim)
+    for line in lines:
+        if line.get_label() == front:
+            line.set_linewidth(2.2)
+            line.set_zorder(3)
+        else:
+            line.set_linewidth(1.0)
+            line.set_alpha(0.6)
+    ax.legend(loc="upper right", fontsize="small")  # rebuilt so the handles show the new styles
+    fig.suptitle(f"Rope force of the winches, {front} highlighted (cf. paper Fig. 12)")
+    return fig
+
+
+def _tire_figure(ds: xr.Dataset, direction: str, what: str, panel: str):
+    """One tire force component per tire (paper Fig. 13b-d)."""
+    ylabel = f"{direction} tire force [{ds['tire_force'].attrs.get('units', 'N')}]"
+    return _single(
+        ds,
+        "tire_force",
+        f"{what} force of the tires (cf. paper Fig. {panel})",
+        select={"direction": direction},
+        ylabel=ylabel,
+    )
+
+
+def _cg_displacement_figure(ds: xr.Dataset):
+    """Centroid displacement from the first sample, one panel per axis (paper Fig. 14a)."""
+    pos = ds["cg_position"]
+    disp = (pos - pos.isel({TIME: 0}, drop=True)).assign_attrs(pos.attrs)
+    disp.attrs["long_name"] = "centre of mass displacement"
+    fig = component_panels(ds, disp.rename("cg_displacement"), _other_dim(pos))
+    fig.suptitle("Displacement of the aircraft centroid (cf. paper Fig. 14a)")
+    return fig
+
+
+def _other_dim(da: xr.DataArray) -> str:
+    """The single non-time dimension of `da`."""
+    (dim,) = [d for d in da.dims if d != TIME]
+    return dim
+
+
+def _panels_figure(ds: xr.Dataset, var: str, title: str, units: Mapping[str, str] | None = None):
+    """Figure with one panel per component of a (time, component) variable."""
+    fig = component_panels(ds, var, _other_dim(ds[var]), units=units)
+    fig.suptitle(title)
+    return fig
+
+
+def _flags_figure(ds: xr.Dataset):
+    """Step plots of the sideslip and off-ground flags per tire (paper Figs. 22, 23)."""
+    present = [
+        (v, t) for v, t in (("sideslip", "Sideslip"), ("off_ground", "Off-ground")) if v in ds.data_vars
+    ]
+    fig, axes = plt.subplots(
+        len(present),
+        1,
+        sharex=True,
+        figsize=(PANEL_WIDTH, 1.2 * PANEL_HEIGHT * len(present) + 0.5),
+        squeeze=False,
+    )
+    for ax, (var, title) in zip(axes[:, 0], present, strict=True):
+        lines = time_series(ax, ds, var, ylabel=f"{title.lower()} [0/1]", drawstyle="steps-post")
+        # overlapping 0/1 steps: draw earlier tires wider so every tire stays visible
+        for k, line in enumerate(lines):
+            line.set_linewidth(max(3.0 - 0.8 * k, 0.8))
+        ax.legend(loc="upper right", fontsize="small")
+        ax.set_ylim(-0.1, 1.15)
+        ax.set_yticks([0, 1])
+        ax.set_title(title, fontsize="medium")
+    for ax in axes[:-1, 0]:
+        ax.set_xlabel("")
+    fig.suptitle("Sideslip and off-ground situation of the tires (cf. paper Figs. 22, 23)")
+    return fig
+
+
+def paper_figures(ds: xr.Dataset, outdir: Path) -> list[Path]:
+    """Write the PNG figures of paper section 3 for one run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Result Dataset (contract in :mod:`decktow.analysis.metrics`).
+    outdir : pathlib.Path
+        Directory for the PNGs; created if missing.
+
+    Returns
+    -------
+    list of pathlib.Path
+        Paths written, in this order, each only when its variables exist in `ds`:
+        ``fig12_front_rope_force.png`` (rope_tension), ``fig13a_gear_force.png`` (gear_force),
+        ``fig13b_tire_vertical_force.png``, ``fig13c_tire_friction_force.png`` (longitudinal),
+        ``fig13d_tire_lateral_force.png`` (tire_force), ``fig14a_cg_displacement.png``
+        (cg_position minus its first sample), ``fig14b_cg_velocity.png``, ``fig14c_euler_angles.png``,
+        ``sideslip_offground.png`` (sideslip and/or off_ground) and ``deck_motion.png``.
+
+    Notes
+    -----
+    Each PNG (150 dpi, tight bounding box) is written atomically by :func:`save_figure`; figures are
+    closed after saving.
+    """
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+
+    plan: list[tuple[str, bool, Callable[[], Any]]] = [
+        ("fig12_front_rope_force.png", _has(ds, "rope_tension"), lambda: _rope_figure(ds)),
+        (
+            "fig13a_gear_force.png",
+            _has(ds, "gear_force"),
+            lambda: _single(ds, "gear_force", "Landing gear strut force (cf. paper Fig. 13a)"),
+        ),
+        (
+            "fig13b_tire_vertical_force.png",
+            _has(ds, "tire_force", direction="vertical"),
+            lambda: _tire_figure(ds, "vertical", "Vertical", "13b"),
+        ),
+        (
+            "fig13c_tire_friction_force.png",
+            _has(ds, "tire_force", direction="longitudinal"),
+            lambda: _tire_figure(ds, "longitudinal", "Friction (longitudinal)", "13c"),
+        ),
+        (
+            "fig13d_tire_lateral_force.png",
+            _has(ds, "tire_force", direction="lateral"),
+            lambda: _tire_figure(ds, "lateral", "Lateral", "13d"),
+        ),
+        ("fig14a_cg_displacement.png", _has(ds, "cg_position"), lambda: _cg_displacement_figure(ds)),
+        (
+            "fig14b_cg_velocity.png",
+            _has(ds, "cg_velocity"),
+            lambda: _panels_figure(
+                ds, "cg_velocity", "Velocity of the aircraft centroid (cf. paper Fig. 14b)"
+            ),
+        ),
+        (
+            "fig14c_euler_angles.png",
+            _has(ds, "euler_angles"),
+            lambda: _panels_figure(ds, "euler_angles", "Euler angles of the aircraft (cf. paper Fig. 14c)"),
+        ),
+        (
+            "sideslip_offground.png",
+            _has(ds, "sideslip") or _has(ds, "off_ground"),
+            lambda: _flags_figure(ds),
+        ),
+        (
+            "deck_motion.png",
+            _has(ds, "deck_motion"),
+            lambda: _panels_figure(
+                ds, "deck_motion", "Ship deck motion: roll, pitch, heave", units=DECK_UNITS
+            ),
+        ),
+    ]
+    written = []
+    for name, available, build in plan:
+        if available and ds.sizes.get(TIME, 0) > 0:
+            written.append(save_figure(build(), outdir / name))
+    return written

@@ -1,0 +1,181 @@
+"""Result: the run's xarray Dataset (CF units and long names), its summary, and writing files.
+
+Output contract (users' scripts rely on these names): see README.md, "Output contract".
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .physics import layout as L
+
+__all__ = ["Result", "build_dataset", "atomic_write_bytes", "atomic_write_text"]
+
+DIRECTIONS = ["longitudinal", "lateral", "vertical"]
+AXES = ["x", "y", "z"]
+
+
+def _tire_name(gear_name: str) -> str:
+    return gear_name.replace("gear", "tire", 1) if gear_name.startswith("gear") else f"tire_{gear_name}"
+
+
+def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: bool, message: str) -> xr.Dataset:
+    """Assemble the Dataset from the kernel's sample buffers (first ``nsamples`` samples)."""
+    rg, rw, rb, rs, rp = (a[:nsamples] for a in rec)
+    time = np.arange(nsamples) * model.dt * model.stride
+    gears = model.gear_names
+    tires = [_tire_name(g) for g in gears]
+    aircraft = 0  # body index of the aircraft
+    ac_gears = [j for j, b in enumerate(model.gear_body) if b == aircraft]
+
+    def var(dims, data, units, long_name, **extra):
+        return (dims, data, {"units": units, "long_name": long_name, **extra})
+
+    data_vars = {}
+    if model.winch_names:
+        data_vars["rope_tension"] = var(("time", "winch"), rw[:, :, L.WO_TENSION], "N",
+                                        "rope tension at the traction point")  # fmt: skip
+        data_vars["capstan_slip"] = var(("time", "winch"), rw[:, :, L.WO_SLIP].astype(np.int8), "1",
+                                        "rope slipping on the capstan (1) or gripping (0)")  # fmt: skip
+        data_vars["rope_free_length"] = var(("time", "winch"), rw[:, :, L.WO_FREE_LENGTH], "m",
+                                            "unstretched rope length paid out")  # fmt: skip
+        data_vars["drum_speed"] = var(("time", "winch"), rw[:, :, L.WO_DRUM_SPEED], "m/s",
+                                      "capstan drum surface speed, reel-in positive")  # fmt: skip
+        data_vars["winch_motor_force"] = var(("time", "winch"), rw[:, :, L.WO_MOTOR], "N",
+                                             "winch motor pull at the drum surface (PID output in speed mode)")
+    g = rg[:, ac_gears]
+    data_vars["gear_force"] = var(("time", "gear"), g[:, :, L.GO_STRUT], "N",
+                                  "landing-gear strut axial force, compression positive")  # fmt: skip
+    tf = np.stack([g[:, :, L.GO_FX], g[:, :, L.GO_FY], g[:, :, L.GO_FN]], axis=-1)
+    data_vars["tire_force"] = var(("time", "tire", "direction"), tf, "N",
+                                  "force of the deck on the tire: along the rolling direction, lateral, normal")
+    td = np.stack([g[:, :, L.GO_DX], g[:, :, L.GO_DY], g[:, :, L.GO_DZ]], axis=-1)
+    data_vars["tire_deflection"] = var(("time", "tire", "direction"), td, "m",
+                                       "tire deflection: longitudinal, lateral, vertical compression")
+    data_vars["sideslip"] = var(("time", "tire"), g[:, :, L.GO_SIDESLIP].astype(np.int8), "1",
+                                "tire sliding sideways: lateral deflection demand above Ly_max = mu_y Fn / k_y")
+    data_vars["off_ground"] = var(("time", "tire"), g[:, :, L.GO_OFFGROUND].astype(np.int8), "1",
+                                  "tire off the deck (no normal force)")  # fmt: skip
+    data_vars["steer_angle"] = var(("time", "tire"), np.degrees(g[:, :, L.GO_STEER]), "deg",
+                                   "wheel steering angle about the strut axis")  # fmt: skip
+    b = rb[:, aircraft]
+    data_vars["cg_position"] = var(("time", "axis"), b[:, L.BO_PX : L.BO_PZ + 1], "m",
+                                   "aircraft CG position in deck axes from the deck origin")  # fmt: skip
+    data_vars["cg_velocity"] = var(("time", "axis"), b[:, L.BO_VX : L.BO_VZ + 1], "m/s",
+                                   "aircraft CG velocity relative to the deck, deck axes")  # fmt: skip
+    data_vars["euler_angles"] = var(("time", "axis"), np.degrees(b[:, L.BO_ROLL : L.BO_YAW + 1]), "deg",
+                                    "aircraft Cardan x-y-z angles relative to the deck")  # fmt: skip
+    data_vars["cg_position_inertial"] = var(("time", "axis"), b[:, L.BO_IX : L.BO_IZ + 1], "m",
+                                            "aircraft CG position in the simulation (sea) frame")  # fmt: skip
+    deck = np.stack([np.degrees(rs[:, L.SO_ROLL]), np.degrees(rs[:, L.SO_PITCH]), rs[:, L.SO_HEAVE]], axis=-1)
+    data_vars["deck_motion"] = var(("time", "dof"), deck, "deg, deg, m",
+                                   "ship deck roll [deg], pitch [deg] and heave [m]",
+                                   units_by_dof="roll: deg, pitch: deg, heave: m")  # fmt: skip
+    if model.path_names:
+        data_vars["path_cross_track_error"] = var(("time", "path"), rp[:, :, L.PO_CROSS_TRACK], "m",
+                                                  "distance of the CG from the nearest path point, left positive")
+        data_vars["steer_command"] = var(("time", "path"), np.degrees(rp[:, :, L.PO_STEER_CMD]), "deg",
+                                         "pure-pursuit steering command")  # fmt: skip
+
+    coords = {
+        "time": ("time", time, {"units": "s", "long_name": "time"}),
+        "gear": ("gear", [gears[j] for j in ac_gears]),
+        "tire": ("tire", [tires[j] for j in ac_gears]),
+        "direction": ("direction", DIRECTIONS),
+        "axis": ("axis", AXES),
+        "dof": ("dof", ["roll", "pitch", "heave"]),
+    }
+    if model.winch_names:
+        coords["winch"] = ("winch", model.winch_names)
+    if model.path_names:
+        coords["path"] = ("path", model.path_names)
+    ds = xr.Dataset(data_vars=data_vars, coords=coords)
+    ds.attrs.update({
+        "title": f"decktow run of scenario {scenario.name}",
+        "scenario_name": scenario.name,
+        "traction_start_s": float(model.traction_start),
+        "complete": int(complete),
+        "status": message,
+        "time_step_s": float(model.dt),
+        "Conventions": "CF-1.10",
+        "source": "decktow (https://github.com/decktow/decktow)",
+    })  # fmt: skip
+    return ds
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def write_netcdf(ds: xr.Dataset, path: Path) -> None:
+    """Write a Dataset to NetCDF4 (h5netcdf engine) atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+@dataclass
+class Result:
+    """One run: ``data`` (xarray.Dataset), ``summary`` (dict), the scenario and model it came from."""
+
+    data: xr.Dataset
+    scenario: object
+    model: object
+    complete: bool
+    message: str
+    wall_time_s: float = float("nan")
+    _summary: dict | None = field(default=None, repr=False)
+
+    @property
+    def summary(self) -> dict:
+        if self._summary is None:
+            from .analysis import summary
+
+            self._summary = summary(self.data)
+        return self._summary
+
+    def to_files(self, out: str | Path, *, figures: bool = True) -> dict[str, Path]:
+        """Write results.nc, summary.json, scenario.toml and figures/*.png into ``out``."""
+        from .scenario.load import to_toml
+
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = {"results": out / "results.nc", "summary": out / "summary.json", "scenario": out / "scenario.toml"}
+        write_netcdf(self.data, paths["results"])
+        atomic_write_text(paths["summary"], json.dumps(self.summary, indent=2) + "\n")
+        atomic_write_text(paths["scenario"], to_toml(self.scenario))
+        if figures:
+            from .plots import paper_figures
+
+            paths["figures"] = out / "figures"
+            paths["figures"].mkdir(exist_ok=True)
+            paper_figures(self.data, paths["figures"])
+        return paths

@@ -1,0 +1,274 @@
+"""TOML -> Scenario: presets, files, ``--set`` overrides, and the resolved scenario back to TOML.
+
+Nothing in a scenario file is executed: TOML is parsed by :mod:`tomllib` and validated by pydantic.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+from pydantic import BaseModel, ValidationError
+
+from .schema import Scenario, Unit
+from .units import format_quantity
+
+__all__ = ["ScenarioError", "load_scenario", "preset_names", "preset_descriptions", "to_toml", "apply_override"]
+
+_PRESET_PACKAGE = "decktow.scenario.presets"
+
+
+class ScenarioError(ValueError):
+    """A scenario is refused before any simulation. ``messages`` holds one line per problem."""
+
+    def __init__(self, messages: list[str]):
+        self.messages = list(messages)
+        super().__init__("invalid scenario:\n  " + "\n  ".join(self.messages))
+
+
+def _preset_dir():
+    return resources.files(_PRESET_PACKAGE)
+
+
+def preset_names() -> list[str]:
+    """Names of the built-in scenarios (file stems of ``scenario/presets/*.toml``)."""
+    return sorted(p.name[:-5] for p in _preset_dir().iterdir() if p.name.endswith(".toml"))
+
+
+def preset_descriptions() -> dict[str, str]:
+    """``{preset name: one-line description}``."""
+    out = {}
+    for name in preset_names():
+        raw = tomllib.loads((_preset_dir() / f"{name}.toml").read_text(encoding="utf-8"))
+        out[name] = str(raw.get("description", "")).strip().splitlines()[0] if raw.get("description") else ""
+    return out
+
+
+def _read_raw(source: str | Path) -> dict:
+    path = Path(source)
+    if isinstance(source, str) and source in preset_names():
+        text = (_preset_dir() / f"{source}.toml").read_text(encoding="utf-8")
+        where = f"preset {source!r}"
+    elif path.is_file():
+        text = path.read_text(encoding="utf-8")
+        where = str(path)
+    else:
+        raise ScenarioError(
+            [f"scenario {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"]
+        )
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
+
+
+def _parse_override_value(text: str):
+    """Read the right-hand side of ``--set key=value`` as a TOML value, else as a plain string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text.strip()
+
+
+def apply_override(raw: dict, assignment: str) -> None:
+    """Apply one ``key.path=value`` to the raw scenario dict, in place.
+
+    List items of named tables (``winches``, ``aircraft.gears``) are addressed by their ``name``
+    (``winches.front.control.speed``) or by index (``winches.0.control.speed``).
+    """
+    if "=" not in assignment:
+        raise ScenarioError([f"--set {assignment!r}: expected key=value, e.g. ship.roll.amplitude=\"9.1 deg\""])
+    key, text = assignment.split("=", 1)
+    key = key.strip()
+    parts = [p for p in key.split(".") if p]
+    if not parts:
+        raise ScenarioError([f"--set {assignment!r}: empty key"])
+    node = raw
+    walked = []
+    for i, part in enumerate(parts[:-1]):
+        walked.append(part)
+        if isinstance(node, list):
+            node = _list_item(node, part, ".".join(walked))
+        elif isinstance(node, dict):
+            if part not in node:
+                if i == 0 or isinstance(node, dict):
+                    node[part] = {}
+            node = node[part]
+        else:
+            raise ScenarioError([f"--set {key}: {'.'.join(walked[:-1])} is a value, not a table"])
+    last = parts[-1]
+    value = _parse_override_value(text)
+    if isinstance(node, list):
+        idx = _list_index(node, last, key)
+        node[idx] = value
+    elif isinstance(node, dict):
+        node[last] = value
+    else:
+        raise ScenarioError([f"--set {key}: {'.'.join(parts[:-1])} is a value, not a table"])
+
+
+def _list_index(items: list, part: str, where: str) -> int:
+    for i, item in enumerate(items):
+        if isinstance(item, dict) and item.get("name") == part:
+            return i
+    if part.isdigit() and int(part) < len(items):
+        return int(part)
+    names = [item.get("name") for item in items if isinstance(item, dict)]
+    raise ScenarioError([f"--set {where}: no item {part!r}; items are {names or list(range(len(items)))}"])
+
+
+def _list_item(items: list, part: str, where: str):
+    return items[_list_index(items, part, where)]
+
+
+def _loc_to_key(raw: dict, loc: tuple) -> str:
+    """('winches', 0, 'rope', 'axial_stiffness') -> 'winches.front.rope.axial_stiffness'."""
+    out = []
+    node = raw
+    for part in loc:
+        if isinstance(part, int):
+            name = None
+            if isinstance(node, list) and part < len(node) and isinstance(node[part], dict):
+                name = node[part].get("name")
+            out.append(str(name) if name else str(part))
+        else:
+            out.append(str(part))
+        try:
+            node = node[part]
+        except (KeyError, IndexError, TypeError):
+            node = None
+    return ".".join(out)
+
+
+def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
+    lines = []
+    for err in exc.errors():
+        loc = tuple(p for p in err["loc"] if p not in ("function-after", "function-before"))
+        key = _loc_to_key(raw, loc) or "(top level)"
+        msg = err["msg"]
+        if msg.startswith("Value error, "):
+            msg = msg[len("Value error, ") :]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key (check the spelling; `decktow show three-winch` lists every key)"
+        if err["type"] == "missing":
+            msg = "required key is missing"
+        value = err.get("input")
+        shown = "" if err["type"] == "missing" or isinstance(value, dict) else f" = {value!r}"
+        lines.append(f"{where}: {key}{shown}: {msg}")
+    return lines
+
+
+def load_scenario(source: str | Path = "three-winch", overrides: list[str] | None = None) -> Scenario:
+    """Load a scenario from a preset name or a TOML file, apply ``key=value`` overrides, validate.
+
+    Parameters
+    ----------
+    source : str or Path
+        A preset name (see :func:`preset_names`) or a path to a TOML file.
+    overrides : list of str, optional
+        ``"ship.roll.amplitude=9.1 deg"`` style assignments, applied in order.
+
+    Raises
+    ------
+    ScenarioError
+        With one message per problem, each naming the key, the value and the rule.
+    """
+    if isinstance(source, Scenario):
+        return source
+    raw = _read_raw(source)
+    for assignment in overrides or []:
+        apply_override(raw, assignment)
+    try:
+        return Scenario.model_validate(raw)
+    except ValidationError as exc:
+        raise ScenarioError(_format_errors(raw, exc, str(source))) from None
+
+
+# ---------------------------------------------------------------------------------------------
+# Scenario -> TOML (with units and the assumption notes as comments)
+
+
+def _unit_of(model: BaseModel, field: str) -> Unit | None:
+    info = type(model).model_fields[field]
+    for m in info.metadata:
+        if isinstance(m, Unit):
+            return m
+    return None
+
+
+def _fmt_scalar(value, unit: Unit | None) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return _toml_string(value)
+    if isinstance(value, float | int) and unit is not None:
+        text = format_quantity(float(value), unit.display, unit.si)
+        return text if unit.display in ("", "1") else _toml_string(text)
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else "nan"
+    return str(value)
+
+
+def _fmt_value(value, unit: Unit | None) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_fmt_value(v, unit) for v in value) + "]"
+    return _fmt_scalar(value, unit)
+
+
+def _toml_string(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def _note_comment(notes: dict[str, str], key: str) -> list[str]:
+    note = notes.get(key)
+    return [f"# {key}: {note}"] if note else []
+
+
+def _emit(model: BaseModel, prefix: str, header: str | None, lines: list[str], notes: dict, array: bool = False):
+    scalars, tables, arrays = [], [], []
+    for name in type(model).model_fields:
+        if name == "notes" and not prefix:
+            continue
+        value = getattr(model, name)
+        if value is None:
+            continue
+        if isinstance(value, BaseModel):
+            tables.append((name, value))
+        elif isinstance(value, list) and value and isinstance(value[0], BaseModel):
+            arrays.append((name, value))
+        else:
+            scalars.append((name, value))
+    if header is not None:
+        lines.append("")
+        lines.append(f"[[{header}]]" if array else f"[{header}]")
+    for name, value in scalars:
+        key = f"{prefix}{name}"
+        lines.extend(_note_comment(notes, key))
+        lines.append(f"{name} = {_fmt_value(value, _unit_of(model, name))}")
+    for name, value in tables:
+        _emit(value, f"{prefix}{name}.", f"{(header + '.') if header else ''}{name}", lines, notes)
+    for name, items in arrays:
+        for item in items:
+            ident = getattr(item, "name", None)
+            item_prefix = f"{prefix}{name}.{ident}." if ident else f"{prefix}{name}."
+            _emit(item, item_prefix, f"{(header + '.') if header else ''}{name}", lines, notes, array=True)
+
+
+def to_toml(scenario: Scenario) -> str:
+    """The fully resolved scenario as TOML text, with units and assumption notes as comments.
+
+    ``load_scenario`` reads the text back to an equal scenario.
+    """
+    lines = [
+        "# decktow scenario, fully resolved (every default written out). Values in the units shown;",
+        "# lines starting with '# key:' are the notes kept in [notes] (sources and assumptions).",
+    ]
+    _emit(scenario, "", None, lines, scenario.notes)
+    if scenario.notes:
+        lines.append("")
+        lines.append("[notes]")
+        for key, note in scenario.notes.items():
+            lines.append(f"{_toml_string(key)} = {_toml_string(note)}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,68 @@
+"""simulate(scenario) -> Result: compile the model, run the kernel, build the Dataset."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .model.compile import Model, compile_model
+from .physics import layout as L
+from .result import Result, build_dataset
+from .scenario.load import load_scenario
+from .scenario.schema import Scenario
+
+__all__ = ["simulate", "run_kernel"]
+
+_STATUS_TEXT = {
+    L.STATUS_OK: "complete",
+    L.STATUS_NONFINITE: "non-finite state",
+    L.STATUS_PENETRATION: "tire penetrates the deck by more than its radius",
+    L.STATUS_SINGULAR: "body mass matrix not positive definite",
+}
+
+
+def allocate(model: Model):
+    """Scratch (work), per-evaluation outputs (out) and sample buffers (rec) for one run."""
+    _, _, bf, _, gf, _, wf, _, pf, _, _ = model.arrays
+    nb, ng, nw, npath = bf.shape[0], gf.shape[0], wf.shape[0], pf.shape[0]
+    work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros((ng, 2)),
+            np.zeros((nb, 18)), np.full(22, np.nan))
+    out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),
+           np.zeros((npath, L.PO_N)))  # fmt: skip
+    ns = model.nsteps // model.stride + 1
+    rec = tuple(np.full((ns,) + a.shape, np.nan) for a in out)
+    rec_state = np.full((ns, model.nstate), np.nan)
+    return work, out, rec, rec_state
+
+
+def run_kernel(model: Model):
+    """Run the compiled RK4 kernel on a model. Returns (rec, rec_state, nsamples, status, element, t_stop)."""
+    from .physics.integrate import rk4
+
+    work, out, rec, rec_state = allocate(model)
+    ns, status, element, t_stop, _ = rk4(model.arrays, model.y0, 0.0, model.dt, model.nsteps, model.stride,
+                                         work, out, rec, rec_state)  # fmt: skip
+    return rec, rec_state, int(ns), int(status), int(element), float(t_stop)
+
+
+def simulate(scenario: Scenario | str | Path = "three-winch", overrides: list[str] | None = None) -> Result:
+    """Simulate a scenario (a Scenario, a preset name or a TOML path).
+
+    Returns
+    -------
+    Result
+        ``.data`` (xarray.Dataset with units), ``.summary`` (dict), ``.complete``, ``.message``.
+    """
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, overrides)
+    model = compile_model(sc)
+    t0 = time.perf_counter()
+    rec, rec_state, ns, status, element, t_stop = run_kernel(model)
+    wall = time.perf_counter() - t0
+    complete = status == L.STATUS_OK
+    message = "complete" if complete else (
+        f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})"
+    )
+    ds = build_dataset(model, sc, rec, rec_state, ns, complete=complete, message=message)
+    return Result(data=ds, scenario=sc, model=model, complete=complete, message=message, wall_time_s=wall)
