@@ -208,6 +208,7 @@ def compile_model(sc: Scenario) -> Model:
         y0[pi[p, L.PI_STATE]] = _nearest_u(pts[p, : pi[p, L.PI_NPTS]], bodies[k].initial_position)
 
     dt = sc.time_step
+    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi)
     nsteps = int(round(sc.duration / dt))
     stride = int(round(sc.output_step / dt))
     nsteps -= nsteps % stride  # end on a sample
@@ -238,6 +239,45 @@ def _nearest_u(points: np.ndarray, p) -> float:
     d = [(bezier_point(points, len(points), u)[0] - p[0]) ** 2 + (bezier_point(points, len(points), u)[1] - p[1]) ** 2
          for u in us]  # fmt: skip
     return float(us[int(np.argmin(d))])
+
+
+RK4_STABILITY = 2.5  # |lambda dt| limit used (RK4's real-axis limit is 2.785; imaginary 2.83)
+
+
+def _mode_rate(mass, damping, stiffness):
+    """Largest |lambda| [1/s] of m s^2 + c s + k = 0."""
+    disc = damping * damping - 4.0 * mass * stiffness
+    if disc <= 0.0:
+        return math.sqrt(stiffness / mass)
+    return (damping + math.sqrt(disc)) / (2.0 * mass)
+
+
+def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi):
+    """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
+
+    Modes checked: each wheel on strut + tire (m_w, c_s + c_z, k_s + k_z), each tire's longitudinal
+    mode with wheel spin (J / R^2, c_x, k_x) and sliding relaxation (k / c), each drum on its rope at
+    the initial free length (J / r^2, tau k, k).
+    """
+    from ..scenario.load import ScenarioError
+
+    modes = []
+    for j, name in enumerate(gear_names):
+        modes.append((_mode_rate(gf[j, L.GF_MW], gf[j, L.GF_CS] + gf[j, L.GF_CZ], gf[j, L.GF_KS] + gf[j, L.GF_KZ]),
+                      f"{name} wheel on strut and tire"))
+        modes.append((_mode_rate(gf[j, L.GF_JW] / gf[j, L.GF_R] ** 2, gf[j, L.GF_CX], gf[j, L.GF_KX]),
+                      f"{name} tire longitudinal with wheel spin"))
+        modes.append((max(gf[j, L.GF_KX] / gf[j, L.GF_CX], gf[j, L.GF_KY] / gf[j, L.GF_CY]),
+                      f"{name} tire sliding relaxation"))
+    for k, name in enumerate(winch_names):
+        kr = wf[k, L.WF_EA] / y0[wi[k, L.WI_STATE]]
+        modes.append((_mode_rate(wf[k, L.WF_MEQ], wf[k, L.WF_TAU] * kr, kr), f"winch {name} drum on its rope"))
+    rate, what = max(modes)
+    if rate * dt > RK4_STABILITY:
+        raise ScenarioError([
+            f"time_step = {dt * 1e3:g} ms: RK4 is unstable for the fastest mode ({what}, |lambda| = {rate:.0f} 1/s); "
+            f"the rule is time_step <= {RK4_STABILITY:g} / |lambda| = {RK4_STABILITY / rate * 1e3:.2f} ms"
+        ])
 
 
 def _static_gear_loads(weight, xs, ys, ks, kz):

@@ -1,0 +1,82 @@
+"""Benchmark of one run: prints JSON.
+
+    python benchmarks/bench_run.py [--scenario three-winch] [--repeat 5]
+
+Measures, on this machine:
+- warm_kernel_s: best wall time of the compiled RK4 kernel over --repeat runs (model compiled once);
+- real_time_factor: simulated seconds / warm kernel seconds;
+- rhs_evals_per_s: right-hand-side evaluations (4 per RK4 step) per second, warm;
+- cold_start_s: a fresh process with an empty numba cache (NUMBA_CACHE_DIR in a new temp dir) running
+  decktow.simulate once, compilation included;
+- cached_cli_s: `decktow run` end to end (files and figures written) in a fresh process with a warm cache;
+- peak_memory_MB: peak resident memory of this process after the warm runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+import decktow
+from decktow.model import compile_model
+from decktow.simulate import run_kernel
+
+
+def _timed_subprocess(cmd, env=None, cwd=None) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, env=env, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return time.perf_counter() - t0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scenario", default="three-winch")
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--skip-cold", action="store_true")
+    args = ap.parse_args()
+
+    sc = decktow.load_scenario(args.scenario)
+    model = compile_model(sc)
+    run_kernel(model)  # compile / load from cache
+    times = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        _, _, ns, status, _, _ = run_kernel(model)
+        times.append(time.perf_counter() - t0)
+    warm = min(times)
+    out = {
+        "scenario": args.scenario,
+        "duration_s": sc.duration,
+        "time_step_s": sc.time_step,
+        "n_state": model.nstate,
+        "warm_kernel_s": warm,
+        "warm_kernel_median_s": sorted(times)[len(times) // 2],
+        "real_time_factor": sc.duration / warm,
+        "rhs_evals_per_s": 4 * model.nsteps / warm,
+        "ns_per_rhs": warm / (4 * model.nsteps) * 1e9,
+    }
+    t0 = time.perf_counter()
+    decktow.simulate(sc)
+    out["warm_simulate_s"] = time.perf_counter() - t0
+    out["peak_memory_MB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    code = f"import decktow; decktow.simulate({args.scenario!r})"
+    if not args.skip_cold:
+        with tempfile.TemporaryDirectory() as cache:
+            env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            out["cold_start_s"] = _timed_subprocess([sys.executable, "-c", code], env=env)
+    with tempfile.TemporaryDirectory() as work:
+        cli = [sys.executable, "-m", "decktow", "run", args.scenario, "--out", os.path.join(work, "out"), "--quiet"]
+        _timed_subprocess(cli, cwd=work)  # make sure the cache is warm
+        out["cached_cli_s"] = _timed_subprocess(cli, cwd=work)
+    out["cpu_count"] = os.cpu_count()
+    print(json.dumps(out, indent=2))
+
+
+if __name__ == "__main__":
+    main()

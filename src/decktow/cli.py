@@ -1,0 +1,143 @@
+"""Command line: ``decktow run | presets | show``.
+
+Exit codes: 0 success; 1 the run stopped early (diverged; partial results written, flagged
+``complete: false``); 2 the input was refused (nothing simulated, nothing written).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+app = typer.Typer(
+    add_completion=False,
+    pretty_exceptions_show_locals=False,
+    no_args_is_help=False,
+    help="decktow: shipboard aircraft traction on a moving deck. `decktow run` simulates the winch paper's "
+    "baseline.",
+)
+console = Console(highlight=False)
+err_console = Console(stderr=True, highlight=False)
+
+EXIT_DIVERGED = 1
+EXIT_BAD_INPUT = 2
+
+
+def _load(scenario: str, overrides: list[str] | None, *, compile: bool = False):
+    from .scenario.load import ScenarioError, load_scenario
+
+    try:
+        sc = load_scenario(scenario, overrides or [])
+        if compile:  # numeric checks that need the compiled model (RK4 stability of the step)
+            from .model.compile import compile_model
+
+            compile_model(sc)
+        return sc
+    except ScenarioError as exc:
+        err_console.print("[bold red]error:[/] the scenario was refused; nothing was simulated or written.")
+        for line in exc.messages:
+            err_console.print(f"  {escape(line)}", soft_wrap=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def _fmt_intervals(iv: list) -> str:
+    if not iv:
+        return "none"
+    text = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in iv[:4])
+    return text + (f" (+{len(iv) - 4} more)" if len(iv) > 4 else "")
+
+
+def _summary_table(summary: dict) -> Table:
+    table = Table(title="decktow summary", show_lines=False)
+    table.add_column("quantity")
+    table.add_column("element")
+    table.add_column("value", justify="right")
+    for winch, value in summary.get("max_rope_tension_N", {}).items():
+        at = summary.get("time_of_max_rope_tension_s", {}).get(winch)
+        table.add_row("max rope tension", winch, f"{value:,.1f} N at {at:.2f} s")
+    for winch, slip in summary.get("capstan_slip", {}).items():
+        if slip:
+            table.add_row("capstan slip", winch, "[red]yes[/]")
+    for tire, value in summary.get("max_abs_lateral_tire_force_N", {}).items():
+        table.add_row("max |lateral tire force|", tire, f"{value:,.1f} N")
+    for gear, (lo, hi) in summary.get("gear_force_range_N", {}).items():
+        table.add_row("gear force range (traction)", gear, f"{lo:,.0f} .. {hi:,.0f} N")
+    for key, label in (("sideslip_intervals_s", "sideslip"), ("off_ground_intervals_s", "off ground")):
+        for tire, iv in summary.get(key, {}).items():
+            table.add_row(f"{label} [s]", tire, _fmt_intervals(iv))
+    if "cg_displacement_m" in summary:
+        dx, dy, dz = summary["cg_displacement_m"]
+        table.add_row("CG displacement", "x, y, z", f"{dx:.2f}, {dy:.2f}, {dz:.3f} m")
+    return table
+
+
+@app.command()
+def run(
+    scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
+    out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-out"),
+    set_: Annotated[list[str] | None, typer.Option("--set", help='override, e.g. ship.roll.amplitude="9.1 deg"')] = None,
+    figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary table")] = False,
+):
+    """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
+    sc = _load(scenario, set_, compile=True)
+    from .simulate import simulate
+
+    t0 = time.perf_counter()
+    if not quiet:
+        console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
+    result = simulate(sc)
+    paths = result.to_files(out, figures=figures)
+    wall = time.perf_counter() - t0
+    if not quiet:
+        console.print(_summary_table(result.summary))
+        console.print(
+            f"kernel {result.wall_time_s:.3f} s ({sc.duration / result.wall_time_s:,.0f}x real time); "
+            f"total {wall:.2f} s"
+        )
+        console.print(f"wrote {paths['results']}, {paths['summary'].name}, {paths['scenario'].name}"
+                      + (", figures/" if figures else ""))  # fmt: skip
+    if not result.complete:
+        err_console.print(f"[bold red]incomplete:[/] {escape(result.message)}; results up to that time were written "
+                          "with complete: false")  # fmt: skip
+        raise typer.Exit(EXIT_DIVERGED)
+
+
+@app.command()
+def presets():
+    """List the built-in scenarios."""
+    from .scenario.load import preset_descriptions
+
+    table = Table(show_header=True)
+    table.add_column("preset")
+    table.add_column("description")
+    for name, desc in preset_descriptions().items():
+        table.add_row(name, desc)
+    console.print(table)
+
+
+@app.command()
+def show(
+    scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
+    set_: Annotated[list[str] | None, typer.Option("--set", help="override, as for run")] = None,
+):
+    """Print the fully resolved scenario as TOML, with units and the source/assumption notes."""
+    from .scenario.load import to_toml
+
+    sc = _load(scenario, set_)
+    sys.stdout.write(to_toml(sc))
+
+
+def main():  # console-script entry point
+    app()
+
+
+if __name__ == "__main__":
+    main()
