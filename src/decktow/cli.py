@@ -82,7 +82,7 @@ def _summary_table(summary: dict) -> Table:
 def run(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
     out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-out"),
-    set_: Annotated[list[str] | None, typer.Option("--set", help='override, e.g. ship.roll.amplitude="9.1 deg"')] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", help='override: ship.roll.amplitude="9.1 deg"')] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary table")] = False,
 ):

@@ -13,14 +13,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..physics import frames as F
 from ..physics import layout as L
+from ..physics import path as P
 from ..physics import ship as S
-from ..physics.frames import cardan_matrix, matmul, matrix_to_quat, matvec, vadd
-from ..physics.winch import capstan_capacity
+from ..physics import winch as W
 from ..physics.wind import WIND_LAW_DRAG, WIND_LAW_WINCH_PAPER
 from ..scenario.schema import Scenario
 
 __all__ = ["Model", "compile_model"]
+
+# The kernel's own element functions, run here as plain Python (``py_func``): the same equations,
+# without compiling a second, writable-array signature of each at model-build time.
+cardan_matrix, matmul, matrix_to_quat = F.cardan_matrix.py_func, F.matmul.py_func, F.matrix_to_quat.py_func
+matvec, vadd, quat_to_matrix = F.matvec.py_func, F.vadd.py_func, F.quat_to_matrix.py_func
+capstan_capacity = W.capstan_capacity.py_func
+bezier_point = P.bezier_point.py_func
+
+
+ship_state, deck_point = S.ship_state.py_func, S.deck_point.py_func
 
 
 @dataclass(frozen=True)
@@ -187,7 +198,7 @@ def compile_model(sc: Scenario) -> Model:
 
     # --- initial state: bodies at rest on the deck at t = 0, ropes taut at zero tension ----------------
     y0 = np.zeros(len(state_names))
-    Rs, Os, Vs, ws, _ = S.ship_state(ship, 0.0)
+    Rs, Os, Vs, ws, _ = ship_state(ship, 0.0)
     for k, b in enumerate(bodies):
         idx, tire_comp, strut_comp, _ = static[k]
         if sc.initial_state == "static":  # parked: level, CG at cg_height, each gear at its static load
@@ -201,7 +212,7 @@ def compile_model(sc: Scenario) -> Model:
         R = _quat_matrix(y0[s + 3 : s + 7])
         att = tuple(wf[k, L.WF_AX : L.WF_AZ + 1])
         pa = vadd(tuple(y0[s : s + 3]), matvec(R, att))
-        pw, _ = S.deck_point(ship, Rs, Os, ws, Vs, tuple(wf[k, L.WF_DX : L.WF_DZ + 1]))
+        pw, _ = deck_point(ship, Rs, Os, ws, Vs, tuple(wf[k, L.WF_DX : L.WF_DZ + 1]))
         y0[wi[k, L.WI_STATE]] = math.dist(pa, pw)  # taut, zero tension
     for p in range(len(paths)):
         k = pi[p, L.PI_BODY]
@@ -227,14 +238,10 @@ def _mat_t_vec(m, v):
 
 
 def _quat_matrix(q):
-    from ..physics.frames import quat_to_matrix
-
     return quat_to_matrix(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
 
 
 def _nearest_u(points: np.ndarray, p) -> float:
-    from ..physics.path import bezier_point
-
     us = np.linspace(0.0, 1.0, 2001)
     d = [(bezier_point(points, len(points), u)[0] - p[0]) ** 2 + (bezier_point(points, len(points), u)[1] - p[1]) ** 2
          for u in us]  # fmt: skip
@@ -304,8 +311,8 @@ def _place_body(y0, s, body, gear_idx, gf, gi, ship, rise, tire_comp):
     # a body point (x, y) rises by z + y sin(phi) - x sin(theta) under A(phi) A(theta) (Eq. 17)
     P = np.column_stack([np.ones_like(xs), ys, -xs])
     (z, phi, theta), *_ = np.linalg.lstsq(P, rise, rcond=None)
-    Rs, Os, Vs, ws, _ = S.ship_state(ship, 0.0)
-    r, v = S.deck_point(ship, Rs, Os, ws, Vs, (body.initial_position[0], body.initial_position[1],
+    Rs, Os, Vs, ws, _ = ship_state(ship, 0.0)
+    r, v = deck_point(ship, Rs, Os, ws, Vs, (body.initial_position[0], body.initial_position[1],
                                                 body.cg_height + z))  # fmt: skip
     R = matmul(Rs, cardan_matrix(phi, theta, body.initial_heading))
     y0[s : s + 3] = r
@@ -313,7 +320,7 @@ def _place_body(y0, s, body, gear_idx, gf, gi, ship, rise, tire_comp):
     y0[s + 7 : s + 10] = v
     y0[s + 10 : s + 13] = _mat_t_vec(R, ws)
     n = (Rs[2], Rs[5], Rs[8])
-    Od, _ = S.deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
+    Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     for local, j in enumerate(gear_idx):
         rho0 = matvec(R, (gf[j, L.GF_X], gf[j, L.GF_Y], gf[j, L.GF_Z]))
         axis = matvec(R, tuple(gf[j, L.GF_AX : L.GF_AZ + 1]))

@@ -20,14 +20,11 @@ _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy")
 
 
 @njit(**_JIT)
-def _copy_out(out, rec, i):
-    gear_out, winch_out, body_out, ship_out, path_out = out
-    rg, rw, rb, rs, rp = rec
-    rg[i] = gear_out
-    rw[i] = winch_out
-    rb[i] = body_out
-    rs[i] = ship_out
-    rp[i] = path_out
+def _copy2(dst, src, i):
+    """dst[i] = src for a 3-D sample buffer and a 2-D output block."""
+    for a in range(src.shape[0]):
+        for b in range(src.shape[1]):
+            dst[i, a, b] = src[a, b]
 
 
 @njit(**_JIT)
@@ -61,7 +58,9 @@ def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
         Last good state.
     """
     n = y0.shape[0]
-    y = y0.copy()
+    y = np.empty(n)
+    for i in range(n):
+        y[i] = y0[i]
     k1 = np.empty(n)
     k2 = np.empty(n)
     k3 = np.empty(n)
@@ -70,13 +69,21 @@ def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
     t = t0
     isample = 0
     half = 0.5 * dt
+    quiet = nsteps < 0  # a run-time False: one compiled signature of rhs for every call
     for step in range(nsteps + 1):
         t = t0 + step * dt
         sample = step % stride == 0
         status, element = rhs(t, y, k1, model, work, out, sample)
         if sample:
-            _copy_out(out, rec, isample)
-            rec_state[isample] = y
+            # explicit copies: numba's broadcasting setitem costs seconds of compile time
+            _copy2(rec[0], out[0], isample)
+            _copy2(rec[1], out[1], isample)
+            _copy2(rec[2], out[2], isample)
+            _copy2(rec[4], out[4], isample)
+            for i in range(out[3].shape[0]):
+                rec[3][isample, i] = out[3][i]
+            for i in range(n):
+                rec_state[isample, i] = y[i]
             isample += 1
         if status != STATUS_OK:
             return isample, status, element, t, y
@@ -84,13 +91,13 @@ def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
             break
         for i in range(n):
             tmp[i] = y[i] + half * k1[i]
-        rhs(t + half, tmp, k2, model, work, out, False)
+        rhs(t + half, tmp, k2, model, work, out, quiet)
         for i in range(n):
             tmp[i] = y[i] + half * k2[i]
-        rhs(t + half, tmp, k3, model, work, out, False)
+        rhs(t + half, tmp, k3, model, work, out, quiet)
         for i in range(n):
             tmp[i] = y[i] + dt * k3[i]
-        rhs(t + dt, tmp, k4, model, work, out, False)
+        rhs(t + dt, tmp, k4, model, work, out, quiet)
         bad = -1
         for i in range(n):
             tmp[i] = y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])

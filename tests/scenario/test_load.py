@@ -1,0 +1,337 @@
+"""Tests of decktow.scenario.load: presets, files, --set overrides, error messages, TOML round trip."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from decktow.scenario.load import ScenarioError, load_scenario, preset_descriptions, preset_names, to_toml
+from decktow.scenario.schema import Scenario
+
+SHORT = ['duration="3 s"', 'traction_start="1 s"']
+
+
+@pytest.fixture(scope="module")
+def preset() -> Scenario:
+    return load_scenario("three-winch")
+
+
+def _assert_close(a, b, path=""):
+    """Equal structure and values; floats within 1e-12 relative."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and a.keys() == b.keys(), path
+        for k in a:
+            _assert_close(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _assert_close(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) and not isinstance(b, bool):
+        assert b == pytest.approx(a, rel=1e-12, abs=1e-300), path
+    else:
+        assert a == b, path
+
+
+def _messages(exc_info) -> str:
+    return "\n".join(exc_info.value.messages)
+
+
+# --- presets ---------------------------------------------------------------------------------
+
+
+def test_preset_names_include_three_winch():
+    assert "three-winch" in preset_names()
+
+
+def test_preset_descriptions_one_line():
+    desc = preset_descriptions()
+    assert set(desc) == set(preset_names())
+    assert "Nan et al." in desc["three-winch"]
+    assert "\n" not in desc["three-winch"]
+
+
+def test_load_preset(preset):
+    assert isinstance(preset, Scenario)
+    assert preset.name == "three-winch"
+    assert preset.duration == 45.0
+    assert preset.traction_start == 10.0
+    assert [w.name for w in preset.winches] == ["front", "rear_1", "rear_2"]
+    assert preset.winches[1].control.tension == 9000.0
+    assert preset.ship.roll.amplitude == pytest.approx(math.radians(5.0), rel=1e-12)
+
+
+def test_default_source_is_three_winch(preset):
+    assert load_scenario().model_dump() == preset.model_dump()
+
+
+# --- TOML round trip -------------------------------------------------------------------------
+
+
+def test_to_toml_round_trip(preset, tmp_path):
+    path = tmp_path / "case.toml"
+    path.write_text(to_toml(preset), encoding="utf-8")
+    again = load_scenario(path)
+    _assert_close(preset.model_dump(), again.model_dump())
+    assert again.notes == preset.notes
+
+
+def test_to_toml_round_trip_of_str_path(preset, tmp_path):
+    path = tmp_path / "case.toml"
+    path.write_text(to_toml(preset), encoding="utf-8")
+    _assert_close(preset.model_dump(), load_scenario(str(path)).model_dump())
+
+
+def test_to_toml_round_trip_with_overrides(tmp_path):
+    sc = load_scenario("three-winch", ['ship.roll.amplitude="9.1 deg"', 'winches.rear_2.control.tension="7 kN"',
+                                       'initial_state="touching"', 'wind.law="drag"'])  # fmt: skip
+    path = tmp_path / "case.toml"
+    path.write_text(to_toml(sc), encoding="utf-8")
+    again = load_scenario(path)
+    _assert_close(sc.model_dump(), again.model_dump())
+    assert again.ship.roll.amplitude == pytest.approx(math.radians(9.1), rel=1e-12)
+    assert again.initial_state == "touching"
+
+
+def test_to_toml_has_units_and_notes(preset):
+    text = to_toml(preset)
+    assert 'mass = "13000 kg"' in text
+    assert 'amplitude = "5 deg"' in text
+    assert "# winches.front.rope.axial_stiffness: assumed" in text
+    assert "[notes]" in text
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG src/decktow/scenario/units.py format_quantity (used by load.to_toml): 12 significant digits "
+    "are written, so the resolved scenario.toml does not reload exactly (front control.speed 5 km/h = "
+    "1.3888888888888888 m/s is written '1.38888888889 m/s'); README: scenario.toml 'repeats the run'",
+)
+def test_to_toml_round_trip_is_exact(preset, tmp_path):
+    path = tmp_path / "case.toml"
+    path.write_text(to_toml(preset), encoding="utf-8")
+    assert load_scenario(path).model_dump() == preset.model_dump()
+
+
+# --- overrides -------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("assignment", ["ship.roll.amplitude=9.1 deg", 'ship.roll.amplitude="9.1 deg"',
+                                        "ship.roll.amplitude = 9.1 deg"])  # fmt: skip
+def test_override_raw_and_quoted(assignment):
+    sc = load_scenario("three-winch", [assignment])
+    assert sc.ship.roll.amplitude == pytest.approx(math.radians(9.1), rel=1e-12)
+
+
+def test_override_bare_number_is_si():
+    sc = load_scenario("three-winch", ["ship.heave.amplitude=0.5", "aircraft.gears.gear_2.tire.friction_lateral=0.4"])
+    assert sc.ship.heave.amplitude == 0.5
+    assert sc.aircraft.gears[1].tire.friction_lateral == 0.4
+
+
+def test_override_list_items_by_name(preset):
+    sc = load_scenario("three-winch", ['winches.front.control.speed="4 km/h"', 'aircraft.gears.gear_1.tire.radius="0.3 m"'])
+    assert sc.winches[0].control.speed == pytest.approx(4.0 / 3.6, rel=1e-12)
+    assert sc.aircraft.gears[0].tire.radius == pytest.approx(0.3)
+    # the other items are untouched
+    assert sc.aircraft.gears[1].tire.radius == preset.aircraft.gears[1].tire.radius
+    assert sc.winches[1].control.speed == preset.winches[1].control.speed
+
+
+def test_override_list_items_by_index():
+    sc = load_scenario("three-winch", ['winches.2.control.tension="7 kN"', 'aircraft.gears.1.wheel_mass="200 kg"'])
+    assert sc.winches[2].name == "rear_2"
+    assert sc.winches[2].control.tension == 7000.0
+    assert sc.aircraft.gears[1].wheel_mass == 200.0
+    assert sc.aircraft.gears[2].wheel_mass == 150.0
+
+
+def test_override_whole_list():
+    sc = load_scenario("three-winch", ['path.control_points=[["0 m","0 m"],["60 m","0 m"]]'])
+    assert sc.path.control_points == [[0.0, 0.0], [60.0, 0.0]]
+
+
+def test_overrides_applied_in_order():
+    sc = load_scenario("three-winch", ['duration="30 s"', 'duration="20 s"'])
+    assert sc.duration == 20.0
+
+
+def test_overrides_do_not_change_the_preset():
+    load_scenario("three-winch", ['aircraft.mass="20000 kg"'])
+    assert load_scenario("three-winch").aircraft.mass == 13000.0
+
+
+def test_override_string_value():
+    sc = load_scenario("three-winch", ["name=my-case", 'wind.law="drag"'])
+    assert sc.name == "my-case"
+    assert sc.wind.law == "drag"
+
+
+@pytest.mark.parametrize(
+    ("assignment", "key"),
+    [("wind.sped=3", "wind.sped"), ("durration=45", "durration"), ("winches.front.rope.stiffness=1", "winches.front.rope.stiffness"),
+     ("aircraft.gears.gear_2.tire.radiuss=0.3", "aircraft.gears.gear_2.tire.radiuss")],
+)  # fmt: skip
+def test_override_unknown_key_names_it(assignment, key):
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", [assignment])
+    text = _messages(info)
+    assert key in text
+    assert "unknown key" in text
+
+
+def test_override_unknown_list_item_names_items():
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", ["winches.middle.control.speed=1"])
+    text = _messages(info)
+    assert "middle" in text
+    assert "front" in text and "rear_1" in text
+
+
+def test_override_without_equals_refused():
+    with pytest.raises(ScenarioError, match="key=value"):
+        load_scenario("three-winch", ["duration"])
+
+
+def test_override_below_a_value_refused():
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", ["duration.unit=s"])
+    assert "duration" in _messages(info)
+
+
+@pytest.mark.parametrize(
+    ("assignment", "parts"),
+    [
+        ('winches.rear_1.rope.axial_stiffness="-1.2e7 N"', ["winches.rear_1.rope.axial_stiffness", "-1.2e7 N",
+                                                            "greater than 0"]),
+        ('aircraft.mass="-5 kg"', ["aircraft.mass", "-5 kg", "greater than 0"]),
+        ('ship.pitch.amplitude="5 kg"', ["ship.pitch.amplitude", "5 kg", "rad"]),
+        ('aircraft.gears.gear_3.tire.friction_lateral=7', ["aircraft.gears.gear_3.tire.friction_lateral", "7",
+                                                           "less than or equal to 5"]),
+        ('ship.roll.period="0 s"', ["ship.roll.period", "0", "greater than 0"]),
+        ('output_step="30 ms"', ["output_step", "0.03", "multiple of time_step"]),
+        ('path.steer_gear="gear_9"', ["steer_gear", "gear_9", "gear_1"]),
+    ],
+)  # fmt: skip
+def test_bad_value_message_names_key_value_and_rule(assignment, parts):
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", [assignment])
+    text = _messages(info)
+    for part in parts:
+        assert part in text, (part, text)
+
+
+def test_all_problems_reported():
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", ['aircraft.mass="-5 kg"', "wind.sped=3"])
+    assert len(info.value.messages) == 2
+
+
+# --- files -----------------------------------------------------------------------------------
+
+
+def test_invalid_toml_file(tmp_path):
+    path = tmp_path / "broken.toml"
+    path.write_text('name = "x"\nduration = = 3\n[ship\n', encoding="utf-8")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    text = _messages(info)
+    assert "not valid TOML" in text
+    assert "broken.toml" in text
+
+
+def test_neither_file_nor_preset_lists_presets(tmp_path):
+    missing = tmp_path / "nope.toml"
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(missing)
+    text = _messages(info)
+    assert "nope.toml" in text
+    for name in preset_names():
+        assert name in text
+
+
+def test_unknown_preset_name():
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("four-winch")
+    assert "three-winch" in _messages(info)
+
+
+def test_folder_is_not_a_scenario(tmp_path):
+    with pytest.raises(ScenarioError):
+        load_scenario(tmp_path)
+
+
+def test_scenario_error_is_value_error():
+    assert issubclass(ScenarioError, ValueError)
+    err = ScenarioError(["a: b", "c: d"])
+    assert err.messages == ["a: b", "c: d"]
+    assert "a: b" in str(err) and "c: d" in str(err)
+
+
+# --- nothing is executed ---------------------------------------------------------------------
+
+EVIL = "__import__('os').system('touch X')"
+
+
+def test_toml_values_are_not_executed(preset, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    text = to_toml(preset).replace('duration = "45 s"', f'duration = "{EVIL}"', 1)
+    assert EVIL in text
+    path = tmp_path / "evil.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    assert "duration" in _messages(info)
+    assert not (tmp_path / "X").exists()
+
+
+def test_toml_strings_are_data(preset, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    text = to_toml(preset).replace('name = "three-winch"', f'name = "{EVIL}"', 1)
+    path = tmp_path / "evil_name.toml"
+    path.write_text(text, encoding="utf-8")
+    sc = load_scenario(path)
+    assert sc.name == EVIL
+    assert not (tmp_path / "X").exists()
+
+
+@pytest.mark.parametrize("assignment", [f"duration={EVIL}", f'duration="{EVIL}"', f"aircraft.mass={EVIL}"])
+def test_override_values_are_not_executed(assignment, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ScenarioError):
+        load_scenario("three-winch", [assignment])
+    assert not (tmp_path / "X").exists()
+
+
+# --- notes -----------------------------------------------------------------------------------
+
+
+def _resolves(dump: dict, key: str) -> bool:
+    node = dump
+    for part in key.split("."):
+        if isinstance(node, list):
+            named = [item for item in node if isinstance(item, dict) and item.get("name") == part]
+            if not named:
+                return False
+            node = named[0]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
+            return False
+    return True
+
+
+def test_every_note_names_a_scenario_key(preset):
+    dump = preset.model_dump()
+    bad = [key for key in preset.notes if not _resolves(dump, key)]
+    assert not bad
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG src/decktow/scenario/load.py load_scenario: a Scenario passed as source is returned as is and "
+    "the overrides are silently dropped (also simulate(scenario, overrides))",
+)
+def test_overrides_on_a_scenario_object_are_applied(preset):
+    sc = load_scenario(preset, SHORT)
+    assert sc.duration == 3.0
