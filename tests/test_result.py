@@ -24,7 +24,8 @@ SUMMARY_KEYS = {"max_rope_tension_N", "time_of_max_rope_tension_s", "max_abs_lat
                 "off_ground_intervals_s", "cg_displacement_m", "capstan_slip", "complete"}  # fmt: skip
 FIGURES = {"fig12_front_rope_force.png", "fig13a_gear_force.png", "fig13b_tire_vertical_force.png",
            "fig13c_tire_friction_force.png", "fig13d_tire_lateral_force.png", "fig14a_cg_displacement.png",
-           "fig14b_cg_velocity.png", "fig14c_euler_angles.png", "sideslip_offground.png", "deck_motion.png"}  # fmt: skip
+           "fig14b_cg_velocity.png", "fig14c_euler_angles.png", "sideslip_offground.png",
+           "deck_motion.png"}  # fmt: skip
 
 
 @pytest.fixture(scope="module")

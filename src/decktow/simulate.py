@@ -55,7 +55,7 @@ def simulate(scenario: Scenario | str | Path = "three-winch", overrides: list[st
     Result
         ``.data`` (xarray.Dataset with units), ``.summary`` (dict), ``.complete``, ``.message``.
     """
-    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, overrides)
+    sc = load_scenario(scenario, overrides)
     model = compile_model(sc)
     t0 = time.perf_counter()
     rec, rec_state, ns, status, element, t_stop = run_kernel(model)

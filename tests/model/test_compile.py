@@ -190,24 +190,12 @@ def test_time_step_at_limit_accepted():
     assert compile_model(sc).dt == pytest.approx(0.005)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/model/compile.py _check_time_step: the PID derivative filter mode (|lambda| = "
-    "1/derivative_filter) is not checked; derivative_filter = 0.5 ms with time_step 4 ms is accepted and the run "
-    "diverges ('non-finite state (state winch_front.pid_filter)' at t = 1.096 s)",
-)
 def test_time_step_check_covers_pid_filter():
     sc = load_scenario("three-winch", ['winches.front.control.derivative_filter="0.5 ms"'])
     with pytest.raises(ScenarioError, match="time_step"):
         compile_model(sc)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/model/compile.py _check_time_step: the steering actuator mode (|lambda| = "
-    "1/steer_time_constant) is not checked; steer_time_constant = 0.5 ms with time_step 4 ms is accepted and the run "
-    "diverges ('non-finite state (state path_aircraft.steer)')",
-)
 def test_time_step_check_covers_steering():
     sc = load_scenario("three-winch", ['path.steer_time_constant="0.5 ms"'])
     with pytest.raises(ScenarioError, match="time_step"):
@@ -223,13 +211,6 @@ def test_touching_initial_state_preset():
     assert m.y0[2] > 2.8 + 0.05
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/model/compile.py _place_body: for initial_state='touching' the pose is a linear "
-    "least-squares fit in (z, phi, theta) used as angles, so the struts do not start at zero compression: "
-    "-0.18 mm for the preset, -13 to -15 mm (strut tension -11 kN) at 1e5 kg, +139/+201 m at 1e7 kg "
-    "(aircraft pitched ~160 deg, and the run 'completes')",
-)
 def test_touching_initial_state_struts_extended():
     m = compile_model(load_scenario("three-winch", ['aircraft.mass="1e5 kg"', 'initial_state="touching"']))
     comp = [m.y0[m.state_names.index(f"gear_{j}.strut_compression")] for j in (1, 2, 3)]

@@ -101,12 +101,6 @@ def test_to_toml_has_units_and_notes(preset):
     assert "[notes]" in text
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/scenario/units.py format_quantity (used by load.to_toml): 12 significant digits "
-    "are written, so the resolved scenario.toml does not reload exactly (front control.speed 5 km/h = "
-    "1.3888888888888888 m/s is written '1.38888888889 m/s'); README: scenario.toml 'repeats the run'",
-)
 def test_to_toml_round_trip_is_exact(preset, tmp_path):
     path = tmp_path / "case.toml"
     path.write_text(to_toml(preset), encoding="utf-8")
@@ -130,7 +124,8 @@ def test_override_bare_number_is_si():
 
 
 def test_override_list_items_by_name(preset):
-    sc = load_scenario("three-winch", ['winches.front.control.speed="4 km/h"', 'aircraft.gears.gear_1.tire.radius="0.3 m"'])
+    overrides = ['winches.front.control.speed="4 km/h"', 'aircraft.gears.gear_1.tire.radius="0.3 m"']
+    sc = load_scenario("three-winch", overrides)
     assert sc.winches[0].control.speed == pytest.approx(4.0 / 3.6, rel=1e-12)
     assert sc.aircraft.gears[0].tire.radius == pytest.approx(0.3)
     # the other items are untouched
@@ -169,9 +164,13 @@ def test_override_string_value():
 
 @pytest.mark.parametrize(
     ("assignment", "key"),
-    [("wind.sped=3", "wind.sped"), ("durration=45", "durration"), ("winches.front.rope.stiffness=1", "winches.front.rope.stiffness"),
-     ("aircraft.gears.gear_2.tire.radiuss=0.3", "aircraft.gears.gear_2.tire.radiuss")],
-)  # fmt: skip
+    [
+        ("wind.sped=3", "wind.sped"),
+        ("durration=45", "durration"),
+        ("winches.front.rope.stiffness=1", "winches.front.rope.stiffness"),
+        ("aircraft.gears.gear_2.tire.radiuss=0.3", "aircraft.gears.gear_2.tire.radiuss"),
+    ],
+)
 def test_override_unknown_key_names_it(assignment, key):
     with pytest.raises(ScenarioError) as info:
         load_scenario("three-winch", [assignment])
@@ -327,11 +326,6 @@ def test_every_note_names_a_scenario_key(preset):
     assert not bad
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/scenario/load.py load_scenario: a Scenario passed as source is returned as is and "
-    "the overrides are silently dropped (also simulate(scenario, overrides))",
-)
 def test_overrides_on_a_scenario_object_are_applied(preset):
     sc = load_scenario(preset, SHORT)
     assert sc.duration == 3.0

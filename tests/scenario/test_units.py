@@ -45,7 +45,13 @@ def test_bare_numbers_are_si(value, si_unit):
 
 @pytest.mark.parametrize(
     ("text", "si_unit", "expected_unit"),
-    [("5 kg", "m", "m"), ("5 m", "m/s", "m/s"), ("5 s", "rad", "rad"), ("3 N", "N/m", "N/m"), ("1 m", "", "dimensionless")],
+    [
+        ("5 kg", "m", "m"),
+        ("5 m", "m/s", "m/s"),
+        ("5 s", "rad", "rad"),
+        ("3 N", "N/m", "N/m"),
+        ("1 m", "", "dimensionless"),
+    ],
 )
 def test_wrong_dimension_names_expected_unit(text, si_unit, expected_unit):
     with pytest.raises(UnitError) as info:
@@ -57,7 +63,17 @@ def test_wrong_dimension_names_expected_unit(text, si_unit, expected_unit):
 
 @pytest.mark.parametrize(
     "garbage",
-    ["abc", "", "   ", "5 m +", "five metres", "5 furlongz", "5 m + 3 s", "__import__('os').system('touch X')", "1e400 m"],
+    [
+        "abc",
+        "",
+        "   ",
+        "5 m +",
+        "five metres",
+        "5 furlongz",
+        "5 m + 3 s",
+        "__import__('os').system('touch X')",
+        "1e400 m",
+    ],
 )
 def test_garbage_text_raises(garbage, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -122,21 +138,10 @@ def test_format_quantity_round_trips(value, units):
     assert back == pytest.approx(value, rel=1e-11, abs=0.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/scenario/units.py format_quantity: docstring promises text 'that to_si reads back "
-    "exactly', but it always rounds to 12 significant digits (f'{magnitude:.12g}'), even when display == si",
-)
 @pytest.mark.parametrize("value", [1.3888888888888888, 0.1 + 0.2, math.pi, 1.0000000000049])
 def test_format_quantity_round_trips_exactly_when_display_is_si(value):
     assert to_si(format_quantity(value, "m/s", "m/s"), "m/s") == value
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG src/decktow/scenario/units.py _parse_cached: a bare number written as a string ('5') is meant "
-    "to be read as SI (branch 'a plain number written as a string'), but pint returns a dimensionless Quantity, "
-    "so the branch is dead and '5' is refused for every dimensional unit (while '5' for rad gives 5.0)",
-)
 def test_bare_number_string_is_si():
     assert to_si("5", "m") == 5.0

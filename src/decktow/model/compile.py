@@ -201,11 +201,10 @@ def compile_model(sc: Scenario) -> Model:
     Rs, Os, Vs, ws, _ = ship_state(ship, 0.0)
     for k, b in enumerate(bodies):
         idx, tire_comp, strut_comp, _ = static[k]
-        if sc.initial_state == "static":  # parked: level, CG at cg_height, each gear at its static load
-            _place_body(y0, bi[k, L.BI_STATE], b, idx, gf, gi, ship, rise=np.zeros(len(idx)), tire_comp=tire_comp)
+        if sc.initial_state == "static":  # parked: each gear at its static load (level, CG at cg_height)
+            _place_body(y0, bi[k, L.BI_STATE], b, idx, gf, gi, ship, strut_comp, tire_comp)
         else:  # struts extended, tires just touching: the body then settles on its gears
-            _place_body(y0, bi[k, L.BI_STATE], b, idx, gf, gi, ship, rise=tire_comp + strut_comp,
-                        tire_comp=np.zeros(len(idx)))  # fmt: skip
+            _place_body(y0, bi[k, L.BI_STATE], b, idx, gf, gi, ship, np.zeros(len(idx)), np.zeros(len(idx)))
     for k in range(len(sc.winches)):
         b = wi[k, L.WI_BODY]
         s = bi[b, L.BI_STATE]
@@ -219,11 +218,11 @@ def compile_model(sc: Scenario) -> Model:
         y0[pi[p, L.PI_STATE]] = _nearest_u(pts[p, : pi[p, L.PI_NPTS]], bodies[k].initial_position)
 
     dt = sc.time_step
-    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi)
+    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi, path_names, pf)
     nsteps = int(round(sc.duration / dt))
     stride = int(round(sc.output_step / dt))
-    nsteps -= nsteps % stride  # end on a sample
     arrays = tuple(_freeze(a) for a in (glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts))
+    y0 = _freeze(y0)
     return Model(
         arrays=arrays, y0=y0, dt=dt, nsteps=nsteps, stride=stride, body_names=body_names,
         gear_names=gear_names, gear_body=[k for k, _ in gears], winch_names=[w.name for w in sc.winches],
@@ -259,7 +258,7 @@ def _mode_rate(mass, damping, stiffness):
     return (damping + math.sqrt(disc)) / (2.0 * mass)
 
 
-def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi):
+def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names=(), pf=None):
     """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
 
     Modes checked: each wheel on strut + tire (m_w, c_s + c_z, k_s + k_z), each tire's longitudinal
@@ -279,6 +278,10 @@ def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi):
     for k, name in enumerate(winch_names):
         kr = wf[k, L.WF_EA] / y0[wi[k, L.WI_STATE]]
         modes.append((_mode_rate(wf[k, L.WF_MEQ], wf[k, L.WF_TAU] * kr, kr), f"winch {name} drum on its rope"))
+        modes.append((1.0 / wf[k, L.WF_TF], f"winch {name} PID derivative filter"))
+    for p, name in enumerate(path_names):
+        modes.append((1.0 / pf[p, L.PF_STEER_TAU], f"{name} steering actuator"))
+        modes.append((pf[p, L.PF_GAIN], f"{name} nearest-point tracking"))
     rate, what = max(modes)
     if rate * dt > RK4_STABILITY:
         raise ScenarioError([
@@ -303,27 +306,41 @@ def _static_gear_loads(weight, xs, ys, ks, kz):
     return keff * (a + b * ys + c * xs)
 
 
-def _place_body(y0, s, body, gear_idx, gf, gi, ship, rise, tire_comp):
-    """Place a body at t = 0: lifted by ``rise`` [m] at each gear (a plane fit gives height, roll and
-    pitch), then set each strut compression so its tire has compression ``tire_comp`` [m]."""
+def _place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp):
+    """Place a body at t = 0 with strut compressions ``strut_target`` [m] and tire compressions
+    ``tire_comp`` [m] at its gears (deck taken as at t = 0).
+
+    Height, roll and pitch are found by a few Gauss-Newton steps on the exact geometry: each step
+    fits the plane of the residual strut compressions at the gears.
+    """
     xs = gf[gear_idx, L.GF_X]
     ys = gf[gear_idx, L.GF_Y]
     # a body point (x, y) rises by z + y sin(phi) - x sin(theta) under A(phi) A(theta) (Eq. 17)
     P = np.column_stack([np.ones_like(xs), ys, -xs])
-    (z, phi, theta), *_ = np.linalg.lstsq(P, rise, rcond=None)
     Rs, Os, Vs, ws, _ = ship_state(ship, 0.0)
-    r, v = deck_point(ship, Rs, Os, ws, Vs, (body.initial_position[0], body.initial_position[1],
-                                                body.cg_height + z))  # fmt: skip
-    R = matmul(Rs, cardan_matrix(phi, theta, body.initial_heading))
+    n = (Rs[2], Rs[5], Rs[8])
+    Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
+    pose = np.zeros(3)  # z, phi, theta
+    for _ in range(20):
+        z, phi, theta = pose
+        r, v = deck_point(ship, Rs, Os, ws, Vs, (body.initial_position[0], body.initial_position[1],
+                                                  body.cg_height + z))  # fmt: skip
+        R = matmul(Rs, cardan_matrix(phi, theta, body.initial_heading))
+        d1 = np.empty(len(gear_idx))
+        for local, j in enumerate(gear_idx):
+            rho0 = matvec(R, (gf[j, L.GF_X], gf[j, L.GF_Y], gf[j, L.GF_Z]))
+            axis = matvec(R, tuple(gf[j, L.GF_AX : L.GF_AZ + 1]))
+            h0 = sum(n[i] * (r[i] + rho0[i] - Od[i]) for i in range(3))
+            ah = sum(n[i] * axis[i] for i in range(3))
+            d1[local] = (gf[j, L.GF_R] - tire_comp[local] - h0) / ah
+        residual = d1 - strut_target  # > 0: the body sits too low at that gear
+        if np.max(np.abs(residual)) < 1e-12:
+            break
+        step, *_ = np.linalg.lstsq(P, residual, rcond=None)
+        pose += step
     y0[s : s + 3] = r
     y0[s + 3 : s + 7] = matrix_to_quat(R)
     y0[s + 7 : s + 10] = v
     y0[s + 10 : s + 13] = _mat_t_vec(R, ws)
-    n = (Rs[2], Rs[5], Rs[8])
-    Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     for local, j in enumerate(gear_idx):
-        rho0 = matvec(R, (gf[j, L.GF_X], gf[j, L.GF_Y], gf[j, L.GF_Z]))
-        axis = matvec(R, tuple(gf[j, L.GF_AX : L.GF_AZ + 1]))
-        h0 = sum(n[i] * (r[i] + rho0[i] - Od[i]) for i in range(3))
-        ah = sum(n[i] * axis[i] for i in range(3))
-        y0[gi[j, L.GI_STATE]] = (gf[j, L.GF_R] - tire_comp[local] - h0) / ah
+        y0[gi[j, L.GI_STATE]] = d1[local]

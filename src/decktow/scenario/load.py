@@ -165,8 +165,8 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
 
     Parameters
     ----------
-    source : str or Path
-        A preset name (see :func:`preset_names`) or a path to a TOML file.
+    source : str or Path or Scenario
+        A preset name (see :func:`preset_names`), a path to a TOML file, or a Scenario.
     overrides : list of str, optional
         ``"ship.roll.amplitude=9.1 deg"`` style assignments, applied in order.
 
@@ -176,8 +176,11 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
         With one message per problem, each naming the key, the value and the rule.
     """
     if isinstance(source, Scenario):
-        return source
-    raw = _read_raw(source)
+        if not overrides:
+            return source
+        raw = source.model_dump()  # SI floats: re-validated as bare SI numbers
+    else:
+        raw = _read_raw(source)
     for assignment in overrides or []:
         apply_override(raw, assignment)
     try:

@@ -94,7 +94,14 @@ class Harmonic(_Model):
 
 
 class AngularHarmonic(Harmonic):
-    amplitude: Q("rad", "deg", Ge(0), Le(math.radians(45)))
+    amplitude: Q("rad", "deg", Ge(0))
+
+    @field_validator("amplitude")
+    @classmethod
+    def _at_most_45_deg(cls, v):
+        if v > math.radians(45.0) + 1e-12:
+            raise ValueError(f"{math.degrees(v):.4g} deg is not a ship motion amplitude: the rule is <= 45 deg")
+        return v
 
 
 class LinearHarmonic(Harmonic):
@@ -245,7 +252,7 @@ class Path(_Model):
     body: str = "aircraft"
     steer_gear: str
     lookahead: PosLength
-    max_steer: Q("rad", "deg", Gt(0), Le(math.radians(90)))
+    max_steer: Q("rad", "deg", Gt(0))
     steer_time_constant: PosTime
 
 
@@ -268,11 +275,16 @@ class Scenario(_Model):
 
     @model_validator(mode="after")
     def _consistent(self):
+        if self.path is not None and self.path.max_steer > math.radians(90.0) + 1e-12:
+            raise ValueError(f"path.max_steer {math.degrees(self.path.max_steer):.4g} deg: the rule is <= 90 deg")
         if self.output_step < self.time_step:
             raise ValueError(f"output_step {self.output_step} s must be >= time_step {self.time_step} s")
         ratio = self.output_step / self.time_step
         if abs(ratio - round(ratio)) > 1e-6:
             raise ValueError(f"output_step {self.output_step} s must be a whole multiple of time_step")
+        nout = self.duration / self.output_step
+        if abs(nout - round(nout)) > 1e-6:
+            raise ValueError(f"duration {self.duration} s must be a whole multiple of output_step {self.output_step} s")
         if self.traction_start >= self.duration:
             raise ValueError(f"traction_start {self.traction_start} s must be before duration {self.duration} s")
         bodies = {self.aircraft.name}

@@ -24,10 +24,12 @@ class UnitError(ValueError):
 
 @functools.lru_cache(maxsize=1)
 def _registry():
-    import pint  # imported lazily: pint costs ~0.3 s to import
+    import pint  # imported lazily: pint costs ~0.4 s to import
 
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
-    return ureg
+    try:  # pint's parsed-definitions cache (user cache folder) saves ~0.3 s per process
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
+    except Exception:  # no writable cache folder: parse the definitions every time
+        return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
 @functools.lru_cache(maxsize=4096)
@@ -38,8 +40,8 @@ def _parse_cached(text: str, si_unit: str) -> float:
     except Exception as exc:  # pint raises several error types for garbage text
         raise UnitError(f"cannot read {text!r} as a quantity ({exc.__class__.__name__})") from None
     target = ureg.Unit(si_unit) if si_unit not in ("", "1") else ureg.dimensionless
-    if not isinstance(quantity, ureg.Quantity):  # a plain number written as a string
-        return float(quantity)
+    if not isinstance(quantity, ureg.Quantity) or quantity.unitless:  # a plain number written as a string
+        return float(quantity.magnitude if isinstance(quantity, ureg.Quantity) else quantity)
     try:
         value = quantity.to(target).magnitude
     except Exception:
@@ -79,14 +81,26 @@ def to_si(value, si_unit: str) -> float:
 
 
 def format_quantity(si_value: float, display_unit: str, si_unit: str) -> str:
-    """Format an SI value in ``display_unit`` as text that :func:`to_si` reads back exactly."""
+    """Format an SI value in ``display_unit`` as text that :func:`to_si` reads back.
+
+    In the SI unit the text reads back exactly (shortest round-trip repr). In another unit it reads
+    back to within the rounding of the unit factor (a few ulp); values that are round in the display
+    unit (5 deg, 5 km/h) are printed round.
+    """
     if display_unit in ("", "1"):
-        return repr(float(si_value))
+        return _num(float(si_value))
     if display_unit == si_unit:
-        magnitude = float(si_value)
-    else:
-        ureg = _registry()
-        magnitude = float(ureg.Quantity(si_value, si_unit).to(display_unit).magnitude)
-        # round-trip noise from unit factors: keep 12 significant digits
-        magnitude = float(f"{magnitude:.12g}")
-    return f"{magnitude:.12g} {display_unit}"
+        return f"{_num(float(si_value))} {display_unit}"
+    ureg = _registry()
+    magnitude = float(ureg.Quantity(si_value, si_unit).to(display_unit).magnitude)
+    rounded = float(f"{magnitude:.12g}")
+    if to_si(f"{rounded!r} {display_unit}", si_unit) == si_value:
+        magnitude = rounded  # the round form reads back exactly: print it
+    return f"{_num(magnitude)} {display_unit}"
+
+
+def _num(x: float) -> str:
+    """Shortest text that reads back to exactly ``x``: 13000 rather than 13000.0."""
+    if x.is_integer() and abs(x) < 1e15:
+        return str(int(x))
+    return repr(x)

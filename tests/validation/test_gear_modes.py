@@ -1,0 +1,201 @@
+"""Natural frequencies of the aircraft on its gears against linear models.
+
+Low-damping case: every strut and tire damping set to 1 N s/m and the tire friction to 0 (only the
+vertical spring-dampers of Eqs. 8-9 act; with friction the stuck horizontal tire springs couple roll
+and pitch to sway and surge, which no vertical-spring model describes). The aircraft starts from the
+static equilibrium with a small heave/roll/pitch velocity kick and a kick on two strut rates, and
+rings for 40 s. Frequencies come from Hann-windowed, zero-padded FFT peaks (parabolic interpolation).
+
+Linear models (small motion about the static state):
+
+* "brief" 3-DOF (heave, roll, pitch) with each gear a strut in series with its tire,
+  k_eff = k_s k_z / (k_s + k_z), and the Table 1 inertia. Good for heave only: it leaves out that the
+  150 kg wheels hang ~2.5 m below the CG (they add m_w a^2 to the roll and pitch inertia) and that the
+  preloaded gears tip the body like an inverted pendulum (geometric stiffness -sum S_j |a_j|).
+* the same 3-DOF with those two terms added ("corrected").
+* a 9-DOF Lagrangian linearisation (surge, sway, heave, roll, pitch, yaw, three strut strokes) with
+  the wheel masses on their struts: the reference for all modes including wheel hop.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg as sl
+
+from decktow.model.compile import compile_model
+
+G = 9.80665
+GEARS = ("gear_1", "gear_2", "gear_3")
+DURATION, DT, OUT = 40.0, 1e-3, 2e-3
+
+
+def _low_damping_overrides():
+    ov = []
+    for g in GEARS:
+        p = f"aircraft.gears.{g}."
+        ov += [p + "strut_damping=1", p + "tire.vertical_damping=1",
+               p + "tire.friction_longitudinal=0", p + "tire.friction_lateral=0"]  # fmt: skip
+    return ov
+
+
+def _parameters(sc):
+    ac = sc.aircraft
+    xs = np.array([g.position[0] for g in ac.gears])
+    ys = np.array([g.position[1] for g in ac.gears])
+    ks = np.array([g.strut_stiffness for g in ac.gears])
+    kz = np.array([g.tire.vertical_stiffness for g in ac.gears])
+    mw = np.array([g.wheel_mass for g in ac.gears])
+    radius = np.array([g.tire.radius for g in ac.gears])
+    m = ac.mass
+    # three-gear statics: sum S = m g, sum S y = 0, sum S x = 0 (strut loads carry the fuselage only)
+    S = np.linalg.solve(np.vstack([np.ones(3), ys, xs]), [m * G, 0.0, 0.0])
+    # wheel centre below the CG at static equilibrium (body z up): R - tire compression - CG height
+    a = radius - (S + mw * G) / kz - ac.cg_height
+    return dict(m=m, I=np.array(ac.inertia), xs=xs, ys=ys, ks=ks, kz=kz, mw=mw, S=S, a=a)
+
+
+def _k3(p):
+    keff = p["ks"] * p["kz"] / (p["ks"] + p["kz"])
+    x, y = p["xs"], p["ys"]
+    return np.array([
+        [keff.sum(), (keff * y).sum(), -(keff * x).sum()],
+        [(keff * y).sum(), (keff * y * y).sum(), -(keff * x * y).sum()],
+        [-(keff * x).sum(), -(keff * x * y).sum(), (keff * x * x).sum()],
+    ])  # fmt: skip
+
+
+def _hz(K, M):
+    ev = sl.eigh(K, M, eigvals_only=True)
+    return np.sqrt(np.clip(ev, 0.0, None)) / (2 * np.pi)
+
+
+def brief_3dof(p):
+    """Heave, roll, pitch on k_eff springs, Table 1 inertia (ascending frequencies)."""
+    return _hz(_k3(p), np.diag([p["m"], p["I"][0], p["I"][1]]))
+
+
+def corrected_3dof(p):
+    mw, a = p["mw"], p["a"]
+    mt = p["m"] + mw.sum()
+    # wheels move with the body horizontally; with no horizontal force the system CG stays put
+    d_inertia = np.sum(mw * a * a) - np.sum(mw * a) ** 2 / mt
+    K = _k3(p)
+    geo = np.sum(p["S"] * np.abs(a))
+    K[1, 1] -= geo
+    K[2, 2] -= geo
+    return _hz(K, np.diag([p["m"], p["I"][0] + d_inertia, p["I"][1] + d_inertia]))
+
+
+def lagrangian_9dof(p):
+    """q = (X, Y, Z, phi, theta, psi, d1_1, d1_2, d1_3), small motion about the static state.
+
+    T = 1/2 m |V|^2 + 1/2 w.Iw + sum 1/2 m_w |v_wheel|^2, v_wheel = V + w x (x, y, a) + e_z dd1;
+    V = sum 1/2 k_s d1^2 + 1/2 k_z (Z + y phi - x theta + d1)^2 - 1/2 S |a| (phi^2 + theta^2)
+    (the last term: a tilted body lifts its wheels by |a| (phi^2 + theta^2) / 2 against the preload).
+    """
+    n = 9
+    M = np.zeros((n, n))
+    K = np.zeros((n, n))
+    M[0, 0] = M[1, 1] = M[2, 2] = p["m"]
+    M[3, 3], M[4, 4], M[5, 5] = p["I"]
+    for j in range(3):
+        x, y, a = p["xs"][j], p["ys"][j], p["a"][j]
+        J = np.zeros((3, n))  # wheel-centre velocity = J qdot
+        J[0, 0], J[0, 4], J[0, 5] = 1.0, a, -y
+        J[1, 1], J[1, 3], J[1, 5] = 1.0, -a, x
+        J[2, 2], J[2, 3], J[2, 4], J[2, 6 + j] = 1.0, y, -x, 1.0
+        M += p["mw"][j] * J.T @ J
+        K[6 + j, 6 + j] += p["ks"][j]
+        K += p["kz"][j] * np.outer(J[2], J[2])
+        K[3, 3] -= p["S"][j] * abs(a)
+        K[4, 4] -= p["S"][j] * abs(a)
+    f = _hz(K, M)
+    return f[f > 1e-6]  # drop the three free motions (surge, sway, yaw)
+
+
+def spectrum_peak(x, dt, fmin, fmax):
+    """Frequency [Hz] of the largest spectral peak of x in (fmin, fmax)."""
+    x = np.asarray(x, dtype=float) - np.mean(x)
+    nfft = 16 * len(x)
+    X = np.abs(np.fft.rfft(x * np.hanning(len(x)), nfft))
+    f = np.fft.rfftfreq(nfft, dt)
+    band = np.nonzero((f > fmin) & (f < fmax))[0]
+    i = band[np.argmax(X[band])]
+    la, lb, lc = np.log(X[i - 1 : i + 2])
+    return (i + 0.5 * (la - lc) / (la - 2 * lb + lc)) * (f[1] - f[0])
+
+
+@pytest.fixture(scope="module")
+def ringing(calm, simulate_dataset):
+    sc = calm(*_low_damping_overrides(), initial_state="static", duration=DURATION, time_step=DT, output_step=OUT)
+    model = compile_model(sc)
+    names = model.state_names
+    y0 = model.y0.copy()
+    y0[names.index("aircraft.vz")] = 0.02  # [m/s]
+    y0[names.index("aircraft.wx")] = 0.01  # [rad/s]
+    y0[names.index("aircraft.wy")] = 0.005
+    y0[names.index("gear_1.strut_rate")] = 0.05
+    y0[names.index("gear_2.strut_rate")] = 0.05
+    _, ds, status = simulate_dataset(sc, y0)
+    assert status == 0
+    # the motion stays linear: no tire leaves the deck
+    assert not ds.off_ground.values.any()
+    return sc, ds
+
+
+@pytest.fixture(scope="module")
+def measured(ringing):
+    _, ds = ringing
+    z = ds.cg_position.sel(axis="z").values
+    roll = ds.euler_angles.sel(axis="x").values
+    pitch = ds.euler_angles.sel(axis="y").values
+    strut = ds.gear_force.values
+    return {
+        "heave": spectrum_peak(z, OUT, 0.2, 10.0),
+        "roll": spectrum_peak(roll, OUT, 0.2, 10.0),
+        "pitch": spectrum_peak(pitch, OUT, 2.5, 10.0),  # the upper heave-pitch mode
+        "hop_nose": spectrum_peak(strut[:, 0], OUT, 10.0, 100.0),
+        "hop_main": spectrum_peak(strut[:, 1], OUT, 10.0, 100.0),
+    }
+
+
+def test_body_modes_match_the_9dof_linearisation(ringing, measured):
+    sc, _ = ringing
+    f = lagrangian_9dof(_parameters(sc))
+    expected = {"heave": f[0], "roll": f[1], "pitch": f[2]}
+    print({k: (round(measured[k], 4), round(v, 4)) for k, v in expected.items()})
+    # measured 1.4570/1.4570, 1.6699/1.6699, 3.4837/3.4837 Hz
+    for k, v in expected.items():
+        assert measured[k] == pytest.approx(v, rel=1e-3), k
+
+
+def test_body_modes_match_the_corrected_3dof_model(ringing, measured):
+    sc, _ = ringing
+    heave, roll, pitch = corrected_3dof(_parameters(sc))  # ascending: 1.457, 1.671, 3.494 Hz
+    assert measured["heave"] == pytest.approx(heave, rel=0.02)
+    assert measured["roll"] == pytest.approx(roll, rel=0.02)
+    assert measured["pitch"] == pytest.approx(pitch, rel=0.02)
+
+
+def test_heave_mode_matches_the_brief_3dof_model(ringing, measured):
+    """The plain k_eff model gets heave right (1.463 Hz, 0.4 %); its roll (1.918 Hz) and pitch
+    (3.667 Hz) are 15 % and 5 % high for the reasons in the module docstring."""
+    sc, _ = ringing
+    heave, _, _ = brief_3dof(_parameters(sc))
+    assert measured["heave"] == pytest.approx(heave, rel=0.02)
+
+
+def test_wheel_hop_in_the_strut_force_spectrum(ringing, measured):
+    """Wheel hop sqrt((k_s + k_z) / m_w): 23.14 Hz for a main gear, 24.93 Hz for the nose gear."""
+    sc, _ = ringing
+    p = _parameters(sc)
+    hop = np.sqrt((p["ks"] + p["kz"]) / p["mw"]) / (2 * np.pi)
+    print(f"wheel hop measured nose {measured['hop_nose']:.4f}, main {measured['hop_main']:.4f} Hz; "
+          f"closed form {hop[0]:.4f}, {hop[1]:.4f} Hz")  # fmt: skip
+    assert measured["hop_main"] == pytest.approx(hop[1], rel=0.01)
+    assert measured["hop_nose"] == pytest.approx(hop[0], rel=0.01)
+    # and the 9-DOF model's wheel modes (body coupling shifts them by < 0.3 %)
+    f = lagrangian_9dof(p)
+    assert measured["hop_main"] == pytest.approx(f[3], rel=2e-3)
+    assert measured["hop_nose"] == pytest.approx(f[5], rel=2e-3)
