@@ -41,8 +41,9 @@ def good_run(tmp_path_factory):
 def diverged_run(tmp_path_factory):
     # a 200 t aircraft dropped onto its tires: the nose tire is pushed through the deck at t = 0.592 s
     cwd = tmp_path_factory.mktemp("cli_diverge")
+    # (0.5 ms: the 200 t load makes the wheel-spin mode too fast for the preset's 4 ms step)
     args = ["run", "--out", str(cwd / "out"), "--set", 'aircraft.mass="2e5 kg"', "--set", 'initial_state="touching"',
-            *SHORT]  # fmt: skip
+            *SHORT, "--set", 'time_step="0.5 ms"']  # fmt: skip
     with pytest.MonkeyPatch.context() as mp:
         result = _invoke(args, cwd, mp)
     return result, cwd / "out"

@@ -75,22 +75,34 @@ def test_filtered_derivative_of_a_ramp():
 
 def test_pi_speed_loop_reaches_set_point_and_anti_windup_limits_overshoot():
     """Mass m driven by a PI force toward speed v_s: closed loop m v' = u(v_s - v). With ki the
-    steady-state error is zero; a saturated start with anti-windup overshoots less than without."""
+    steady-state error is zero; a saturated start with anti-windup overshoots less than without.
+    Fixed-step RK4 in plain Python (a clamp makes the right-hand side non-smooth)."""
     m, vs, kp, ki, limit = 13_000.0, 5 / 3.6, 2e4, 1e4, 3e3
+    h, n = 0.01, 20_000  # 200 s
 
-    def rhs(t, y, windup):
+    def rhs(y, windup):
         v, integral = y
         e = vs - v
         u, di, _ = pid(e, integral, e, kp, ki, 0.0, 0.05, limit)
         if windup:  # reference: same clamp, integrator never stopped
             di = e
-        return [u / m, di]
+        return np.array([u / m, di])
 
-    finals = {}
+    histories = {}
     for windup in (False, True):
-        sol = solve_ivp(rhs, (0.0, 200.0), [0.0, 0.0], args=(windup,), max_step=0.05, rtol=1e-8, atol=1e-10)
-        finals[windup] = sol.y[0]
-    assert finals[False][-1] == pytest.approx(vs, rel=1e-4)
-    overshoot_aw = finals[False].max() - vs
-    overshoot_windup = finals[True].max() - vs
+        y = np.zeros(2)
+        v = np.empty(n + 1)
+        v[0] = 0.0
+        for i in range(n):
+            k1 = rhs(y, windup)
+            k2 = rhs(y + 0.5 * h * k1, windup)
+            k3 = rhs(y + 0.5 * h * k2, windup)
+            k4 = rhs(y + h * k3, windup)
+            y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            v[i + 1] = y[0]
+        histories[windup] = v
+    assert histories[False][-1] == pytest.approx(vs, rel=1e-4)
+    overshoot_aw = histories[False].max() - vs  # measured 0.024 m/s
+    overshoot_windup = histories[True].max() - vs  # measured 0.98 m/s
     assert overshoot_windup > 5 * max(overshoot_aw, 1e-6)
+    assert overshoot_aw < 0.1

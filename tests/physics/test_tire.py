@@ -12,7 +12,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from decktow.physics.tire import spin_acceleration, stick_slip, tire_normal_force
+from decktow.physics.tire import ROLLING_SIGN_SPEED, spin_acceleration, stick_slip, tire_normal_force
 
 SETTINGS = settings(deadline=None, max_examples=300)
 
@@ -159,7 +159,8 @@ def test_rolling_resistance_opposes_spin(omega, fn):
     acc = spin_acceleration(0.0, fn, omega, R, mu_r, J)
     assert acc * omega < 0
     x = omega * R
-    expected = -mu_r * fn * R / J * x / math.sqrt(x * x + 0.01**2)  # regularised sign, v0 = 0.01 m/s
+    v0 = ROLLING_SIGN_SPEED  # regularised sign
+    expected = -mu_r * fn * R / J * x / math.sqrt(x * x + v0**2)
     assert acc == pytest.approx(expected, rel=1e-12)
     assert abs(acc) <= mu_r * fn * R / J * (1 + 1e-15)
 

@@ -52,3 +52,22 @@ def test_baseline_moves_the_aircraft_along_the_path(baseline):
     assert abs(float(x.sel(time=ts, method="nearest"))) < 0.1
     assert 30.0 < float(x.isel(time=-1)) < 60.0
     assert not ds.off_ground.values.any()
+
+
+def test_winches_hold_their_set_points(baseline):
+    """Section 3.1: the rear winches pay out at F1 = F2 = 9000 N (tension mode); the front winch
+    reels in at the collecting-rope speed 5 km/h (PI speed mode, Eq. 24: e = y_s - y -> 0)."""
+    ds = baseline.data
+    sc = baseline.scenario
+    ts = ds.attrs["traction_start_s"]
+    late = ds.sel(time=slice(ts + 10.0, None))
+    for w in sc.winches:
+        if w.control.mode == "tension":
+            mean = float(late.rope_tension.sel(winch=w.name).mean())
+            print(f"{w.name}: mean tension {mean:.1f} N, set point {w.control.tension:.1f} N")  # measured 9000.4
+            assert mean == pytest.approx(w.control.tension, rel=0.01)
+        else:
+            speed = float(late.drum_speed.sel(winch=w.name).mean())
+            print(f"{w.name}: mean reel-in speed {speed:.4f} m/s, set point {w.control.speed:.4f} m/s")  # 1.3752
+            assert speed == pytest.approx(w.control.speed, rel=0.03)
+    assert not ds.capstan_slip.values.any()  # 80 kN holding capacity above every tension

@@ -87,16 +87,20 @@ def corrected_3dof(p):
     return _hz(K, np.diag([p["m"], p["I"][0] + d_inertia, p["I"][1] + d_inertia]))
 
 
-def lagrangian_9dof(p):
-    """q = (X, Y, Z, phi, theta, psi, d1_1, d1_2, d1_3), small motion about the static state.
+def linear_9dof_matrices(p, cs=None, cz=None):
+    """M, C, K of q = (X, Y, Z, phi, theta, psi, d1_1, d1_2, d1_3), small motion about the static state.
 
     T = 1/2 m |V|^2 + 1/2 w.Iw + sum 1/2 m_w |v_wheel|^2, v_wheel = V + w x (x, y, a) + e_z dd1;
     V = sum 1/2 k_s d1^2 + 1/2 k_z (Z + y phi - x theta + d1)^2 - 1/2 S |a| (phi^2 + theta^2)
-    (the last term: a tilted body lifts its wheels by |a| (phi^2 + theta^2) / 2 against the preload).
+    (the last term: a tilted body lifts its wheels by |a| (phi^2 + theta^2) / 2 against the preload);
+    dampers c_s on dd1/dt and c_z on the wheel's vertical speed, like the springs.
     """
     n = 9
+    cs = np.zeros(3) if cs is None else cs
+    cz = np.zeros(3) if cz is None else cz
     M = np.zeros((n, n))
     K = np.zeros((n, n))
+    C = np.zeros((n, n))
     M[0, 0] = M[1, 1] = M[2, 2] = p["m"]
     M[3, 3], M[4, 4], M[5, 5] = p["I"]
     for j in range(3):
@@ -107,9 +111,17 @@ def lagrangian_9dof(p):
         J[2, 2], J[2, 3], J[2, 4], J[2, 6 + j] = 1.0, y, -x, 1.0
         M += p["mw"][j] * J.T @ J
         K[6 + j, 6 + j] += p["ks"][j]
+        C[6 + j, 6 + j] += cs[j]
         K += p["kz"][j] * np.outer(J[2], J[2])
+        C += cz[j] * np.outer(J[2], J[2])
         K[3, 3] -= p["S"][j] * abs(a)
         K[4, 4] -= p["S"][j] * abs(a)
+    return M, C, K
+
+
+def lagrangian_9dof(p):
+    """Undamped natural frequencies [Hz] of the 9-DOF linearisation, the free motions dropped."""
+    M, _, K = linear_9dof_matrices(p)
     f = _hz(K, M)
     return f[f > 1e-6]  # drop the three free motions (surge, sway, yaw)
 
@@ -126,18 +138,27 @@ def spectrum_peak(x, dt, fmin, fmax):
     return (i + 0.5 * (la - lc) / (la - 2 * lb + lc)) * (f[1] - f[0])
 
 
+KICK = {  # initial velocities added to the static state
+    "aircraft.vz": 0.02,  # [m/s]
+    "aircraft.wx": 0.01,  # [rad/s]
+    "aircraft.wy": 0.005,
+    "gear_1.strut_rate": 0.05,  # [m/s]
+    "gear_2.strut_rate": 0.05,
+}
+KICK_Q = {"aircraft.vz": 2, "aircraft.wx": 3, "aircraft.wy": 4, "gear_1.strut_rate": 6, "gear_2.strut_rate": 7}
+
+
+def _kicked(model):
+    y0 = model.y0.copy()
+    for name, value in KICK.items():
+        y0[model.state_names.index(name)] = value
+    return y0
+
+
 @pytest.fixture(scope="module")
 def ringing(calm, simulate_dataset):
     sc = calm(*_low_damping_overrides(), initial_state="static", duration=DURATION, time_step=DT, output_step=OUT)
-    model = compile_model(sc)
-    names = model.state_names
-    y0 = model.y0.copy()
-    y0[names.index("aircraft.vz")] = 0.02  # [m/s]
-    y0[names.index("aircraft.wx")] = 0.01  # [rad/s]
-    y0[names.index("aircraft.wy")] = 0.005
-    y0[names.index("gear_1.strut_rate")] = 0.05
-    y0[names.index("gear_2.strut_rate")] = 0.05
-    _, ds, status = simulate_dataset(sc, y0)
+    _, ds, status = simulate_dataset(sc, _kicked(compile_model(sc)))
     assert status == 0
     # the motion stays linear: no tire leaves the deck
     assert not ds.off_ground.values.any()
@@ -199,3 +220,50 @@ def test_wheel_hop_in_the_strut_force_spectrum(ringing, measured):
     f = lagrangian_9dof(p)
     assert measured["hop_main"] == pytest.approx(f[3], rel=2e-3)
     assert measured["hop_nose"] == pytest.approx(f[5], rel=2e-3)
+
+
+def test_damped_response_matches_the_linear_model(calm, simulate_dataset):
+    """With the paper's damping (Table 1 struts, Table 2 tires; friction still 0) the kicked response
+    over 3 s follows the damped 9-DOF linear model, x(t) = expm(A t) x0, to 1 % of each signal's
+    range (measured <= 0.15 %): heave, roll, pitch and the three strut forces."""
+    ov = []
+    for g in GEARS:
+        ov += [f"aircraft.gears.{g}.tire.friction_longitudinal=0", f"aircraft.gears.{g}.tire.friction_lateral=0"]
+    sc = calm(*ov, initial_state="static", duration=3.0, time_step=DT, output_step=OUT)
+    _, ds, status = simulate_dataset(sc, _kicked(compile_model(sc)))
+    assert status == 0
+    p = _parameters(sc)
+    cs = np.array([g.strut_damping for g in sc.aircraft.gears])
+    cz = np.array([g.tire.vertical_damping for g in sc.aircraft.gears])
+    M, C, K = linear_9dof_matrices(p, cs, cz)
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+    x0 = np.zeros(2 * n)
+    for name, value in KICK.items():
+        x0[n + KICK_Q[name]] = value
+    t = ds.time.values
+    step = sl.expm(A * (t[1] - t[0]))
+    X = np.empty((len(t), 2 * n))
+    X[0] = x0
+    for i in range(1, len(t)):
+        X[i] = step @ X[i - 1]
+    linear = {
+        "heave": X[:, 2],
+        "roll": X[:, 3],
+        "pitch": X[:, 4],
+        **{f"strut {g}": p["S"][j] + p["ks"][j] * X[:, 6 + j] + cs[j] * X[:, n + 6 + j] for j, g in enumerate(GEARS)},
+    }
+    simulated = {
+        "heave": ds.cg_position.sel(axis="z").values - sc.aircraft.cg_height,
+        "roll": np.radians(ds.euler_angles.sel(axis="x").values),
+        "pitch": np.radians(ds.euler_angles.sel(axis="y").values),
+        **{f"strut {g}": ds.gear_force.sel(gear=g).values for g in GEARS},
+    }
+    for key, lin in linear.items():
+        span = np.ptp(lin)
+        err = np.max(np.abs(simulated[key] - lin))
+        print(f"{key}: max error {err:.3e} of range {span:.3e} ({err / span:.2e})")
+        assert err < 0.01 * span, key
+    # heavily damped: after 3 s the strut forces are back within 1 % of their static values
+    assert np.abs(ds.gear_force.isel(time=-1).values / p["S"] - 1).max() < 0.01

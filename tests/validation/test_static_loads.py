@@ -123,30 +123,63 @@ def test_rolled_deck_force_balance(on_rolled_deck):
     assert F[2, 2] - F[1, 2] > M_AC * G * 2.8 * np.sin(ROLL) / 4.0
 
 
-def test_rolled_deck_moment_balance(on_rolled_deck):
-    """Moments about the deck's x axis of gravity and the tire forces, with the wheel centres rebuilt
-    from the outputs (CG position, Cardan angles relative to the deck, strut stroke = force / k_s).
-    Tire forces act at the contact on the deck plane: only the normal forces have an x moment."""
-    sc, model, last = on_rolled_deck
+def wheel_centres(sc, model, last):
+    """Wheel centres in deck axes rebuilt from the outputs: CG position, Cardan angles relative to the
+    deck (scipy, intrinsic x-y-z), body-axes gear positions of the model and the strut stroke
+    (static: strut force / k_s). Checked against the tire output: wheel height = R - compression."""
     from scipy.spatial.transform import Rotation
 
     from decktow.physics import layout as L
 
     gf = model.arrays[4]
     R = Rotation.from_euler("XYZ", np.radians(last.euler_angles.values)).as_matrix()
-    cg = last.cg_position.values
     ks = np.array([g.strut_stiffness for g in sc.aircraft.gears])
     d1 = last.gear_force.values / ks
     rho = np.column_stack([gf[:, L.GF_X], gf[:, L.GF_Y], gf[:, L.GF_Z] + d1])
-    wheels = cg + rho @ R.T  # deck axes
-    # consistency of the rebuilt geometry with the tire output: wheel height = R - compression
+    wheels = last.cg_position.values + rho @ R.T
     d2 = last.tire_deflection.sel(direction="vertical").values
     np.testing.assert_allclose(wheels[:, 2], gf[:, L.GF_R] - d2, atol=1e-6)
+    return wheels
+
+
+def x_moment_residual(sc, model, last, gy, gz, wind_y=0.0):
+    """Sum of the moments about the deck x axis [N m]: tire normal forces at the contacts (the
+    horizontal tire forces act on the deck plane: no x moment), gravity (deck components gy, gz) on
+    the fuselage and the wheels, a wind force wind_y (deck y) at the CG."""
+    wheels = wheel_centres(sc, model, last)
+    cg = last.cg_position.values
     F = last.tire_force.values
-    gy, gz = -G * np.sin(ROLL), -G * np.cos(ROLL)
     m_tires = np.sum(wheels[:, 1] * F[:, 2])
     m_gravity = M_AC * (cg[1] * gz - cg[2] * gy) + np.sum(M_W * (wheels[:, 1] * gz - wheels[:, 2] * gy))
-    residual = m_tires + m_gravity
-    scale = M_AC * G * cg[2] * np.sin(ROLL)
-    print(f"x-moment: tires {m_tires:.2f}, gravity {m_gravity:.2f}, residual {residual:.3e} N m")
+    m_wind = -cg[2] * wind_y
+    print(f"x-moments: tires {m_tires:.2f}, gravity {m_gravity:.2f}, wind {m_wind:.2f} N m")
+    return m_tires + m_gravity + m_wind
+
+
+def test_rolled_deck_moment_balance(on_rolled_deck):
+    sc, model, last = on_rolled_deck
+    residual = x_moment_residual(sc, model, last, -G * np.sin(ROLL), -G * np.cos(ROLL))
+    scale = M_AC * G * float(last.cg_position.sel(axis="z")) * np.sin(ROLL)
+    print(f"residual {residual:.3e} N m of {scale:.0f}")  # measured 0.1 N m of 31 kN m
     assert abs(residual) < 1e-3 * scale
+
+
+def test_beam_wind_is_carried_by_the_tires(calm, simulate_dataset):
+    """20 m/s beam wind (toward +y) on S = 32.04 m^2: Q = 1676 S (V/100)^2 = 2147.9 N (Eq. 12) at the
+    CG; the deck pushes back with -Q through the lateral tire forces, and the wind's heeling moment
+    Q h loads the leeward (+y) main gear: Fn2 - Fn3 = 2 Q h / track at least (h = 2.8 m, track 4 m;
+    more as the body heels on its struts), exactly as the moment balance says."""
+    # the sway mode rings for ~10 s after the wind is switched on at t = 0: read the state at 15 s
+    sc = calm("wind.speed=20", 'wind.direction="90 deg"', initial_state="static", duration=15.0, time_step=1e-3,
+              output_step=0.01)  # fmt: skip
+    model, ds, status = simulate_dataset(sc)
+    assert status == 0
+    last = ds.isel(time=-1)
+    q = 1676.0 * sc.aircraft.wind_area * (20.0 / 100.0) ** 2
+    F = last.tire_force.values
+    print(f"sum Fy {F[:, 1].sum():.2f} N, -Q = {-q:.2f} N; Fn2 - Fn3 = {F[1, 2] - F[2, 2]:.1f} N")
+    assert F[:, 1].sum() == pytest.approx(-q, rel=1e-4)  # measured -2147.96 N
+    assert F[:, 2].sum() == pytest.approx((M_AC + 3 * M_W) * G, rel=1e-4)
+    assert F[1, 2] - F[2, 2] > 2 * q * sc.aircraft.cg_height / 4.0  # measured 3431 N vs 3008 N
+    residual = x_moment_residual(sc, model, last, 0.0, -G, wind_y=q)
+    assert abs(residual) < 1e-3 * q * sc.aircraft.cg_height

@@ -18,6 +18,7 @@ from ..physics import layout as L
 from ..physics import path as P
 from ..physics import ship as S
 from ..physics import winch as W
+from ..physics.tire import ROLLING_SIGN_SPEED
 from ..physics.wind import WIND_LAW_DRAG, WIND_LAW_WINCH_PAPER
 from ..scenario.schema import Scenario
 
@@ -218,7 +219,10 @@ def compile_model(sc: Scenario) -> Model:
         y0[pi[p, L.PI_STATE]] = _nearest_u(pts[p, : pi[p, L.PI_NPTS]], bodies[k].initial_position)
 
     dt = sc.time_step
-    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi, path_names, pf)
+    tire_load = np.zeros(len(gears))
+    for idx, _, _, strut_load in static.values():
+        tire_load[idx] = strut_load + gf[idx, L.GF_MW] * glob[L.G_GRAVITY]
+    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi, path_names, pf, tire_load)
     nsteps = int(round(sc.duration / dt))
     stride = int(round(sc.output_step / dt))
     arrays = tuple(_freeze(a) for a in (glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts))
@@ -258,7 +262,10 @@ def _mode_rate(mass, damping, stiffness):
     return (damping + math.sqrt(disc)) / (2.0 * mass)
 
 
-def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names=(), pf=None):
+DYNAMIC_LOAD_FACTOR = 2.0  # tire loads in the step check: twice static (sea level 4 reaches about 1.9)
+
+
+def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names=(), pf=None, tire_load=None):
     """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
 
     Modes checked: each wheel on strut + tire (m_w, c_s + c_z, k_s + k_z), each tire's longitudinal
@@ -271,8 +278,12 @@ def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names=(),
     for j, name in enumerate(gear_names):
         modes.append((_mode_rate(gf[j, L.GF_MW], gf[j, L.GF_CS] + gf[j, L.GF_CZ], gf[j, L.GF_KS] + gf[j, L.GF_KZ]),
                       f"{name} wheel on strut and tire"))
-        modes.append((_mode_rate(gf[j, L.GF_JW] / gf[j, L.GF_R] ** 2, gf[j, L.GF_CX], gf[j, L.GF_KX]),
-                      f"{name} tire longitudinal with wheel spin"))
+        # wheel spin on the contact line: mass J / R^2, stiffness k_x, damping c_x plus the standstill
+        # rolling-resistance damping mu_r Fn / v0 (physics/tire.spin_acceleration)
+        fn = DYNAMIC_LOAD_FACTOR * (tire_load[j] if tire_load is not None else 0.0)
+        c_spin = gf[j, L.GF_CX] + gf[j, L.GF_MUR] * fn / ROLLING_SIGN_SPEED
+        modes.append((_mode_rate(gf[j, L.GF_JW] / gf[j, L.GF_R] ** 2, c_spin, gf[j, L.GF_KX]),
+                      f"{name} tire longitudinal with wheel spin and rolling resistance"))
         modes.append((max(gf[j, L.GF_KX] / gf[j, L.GF_CX], gf[j, L.GF_KY] / gf[j, L.GF_CY]),
                       f"{name} tire sliding relaxation"))
     for k, name in enumerate(winch_names):
@@ -313,9 +324,11 @@ def _place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp):
     Height, roll and pitch are found by a few Gauss-Newton steps on the exact geometry: each step
     fits the plane of the residual strut compressions at the gears.
     """
-    xs = gf[gear_idx, L.GF_X]
-    ys = gf[gear_idx, L.GF_Y]
-    # a body point (x, y) rises by z + y sin(phi) - x sin(theta) under A(phi) A(theta) (Eq. 17)
+    # gear positions in deck axes: the tilt (phi, theta) of A(phi) A(theta) A(heading) is about the
+    # deck axes, so a gear at deck offset (x', y') rises by z + y' sin(phi) - x' sin(theta) (Eq. 17)
+    ch, sh = math.cos(body.initial_heading), math.sin(body.initial_heading)
+    xs = ch * gf[gear_idx, L.GF_X] - sh * gf[gear_idx, L.GF_Y]
+    ys = sh * gf[gear_idx, L.GF_X] + ch * gf[gear_idx, L.GF_Y]
     P = np.column_stack([np.ones_like(xs), ys, -xs])
     Rs, Os, Vs, ws, _ = ship_state(ship, 0.0)
     n = (Rs[2], Rs[5], Rs[8])
@@ -338,6 +351,12 @@ def _place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp):
             break
         step, *_ = np.linalg.lstsq(P, residual, rcond=None)
         pose += step
+    else:
+        if np.max(np.abs(residual)) > 1e-6:
+            from ..scenario.load import ScenarioError
+
+            raise ScenarioError([f"{body.name}: cannot place the body on its gears at t = 0 (strut residual "
+                                 f"{np.max(np.abs(residual)):.3g} m); check the gear geometry"])  # fmt: skip
     y0[s : s + 3] = r
     y0[s + 3 : s + 7] = matrix_to_quat(R)
     y0[s + 7 : s + 10] = v

@@ -16,6 +16,11 @@ from numba import njit
 # no allocation inside the kernel: without NRT there are no reference-count operations
 _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
 
+# Rolling resistance fades to zero below this rolling speed [m/s] (sign regularisation). It makes a
+# standstill damping mu_r Fn / v0 on the wheel spin, a fast mode that model.compile's step check
+# includes: 0.1 m/s keeps it near 130 1/s for a Table 2 tire at its static load.
+ROLLING_SIGN_SPEED = 0.1
+
 
 @njit(**_JIT)
 def tire_normal_force(compression, compression_rate, stiffness, damping):
@@ -89,7 +94,8 @@ def spin_acceleration(longitudinal_force, normal_force, spin_rate, radius, rolli
 
     ``J dOmega/dt = -R Fx - mu_r Fn R sgn(Omega R)``: the deck's longitudinal force spins the wheel
     up, rolling resistance mu_r Fn acts at the contact. The sign is regularised near standstill as
-    ``x / sqrt(x^2 + v0^2)`` with v0 = 0.01 m/s (an algebraic form: no transcendental call).
+    ``x / sqrt(x^2 + v0^2)`` with v0 = ROLLING_SIGN_SPEED = 0.1 m/s (an algebraic form: no
+    transcendental call).
 
     Parameters
     ----------
@@ -111,5 +117,5 @@ def spin_acceleration(longitudinal_force, normal_force, spin_rate, radius, rolli
     Rolling resistance and wheel spin are not in the winch paper; see docs/assumptions.md.
     """
     x = spin_rate * radius
-    rr = rolling_resistance * normal_force * radius * x / math.sqrt(x * x + 1.0e-4)
+    rr = rolling_resistance * normal_force * radius * x / math.sqrt(x * x + ROLLING_SIGN_SPEED**2)
     return (-radius * longitudinal_force - rr) / spin_inertia
