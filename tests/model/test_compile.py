@@ -212,7 +212,8 @@ def test_touching_initial_state_preset():
 
 
 def test_touching_initial_state_struts_extended():
-    m = compile_model(load_scenario("three-winch", ['aircraft.mass="1e5 kg"', 'initial_state="touching"']))
+    m = compile_model(load_scenario("three-winch", ['aircraft.mass="1e5 kg"', 'initial_state="touching"',
+                                                   'time_step="1 ms"']))  # 100 t: a faster wheel-spin mode
     comp = [m.y0[m.state_names.index(f"gear_{j}.strut_compression")] for j in (1, 2, 3)]
     assert comp == pytest.approx([0.0, 0.0, 0.0], abs=1e-4)
 
