@@ -6,6 +6,7 @@ Exit codes: 0 success; 1 the run stopped early (diverged; partial results writte
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -30,21 +31,20 @@ EXIT_DIVERGED = 1
 EXIT_BAD_INPUT = 2
 
 
-def _load(scenario: str, overrides: list[str] | None, *, compile: bool = False):
+def _refuse(exc) -> typer.Exit:
+    err_console.print("[bold red]error:[/] the scenario was refused; nothing was simulated or written.")
+    for line in exc.messages:
+        err_console.print(f"  {escape(line)}", soft_wrap=True)
+    return typer.Exit(EXIT_BAD_INPUT)
+
+
+def _load(scenario: str, overrides: list[str] | None):
     from .scenario.load import ScenarioError, load_scenario
 
     try:
-        sc = load_scenario(scenario, overrides or [])
-        if compile:  # numeric checks that need the compiled model (RK4 stability of the step)
-            from .model.compile import compile_model
-
-            compile_model(sc)
-        return sc
+        return load_scenario(scenario, overrides or [])
     except ScenarioError as exc:
-        err_console.print("[bold red]error:[/] the scenario was refused; nothing was simulated or written.")
-        for line in exc.messages:
-            err_console.print(f"  {escape(line)}", soft_wrap=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise _refuse(exc) from None
 
 
 def _fmt_intervals(iv: list) -> str:
@@ -87,14 +87,18 @@ def run(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary table")] = False,
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
-    sc = _load(scenario, set_, compile=True)
+    sc = _load(scenario, set_)
+    from .scenario.load import ScenarioError
     from .simulate import simulate
 
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
-    result = simulate(sc)
-    paths = result.to_files(out, figures=figures)
+    try:  # the model compiler's numeric checks (RK4 stability of the step) refuse before any step is taken
+        result = simulate(sc)
+    except ScenarioError as exc:
+        raise _refuse(exc) from None
+    paths = result.to_files(out, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
     wall = time.perf_counter() - t0
     if not quiet:
         console.print(_summary_table(result.summary))

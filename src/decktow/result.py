@@ -162,8 +162,11 @@ class Result:
             self._summary = summary(self.data)
         return self._summary
 
-    def to_files(self, out: str | Path, *, figures: bool = True) -> dict[str, Path]:
-        """Write results.nc, summary.json, scenario.toml and figures/*.png into ``out``."""
+    def to_files(self, out: str | Path, *, figures: bool = True, figure_workers: int = 1) -> dict[str, Path]:
+        """Write results.nc, summary.json, scenario.toml and figures/*.png into ``out``.
+
+        ``figure_workers`` > 1 renders the figures in that many forked processes.
+        """
         from .scenario.load import to_toml
 
         out = Path(out)
@@ -177,5 +180,5 @@ class Result:
 
             paths["figures"] = out / "figures"
             paths["figures"].mkdir(exist_ok=True)
-            paper_figures(self.data, paths["figures"])
+            paper_figures(self.data, paths["figures"], workers=figure_workers)
         return paths

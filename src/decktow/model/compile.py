@@ -15,7 +15,6 @@ import numpy as np
 
 from ..physics import frames as F
 from ..physics import layout as L
-from ..physics import path as P
 from ..physics import ship as S
 from ..physics import winch as W
 from ..physics.tire import ROLLING_SIGN_SPEED
@@ -29,7 +28,6 @@ __all__ = ["Model", "compile_model"]
 cardan_matrix, matmul, matrix_to_quat = F.cardan_matrix.py_func, F.matmul.py_func, F.matrix_to_quat.py_func
 matvec, vadd, quat_to_matrix = F.matvec.py_func, F.vadd.py_func, F.quat_to_matrix.py_func
 capstan_capacity = W.capstan_capacity.py_func
-bezier_point = P.bezier_point.py_func
 
 
 ship_state, deck_point = S.ship_state.py_func, S.deck_point.py_func
@@ -245,10 +243,12 @@ def _quat_matrix(q):
 
 
 def _nearest_u(points: np.ndarray, p) -> float:
+    """Bezier parameter of the curve point nearest ``p`` (sampled at 2001 parameters, Eq. 25)."""
+    n = len(points) - 1
     us = np.linspace(0.0, 1.0, 2001)
-    d = [(bezier_point(points, len(points), u)[0] - p[0]) ** 2 + (bezier_point(points, len(points), u)[1] - p[1]) ** 2
-         for u in us]  # fmt: skip
-    return float(us[int(np.argmin(d))])
+    basis = np.array([math.comb(n, i) * us**i * (1.0 - us) ** (n - i) for i in range(n + 1)])  # Eq. 26
+    curve = basis.T @ points
+    return float(us[int(np.argmin(np.sum((curve - np.asarray(p)) ** 2, axis=1)))])
 
 
 RK4_STABILITY = 2.5  # |lambda dt| limit used (RK4's real-axis limit is 2.785; imaginary 2.83)

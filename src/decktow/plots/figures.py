@@ -302,7 +302,7 @@ def _flags_figure(ds: xr.Dataset):
     return fig
 
 
-def paper_figures(ds: xr.Dataset, outdir: Path) -> list[Path]:
+def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
     """Write the PNG figures of paper section 3 for one run.
 
     Parameters
@@ -311,6 +311,9 @@ def paper_figures(ds: xr.Dataset, outdir: Path) -> list[Path]:
         Result Dataset (contract in :mod:`decktow.analysis.metrics`).
     outdir : pathlib.Path
         Directory for the PNGs; created if missing.
+    workers : int
+        Render in this many forked processes (matplotlib rendering is single-threaded and holds the
+        GIL); 1 renders here. Where fork is unavailable, or a worker fails to start, it renders here.
 
     Returns
     -------
@@ -329,7 +332,34 @@ def paper_figures(ds: xr.Dataset, outdir: Path) -> list[Path]:
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    names = [name for name, available, _ in _plan(ds) if available and ds.sizes.get(TIME, 0) > 0]
+    if workers > 1 and len(names) > 2:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
 
+        try:
+            ctx = mp.get_context("fork")
+        except ValueError:
+            ctx = None
+        if ctx is not None:
+            chunks = [names[i::workers] for i in range(workers)]
+            try:
+                with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+                    list(pool.map(_render, [ds] * workers, [outdir] * workers, chunks))
+                return [outdir / name for name in names]
+            except Exception:  # broken pool: render what is missing here
+                pass
+    return _render(ds, outdir, names)
+
+
+def _render(ds: xr.Dataset, outdir: Path, names: list[str]) -> list[Path]:
+    """Render the named figures of :func:`_plan` into ``outdir``."""
+    wanted = set(names)
+    return [save_figure(build(), outdir / name) for name, _, build in _plan(ds) if name in wanted]
+
+
+def _plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
+    """(file name, variables available, figure builder) of every paper figure, in order."""
     plan: list[tuple[str, bool, Callable[[], Any]]] = [
         ("fig12_front_rope_force.png", _has(ds, "rope_tension"), lambda: _rope_figure(ds)),
         (
@@ -378,8 +408,4 @@ def paper_figures(ds: xr.Dataset, outdir: Path) -> list[Path]:
             ),
         ),
     ]
-    written = []
-    for name, available, build in plan:
-        if available and ds.sizes.get(TIME, 0) > 0:
-            written.append(save_figure(build(), outdir / name))
-    return written
+    return plan
