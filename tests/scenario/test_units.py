@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from decktow.scenario import units
 from decktow.scenario.units import UnitError, format_quantity, to_si
 
 
@@ -145,3 +146,20 @@ def test_format_quantity_round_trips_exactly_when_display_is_si(value):
 
 def test_bare_number_string_is_si():
     assert to_si("5", "m") == 5.0
+
+
+@pytest.mark.parametrize("unit", sorted(units.FAST_UNITS))
+def test_fast_path_units_agree_with_pint(unit):
+    """The no-pint fast path for '<number> <unit>' gives pint's own conversion for every table entry."""
+    factor, si = units.FAST_UNITS[unit]
+    for text in (f"2.5 {unit}", f"-1e3 {unit}", f"370.7 {unit}"):
+        fast = units.to_si(text, si)
+        slow = units._parse_pint(text, si)
+        assert fast == pytest.approx(slow, rel=1e-15, abs=0.0)
+
+
+def test_fast_path_leaves_other_units_to_pint():
+    assert units.to_si("1 inch", "m") == pytest.approx(0.0254, rel=1e-15)
+    assert units.to_si("5 mph", "m/s") == pytest.approx(5 * 0.44704, rel=1e-12)
+    with pytest.raises(units.UnitError):
+        units.to_si("5 kg", "m")  # in the table, but for another dimension: pint gives the error

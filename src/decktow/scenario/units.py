@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 
 __all__ = ["to_si", "format_quantity", "UnitError"]
 
@@ -32,8 +33,35 @@ def _registry():
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
+# Fast path for the plain "<number> <unit>" texts of the presets: unit text -> (SI factor, SI unit).
+# pint stays the authority: anything not in this table (or for another field unit) goes to pint, and
+# tests/scenario/test_units.py checks every entry against pint's own conversion.
+FAST_UNITS: dict[str, tuple[float, str]] = {
+    "m": (1.0, "m"), "mm": (1e-3, "m"), "cm": (1e-2, "m"), "km": (1e3, "m"),
+    "s": (1.0, "s"), "ms": (1e-3, "s"), "min": (60.0, "s"),
+    "deg": (math.pi / 180.0, "rad"), "rad": (1.0, "rad"),
+    "kg": (1.0, "kg"), "t": (1e3, "kg"),
+    "N": (1.0, "N"), "kN": (1e3, "N"),
+    "m/s": (1.0, "m/s"), "km/h": (1.0 / 3.6, "m/s"),
+    "N/m": (1.0, "N/m"), "N/mm": (1e3, "N/m"), "kN/m": (1e3, "N/m"),
+    "N*s/m": (1.0, "N*s/m"), "N*s/mm": (1e3, "N*s/m"),
+    "N*s^2/m": (1.0, "N*s**2/m"), "N*s**2/m": (1.0, "N*s**2/m"),
+    "kg*m^2": (1.0, "kg*m**2"), "kg*m**2": (1.0, "kg*m**2"),
+    "m^2": (1.0, "m**2"), "m**2": (1.0, "m**2"),
+    "kg/m^3": (1.0, "kg/m**3"), "kg/m**3": (1.0, "kg/m**3"),
+}  # fmt: skip
+_FAST = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?) +([A-Za-z/*^0-9]+)$")
+
+
 @functools.lru_cache(maxsize=4096)
 def _parse_cached(text: str, si_unit: str) -> float:
+    match = _FAST.match(text)
+    if match and FAST_UNITS.get(match.group(2), (0.0, None))[1] == si_unit:
+        return float(match.group(1)) * FAST_UNITS[match.group(2)][0]
+    return _parse_pint(text, si_unit)
+
+
+def _parse_pint(text: str, si_unit: str) -> float:
     ureg = _registry()
     try:
         quantity = ureg.Quantity(text)
@@ -91,8 +119,11 @@ def format_quantity(si_value: float, display_unit: str, si_unit: str) -> str:
         return _num(float(si_value))
     if display_unit == si_unit:
         return f"{_num(float(si_value))} {display_unit}"
-    ureg = _registry()
-    magnitude = float(ureg.Quantity(si_value, si_unit).to(display_unit).magnitude)
+    fast = FAST_UNITS.get(display_unit)
+    if fast is not None and fast[1] == si_unit:
+        magnitude = float(si_value) / fast[0]
+    else:
+        magnitude = float(_registry().Quantity(si_value, si_unit).to(display_unit).magnitude)
     rounded = float(f"{magnitude:.12g}")
     if to_si(f"{rounded!r} {display_unit}", si_unit) == si_value:
         magnitude = rounded  # the round form reads back exactly: print it
