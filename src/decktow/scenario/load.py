@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+import typing
 from importlib import resources
 from pathlib import Path
 
@@ -194,10 +195,15 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
 
 
 def _unit_of(model: BaseModel, field: str) -> Unit | None:
+    """The Unit marker of a field, also of the items of a list field (path control points)."""
     info = type(model).model_fields[field]
     for m in info.metadata:
         if isinstance(m, Unit):
             return m
+    for arg in typing.get_args(info.annotation):  # list[Annotated[list[float], ..., Unit]]
+        for m in getattr(arg, "__metadata__", ()):
+            if isinstance(m, Unit):
+                return m
     return None
 
 
