@@ -302,6 +302,9 @@ def _flags_figure(ds: xr.Dataset):
     return fig
 
 
+FIGURE_TIMEOUT_S = 120.0  # a forked renderer that takes longer is killed and the figures are drawn here
+
+
 def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
     """Write the PNG figures of paper section 3 for one run.
 
@@ -343,12 +346,15 @@ def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
             ctx = None
         if ctx is not None:
             chunks = [names[i::workers] for i in range(workers)]
+            pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
             try:
-                with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-                    list(pool.map(_render, [ds] * workers, [outdir] * workers, chunks))
+                list(pool.map(_render, [ds] * workers, [outdir] * workers, chunks, timeout=FIGURE_TIMEOUT_S))
+                pool.shutdown()
                 return [outdir / name for name in names]
-            except Exception:  # broken pool: render what is missing here
-                pass
+            except Exception:  # a broken or stuck worker: stop the pool, render everything here
+                for proc in list(getattr(pool, "_processes", {}).values()):
+                    proc.kill()
+                pool.shutdown(wait=False, cancel_futures=True)
     return _render(ds, outdir, names)
 
 
