@@ -9,7 +9,7 @@ states can share one model.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -28,8 +28,6 @@ __all__ = ["Model", "compile_model"]
 cardan_matrix, matmul, matrix_to_quat = F.cardan_matrix.py_func, F.matmul.py_func, F.matrix_to_quat.py_func
 matvec, vadd, quat_to_matrix = F.matvec.py_func, F.vadd.py_func, F.quat_to_matrix.py_func
 capstan_capacity = W.capstan_capacity.py_func
-
-
 ship_state, deck_point = S.ship_state.py_func, S.deck_point.py_func
 
 
@@ -49,7 +47,6 @@ class Model:
     path_names: list[str]
     state_names: list[str]
     traction_start: float
-    meta: dict = field(default_factory=dict)
 
     @property
     def nstate(self) -> int:
@@ -229,7 +226,6 @@ def compile_model(sc: Scenario) -> Model:
         arrays=arrays, y0=y0, dt=dt, nsteps=nsteps, stride=stride, body_names=body_names,
         gear_names=gear_names, gear_body=[k for k, _ in gears], winch_names=[w.name for w in sc.winches],
         path_names=path_names, state_names=state_names, traction_start=sc.traction_start,
-        meta={"scenario_name": sc.name},
     )  # fmt: skip
 
 
