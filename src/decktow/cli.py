@@ -102,10 +102,11 @@ def run(
     wall = time.perf_counter() - t0
     if not quiet:
         console.print(_summary_table(result.summary))
-        console.print(
-            f"kernel {result.wall_time_s:.3f} s ({sc.duration / result.wall_time_s:,.0f}x real time); "
-            f"total {wall:.2f} s"
-        )
+        if result.kernel_first_call and result.wall_time_s > 1.0:
+            speed = "most of it compiling the numba kernel, cached for the next runs"
+        else:
+            speed = f"{sc.duration / result.wall_time_s:,.0f}x real time"
+        console.print(f"kernel {result.wall_time_s:.3f} s ({speed}); total {wall:.2f} s")
         console.print(f"wrote {paths['results']}, {paths['summary'].name}, {paths['scenario'].name}"
                       + (", figures/" if figures else ""))  # fmt: skip
     if not result.complete:

@@ -152,6 +152,7 @@ class Result:
     complete: bool
     message: str
     wall_time_s: float = float("nan")
+    kernel_first_call: bool = False  # wall_time_s includes compiling (or loading) the numba kernel
     _summary: dict | None = field(default=None, repr=False)
 
     @property

@@ -57,6 +57,9 @@ def simulate(scenario: Scenario | str | Path = "three-winch", overrides: list[st
     """
     sc = load_scenario(scenario, overrides)
     model = compile_model(sc)
+    from .physics.integrate import rk4
+
+    first_call = len(rk4.overloads) == 0  # this call compiles the kernel or loads it from numba's cache
     t0 = time.perf_counter()
     rec, rec_state, ns, status, element, t_stop = run_kernel(model)
     wall = time.perf_counter() - t0
@@ -65,4 +68,5 @@ def simulate(scenario: Scenario | str | Path = "three-winch", overrides: list[st
         f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})"
     )
     ds = build_dataset(model, sc, rec, rec_state, ns, complete=complete, message=message)
-    return Result(data=ds, scenario=sc, model=model, complete=complete, message=message, wall_time_s=wall)
+    return Result(data=ds, scenario=sc, model=model, complete=complete, message=message, wall_time_s=wall,
+                  kernel_first_call=first_call)  # fmt: skip
