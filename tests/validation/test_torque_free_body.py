@@ -33,7 +33,6 @@ def _frozen(a):
 def _model(gravity=0.0):
     glob = np.zeros(L.G_NPARAM)
     glob[L.G_GRAVITY] = gravity
-    glob[L.G_AIR_DENSITY] = 1.225
     ship = np.zeros(S.SHIP_NPARAM)
     for p in (S.SHIP_ROLL_PERIOD, S.SHIP_PITCH_PERIOD, S.SHIP_HEAVE_PERIOD):
         ship[p] = 10.0  # amplitudes are 0; periods must be finite

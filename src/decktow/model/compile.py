@@ -17,6 +17,7 @@ from ..physics import frames as F
 from ..physics import layout as L
 from ..physics import ship as S
 from ..physics import winch as W
+from ..physics import wind as WIND
 from ..physics.tire import ROLLING_SIGN_SPEED
 from ..physics.wind import WIND_LAW_DRAG, WIND_LAW_WINCH_PAPER
 from ..scenario.schema import Scenario
@@ -28,6 +29,8 @@ __all__ = ["Model", "compile_model"]
 cardan_matrix, matmul, matrix_to_quat = F.cardan_matrix.py_func, F.matmul.py_func, F.matrix_to_quat.py_func
 matvec, vadd, quat_to_matrix = F.matvec.py_func, F.vadd.py_func, F.quat_to_matrix.py_func
 capstan_capacity = W.capstan_capacity.py_func
+wind_force = WIND.wind_force.py_func
+mat_t_vec = F.matTvec.py_func
 ship_state, deck_point = S.ship_state.py_func, S.deck_point.py_func
 
 
@@ -83,10 +86,6 @@ def compile_model(sc: Scenario) -> Model:
     glob = np.zeros(L.G_NPARAM)
     glob[L.G_GRAVITY] = 9.80665
     glob[L.G_TRACTION_START] = sc.traction_start
-    glob[L.G_WIND_SPEED] = sc.wind.speed
-    glob[L.G_WIND_DIR] = sc.wind.direction
-    glob[L.G_WIND_LAW] = WIND_LAW_WINCH_PAPER if sc.wind.law == "winch-paper" else WIND_LAW_DRAG
-    glob[L.G_AIR_DENSITY] = sc.wind.air_density
 
     ship = np.zeros(S.SHIP_NPARAM)
     for base, h in ((S.SHIP_ROLL_AMP, sc.ship.roll), (S.SHIP_PITCH_AMP, sc.ship.pitch),
@@ -103,10 +102,11 @@ def compile_model(sc: Scenario) -> Model:
     for k, b in enumerate(bodies):
         bf[k, L.B_MASS] = b.mass
         bf[k, L.B_IXX : L.B_IZZ + 1] = b.inertia
-        bf[k, L.B_WIND_AREA] = b.wind_area
-        bf[k, L.B_CD] = b.drag_coefficient
-        bi[k, L.BI_STATE] = alloc(b.name, ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz",
-                                           "wx", "wy", "wz"])  # fmt: skip
+        law = WIND_LAW_WINCH_PAPER if sc.wind.law == "winch-paper" else WIND_LAW_DRAG
+        fw = wind_force(sc.wind.speed, sc.wind.direction, sc.ship.speed, b.wind_area, b.drag_coefficient,
+                        sc.wind.air_density, law)  # Eq. 12: constant over a run  # fmt: skip
+        bf[k, L.B_WIND_FX], bf[k, L.B_WIND_FY] = fw[0], fw[1]
+        bi[k, L.BI_STATE] = alloc(b.name, L.BODY_STATES)
 
     # --- gears -------------------------------------------------------------------------------------
     gears = [(k, g) for k, b in enumerate(bodies) for g in b.gears]
@@ -114,7 +114,6 @@ def compile_model(sc: Scenario) -> Model:
     gi = np.zeros((len(gears), L.GI_N), dtype=np.int64)
     gear_names = [g.name for _, g in gears]
     for j, (k, g) in enumerate(gears):
-        body = bodies[k]
         t = g.tire
         gf[j, L.GF_X], gf[j, L.GF_Y] = g.position
         gf[j, L.GF_Z] = 0.0  # set below from the parked static configuration
@@ -127,8 +126,7 @@ def compile_model(sc: Scenario) -> Model:
         gf[j, L.GF_MUX], gf[j, L.GF_MUY] = t.friction_longitudinal, t.friction_lateral
         gf[j, L.GF_MUR], gf[j, L.GF_JW] = t.rolling_resistance, t.spin_inertia
         gi[j, L.GI_BODY] = k
-        gi[j, L.GI_STATE] = alloc(g.name, ["strut_compression", "strut_rate", "deflection_x",
-                                           "deflection_y", "spin"])  # fmt: skip
+        gi[j, L.GI_STATE] = alloc(g.name, L.GEAR_STATES)
         gi[j, L.GI_STEER_STATE] = -1
 
     # parked configuration (Table 1: CG at cg_height above the deck, fuselage level): static loads
@@ -152,18 +150,17 @@ def compile_model(sc: Scenario) -> Model:
         wf[k, L.WF_AX], wf[k, L.WF_AY] = w.attachment[0], w.attachment[1]
         wf[k, L.WF_AZ] = w.attachment[2] - body.cg_height  # height above deck -> body axes
         wf[k, L.WF_EA], wf[k, L.WF_TAU] = w.rope.axial_stiffness, w.rope.damping_time
-        wf[k, L.WF_MU], wf[k, L.WF_WRAP], wf[k, L.WF_TAIL] = (w.capstan.friction, w.capstan.wrap_angle,
-                                                            w.capstan.tail_tension)  # fmt: skip
+        wf[k, L.WF_TAIL] = w.capstan.tail_tension
         wf[k, L.WF_MEQ] = w.drum.inertia / w.drum.radius**2
         wf[k, L.WF_CAPACITY] = capstan_capacity(w.capstan.tail_tension, w.capstan.friction, w.capstan.wrap_angle)
         c = w.control
-        wf[k, L.WF_SPEED], wf[k, L.WF_TENSION] = c.speed, c.tension
+        wf[k, L.WF_SPEED] = c.speed
+        wf[k, L.WF_TENSION_MOTOR] = c.tension - w.capstan.tail_tension  # tension mode: T = set point at rest
         wf[k, L.WF_KP], wf[k, L.WF_KI], wf[k, L.WF_KD], wf[k, L.WF_TF] = c.kp, c.ki, c.kd, c.derivative_filter
         wf[k, L.WF_FMAX] = c.max_force
         wi[k, L.WI_BODY] = body_names.index(w.body)
         wi[k, L.WI_MODE] = L.WINCH_MODE_SPEED if c.mode == "speed" else L.WINCH_MODE_TENSION
-        wi[k, L.WI_STATE] = alloc(f"winch_{w.name}", ["free_length", "drum_speed", "pid_integral",
-                                                      "pid_filter"])  # fmt: skip
+        wi[k, L.WI_STATE] = alloc(f"winch_{w.name}", L.WINCH_STATES)
 
     # --- path followers ----------------------------------------------------------------------------------
     paths = [sc.path] if sc.path is not None else []
@@ -177,8 +174,7 @@ def compile_model(sc: Scenario) -> Model:
         body = bodies[k]
         steer_j = gear_names.index(path.steer_gear)
         fixed_x = [g.position[0] for g in body.gears if g.name != path.steer_gear and not g.steerable]
-        steer_x = body.gears[[g.name for g in body.gears].index(path.steer_gear)].position[0]
-        wheelbase = abs(steer_x - (sum(fixed_x) / len(fixed_x) if fixed_x else 0.0))
+        wheelbase = abs(gf[steer_j, L.GF_X] - (sum(fixed_x) / len(fixed_x) if fixed_x else 0.0))
         pf[p, L.PF_LOOKAHEAD] = path.lookahead
         pf[p, L.PF_WHEELBASE] = wheelbase
         pf[p, L.PF_MAX_STEER] = path.max_steer
@@ -189,7 +185,7 @@ def compile_model(sc: Scenario) -> Model:
         pts[p, : len(path.control_points)] = path.control_points
         name = f"path_{body.name}"
         path_names.append(name)
-        pi[p, L.PI_STATE] = alloc(name, ["u", "steer"])
+        pi[p, L.PI_STATE] = alloc(name, L.PATH_STATES)
         gi[steer_j, L.GI_STEER_STATE] = pi[p, L.PI_STATE] + 1
 
     # --- initial state: bodies at rest on the deck at t = 0, ropes taut at zero tension ----------------
@@ -229,11 +225,6 @@ def compile_model(sc: Scenario) -> Model:
     )  # fmt: skip
 
 
-def _mat_t_vec(m, v):
-    return (m[0] * v[0] + m[3] * v[1] + m[6] * v[2], m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
-            m[2] * v[0] + m[5] * v[1] + m[8] * v[2])  # fmt: skip
-
-
 def _quat_matrix(q):
     return quat_to_matrix(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
 
@@ -261,7 +252,7 @@ def _mode_rate(mass, damping, stiffness):
 DYNAMIC_LOAD_FACTOR = 2.0  # tire loads in the step check: twice static (sea level 4 reaches about 1.9)
 
 
-def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names=(), pf=None, tire_load=None):
+def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names, pf, tire_load):
     """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
 
     Modes checked: each wheel on strut + tire (m_w, c_s + c_z, k_s + k_z), each tire's longitudinal
@@ -276,7 +267,7 @@ def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names=(),
                       f"{name} wheel on strut and tire"))
         # wheel spin on the contact line: mass J / R^2, stiffness k_x, damping c_x plus the standstill
         # rolling-resistance damping mu_r Fn / v0 (physics/tire.spin_acceleration)
-        fn = DYNAMIC_LOAD_FACTOR * (tire_load[j] if tire_load is not None else 0.0)
+        fn = DYNAMIC_LOAD_FACTOR * tire_load[j]
         c_spin = gf[j, L.GF_CX] + gf[j, L.GF_MUR] * fn / ROLLING_SIGN_SPEED
         modes.append((_mode_rate(gf[j, L.GF_JW] / gf[j, L.GF_R] ** 2, c_spin, gf[j, L.GF_KX]),
                       f"{name} tire longitudinal with wheel spin and rolling resistance"))
@@ -356,6 +347,6 @@ def _place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp):
     y0[s : s + 3] = r
     y0[s + 3 : s + 7] = matrix_to_quat(R)
     y0[s + 7 : s + 10] = v
-    y0[s + 10 : s + 13] = _mat_t_vec(R, ws)
+    y0[s + 10 : s + 13] = mat_t_vec(R, ws)
     for local, j in enumerate(gear_idx):
         y0[gi[j, L.GI_STATE]] = d1[local]

@@ -97,7 +97,8 @@ def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
         rhs(t + half, tmp, k3, model, work, out, quiet)
         for i in range(n):
             tmp[i] = y[i] + dt * k3[i]
-        rhs(t + dt, tmp, k4, model, work, out, quiet)
+        t_next = t0 + (step + 1) * dt  # bit-identical to the next step's t: the ship cache hits there
+        rhs(t_next, tmp, k4, model, work, out, quiet)
         bad = -1
         for i in range(n):
             tmp[i] = y[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])

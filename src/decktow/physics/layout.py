@@ -5,15 +5,16 @@ result builder reads the output columns. Plain module-level ints: numba freezes 
 """
 
 # global parameters ---------------------------------------------------------------------------
-G_GRAVITY, G_TRACTION_START, G_WIND_SPEED, G_WIND_DIR, G_WIND_LAW, G_AIR_DENSITY = 0, 1, 2, 3, 4, 5
-G_NPARAM = 6
+G_GRAVITY, G_TRACTION_START = 0, 1
+G_NPARAM = 2
 
 # bodies --------------------------------------------------------------------------------------
-B_MASS, B_IXX, B_IYY, B_IZZ, B_WIND_AREA, B_CD = 0, 1, 2, 3, 4, 5
+B_MASS, B_IXX, B_IYY, B_IZZ, B_WIND_FX, B_WIND_FY = 0, 1, 2, 3, 4, 5  # wind: constant per run (Eq. 12)
 B_NF = 6
 BI_STATE = 0
 B_NI = 1
-BODY_NSTATE = 13  # r(3) inertial, q(4) body->frame, v(3) inertial, omega(3) body axes
+BODY_STATES = ["x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"]  # r, q, v, omega
+BODY_NSTATE = len(BODY_STATES)  # r inertial, q body->frame, v inertial, omega body axes
 
 # gears (strut + wheel + tire) ---------------------------------------------------------------
 (GF_X, GF_Y, GF_Z, GF_AX, GF_AY, GF_AZ, GF_KS, GF_CS, GF_MW, GF_R, GF_KZ, GF_CZ,
@@ -21,23 +22,26 @@ BODY_NSTATE = 13  # r(3) inertial, q(4) body->frame, v(3) inertial, omega(3) bod
 GF_N = 20
 GI_BODY, GI_STATE, GI_STEER_STATE = 0, 1, 2
 GI_N = 3
-GEAR_NSTATE = 5  # d1, dd1/dt, delta_x, delta_y, Omega
+GEAR_STATES = ["strut_compression", "strut_rate", "deflection_x", "deflection_y", "spin"]
+GEAR_NSTATE = len(GEAR_STATES)
 
 # winches (rope + capstan + drum + controller) ------------------------------------------------
-(WF_DX, WF_DY, WF_DZ, WF_AX, WF_AY, WF_AZ, WF_EA, WF_TAU, WF_MU, WF_WRAP, WF_TAIL, WF_MEQ,
- WF_SPEED, WF_TENSION, WF_KP, WF_KI, WF_KD, WF_TF, WF_FMAX, WF_CAPACITY) = range(20)  # fmt: skip
-WF_N = 20
+(WF_DX, WF_DY, WF_DZ, WF_AX, WF_AY, WF_AZ, WF_EA, WF_TAU, WF_TAIL, WF_MEQ,
+ WF_SPEED, WF_TENSION_MOTOR, WF_KP, WF_KI, WF_KD, WF_TF, WF_FMAX, WF_CAPACITY) = range(18)  # fmt: skip
+WF_N = 18
 WI_BODY, WI_STATE, WI_MODE = 0, 1, 2
 WI_N = 3
 WINCH_MODE_SPEED, WINCH_MODE_TENSION = 0, 1
-WINCH_NSTATE = 4  # L0, v_drum, PID integral, PID filter
+WINCH_STATES = ["free_length", "drum_speed", "pid_integral", "pid_filter"]
+WINCH_NSTATE = len(WINCH_STATES)
 
 # path followers ----------------------------------------------------------------------------
 PF_LOOKAHEAD, PF_WHEELBASE, PF_MAX_STEER, PF_STEER_TAU, PF_GAIN = 0, 1, 2, 3, 4
 PF_N = 5
 PI_BODY, PI_STATE, PI_NPTS = 0, 1, 2
 PI_N = 3
-PATH_NSTATE = 2  # Bezier parameter u, steering angle
+PATH_STATES = ["u", "steer"]  # Bezier parameter, steering angle
+PATH_NSTATE = len(PATH_STATES)
 
 # outputs, written by every right-hand-side evaluation ---------------------------------------
 (GO_STRUT, GO_FX, GO_FY, GO_FN, GO_DX, GO_DY, GO_DZ, GO_SIDESLIP, GO_OFFGROUND, GO_LONGSLIP,
@@ -51,6 +55,11 @@ SO_ROLL, SO_PITCH, SO_HEAVE = 0, 1, 2
 SO_N = 3
 PO_STEER_CMD, PO_CROSS_TRACK, PO_U = 0, 1, 2
 PO_N = 3
+
+# work-array sizes (simulate.allocate)
+POSE_N = 21  # per body: R (9), r (3), v (3), omega (3), gravity in body axes (3)
+SHIP_CACHE_N = 22  # time, R (9), origin (3), origin velocity (3), omega (3), angles (3)
+GW_N = 1  # per gear: the wheel's axial right-hand side h_j
 
 # status codes --------------------------------------------------------------------------------
 STATUS_OK, STATUS_NONFINITE, STATUS_PENETRATION, STATUS_SINGULAR = 0, 1, 2, 3

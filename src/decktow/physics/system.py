@@ -33,12 +33,12 @@ from .frames import (
 )
 from .gear import strut_force
 from .layout import (
-    B_CD,
     B_IXX,
     B_IYY,
     B_IZZ,
     B_MASS,
-    B_WIND_AREA,
+    B_WIND_FX,
+    B_WIND_FY,
     BI_STATE,
     BO_IX,
     BO_IY,
@@ -54,12 +54,8 @@ from .layout import (
     BO_YAW,
     ELEMENT_BODY,
     ELEMENT_GEAR,
-    G_AIR_DENSITY,
     G_GRAVITY,
     G_TRACTION_START,
-    G_WIND_DIR,
-    G_WIND_LAW,
-    G_WIND_SPEED,
     GF_AX,
     GF_AY,
     GF_AZ,
@@ -126,7 +122,7 @@ from .layout import (
     WF_SPEED,
     WF_TAIL,
     WF_TAU,
-    WF_TENSION,
+    WF_TENSION_MOTOR,
     WF_TF,
     WI_BODY,
     WI_MODE,
@@ -141,10 +137,9 @@ from .layout import (
 )  # fmt: skip
 from .path import path_progress_rate, pursuit_steer_angle
 from .rope import rope_tension
-from .ship import SHIP_SPEED, deck_point, deck_velocity_at, ship_state_cached
+from .ship import deck_point, deck_velocity_at, ship_state_cached
 from .tire import spin_acceleration, stick_slip, tire_normal_force
 from .winch import capstan_rope, drum_acceleration
-from .wind import wind_force
 
 # no allocation inside the kernel: without NRT there are no reference-count operations
 _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
@@ -160,13 +155,14 @@ def _body_pose(y, s):
 
 
 @njit(**_JIT)
-def _store_pose(pose, b, R, r, v, w):
+def _store_pose(pose, b, R, r, v, w, g_b):
     for i in range(9):
         pose[b, i] = R[i]
     for i in range(3):
         pose[b, 9 + i] = r[i]
         pose[b, 12 + i] = v[i]
         pose[b, 15 + i] = w[i]
+        pose[b, 18 + i] = g_b[i]
 
 
 @njit(**_JIT)
@@ -207,8 +203,8 @@ def rhs(t, y, dy, model, work, out, record):
     for b in range(nb):
         s = bi[b, BI_STATE]
         R, r, v, w = _body_pose(y, s)
-        _store_pose(pose, b, R, r, v, w)
         g_b = matTvec(R, (0.0, 0.0, -grav))
+        _store_pose(pose, b, R, r, v, w, g_b)
         m = bf[b, B_MASS]
         bforce[b, 0] = m * g_b[0]
         bforce[b, 1] = m * g_b[1]
@@ -216,10 +212,8 @@ def rhs(t, y, dy, model, work, out, record):
         bmoment[b, 0] = 0.0
         bmoment[b, 1] = 0.0
         bmoment[b, 2] = 0.0
-        # wind at the CG (winch paper Eq. 12)
-        fw = wind_force(glob[G_WIND_SPEED], glob[G_WIND_DIR], ship[SHIP_SPEED], bf[b, B_WIND_AREA], bf[b, B_CD],
-                        glob[G_AIR_DENSITY], int(glob[G_WIND_LAW]))  # fmt: skip
-        fwb = matTvec(R, fw)
+        # wind at the CG (winch paper Eq. 12): a constant force in the frame, from model.compile
+        fwb = matTvec(R, (bf[b, B_WIND_FX], bf[b, B_WIND_FY], 0.0))
         bforce[b, 0] += fwb[0]
         bforce[b, 1] += fwb[1]
         bforce[b, 2] += fwb[2]
@@ -294,7 +288,7 @@ def rhs(t, y, dy, model, work, out, record):
         m_b = vadd(vcross(rho, f_b), vscale(e_roll_b, height * fy))
         fs = strut_force(d1, d1d, gf[j, GF_KS], gf[j, GF_CS])
         mw = gf[j, GF_MW]
-        g_b = matTvec(R, (0.0, 0.0, -grav))
+        g_b = (pose[b, 18], pose[b, 19], pose[b, 20])  # gravity in body axes
         wheel_ext = vadd(f_b, vscale(g_b, mw))
         bias = vadd(vcross(w, vcross(w, rho)), vscale(vcross(w, axis), 2.0 * d1d))
         h = vdot(axis, wheel_ext) - fs - mw * vdot(axis, bias)
@@ -361,7 +355,7 @@ def rhs(t, y, dy, model, work, out, record):
                 motor, d_int, d_filt = pid(err, y[s + 2], y[s + 3], wf[k, WF_KP], wf[k, WF_KI], wf[k, WF_KD],
                                            wf[k, WF_TF], wf[k, WF_FMAX])  # fmt: skip
             else:
-                motor = min(wf[k, WF_TENSION] - wf[k, WF_TAIL], wf[k, WF_FMAX])
+                motor = wf[k, WF_TENSION_MOTOR]  # constant pull (schema: tension <= max_force)
             drum_acc = drum_acceleration(motor, tension, wf[k, WF_TAIL], wf[k, WF_MEQ])
         dy[s] = free_rate
         dy[s + 1] = drum_acc

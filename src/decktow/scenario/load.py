@@ -88,15 +88,12 @@ def apply_override(raw: dict, assignment: str) -> None:
         raise ScenarioError([f"--set {assignment!r}: empty key"])
     node = raw
     walked = []
-    for i, part in enumerate(parts[:-1]):
+    for part in parts[:-1]:
         walked.append(part)
         if isinstance(node, list):
             node = _list_item(node, part, ".".join(walked))
         elif isinstance(node, dict):
-            if part not in node:
-                if i == 0 or isinstance(node, dict):
-                    node[part] = {}
-            node = node[part]
+            node = node.setdefault(part, {})
         else:
             raise ScenarioError([f"--set {key}: {'.'.join(walked[:-1])} is a value, not a table"])
     last = parts[-1]

@@ -161,7 +161,7 @@ class Aircraft(_Model):
     name: str = "aircraft"
     mass: PosMass
     inertia: V("kg*m**2", 3)
-    cg_height: PosLength  # CG height above the deck with struts extended and tires just touching
+    cg_height: PosLength  # CG height above the deck when parked: fuselage level, each gear at its static load
     initial_position: V("m", 2) = Field(default_factory=lambda: [0.0, 0.0])
     initial_heading: Angle = 0.0
     wind_area: Q("m**2", "m**2", Ge(0)) = 0.0
