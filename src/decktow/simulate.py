@@ -27,8 +27,8 @@ def allocate(model: Model):
     """Scratch (work), per-evaluation outputs (out) and sample buffers (rec) for one run."""
     _, _, bf, _, gf, _, wf, _, pf, _, _ = model.arrays
     nb, ng, nw, npath = bf.shape[0], gf.shape[0], wf.shape[0], pf.shape[0]
-    work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((nb, 3)), np.zeros((nb, 3)), np.zeros((ng, L.GW_N)),
-            np.zeros((nb, L.POSE_N)), np.full(L.SHIP_CACHE_N, np.nan))
+    work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((ng, L.GW_N)), np.zeros((nb, L.POSE_N)),
+            np.full(L.SHIP_CACHE_N, np.nan))
     out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),
            np.zeros((npath, L.PO_N)))  # fmt: skip
     ns = model.nsteps // model.stride + 1

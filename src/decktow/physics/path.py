@@ -92,7 +92,13 @@ def path_progress_rate(points, npts, u, px, py, vx, vy, gain):
     velocity on the tangent, plus a first-order pull (gain [1/s]) toward the orthogonal foot point.
     p, v are the CG position [m] and velocity [m/s] in deck axes.
     """
-    x, y, dx, dy = bezier_point(points, npts, u)
+    return progress_rate_at(bezier_point(points, npts, u), px, py, vx, vy, gain)
+
+
+@njit(**_JIT)
+def progress_rate_at(curve, px, py, vx, vy, gain):
+    """:func:`path_progress_rate` given ``curve = bezier_point(points, npts, u)``."""
+    x, y, dx, dy = curve
     t2 = dx * dx + dy * dy
     if t2 < 1e-12:
         return 0.0
@@ -105,10 +111,9 @@ def pursuit_steer_angle(points, npts, u, px, py, heading_x, heading_y, lookahead
 
     The target point is the curve point about ``lookahead`` [m] beyond the nearest point u. The
     heading error alpha is the angle from the body heading (unit vector heading_x, heading_y in deck
-    axes) to the vector from the CG
-    (px, py) [m] to the target (the paper's 'vector difference between the aircraft's centre of
-    mass and the target position'). Pure-pursuit law: ``delta = atan(2 l sin(alpha) / L_d)`` with
-    wheelbase l [m], clamped to +-max_steer [rad].
+    axes) to the vector from the CG (px, py) [m] to the target (the paper's 'vector difference
+    between the aircraft's centre of mass and the target position'). Pure-pursuit law:
+    ``delta = atan(2 l sin(alpha) / L_d)`` with wheelbase l [m], clamped to +-max_steer [rad].
 
     Returns
     -------
@@ -119,7 +124,14 @@ def pursuit_steer_angle(points, npts, u, px, py, heading_x, heading_y, lookahead
     ----------
     Winch paper, section 2.4 (last paragraph); pure pursuit: Coulter, CMU-RI-TR-92-01 (1992).
     """
-    x, y, dx, dy = bezier_point(points, npts, u)
+    return pursuit_at(points, npts, u, bezier_point(points, npts, u), px, py, heading_x, heading_y, lookahead,
+                      wheelbase, max_steer)  # fmt: skip
+
+
+@njit(**_JIT)
+def pursuit_at(points, npts, u, curve, px, py, heading_x, heading_y, lookahead, wheelbase, max_steer):
+    """:func:`pursuit_steer_angle` given ``curve = bezier_point(points, npts, u)``."""
+    x, y, dx, dy = curve
     speed = math.sqrt(dx * dx + dy * dy)
     ut = u + lookahead / max(speed, 1e-9)
     tx, ty, _, _ = bezier_point(points, npts, ut)

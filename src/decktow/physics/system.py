@@ -1,12 +1,12 @@
 """The right-hand side: loops over the element arrays and sums forces on the bodies.
 
-``rhs(t, y, dy, model, work, out)`` evaluates dy/dt for the whole state vector. ``model`` is the
+``rhs(t, y, dy, model, work, out, record)`` evaluates dy/dt for the whole state vector. ``model`` is the
 tuple of frozen arrays built by :mod:`decktow.model.compile`; ``work`` holds scratch arrays;
-``out`` receives per-element outputs (forces, flags) of this evaluation, so the integrator can
-sample them without a second evaluation.
+``out`` receives per-element outputs (forces, flags) of this evaluation when ``record`` is true, so
+the integrator can sample them without a second evaluation.
 
-Order of evaluation: ship kinematics -> body poses -> gears (strut, tire) -> winches (rope,
-capstan, drum, controller) -> wind -> path followers (steering) -> body solves.
+Order of evaluation: ship kinematics -> bodies (pose, weight, wind) -> gears (strut, tire) ->
+winches (rope, capstan, drum, controller) -> path followers (steering) -> body solves -> struts.
 """
 
 from __future__ import annotations
@@ -135,7 +135,7 @@ from .layout import (
     WO_SLIP,
     WO_TENSION,
 )  # fmt: skip
-from .path import path_progress_rate, pursuit_steer_angle
+from .path import bezier_point, progress_rate_at, pursuit_at
 from .rope import rope_tension
 from .ship import deck_point, deck_velocity_at, ship_state_cached
 from .tire import spin_acceleration, stick_slip, tire_normal_force
@@ -179,7 +179,7 @@ def rhs(t, y, dy, model, work, out, record):
     Returns a status code (layout.STATUS_*) and the index of the offending element (or -1).
     """
     glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts = model
-    bM, brhs, bforce, bmoment, gwork, pose, ship_cache = work
+    bM, brhs, gwork, pose, ship_cache = work
     gear_out, winch_out, body_out, ship_out, path_out = out
     nb = bf.shape[0]
     ng = gf.shape[0]
@@ -199,24 +199,16 @@ def rhs(t, y, dy, model, work, out, record):
     Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     n = (Rs[2], Rs[5], Rs[8])  # deck normal, frame components
 
-    # --- bodies: reset force and moment accumulators (body axes) with the body's weight -------
+    # --- bodies: start each 6x6 system with the body's weight and the wind (body axes) ---------
     for b in range(nb):
         s = bi[b, BI_STATE]
         R, r, v, w = _body_pose(y, s)
         g_b = matTvec(R, (0.0, 0.0, -grav))
         _store_pose(pose, b, R, r, v, w, g_b)
         m = bf[b, B_MASS]
-        bforce[b, 0] = m * g_b[0]
-        bforce[b, 1] = m * g_b[1]
-        bforce[b, 2] = m * g_b[2]
-        bmoment[b, 0] = 0.0
-        bmoment[b, 1] = 0.0
-        bmoment[b, 2] = 0.0
         # wind at the CG (winch paper Eq. 12): a constant force in the frame, from model.compile
         fwb = matTvec(R, (bf[b, B_WIND_FX], bf[b, B_WIND_FY], 0.0))
-        bforce[b, 0] += fwb[0]
-        bforce[b, 1] += fwb[1]
-        bforce[b, 2] += fwb[2]
+        weight_and_wind = vadd(vscale(g_b, m), fwb)
         if record:  # outputs: pose relative to the deck
             rel = matTvec(Rs, vsub(r, Od))
             vrel = matTvec(Rs, vsub(v, deck_velocity_at(Os, Vs, ws, r)))
@@ -234,7 +226,7 @@ def rhs(t, y, dy, model, work, out, record):
             body_out[b, BO_IY] = r[1]
             body_out[b, BO_IZ] = r[2]
         init_body_system(bM[b], brhs[b], m, bf[b, B_IXX], bf[b, B_IYY], bf[b, B_IZZ],
-                         (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), w)  # fmt: skip
+                         weight_and_wind, (0.0, 0.0, 0.0), w)  # fmt: skip
 
     # --- gears: strut (Eq. 8), tire vertical (Eq. 9) and horizontal (Eq. 10) ------------------
     for j in range(ng):
@@ -294,12 +286,12 @@ def rhs(t, y, dy, model, work, out, record):
         h = vdot(axis, wheel_ext) - fs - mw * vdot(axis, bias)
         gwork[j, 0] = h
         m_b = vadd(m_b, vcross(rho, vscale(g_b, mw)))  # the wheel's weight acts at its centre
-        bforce[b, 0] += wheel_ext[0]
-        bforce[b, 1] += wheel_ext[1]
-        bforce[b, 2] += wheel_ext[2]
-        bmoment[b, 0] += m_b[0]
-        bmoment[b, 1] += m_b[1]
-        bmoment[b, 2] += m_b[2]
+        brhs[b, 0] += wheel_ext[0]
+        brhs[b, 1] += wheel_ext[1]
+        brhs[b, 2] += wheel_ext[2]
+        brhs[b, 3] += m_b[0]
+        brhs[b, 4] += m_b[1]
+        brhs[b, 5] += m_b[2]
         add_wheel(bM[b], brhs[b], mw, rho, axis, h, bias)
         dy[s] = d1d
         dy[s + 2] = dlx_rate
@@ -339,12 +331,12 @@ def rhs(t, y, dy, model, work, out, record):
                                                     kr, cr, capacity)  # fmt: skip
         f_b = matTvec(R, vscale(e, -tension))
         mt = vcross(att, f_b)
-        bforce[b, 0] += f_b[0]
-        bforce[b, 1] += f_b[1]
-        bforce[b, 2] += f_b[2]
-        bmoment[b, 0] += mt[0]
-        bmoment[b, 1] += mt[1]
-        bmoment[b, 2] += mt[2]
+        brhs[b, 0] += f_b[0]
+        brhs[b, 1] += f_b[1]
+        brhs[b, 2] += f_b[2]
+        brhs[b, 3] += mt[0]
+        brhs[b, 4] += mt[1]
+        brhs[b, 5] += mt[2]
         motor = 0.0
         d_int = 0.0
         d_filt = 0.0
@@ -381,8 +373,9 @@ def rhs(t, y, dy, model, work, out, record):
         hx = matTvec(Rs, (R[0], R[3], R[6]))
         hn = math.sqrt(hx[0] * hx[0] + hx[1] * hx[1])
         npts = pi[p, PI_NPTS]
-        du = path_progress_rate(pts[p], npts, u, rel[0], rel[1], vrel[0], vrel[1], pf[p, PF_GAIN])
-        cmd, cross = pursuit_steer_angle(pts[p], npts, u, rel[0], rel[1], hx[0] / hn, hx[1] / hn, pf[p, PF_LOOKAHEAD],
+        curve = bezier_point(pts[p], npts, u)  # shared by the progress rate and the pursuit law
+        du = progress_rate_at(curve, rel[0], rel[1], vrel[0], vrel[1], pf[p, PF_GAIN])
+        cmd, cross = pursuit_at(pts[p], npts, u, curve, rel[0], rel[1], hx[0] / hn, hx[1] / hn, pf[p, PF_LOOKAHEAD],
                                          pf[p, PF_WHEELBASE], pf[p, PF_MAX_STEER])  # fmt: skip
         dy[s] = du
         dy[s + 1] = (cmd - steer) / pf[p, PF_STEER_TAU]
@@ -395,12 +388,6 @@ def rhs(t, y, dy, model, work, out, record):
     for b in range(nb):
         s = bi[b, BI_STATE]
         R, r, v, w = _pose(pose, b)
-        brhs[b, 0] += bforce[b, 0]
-        brhs[b, 1] += bforce[b, 1]
-        brhs[b, 2] += bforce[b, 2]
-        brhs[b, 3] += bmoment[b, 0]
-        brhs[b, 4] += bmoment[b, 1]
-        brhs[b, 5] += bmoment[b, 2]
         if not solve_spd6(bM[b], brhs[b]):
             status = STATUS_SINGULAR
             culprit = b
