@@ -26,14 +26,18 @@ _STATUS_TEXT = {
 def allocate(model: Model):
     """Scratch (work), per-evaluation outputs (out) and sample buffers (rec) for one run."""
     _, _, bf, _, gf, _, wf, _, pf, _, _ = model.arrays
-    nb, ng, nw, npath = bf.shape[0], gf.shape[0], wf.shape[0], pf.shape[0]
+    return allocate_for(bf.shape[0], gf.shape[0], wf.shape[0], pf.shape[0], model.nstate,
+                        model.nsteps // model.stride + 1)  # fmt: skip
+
+
+def allocate_for(nb: int, ng: int, nw: int, npath: int, nstate: int, nsamples: int):
+    """The kernel's work, out, rec and rec_state arrays for the given element counts."""
     work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((ng, L.GW_N)), np.zeros((nb, L.POSE_N)),
-            np.full(L.SHIP_CACHE_N, np.nan))
+            np.full(L.SHIP_CACHE_N, np.nan))  # fmt: skip
     out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),
            np.zeros((npath, L.PO_N)))  # fmt: skip
-    ns = model.nsteps // model.stride + 1
-    rec = tuple(np.full((ns,) + a.shape, np.nan) for a in out)
-    rec_state = np.full((ns, model.nstate), np.nan)
+    rec = tuple(np.full((nsamples,) + a.shape, np.nan) for a in out)
+    rec_state = np.full((nsamples, nstate), np.nan)
     return work, out, rec, rec_state
 
 

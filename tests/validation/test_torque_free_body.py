@@ -17,6 +17,7 @@ from decktow.physics import layout as L
 from decktow.physics import ship as S
 from decktow.physics.frames import quat_to_matrix
 from decktow.physics.integrate import rk4
+from decktow.simulate import allocate_for
 
 MASS = 13_000.0
 INERTIA = np.array([18_000.0, 32_666.7, 50_666.7])  # Table 1
@@ -52,14 +53,9 @@ def _model(gravity=0.0):
 
 
 def _run(model, y0, nsteps, stride):
-    """Work/out/rec arrays as simulate.allocate builds them for 1 body and 0 gears/winches/paths."""
-    work = (np.zeros((1, 6, 6)), np.zeros((1, 6)), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((0, 2)),
-            np.zeros((1, 18)), np.full(22, np.nan))  # fmt: skip
-    out = (np.zeros((0, L.GO_N)), np.zeros((0, L.WO_N)), np.zeros((1, L.BO_N)), np.zeros(L.SO_N),
-           np.zeros((0, L.PO_N)))  # fmt: skip
+    """Work/out/rec arrays from simulate.allocate_for: 1 body and 0 gears/winches/paths."""
+    work, out, rec, rec_state = allocate_for(1, 0, 0, 0, L.BODY_NSTATE, nsteps // stride + 1)
     ns = nsteps // stride + 1
-    rec = tuple(np.full((ns,) + a.shape, np.nan) for a in out)
-    rec_state = np.full((ns, L.BODY_NSTATE), np.nan)
     nsamp, status, _, _, _ = rk4(model, y0, 0.0, DT, nsteps, stride, work, out, rec, rec_state)
     assert status == L.STATUS_OK and nsamp == ns
     return rec_state
