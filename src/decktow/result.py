@@ -5,6 +5,7 @@ Output contract (users' scripts rely on these names): see README.md, "Output con
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import tempfile
@@ -16,7 +17,7 @@ import xarray as xr
 
 from .physics import layout as L
 
-__all__ = ["Result", "build_dataset", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["Result", "build_dataset", "atomic_path", "atomic_write_bytes", "atomic_write_text", "write_netcdf"]
 
 DIRECTIONS = ["longitudinal", "lateral", "vertical"]
 AXES = ["x", "y", "z"]
@@ -110,18 +111,27 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
     return ds
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename."""
+@contextlib.contextmanager
+def atomic_path(path: Path):
+    """Yield a temporary path beside ``path``; on success rename it onto ``path``, on error delete it.
+
+    Readers never see a partial file: ``with atomic_path(p) as tmp: write(tmp)``.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
+        yield Path(tmp)
         os.replace(tmp, path)
-    except BaseException:
+    finally:
         Path(tmp).unlink(missing_ok=True)
-        raise
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (temporary file in the same folder, then rename)."""
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
 
 
 def atomic_write_text(path: Path, text: str) -> None:
@@ -130,16 +140,8 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 def write_netcdf(ds: xr.Dataset, path: Path) -> None:
     """Write a Dataset to NetCDF4 (h5netcdf engine) atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 @dataclass

@@ -13,7 +13,6 @@ References
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -183,24 +182,23 @@ def save_figure(fig, path: Path) -> Path:
     fig : matplotlib.figure.Figure
         Figure to write.
     path : pathlib.Path
-        Target file; written first to ``path.name + ".tmp.png"`` in the same directory and moved into
-        place with :func:`os.replace`, so a reader never sees a partial PNG.
+        Target file; written to a temporary file in the same directory and renamed into place
+        (:func:`decktow.result.atomic_path`), so a reader never sees a partial PNG.
 
     Returns
     -------
     pathlib.Path
         `path`.
     """
+    from decktow.result import atomic_path
+
     path = Path(path)
-    tmp = path.with_name(path.name + ".tmp.png")
     try:
-        # zlib level 1: ~10 % larger files, noticeably faster than the default level 6
-        fig.savefig(tmp, dpi=DPI, bbox_inches="tight", format="png", pil_kwargs={"compress_level": 1})
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            # zlib level 1: ~10 % larger files, noticeably faster than the default level 6
+            fig.savefig(tmp, dpi=DPI, bbox_inches="tight", format="png", pil_kwargs={"compress_level": 1})
     finally:
         plt.close(fig)
-        if tmp.exists():
-            tmp.unlink()
     return path
 
 
