@@ -238,3 +238,10 @@ def test_to_files_overwrites(result, tmp_path):
     result.to_files(out, figures=False)
     result.to_files(out, figures=False)
     assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml"}
+
+
+def test_deck_series_one_unit_each(ds):
+    for name, unit, column in (("deck_roll", "deg", "roll"), ("deck_pitch", "deg", "pitch"),
+                               ("deck_heave", "m", "heave")):  # fmt: skip
+        assert ds[name].attrs["units"] == unit
+        np.testing.assert_array_equal(ds[name].values, ds.deck_motion.sel(dof=column).values)

@@ -79,6 +79,10 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
     data_vars["deck_motion"] = var(("time", "dof"), deck, "deg, deg, m",
                                    "ship deck roll [deg], pitch [deg] and heave [m]",
                                    units_by_dof="roll: deg, pitch: deg, heave: m")  # fmt: skip
+    # the same three series one per variable, for CF tools that need a single unit per variable
+    data_vars["deck_roll"] = var(("time",), deck[:, 0], "deg", "ship deck roll angle (winch paper Eq. 11)")
+    data_vars["deck_pitch"] = var(("time",), deck[:, 1], "deg", "ship deck pitch angle (winch paper Eq. 11)")
+    data_vars["deck_heave"] = var(("time",), deck[:, 2], "m", "ship heave (winch paper Eq. 11)")
     if model.path_names:
         data_vars["path_cross_track_error"] = var(("time", "path"), rp[:, :, L.PO_CROSS_TRACK], "m",
                                                   "distance of the CG from the nearest path point, left positive")
