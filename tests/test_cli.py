@@ -231,3 +231,11 @@ def test_diverged_writes_partial_results(diverged_run):
         assert "gear_" in ds.attrs["status"]
         assert 0 < ds.sizes["time"] < 150  # 3 s at 20 ms would be 151 samples
         assert float(ds["time"].max()) == summary["final_time_s"]
+
+
+def test_out_that_is_a_file_is_refused_before_simulating(tmp_path, monkeypatch):
+    (tmp_path / "afile").write_text("keep me")
+    result = _invoke(["run", "--out", "afile", *SHORT], tmp_path, monkeypatch)
+    assert result.exit_code == 2
+    assert "not a folder" in _flat(result.stderr)
+    assert (tmp_path / "afile").read_text() == "keep me"

@@ -1,7 +1,8 @@
 """Command line: ``decktow run | presets | show``.
 
 Exit codes: 0 success; 1 the run stopped early (diverged; partial results written, flagged
-``complete: false``); 2 the input was refused (nothing simulated, nothing written).
+``complete: false``) or its files could not be written; 2 the input was refused (nothing simulated,
+nothing written).
 """
 
 from __future__ import annotations
@@ -91,6 +92,11 @@ def run(
     from .scenario.load import ScenarioError
     from .simulate import simulate
 
+    if out.exists() and not out.is_dir():
+        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder; nothing was "
+                          "simulated or written.")  # fmt: skip
+        raise typer.Exit(EXIT_BAD_INPUT)
+
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
@@ -98,7 +104,11 @@ def run(
         result = simulate(sc)
     except ScenarioError as exc:
         raise _refuse(exc) from None
-    paths = result.to_files(out, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
+    try:
+        paths = result.to_files(out, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
+    except OSError as exc:
+        err_console.print(f"[bold red]error:[/] cannot write the results into {escape(str(out))}: {escape(str(exc))}")
+        raise typer.Exit(EXIT_DIVERGED) from None
     wall = time.perf_counter() - t0
     if not quiet:
         console.print(_summary_table(result.summary))
