@@ -30,7 +30,7 @@ def _tire_name(gear_name: str) -> str:
 def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: bool, message: str) -> xr.Dataset:
     """Assemble the Dataset from the kernel's sample buffers (first ``nsamples`` samples)."""
     rg, rw, rb, rs, rp = (a[:nsamples] for a in rec)
-    time = np.arange(nsamples) * model.dt * model.stride
+    time = np.round(np.arange(nsamples) * (model.dt * model.stride), 9)  # [s], exact to 1 ns: clean interval ends
     gears = model.gear_names
     tires = [_tire_name(g) for g in gears]
     aircraft = 0  # body index of the aircraft
