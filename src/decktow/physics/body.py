@@ -64,6 +64,17 @@ def init_body_system(M, rhs, mass, ixx, iyy, izz, force, moment, omega):
 
 
 @njit(**_JIT)
+def add_load(rhs, force, moment):
+    """Add a force [N] and its moment about the CG [N m], both body axes, to a body's 6x6 rhs."""
+    rhs[0] += force[0]
+    rhs[1] += force[1]
+    rhs[2] += force[2]
+    rhs[3] += moment[0]
+    rhs[4] += moment[1]
+    rhs[5] += moment[2]
+
+
+@njit(**_JIT)
 def add_wheel(M, rhs, wheel_mass, rho, axis, axial_rhs, bias):
     """Add one strut-guided wheel to a body's 6x6 system.
 

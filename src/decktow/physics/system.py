@@ -15,7 +15,7 @@ import math
 
 from numba import njit
 
-from .body import add_wheel, init_body_system, solve_spd6
+from .body import add_load, add_wheel, init_body_system, solve_spd6
 from .control import pid
 from .frames import (
     cardan_angles,
@@ -286,12 +286,7 @@ def rhs(t, y, dy, model, work, out, record):
         h = vdot(axis, wheel_ext) - fs - mw * vdot(axis, bias)
         gwork[j, 0] = h
         m_b = vadd(m_b, vcross(rho, vscale(g_b, mw)))  # the wheel's weight acts at its centre
-        brhs[b, 0] += wheel_ext[0]
-        brhs[b, 1] += wheel_ext[1]
-        brhs[b, 2] += wheel_ext[2]
-        brhs[b, 3] += m_b[0]
-        brhs[b, 4] += m_b[1]
-        brhs[b, 5] += m_b[2]
+        add_load(brhs[b], wheel_ext, m_b)
         add_wheel(bM[b], brhs[b], mw, rho, axis, h, bias)
         dy[s] = d1d
         dy[s + 2] = dlx_rate
@@ -331,12 +326,7 @@ def rhs(t, y, dy, model, work, out, record):
                                                     kr, cr, capacity)  # fmt: skip
         f_b = matTvec(R, vscale(e, -tension))
         mt = vcross(att, f_b)
-        brhs[b, 0] += f_b[0]
-        brhs[b, 1] += f_b[1]
-        brhs[b, 2] += f_b[2]
-        brhs[b, 3] += mt[0]
-        brhs[b, 4] += mt[1]
-        brhs[b, 5] += mt[2]
+        add_load(brhs[b], f_b, mt)
         motor = 0.0
         d_int = 0.0
         d_filt = 0.0
