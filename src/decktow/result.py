@@ -23,18 +23,23 @@ DIRECTIONS = ["longitudinal", "lateral", "vertical"]
 AXES = ["x", "y", "z"]
 
 
+COMPONENTS = ["longitudinal", "lateral", "axial"]
+
+
 def _tire_name(gear_name: str) -> str:
-    return gear_name.replace("gear", "tire", 1) if gear_name.startswith("gear") else f"tire_{gear_name}"
+    """The tire of gear ``gear_1`` is ``tire_1``, of ``tractor_gear_3`` ``tractor_tire_3``; else ``tire_<name>``."""
+    return gear_name.replace("gear", "tire", 1) if "gear" in gear_name else f"tire_{gear_name}"
 
 
 def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: bool, message: str) -> xr.Dataset:
     """Assemble the Dataset from the kernel's sample buffers (first ``nsamples`` samples)."""
-    rg, rw, rb, rs, rp = (a[:nsamples] for a in rec)
+    rg, rw, rb, rs, rp, rt, rd = (a[:nsamples] for a in rec)
     time = np.round(np.arange(nsamples) * (model.dt * model.stride), 9)  # [s], exact to 1 ns: clean interval ends
     gears = model.gear_names
     tires = [_tire_name(g) for g in gears]
-    aircraft = 0  # body index of the aircraft
-    ac_gears = [j for j, b in enumerate(model.gear_body) if b == aircraft]
+    aircraft = 0  # body index of the aircraft (schema: the aircraft first, then the tractors)
+    ac_gears = list(range(len(gears)))  # every gear: the aircraft's, then each tractor's
+    tractors = [k for k, kind in enumerate(model.body_kinds) if kind == "tractor"]
 
     def var(dims, data, units, long_name, **extra):
         return (dims, data, {"units": units, "long_name": long_name, **extra})
@@ -83,6 +88,46 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
     data_vars["deck_roll"] = var(("time",), deck[:, 0], "deg", "ship deck roll angle (winch paper Eq. 11)")
     data_vars["deck_pitch"] = var(("time",), deck[:, 1], "deg", "ship deck pitch angle (winch paper Eq. 11)")
     data_vars["deck_heave"] = var(("time",), deck[:, 2], "m", "ship heave (winch paper Eq. 11)")
+    if tractors:
+        tnames = [model.body_names[k] for k in tractors]
+        tb = rb[:, tractors]  # (time, tractor, column)
+
+        def per_tractor(cols):
+            a = tb[:, :, cols]
+            return (("time", "axis"), a[:, 0]) if len(tractors) == 1 else (("time", "tractor", "axis"), a)
+
+        for name, cols, units, long_name, scale in (
+            ("tractor_position", slice(L.BO_PX, L.BO_PZ + 1), "m", "tractor CG position in deck axes from the deck origin", 1.0),
+            ("tractor_velocity", slice(L.BO_VX, L.BO_VZ + 1), "m/s", "tractor CG velocity relative to the deck, deck axes", 1.0),
+            ("tractor_euler_angles", slice(L.BO_ROLL, L.BO_YAW + 1), "deg", "tractor Cardan x-y-z angles relative to the deck",
+             180.0 / np.pi),
+        ):  # fmt: skip
+            dims, a = per_tractor(cols)
+            data_vars[name] = var(dims, a * scale, units, long_name)
+    if model.tow_bar_names:
+        single = len(model.tow_bar_names) == 1
+        f = np.stack([rt[:, :, L.TO_FX], rt[:, :, L.TO_FY], rt[:, :, L.TO_AXIAL]], axis=-1)
+        dims = ("time", "component") if single else ("time", "tow_bar", "component")
+        data_vars["towbar_force"] = var(dims, f[:, 0] if single else f, "N",
+                                        "tow-bar force on the towed body: longitudinal and lateral in the towed "
+                                        "body's axes, axial (tension positive)")  # fmt: skip
+        dims = ("time",) if single else ("time", "tow_bar")
+        pick = (lambda a: a[:, 0]) if single else (lambda a: a)
+        data_vars["towbar_length"] = var(dims, pick(rt[:, :, L.TO_LENGTH]), "m", "tow-bar length between its hinges")
+        data_vars["towbar_angle"] = var(dims, pick(np.degrees(rt[:, :, L.TO_ANGLE])), "deg",
+                                        "tow-bar direction from the towed body's x axis in the deck plane, left positive")
+    if model.drive_names:
+        single = len(model.drive_names) == 1
+        dims = ("time",) if single else ("time", "drive")
+        pick = (lambda a: a[:, 0]) if single else (lambda a: a)
+        for name, col, units, long_name in (
+            ("drive_force", L.DO_FORCE, "N", "tractor drive force applied at the driven wheels (after the traction cap)"),
+            ("drive_force_command", L.DO_COMMAND, "N", "tractor drive force commanded by the PID (its state F_q)"),
+            ("drive_traction_limit", L.DO_AVAILABLE, "N", "traction the driven tires can carry, sum of mu_x Fn"),
+            ("tractor_speed", L.DO_SPEED, "m/s", "tractor travel speed relative to the deck along its heading"),
+            ("tractor_speed_setpoint", L.DO_SETPOINT, "m/s", "tractor speed set point"),
+        ):  # fmt: skip
+            data_vars[name] = var(dims, pick(rd[:, :, col]), units, long_name)
     if model.path_names:
         data_vars["path_cross_track_error"] = var(("time", "path"), rp[:, :, L.PO_CROSS_TRACK], "m",
                                                   "distance of the CG from the nearest path point, left positive")
@@ -97,8 +142,19 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
         "axis": ("axis", AXES),
         "dof": ("dof", ["roll", "pitch", "heave"]),
     }
+    body_of = [model.body_names[model.gear_body[j]] for j in ac_gears]
+    coords["gear_body"] = ("gear", body_of, {"long_name": "body the gear belongs to"})
+    coords["tire_body"] = ("tire", body_of, {"long_name": "body the tire belongs to"})
     if model.winch_names:
         coords["winch"] = ("winch", model.winch_names)
+    if len(tractors) > 1:
+        coords["tractor"] = ("tractor", [model.body_names[k] for k in tractors])
+    if model.tow_bar_names:
+        coords["component"] = ("component", COMPONENTS)
+        if len(model.tow_bar_names) > 1:
+            coords["tow_bar"] = ("tow_bar", list(model.tow_bar_names))
+    if len(model.drive_names) > 1:
+        coords["drive"] = ("drive", list(model.drive_names))
     if model.path_names:
         coords["path"] = ("path", model.path_names)
     ds = xr.Dataset(data_vars=data_vars, coords=coords)
@@ -106,6 +162,9 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
         "title": f"decktow run of scenario {scenario.name}",
         "scenario_name": scenario.name,
         "traction_start_s": float(model.traction_start),
+        "sea_state": -1 if scenario.sea_state is None else int(scenario.sea_state),
+        "steady_start_s": float(scenario.steady_start if scenario.steady_start is not None
+                                else 0.5 * (scenario.traction_start + scenario.duration)),
         "complete": int(complete),
         "status": message,
         "time_step_s": float(model.dt),

@@ -25,17 +25,18 @@ _STATUS_TEXT = {
 
 def allocate(model: Model):
     """Scratch (work), per-evaluation outputs (out) and sample buffers (rec) for one run."""
-    _, _, bf, _, gf, _, wf, _, pf, _, _ = model.arrays
+    _, _, bf, _, gf, _, wf, _, pf, _, _, tf, _, df, _ = model.arrays
     return allocate_for(bf.shape[0], gf.shape[0], wf.shape[0], pf.shape[0], model.nstate,
-                        model.nsteps // model.stride + 1)  # fmt: skip
+                        model.nsteps // model.stride + 1, tf.shape[0], df.shape[0])  # fmt: skip
 
 
-def allocate_for(nb: int, ng: int, nw: int, npath: int, nstate: int, nsamples: int):
+def allocate_for(nb: int, ng: int, nw: int, npath: int, nstate: int, nsamples: int, ntow: int = 0,
+                 ndrive: int = 0):  # fmt: skip
     """The kernel's work, out, rec and rec_state arrays for the given element counts."""
     work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((ng, L.GW_N)), np.zeros((nb, L.POSE_N)),
-            np.full(L.SHIP_CACHE_N, np.nan))  # fmt: skip
+            np.full(L.SHIP_CACHE_N, np.nan), np.zeros((ntow, L.TW_N)), np.zeros((ndrive, L.DW_N)))  # fmt: skip
     out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),
-           np.zeros((npath, L.PO_N)))  # fmt: skip
+           np.zeros((npath, L.PO_N)), np.zeros((ntow, L.TO_N)), np.zeros((ndrive, L.DO_N)))  # fmt: skip
     rec = tuple(np.full((nsamples,) + a.shape, np.nan) for a in out)
     rec_state = np.full((nsamples, nstate), np.nan)
     return work, out, rec, rec_state

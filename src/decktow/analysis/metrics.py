@@ -8,7 +8,10 @@ The Dataset contract (names users' scripts rely on):
   ``tire_force`` (time, tire, direction) [N], ``tire_deflection`` (time, tire, direction) [m],
   ``sideslip`` / ``off_ground`` (time, tire) 0/1, ``capstan_slip`` (time, winch) 0/1,
   ``cg_position`` (time, axis) [m], ``cg_velocity``, ``euler_angles``, ``deck_motion``;
-- attributes ``traction_start_s``, ``complete``, ``scenario_name``.
+- rod systems: ``towbar_force`` (time, component) [N], ``tractor_position``, ``tractor_velocity``,
+  ``tractor_euler_angles`` (time, axis), ``tractor_speed`` (time) [m/s]; the ``tire`` and ``gear``
+  coordinates then also hold the tractor's, and ``tire_body`` / ``gear_body`` name each one's body;
+- attributes ``traction_start_s``, ``steady_start_s``, ``complete``, ``scenario_name``.
 
 Any variable may be absent (a tractor scenario has no ropes): the metrics that need it are then
 omitted, never filled with zeros.
@@ -125,6 +128,41 @@ def _output_interval(time: np.ndarray) -> float:
     return float(np.median(np.diff(time)))
 
 
+def _steady_mask(ds: xr.Dataset, time: np.ndarray) -> np.ndarray | None:
+    """Samples of the steady stage, ``time >= steady_start_s``; None when the attribute is missing or
+    no sample lies there."""
+    start = ds.attrs.get("steady_start_s")
+    if start is None or not math.isfinite(float(start)):
+        return None
+    mask = time >= float(start) - 1e-9
+    return mask if mask.any() else None
+
+
+def _towbar_metrics(force: xr.DataArray, steady: np.ndarray | None) -> dict[str, Any]:
+    """Peak |force| and steady-stage amplitude (half the peak-to-peak) per component of the tow bar(s)."""
+
+    def one(da: xr.DataArray):
+        peaks, amps = {}, {}
+        for label, x in _per_element(da):
+            peaks[label] = _nanmax(np.abs(x))
+            if steady is not None:
+                xs = x[steady]
+                amps[label] = None if np.all(np.isnan(xs)) else _finite_or_none(0.5 * (np.nanmax(xs) - np.nanmin(xs)))
+        return peaks, amps
+
+    if force.ndim == 2:
+        peaks, amps = one(force)
+    else:  # several bars: {bar: {component: value}}
+        bar_dim = next(d for d in force.dims if d not in (TIME, "component"))
+        peaks, amps = {}, {}
+        for bar in force[bar_dim].values:
+            peaks[str(bar)], amps[str(bar)] = one(force.sel({bar_dim: bar}, drop=True))
+    out: dict[str, Any] = {"max_abs_towbar_force_N": peaks}
+    if steady is not None:
+        out["towbar_force_amplitude_N"] = amps
+    return out
+
+
 def summary(ds: xr.Dataset) -> dict[str, Any]:
     """Safety metrics of one run, as a JSON-serialisable dict of plain Python values.
 
@@ -152,6 +190,13 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
           the output interval (median sample spacing) [s].
         - ``cg_displacement_m`` : [dx, dy, dz] last minus first sample of ``cg_position``, in the
           order of the ``axis`` coordinate [m].
+        - ``max_abs_lateral_tire_force_steady_N`` : {tire: float} the same peak over the steady stage,
+          ``time >= steady_start_s`` (rod paper section 4.3 quotes steady-stage peaks) [N].
+        - ``max_abs_towbar_force_N`` : {component: float} peak |towbar_force| per component
+          (``longitudinal``, ``lateral`` in the towed body's axes, ``axial``) [N]; with several bars
+          {bar: {component: float}}.
+        - ``towbar_force_amplitude_N`` : same keys, half the peak-to-peak over the steady stage [N].
+        - ``tractor_speed_steady_range_m_s`` : [min, max] of ``tractor_speed`` over the steady stage.
         - ``capstan_slip`` : {winch: bool} whether the rope slipped on the capstan at any sample.
         - ``complete`` : bool, from the ``complete`` attribute.
         - ``final_time_s`` : float, last sample time [s].
@@ -209,6 +254,21 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         cg = ds["cg_position"]
         cg = cg.transpose(TIME, _element_dim(cg))
         out["cg_displacement_m"] = [_finite_or_none(v) for v in (cg.values[-1] - cg.values[0])]
+
+    steady = _steady_mask(ds, time)
+    lateral = _component(ds, "tire_force", "lateral")
+    if lateral is not None and steady is not None:
+        out["max_abs_lateral_tire_force_steady_N"] = {
+            label: _nanmax(np.abs(x[steady])) for label, x in _per_element(lateral)
+        }
+
+    if "towbar_force" in ds.data_vars:
+        out.update(_towbar_metrics(ds["towbar_force"], steady))
+
+    if "tractor_speed" in ds.data_vars and steady is not None and ds["tractor_speed"].ndim == 1:
+        v = np.asarray(ds["tractor_speed"].values, dtype=float)[steady]
+        if v.size and not np.all(np.isnan(v)):
+            out["tractor_speed_steady_range_m_s"] = [_finite_or_none(np.nanmin(v)), _finite_or_none(np.nanmax(v))]
 
     if "capstan_slip" in ds.data_vars:
         out["capstan_slip"] = {label: bool(np.any(x > 0)) for label, x in _per_element(ds["capstan_slip"])}

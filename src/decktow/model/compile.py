@@ -38,7 +38,8 @@ ship_state, deck_point = S.ship_state.py_func, S.deck_point.py_func
 class Model:
     """Constant arrays of one scenario plus the names that map them back to elements."""
 
-    arrays: tuple  # (glob, ship, bodies_f, bodies_i, gears_f, gears_i, winch_f, winch_i, path_f, path_i, pts)
+    arrays: tuple  # (glob, ship, bodies_f, bodies_i, gears_f, gears_i, winch_f, winch_i, path_f, path_i, pts,
+    #                 towbar_f, towbar_i, drive_f, drive_i)
     y0: np.ndarray
     dt: float
     nsteps: int
@@ -50,6 +51,9 @@ class Model:
     path_names: list[str]
     state_names: list[str]
     traction_start: float
+    tow_bar_names: tuple = ()
+    drive_names: tuple = ()  # one per driven body (its name)
+    body_kinds: tuple = ()  # "aircraft" or "tractor" per body
 
     @property
     def nstate(self) -> int:
@@ -95,7 +99,7 @@ def compile_model(sc: Scenario) -> Model:
     ship[S.SHIP_SPEED] = sc.ship.speed
 
     # --- bodies ----------------------------------------------------------------------------------
-    bodies = [sc.aircraft]
+    bodies = sc.bodies  # the aircraft, then the tractors
     body_names = [b.name for b in bodies]
     bf = np.zeros((len(bodies), L.B_NF))
     bi = np.zeros((len(bodies), L.B_NI), dtype=np.int64)
@@ -128,6 +132,8 @@ def compile_model(sc: Scenario) -> Model:
         gi[j, L.GI_BODY] = k
         gi[j, L.GI_STATE] = alloc(g.name, L.GEAR_STATES)
         gi[j, L.GI_STEER_STATE] = -1
+        gi[j, L.GI_STEER_BAR] = -1
+        gi[j, L.GI_DRIVE] = -1
 
     # parked configuration (Table 1: CG at cg_height above the deck, fuselage level): static loads
     static = {}
@@ -162,8 +168,36 @@ def compile_model(sc: Scenario) -> Model:
         wi[k, L.WI_MODE] = L.WINCH_MODE_SPEED if c.mode == "speed" else L.WINCH_MODE_TENSION
         wi[k, L.WI_STATE] = alloc(f"winch_{w.name}", L.WINCH_STATES)
 
+    # --- tow bars --------------------------------------------------------------------------------------
+    tf = np.zeros((len(sc.tow_bars), L.TF_N))
+    ti = np.zeros((len(sc.tow_bars), L.TI_N), dtype=np.int64)
+    for k, t in enumerate(sc.tow_bars):
+        a, b = body_names.index(t.tractor), body_names.index(t.body)
+        tf[k, L.TF_AX], tf[k, L.TF_AY] = t.hitch[0], t.hitch[1]
+        tf[k, L.TF_AZ] = t.hitch[2] - bodies[a].cg_height  # height above deck -> body axes (parked)
+        tf[k, L.TF_BX], tf[k, L.TF_BY] = t.attachment[0], t.attachment[1]
+        tf[k, L.TF_BZ] = t.attachment[2] - bodies[b].cg_height
+        tf[k, L.TF_LENGTH], tf[k, L.TF_K], tf[k, L.TF_C] = t.length, t.stiffness, t.damping
+        ti[k, L.TI_BODY_A], ti[k, L.TI_BODY_B] = a, b
+        if t.steer_gear is not None:
+            gi[gear_names.index(t.steer_gear), L.GI_STEER_BAR] = k
+
+    # --- drives ------------------------------------------------------------------------------------------
+    driven = [(k, b) for k, b in enumerate(bodies) if getattr(b, "drive", None) is not None]
+    df = np.zeros((len(driven), L.DF_N))
+    di = np.zeros((len(driven), L.DI_N), dtype=np.int64)
+    for d, (k, b) in enumerate(driven):
+        dr = b.drive
+        df[d, L.DF_SPEED] = dr.speed
+        df[d, L.DF_KP], df[d, L.DF_KI], df[d, L.DF_KD], df[d, L.DF_TF] = dr.kp, dr.ki, dr.kd, dr.derivative_filter
+        df[d, L.DF_SHARE] = 1.0 / len(dr.gears)  # equal shares (an open differential), each capped by mu_x Fn
+        di[d, L.DI_BODY] = k
+        di[d, L.DI_STATE] = alloc(f"drive_{b.name}", L.DRIVE_STATES)
+        for gname in dr.gears:
+            gi[gear_names.index(gname), L.GI_DRIVE] = d
+
     # --- path followers ----------------------------------------------------------------------------------
-    paths = [sc.path] if sc.path is not None else []
+    paths = sc.paths
     maxpts = max([len(p.control_points) for p in paths], default=2)
     pf = np.zeros((len(paths), L.PF_N))
     pi = np.zeros((len(paths), L.PI_N), dtype=np.int64)
@@ -172,9 +206,10 @@ def compile_model(sc: Scenario) -> Model:
     for p, path in enumerate(paths):
         k = body_names.index(path.body)
         body = bodies[k]
-        steer_j = gear_names.index(path.steer_gear)
-        fixed_x = [g.position[0] for g in body.gears if g.name != path.steer_gear and not g.steerable]
-        wheelbase = abs(gf[steer_j, L.GF_X] - (sum(fixed_x) / len(fixed_x) if fixed_x else 0.0))
+        steer_js = [gear_names.index(gname) for gname in path.steer_gears]
+        fixed_x = [g.position[0] for g in body.gears if g.name not in path.steer_gears and not g.steerable]
+        steer_x = sum(gf[j, L.GF_X] for j in steer_js) / len(steer_js)
+        wheelbase = abs(steer_x - (sum(fixed_x) / len(fixed_x) if fixed_x else 0.0))
         pf[p, L.PF_LOOKAHEAD] = path.lookahead
         pf[p, L.PF_WHEELBASE] = wheelbase
         pf[p, L.PF_MAX_STEER] = path.max_steer
@@ -186,7 +221,8 @@ def compile_model(sc: Scenario) -> Model:
         name = f"path_{body.name}"
         path_names.append(name)
         pi[p, L.PI_STATE] = alloc(name, L.PATH_STATES)
-        gi[steer_j, L.GI_STEER_STATE] = pi[p, L.PI_STATE] + 1
+        for j in steer_js:  # several steered wheels share one steering state (parallel steering)
+            gi[j, L.GI_STEER_STATE] = pi[p, L.PI_STATE] + 1
 
     # --- initial state: bodies at rest on the deck at t = 0, ropes taut at zero tension ----------------
     y0 = np.zeros(len(state_names))
@@ -213,15 +249,18 @@ def compile_model(sc: Scenario) -> Model:
     tire_load = np.zeros(len(gears))
     for idx, _, _, strut_load in static.values():
         tire_load[idx] = strut_load + gf[idx, L.GF_MW] * glob[L.G_GRAVITY]
-    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi, path_names, pf, tire_load)
+    _check_time_step(dt, gear_names, gf, [w.name for w in sc.winches], wf, y0, wi, path_names, pf, tire_load,
+                     [t.name for t in sc.tow_bars], tf, ti, bf, [b.name for _, b in driven], df)  # fmt: skip
     nsteps = int(round(sc.duration / dt))
     stride = int(round(sc.output_step / dt))
-    arrays = tuple(_freeze(a) for a in (glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts))
+    arrays = tuple(_freeze(a) for a in (glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts, tf, ti, df, di))
     y0 = _freeze(y0)
     return Model(
         arrays=arrays, y0=y0, dt=dt, nsteps=nsteps, stride=stride, body_names=body_names,
         gear_names=gear_names, gear_body=[k for k, _ in gears], winch_names=[w.name for w in sc.winches],
         path_names=path_names, state_names=state_names, traction_start=sc.traction_start,
+        tow_bar_names=tuple(t.name for t in sc.tow_bars), drive_names=tuple(b.name for _, b in driven),
+        body_kinds=tuple("aircraft" if k == 0 else "tractor" for k in range(len(bodies))),
     )  # fmt: skip
 
 
@@ -252,7 +291,8 @@ def _mode_rate(mass, damping, stiffness):
 DYNAMIC_LOAD_FACTOR = 2.0  # tire loads in the step check: twice static (sea level 4 reaches about 1.9)
 
 
-def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names, pf, tire_load):
+def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names, pf, tire_load,
+                     tow_names=(), tf=None, ti=None, bf=None, drive_names=(), df=None):  # fmt: skip
     """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
 
     Modes checked: each wheel on strut + tire (m_w, c_s + c_z, k_s + k_z), each tire's longitudinal
@@ -280,6 +320,12 @@ def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names, pf
     for p, name in enumerate(path_names):
         modes.append((1.0 / pf[p, L.PF_STEER_TAU], f"{name} steering actuator"))
         modes.append((pf[p, L.PF_GAIN], f"{name} nearest-point tracking"))
+    for k, name in enumerate(tow_names):
+        # the two bodies on the bar as a two-mass oscillator: reduced mass m_a m_b / (m_a + m_b)
+        ma, mb = bf[ti[k, L.TI_BODY_A], L.B_MASS], bf[ti[k, L.TI_BODY_B], L.B_MASS]
+        modes.append((_mode_rate(ma * mb / (ma + mb), tf[k, L.TF_C], tf[k, L.TF_K]), f"tow bar {name} axial mode"))
+    for d, name in enumerate(drive_names):
+        modes.append((1.0 / df[d, L.DF_TF], f"drive of {name}: speed-derivative filter"))
     rate, what = max(modes)
     if rate * dt > RK4_STABILITY:
         raise ScenarioError([

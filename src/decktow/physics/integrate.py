@@ -80,6 +80,8 @@ def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
             _copy2(rec[1], out[1], isample)
             _copy2(rec[2], out[2], isample)
             _copy2(rec[4], out[4], isample)
+            _copy2(rec[5], out[5], isample)
+            _copy2(rec[6], out[6], isample)
             for i in range(out[3].shape[0]):
                 rec[3][isample, i] = out[3][i]
             for i in range(n):

@@ -20,8 +20,8 @@ BODY_NSTATE = len(BODY_STATES)  # r inertial, q body->frame, v inertial, omega b
 (GF_X, GF_Y, GF_Z, GF_AX, GF_AY, GF_AZ, GF_KS, GF_CS, GF_MW, GF_R, GF_KZ, GF_CZ,
  GF_KX, GF_CX, GF_KY, GF_CY, GF_MUX, GF_MUY, GF_MUR, GF_JW) = range(20)  # fmt: skip
 GF_N = 20
-GI_BODY, GI_STATE, GI_STEER_STATE = 0, 1, 2
-GI_N = 3
+GI_BODY, GI_STATE, GI_STEER_STATE, GI_STEER_BAR, GI_DRIVE = 0, 1, 2, 3, 4  # -1: not steered / not driven
+GI_N = 5
 GEAR_STATES = ["strut_compression", "strut_rate", "deflection_x", "deflection_y", "spin"]
 GEAR_NSTATE = len(GEAR_STATES)
 
@@ -43,6 +43,22 @@ PI_N = 3
 PATH_STATES = ["u", "steer"]  # Bezier parameter, steering angle
 PATH_NSTATE = len(PATH_STATES)
 
+# tow bars (two-ended spring-damper between two bodies; rod paper section 3.2) -------------------
+(TF_AX, TF_AY, TF_AZ, TF_BX, TF_BY, TF_BZ, TF_LENGTH, TF_K, TF_C) = range(9)  # a: hitch, b: towed body
+TF_N = 9
+TI_BODY_A, TI_BODY_B = 0, 1
+TI_N = 2
+TW_N = 4  # per tow bar: unit vector from the towed body's point to the hitch (3), axial force (1)
+
+# drives (tractor rear-wheel drive with the rod paper's PID on the drive-force rate) ---------------
+(DF_SPEED, DF_KP, DF_KI, DF_KD, DF_TF, DF_SHARE) = range(6)
+DF_N = 6
+DI_BODY, DI_STATE = 0, 1
+DI_N = 2
+DRIVE_STATES = ["drive_force", "pid_integral", "speed_filter"]
+DRIVE_NSTATE = len(DRIVE_STATES)
+DW_N = 2  # per drive: available traction sum(mu_x Fn) of its wheels (1), applied drive force (1)
+
 # outputs, written by every right-hand-side evaluation ---------------------------------------
 (GO_STRUT, GO_FX, GO_FY, GO_FN, GO_DX, GO_DY, GO_DZ, GO_SIDESLIP, GO_OFFGROUND, GO_LONGSLIP,
  GO_STEER) = range(11)  # fmt: skip
@@ -55,6 +71,10 @@ SO_ROLL, SO_PITCH, SO_HEAVE = 0, 1, 2
 SO_N = 3
 PO_STEER_CMD, PO_CROSS_TRACK, PO_U = 0, 1, 2
 PO_N = 3
+TO_FX, TO_FY, TO_AXIAL, TO_LENGTH, TO_ANGLE = range(5)  # force on the towed body in its axes; bar angle
+TO_N = 5
+DO_FORCE, DO_COMMAND, DO_AVAILABLE, DO_SPEED, DO_SETPOINT = range(5)
+DO_N = 5
 
 # work-array sizes (simulate.allocate)
 POSE_N = 21  # per body: R (9), r (3), v (3), omega (3), gravity in body axes (3)

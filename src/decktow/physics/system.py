@@ -5,8 +5,9 @@ tuple of frozen arrays built by :mod:`decktow.model.compile`; ``work`` holds scr
 ``out`` receives per-element outputs (forces, flags) of this evaluation when ``record`` is true, so
 the integrator can sample them without a second evaluation.
 
-Order of evaluation: ship kinematics -> bodies (pose, weight, wind) -> gears (strut, tire) ->
-winches (rope, capstan, drum, controller) -> path followers (steering) -> body solves -> struts.
+Order of evaluation: ship kinematics -> bodies (pose, weight, wind) -> tow bars -> gears (strut,
+tire, drive torque, bar steering) -> winches (rope, capstan, drum, controller) -> drives (PID) ->
+path followers (steering) -> body solves -> struts.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import math
 from numba import njit
 
 from .body import add_load, add_wheel, init_body_system, solve_spd6
-from .control import pid
+from .control import drive_force_rate, pid
 from .frames import (
     cardan_angles,
     matTmat,
@@ -40,6 +41,19 @@ from .layout import (
     B_WIND_FX,
     B_WIND_FY,
     BI_STATE,
+    DF_KD,
+    DF_KI,
+    DF_KP,
+    DF_SHARE,
+    DF_SPEED,
+    DF_TF,
+    DI_BODY,
+    DI_STATE,
+    DO_AVAILABLE,
+    DO_COMMAND,
+    DO_FORCE,
+    DO_SETPOINT,
+    DO_SPEED,
     BO_IX,
     BO_IY,
     BO_IZ,
@@ -77,7 +91,9 @@ from .layout import (
     GF_Y,
     GF_Z,
     GI_BODY,
+    GI_DRIVE,
     GI_STATE,
+    GI_STEER_BAR,
     GI_STEER_STATE,
     GO_DX,
     GO_DY,
@@ -106,6 +122,22 @@ from .layout import (
     SO_ROLL,
     STATUS_PENETRATION,
     STATUS_SINGULAR,
+    TF_AX,
+    TF_AY,
+    TF_AZ,
+    TF_BX,
+    TF_BY,
+    TF_BZ,
+    TF_C,
+    TF_K,
+    TF_LENGTH,
+    TI_BODY_A,
+    TI_BODY_B,
+    TO_ANGLE,
+    TO_AXIAL,
+    TO_FX,
+    TO_FY,
+    TO_LENGTH,
     WF_AX,
     WF_AY,
     WF_AZ,
@@ -139,6 +171,7 @@ from .path import bezier_point, progress_rate_at, pursuit_at
 from .rope import rope_tension
 from .ship import deck_point, deck_velocity_at, ship_state_cached
 from .tire import spin_acceleration, stick_slip, tire_normal_force
+from .towbar import towbar_force
 from .winch import capstan_rope, drum_acceleration
 
 # no allocation inside the kernel: without NRT there are no reference-count operations
@@ -178,13 +211,15 @@ def rhs(t, y, dy, model, work, out, record):
 
     Returns a status code (layout.STATUS_*) and the index of the offending element (or -1).
     """
-    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts = model
-    bM, brhs, gwork, pose, ship_cache = work
-    gear_out, winch_out, body_out, ship_out, path_out = out
+    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts, tf, ti, df, di = model
+    bM, brhs, gwork, pose, ship_cache, twork, dwork = work
+    gear_out, winch_out, body_out, ship_out, path_out, tow_out, drive_out = out
     nb = bf.shape[0]
     ng = gf.shape[0]
     nw = wf.shape[0]
     npath = pf.shape[0]
+    ntow = tf.shape[0]
+    ndrive = df.shape[0]
     grav = glob[G_GRAVITY]
     active = t >= glob[G_TRACTION_START]
     status = 0
@@ -228,6 +263,47 @@ def rhs(t, y, dy, model, work, out, record):
         init_body_system(bM[b], brhs[b], m, bf[b, B_IXX], bf[b, B_IYY], bf[b, B_IZZ],
                          weight_and_wind, (0.0, 0.0, 0.0), w)  # fmt: skip
 
+    # --- tow bars: axial spring-damper between the hitch and the towed body (rod paper 3.2) ------
+    for k in range(ntow):
+        ba = ti[k, TI_BODY_A]
+        bb = ti[k, TI_BODY_B]
+        Ra, ra, va, wa = _pose(pose, ba)
+        Rb, rb, vb, wb = _pose(pose, bb)
+        pa_b = (tf[k, TF_AX], tf[k, TF_AY], tf[k, TF_AZ])
+        pb_b = (tf[k, TF_BX], tf[k, TF_BY], tf[k, TF_BZ])
+        pa = vadd(ra, matvec(Ra, pa_b))
+        pb = vadd(rb, matvec(Rb, pb_b))
+        vpa = vadd(va, matvec(Ra, vcross(wa, pa_b)))
+        vpb = vadd(vb, matvec(Rb, vcross(wb, pb_b)))
+        d = vsub(pa, pb)  # towed point -> hitch
+        length = vnorm(d)
+        e = vscale(d, 1.0 / length)
+        length_rate = vdot(e, vsub(vpa, vpb))
+        force = towbar_force(length, length_rate, tf[k, TF_LENGTH], tf[k, TF_K], tf[k, TF_C])
+        f_i = vscale(e, force)  # on the towed body, toward the hitch when in tension
+        fb_b = matTvec(Rb, f_i)
+        add_load(brhs[bb], fb_b, vcross(pb_b, fb_b))
+        fa_b = matTvec(Ra, vscale(f_i, -1.0))
+        add_load(brhs[ba], fa_b, vcross(pa_b, fa_b))
+        twork[k, 0] = e[0]
+        twork[k, 1] = e[1]
+        twork[k, 2] = e[2]
+        twork[k, 3] = force
+        if record:
+            tow_out[k, TO_FX] = fb_b[0]
+            tow_out[k, TO_FY] = fb_b[1]
+            tow_out[k, TO_AXIAL] = force
+            tow_out[k, TO_LENGTH] = length
+            # bar direction relative to the towed body's x axis, in the deck plane [rad]
+            xb = (Rb[0], Rb[3], Rb[6])
+            e_d = vsub(e, vscale(n, vdot(e, n)))
+            x_d = vsub(xb, vscale(n, vdot(xb, n)))
+            tow_out[k, TO_ANGLE] = math.atan2(vdot(n, vcross(x_d, e_d)), vdot(x_d, e_d))
+
+    for d_ in range(ndrive):
+        dwork[d_, 0] = 0.0
+        dwork[d_, 1] = 0.0
+
     # --- gears: strut (Eq. 8), tire vertical (Eq. 9) and horizontal (Eq. 10) ------------------
     for j in range(ng):
         b = gi[j, GI_BODY]
@@ -264,8 +340,15 @@ def rhs(t, y, dy, model, work, out, record):
                    axis[1] * axis[0] * (1.0 - cd) + sd * ax_x[1],
                    axis[2] * axis[0] * (1.0 - cd) + sd * ax_x[2])  # fmt: skip
         e_i = matvec(R, e_b)
+        bar = gi[j, GI_STEER_BAR]
+        if bar >= 0:  # a gear steered by its tow bar rolls along the bar (rod paper section 3.3)
+            e_i = (twork[bar, 0], twork[bar, 1], twork[bar, 2])
         e_roll = vsub(e_i, vscale(n, vdot(e_i, n)))
         e_roll = vscale(e_roll, 1.0 / vnorm(e_roll))
+        if bar >= 0 and record:
+            xb = matvec(R, (1.0, 0.0, 0.0))
+            x_d = vsub(xb, vscale(n, vdot(xb, n)))
+            steer = math.atan2(vdot(n, vcross(x_d, e_roll)), vdot(x_d, e_roll))
         e_lat = vcross(n, e_roll)
         w_i = matvec(R, w)
         vs = vsub(vrel, vscale(vcross(w_i, n), height))  # contact material point, spin excluded
@@ -274,6 +357,17 @@ def rhs(t, y, dy, model, work, out, record):
         fx, dlx_rate, slide_x = stick_slip(dlx, slip_x, gf[j, GF_KX], gf[j, GF_CX], gf[j, GF_MUX] * fn)
         fy, dly_rate, slide_y = stick_slip(dly, slip_y, gf[j, GF_KY], gf[j, GF_CY], gf[j, GF_MUY] * fn)
         spin_acc = spin_acceleration(fx, fn, spin, radius, gf[j, GF_MUR], gf[j, GF_JW])
+        drv = gi[j, GI_DRIVE]
+        if drv >= 0:  # rear-wheel drive: this wheel's share of F_q, capped by its traction mu_x Fn
+            cap = gf[j, GF_MUX] * fn
+            fq = y[di[drv, DI_STATE]] * df[drv, DF_SHARE]
+            if fq > cap:
+                fq = cap
+            elif fq < -cap:
+                fq = -cap
+            spin_acc += fq * radius / gf[j, GF_JW]  # J dOmega/dt = T - R Fx - rolling, T = F R
+            dwork[drv, 0] += cap
+            dwork[drv, 1] += fq
         f_i = vadd(vadd(vscale(e_roll, fx), vscale(e_lat, fy)), vscale(n, fn))
         f_b = matTvec(R, f_i)
         e_roll_b = matTvec(R, e_roll)
@@ -350,6 +444,28 @@ def rhs(t, y, dy, model, work, out, record):
             winch_out[k, WO_DRUM_SPEED] = drum_speed
             winch_out[k, WO_MOTOR] = motor
             winch_out[k, WO_LENGTH] = length
+
+    # --- drives: PID on the drive-force rate (rod paper section 3.4) ---------------------------
+    for d_ in range(ndrive):
+        b = di[d_, DI_BODY]
+        R, r, v, w = _pose(pose, b)
+        s = di[d_, DI_STATE]
+        vrel = vsub(v, deck_velocity_at(Os, Vs, ws, r))
+        hx = (R[0], R[3], R[6])
+        hd = vsub(hx, vscale(n, vdot(hx, n)))
+        speed = vdot(vrel, hd) / vnorm(hd)  # travel speed relative to the deck along the heading
+        setpoint = df[d_, DF_SPEED] if active else 0.0  # before traction_start the drive holds still
+        u, d_int, d_filt = drive_force_rate(setpoint, speed, y[s + 1], y[s + 2], y[s], dwork[d_, 0],
+                                            df[d_, DF_KP], df[d_, DF_KI], df[d_, DF_KD], df[d_, DF_TF])
+        dy[s] = u
+        dy[s + 1] = d_int
+        dy[s + 2] = d_filt
+        if record:
+            drive_out[d_, DO_FORCE] = dwork[d_, 1]
+            drive_out[d_, DO_COMMAND] = y[s]
+            drive_out[d_, DO_AVAILABLE] = dwork[d_, 0]
+            drive_out[d_, DO_SPEED] = speed
+            drive_out[d_, DO_SETPOINT] = setpoint
 
     # --- path followers: Bezier progress and nose-wheel steering (section 2.4) -----------------
     for p in range(npath):

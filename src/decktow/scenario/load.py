@@ -19,6 +19,7 @@ from .units import format_quantity
 __all__ = ["ScenarioError", "load_scenario", "preset_names", "preset_descriptions", "to_toml", "apply_override"]
 
 _PRESET_PACKAGE = "decktow.scenario.presets"
+_SEA_STATE_KEYS = ("roll", "pitch", "heave")  # ship.* set by ``sea_state``
 
 
 class ScenarioError(ValueError):
@@ -177,6 +178,9 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
         if not overrides:
             return source
         raw = source.model_dump()  # SI floats: re-validated as bare SI numbers
+        if raw.get("sea_state") is not None:  # ship motion derived from the sea state: let an override change it
+            for dof in _SEA_STATE_KEYS:
+                raw["ship"].pop(dof, None)
     else:
         raw = _read_raw(source)
     for assignment in overrides or []:
@@ -232,13 +236,18 @@ def _note_comment(notes: dict[str, str], key: str) -> list[str]:
     return [f"# {key}: {note}"] if note else []
 
 
-def _emit(model: BaseModel, prefix: str, header: str | None, lines: list[str], notes: dict, array: bool = False):
+def _emit(model: BaseModel, prefix: str, header: str | None, lines: list[str], notes: dict, array: bool = False,
+          skip: frozenset = frozenset()):  # fmt: skip
     scalars, tables, arrays = [], [], []
+    derived = []
     for name in type(model).model_fields:
         if name == "notes" and not prefix:
             continue
         value = getattr(model, name)
         if value is None:
+            continue
+        if f"{prefix}{name}" in skip:
+            derived.append(name)
             continue
         if isinstance(value, BaseModel):
             tables.append((name, value))
@@ -253,13 +262,25 @@ def _emit(model: BaseModel, prefix: str, header: str | None, lines: list[str], n
         key = f"{prefix}{name}"
         lines.extend(_note_comment(notes, key))
         lines.append(f"{name} = {_fmt_value(value, _unit_of(model, name))}")
+    for name in derived:
+        h = getattr(model, name)
+        lines.append(f"# {prefix}{name}: set by sea_state (amplitude {format_quantity(h.amplitude, _harmonic_unit(h), _harmonic_si(h))}, "
+                     f"period {format_quantity(h.period, 's', 's')}, phase 0)")  # fmt: skip
     for name, value in tables:
-        _emit(value, f"{prefix}{name}.", f"{(header + '.') if header else ''}{name}", lines, notes)
+        _emit(value, f"{prefix}{name}.", f"{(header + '.') if header else ''}{name}", lines, notes, skip=skip)
     for name, items in arrays:
         for item in items:
             ident = getattr(item, "name", None)
             item_prefix = f"{prefix}{name}.{ident}." if ident else f"{prefix}{name}."
-            _emit(item, item_prefix, f"{(header + '.') if header else ''}{name}", lines, notes, array=True)
+            _emit(item, item_prefix, f"{(header + '.') if header else ''}{name}", lines, notes, array=True, skip=skip)
+
+
+def _harmonic_unit(h) -> str:
+    return _unit_of(h, "amplitude").display
+
+
+def _harmonic_si(h) -> str:
+    return _unit_of(h, "amplitude").si
 
 
 def to_toml(scenario: Scenario) -> str:
@@ -271,7 +292,8 @@ def to_toml(scenario: Scenario) -> str:
         "# decktow scenario, fully resolved (every default written out). Values in the units shown;",
         "# lines starting with '# key:' are the notes kept in [notes] (sources and assumptions).",
     ]
-    _emit(scenario, "", None, lines, scenario.notes)
+    skip = frozenset(f"ship.{d}" for d in _SEA_STATE_KEYS) if scenario.sea_state is not None else frozenset()
+    _emit(scenario, "", None, lines, scenario.notes, skip=skip)
     if scenario.notes:
         lines.append("")
         lines.append("[notes]")

@@ -17,11 +17,12 @@ from typing import Annotated, Literal
 from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
+from .sea_states import SEA_STATES, sea_state_motion
 from .units import UnitError, to_si
 
 __all__ = [
-    "Unit", "Harmonic", "Ship", "Wind", "Tire", "Gear", "Aircraft", "Rope", "Capstan", "Drum",
-    "WinchControl", "Winch", "Path", "Scenario",
+    "Unit", "Harmonic", "Ship", "Wind", "Tire", "Gear", "Body", "Aircraft", "Drive", "Tractor", "TowBar",
+    "Rope", "Capstan", "Drum", "WinchControl", "Winch", "Path", "Scenario",
 ]
 
 
@@ -109,11 +110,15 @@ class LinearHarmonic(Harmonic):
 
 
 class Ship(_Model):
-    """Harmonic roll, pitch and heave of the ship (winch paper section 2.1.4, Eq. 11)."""
+    """Harmonic roll, pitch and heave of the ship (winch paper section 2.1.4, Eq. 11).
 
-    roll: AngularHarmonic
-    pitch: AngularHarmonic
-    heave: LinearHarmonic
+    roll, pitch and heave may be left out when the scenario names a ``sea_state``: they then come
+    from the rod paper's Table 6 (identical to the winch paper's Table 6 for levels 1-4).
+    """
+
+    roll: AngularHarmonic | None = None
+    pitch: AngularHarmonic | None = None
+    heave: LinearHarmonic | None = None
     speed: Q("m/s", "m/s", Ge(0)) = 0.0
     deck_origin: V("m", 3) = Field(default_factory=lambda: [0.0, 0.0, 0.0])
 
@@ -155,10 +160,10 @@ class Gear(_Model):
     tire: Tire
 
 
-class Aircraft(_Model):
-    """The aircraft: a 6-DOF rigid body (winch paper section 2.1.1, Table 1) on its gears."""
+class Body(_Model):
+    """A 6-DOF rigid body on its gears: the aircraft, a tractor (winch paper 2.1.1; rod paper 3.3)."""
 
-    name: str = "aircraft"
+    name: str
     mass: PosMass
     inertia: V("kg*m**2", 3)
     cg_height: PosLength  # CG height above the deck when parked: fuselage level, each gear at its static load
@@ -183,10 +188,76 @@ class Aircraft(_Model):
         names = [g.name for g in self.gears]
         if len(set(names)) != len(names):
             raise ValueError(f"gear names must be unique, got {names}")
+        return self
+
+
+class Aircraft(Body):
+    """The aircraft: a 6-DOF rigid body (winch paper section 2.1.1, Table 1) on its gears."""
+
+    name: str = "aircraft"
+
+    @model_validator(mode="after")
+    def _tires_below_cg(self):
         for g in self.gears:
             if g.tire.radius >= self.cg_height:
                 raise ValueError(f"gear {g.name}: tire radius must be below the CG height {self.cg_height} m")
         return self
+
+
+class Drive(_Model):
+    """Rear-wheel drive of a tractor: the rod paper's PID sets the rate of the drive force F_q.
+
+    u = kp e + ki int(e) + kd de/dt is dF_q/dt (rod paper section 3.4), e = speed set point minus
+    the tractor's speed over the deck. F_q is shared equally by the driven wheels, each share capped
+    by that tire's traction mu_x Fn.
+    """
+
+    gears: list[str] = Field(min_length=1)  # the driven wheels
+    speed: Q("m/s", "km/h")  # travel speed set point from traction_start on (0 before: the tractor holds)
+    kp: Q("N/m", "N/m", Ge(0))
+    ki: Q("N/(m*s)", "N/(m*s)", Ge(0)) = 0.0
+    kd: Q("N*s/m", "N*s/m", Gt(0))
+    derivative_filter: Q("s", "s", Gt(0)) = 0.1
+
+    @model_validator(mode="after")
+    def _stable(self):
+        if self.kp <= 0:
+            raise ValueError(f"kp = {self.kp} N/m: the rule is kp > 0 (the speed loop needs a proportional term)")
+        return self
+
+
+class Tractor(Body):
+    """A tractor: a rigid body on four (or more) wheels with suspension, a drive and a hitch (rod paper)."""
+
+    name: str = "tractor"
+    # None: placed by its tow bar, the bar straight and unloaded along the towed body's heading
+    initial_position: V("m", 2) | None = None
+    drive: Drive | None = None
+
+    @model_validator(mode="after")
+    def _drive_gears(self):
+        if self.drive is not None:
+            names = [g.name for g in self.gears]
+            for gname in self.drive.gears:
+                if gname not in names:
+                    raise ValueError(f"drive.gears: {gname!r} is not one of this tractor's gears {names}")
+            if len(set(self.drive.gears)) != len(self.drive.gears):
+                raise ValueError(f"drive.gears {self.drive.gears}: a gear is listed twice")
+        return self
+
+
+class TowBar(_Model):
+    """A tow bar: massless, hinged at both ends, longitudinal spring-damper (rod paper 3.2, Table 4)."""
+
+    name: str = "tow_bar"
+    tractor: str = "tractor"  # the body with the hitch
+    hitch: V("m", 3)  # hitch point: x, y from the tractor CG in its axes; z = height above the deck
+    body: str = "aircraft"  # the towed body
+    attachment: V("m", 3)  # tow fitting: x, y from the towed body's CG in its axes; z = height above the deck
+    length: Q("m", "mm", Gt(0))
+    stiffness: Q("N/m", "N/mm", Gt(0))
+    damping: Q("N*s/m", "N*s/mm", Ge(0))
+    steer_gear: str | None = None  # a gear of the towed body whose wheel rolls along the bar
 
 
 class Rope(_Model):
@@ -250,10 +321,14 @@ class Path(_Model):
 
     control_points: list[V("m", 2)] = Field(min_length=2)
     body: str = "aircraft"
-    steer_gear: str
+    steer_gear: str | list[str]  # one steered gear, or several steered together (a tractor's front wheels)
     lookahead: PosLength
     max_steer: Q("rad", "deg", Gt(0))
     steer_time_constant: PosTime
+
+    @property
+    def steer_gears(self) -> list[str]:
+        return [self.steer_gear] if isinstance(self.steer_gear, str) else list(self.steer_gear)
 
 
 class Scenario(_Model):
@@ -265,18 +340,69 @@ class Scenario(_Model):
     time_step: Q("s", "ms", Gt(0), Le(0.05))
     output_step: Q("s", "ms", Gt(0))
     traction_start: Q("s", "s", Ge(0)) = 0.0
+    # start of the steady stage for the steady-stage metrics; None: halfway from traction_start to the end
+    steady_start: Q("s", "s", Ge(0)) | None = None
     initial_state: Literal["static", "touching"] = "static"
+    sea_state: Annotated[int, Ge(0), Le(max(SEA_STATES))] | None = None  # rod paper Table 6 level
     ship: Ship
     wind: Wind = Field(default_factory=Wind)
     aircraft: Aircraft
+    tractors: list[Tractor] = Field(default_factory=list)
+    tow_bars: list[TowBar] = Field(default_factory=list)
     winches: list[Winch] = Field(default_factory=list)
-    path: Path | None = None
+    path: Path | list[Path] | None = None  # one [path] table or several [[path]] tables (one per body)
     notes: dict[str, str] = Field(default_factory=dict)
+
+    @field_validator("sea_state", mode="before")
+    @classmethod
+    def _sea_state_known(cls, v):
+        if v is None:
+            return v
+        if isinstance(v, bool) or not isinstance(v, int) or v not in SEA_STATES:
+            raise ValueError(
+                f"unknown sea state {v!r}: the rule is an integer {min(SEA_STATES)}-{max(SEA_STATES)} "
+                "(rod paper Table 6 levels 1-5; 0 is a calm sea)"
+            )
+        return v
+
+    @property
+    def paths(self) -> list[Path]:
+        if self.path is None:
+            return []
+        return [self.path] if isinstance(self.path, Path) else list(self.path)
+
+    @property
+    def bodies(self) -> list[Body]:
+        """The aircraft first, then the tractors: the kernel's body order."""
+        return [self.aircraft, *self.tractors]
+
+    def _apply_sea_state(self):
+        """Fill ship.roll / pitch / heave from ``sea_state``; refuse a conflicting explicit value."""
+        if self.sea_state is None:
+            for dof in ("roll", "pitch", "heave"):
+                if getattr(self.ship, dof) is None:
+                    raise ValueError(f"ship.{dof}: required key is missing (or give sea_state = 0..5)")
+            return
+        table = sea_state_motion(self.sea_state)
+        for dof, cls in (("roll", AngularHarmonic), ("pitch", AngularHarmonic), ("heave", LinearHarmonic)):
+            amplitude, period = table[dof]
+            given = getattr(self.ship, dof)
+            if given is None:
+                setattr(self.ship, dof, cls(amplitude=amplitude, period=period, phase=0.0))
+            elif not (math.isclose(given.amplitude, amplitude, rel_tol=1e-9, abs_tol=1e-12)
+                      and math.isclose(given.period, period, rel_tol=1e-9)):  # fmt: skip
+                raise ValueError(
+                    f"ship.{dof} = {given.amplitude:.6g}/{given.period:.6g} s conflicts with sea_state = "
+                    f"{self.sea_state} ({amplitude:.6g}/{period:.6g} s, rod paper Table 6): the rule is to give "
+                    "either sea_state or ship.roll/pitch/heave"
+                )
 
     @model_validator(mode="after")
     def _consistent(self):
-        if self.path is not None and self.path.max_steer > math.radians(90.0) + 1e-12:
-            raise ValueError(f"path.max_steer {math.degrees(self.path.max_steer):.4g} deg: the rule is <= 90 deg")
+        self._apply_sea_state()
+        for p in self.paths:
+            if p.max_steer > math.radians(90.0) + 1e-12:
+                raise ValueError(f"path.max_steer {math.degrees(p.max_steer):.4g} deg: the rule is <= 90 deg")
         if self.output_step < self.time_step:
             raise ValueError(f"output_step {self.output_step} s must be >= time_step {self.time_step} s")
         ratio = self.output_step / self.time_step
@@ -287,7 +413,17 @@ class Scenario(_Model):
             raise ValueError(f"duration {self.duration} s must be a whole multiple of output_step {self.output_step} s")
         if self.traction_start >= self.duration:
             raise ValueError(f"traction_start {self.traction_start} s must be before duration {self.duration} s")
-        bodies = {self.aircraft.name}
+        if self.steady_start is not None and not self.traction_start <= self.steady_start < self.duration:
+            raise ValueError(f"steady_start = {self.steady_start} s: the rule is traction_start <= steady_start < duration")
+        body_list = self.bodies
+        names = [b.name for b in body_list]
+        if len(set(names)) != len(names):
+            raise ValueError(f"body names (aircraft and tractors) must be unique, got {names}")
+        bodies = {b.name: b for b in body_list}
+        gear_names = [g.name for b in body_list for g in b.gears]
+        if len(set(gear_names)) != len(gear_names):
+            raise ValueError(f"gear names must be unique over all bodies (they name the tires), got {gear_names}")
+        self._check_tow_bars(bodies)
         names = [w.name for w in self.winches]
         if len(set(names)) != len(names):
             raise ValueError(f"winch names must be unique, got {names}")
@@ -295,8 +431,9 @@ class Scenario(_Model):
             if w.body not in bodies:
                 raise ValueError(f"winch {w.name}: body {w.body!r} is not one of {sorted(bodies)}")
             # the winch's deck point must not coincide with its traction point's initial position
-            x0, y0 = self.aircraft.initial_position
-            h = self.aircraft.initial_heading
+            b = bodies[w.body]
+            x0, y0 = b.initial_position
+            h = b.initial_heading
             ax = x0 + math.cos(h) * w.attachment[0] - math.sin(h) * w.attachment[1]
             ay = y0 + math.sin(h) * w.attachment[0] + math.cos(h) * w.attachment[1]
             d = math.dist((ax, ay, w.attachment[2]), w.deck_point)
@@ -305,13 +442,73 @@ class Scenario(_Model):
                     f"winch {w.name}: deck_point {w.deck_point} is {d:.3f} m from its traction point; "
                     "a rope needs at least 0.5 m"
                 )
-        if self.path is not None:
-            if self.path.body not in bodies:
-                raise ValueError(f"path: body {self.path.body!r} is not one of {sorted(bodies)}")
-            gear_names = [g.name for g in self.aircraft.gears]
-            if self.path.steer_gear not in gear_names:
-                raise ValueError(f"path: steer_gear {self.path.steer_gear!r} is not one of {gear_names}")
-            pts = self.path.control_points
-            if all(math.dist(p, pts[0]) < 1e-9 for p in pts):
-                raise ValueError("path: control points must not all coincide")
+        steered = set()
+        for i, p in enumerate(self.paths):
+            where = "path" if isinstance(self.path, Path) else f"path.{i}"
+            if p.body not in bodies:
+                raise ValueError(f"{where}: body {p.body!r} is not one of {sorted(bodies)}")
+            if p.body in steered:
+                raise ValueError(f"{where}: body {p.body!r} already follows a path (one path per body)")
+            steered.add(p.body)
+            own = [g.name for g in bodies[p.body].gears]
+            for gname in p.steer_gears:
+                if gname not in own:
+                    raise ValueError(f"{where}: steer_gear {gname!r} is not one of {p.body}'s gears {own}")
+            pts = p.control_points
+            if all(math.dist(q, pts[0]) < 1e-9 for q in pts):
+                raise ValueError(f"{where}: control points must not all coincide")
+        for t in self.tractors:
+            if t.initial_position is None:
+                raise ValueError(f"tractors.{t.name}.initial_position: required when no tow bar places the tractor")
         return self
+
+    def _check_tow_bars(self, bodies: dict) -> None:
+        """Tow-bar ends exist; place a tractor with no initial_position; check the bar's initial length."""
+        names = [t.name for t in self.tow_bars]
+        if len(set(names)) != len(names):
+            raise ValueError(f"tow bar names must be unique, got {names}")
+        tractor_names = {t.name for t in self.tractors}
+        steered = {}
+        for t in self.tow_bars:
+            where = f"tow_bars.{t.name}"
+            if t.tractor not in tractor_names:
+                raise ValueError(f"{where}.tractor = {t.tractor!r}: not one of the tractors {sorted(tractor_names)}")
+            if t.body not in bodies or t.body == t.tractor:
+                raise ValueError(f"{where}.body = {t.body!r}: the rule is another body, one of {sorted(bodies)}")
+            if abs(t.hitch[2] - t.attachment[2]) >= t.length:
+                raise ValueError(f"{where}: the hitch and attachment heights differ by more than the bar length "
+                                 f"{t.length} m")  # fmt: skip
+            towed = bodies[t.body]
+            if t.steer_gear is not None:
+                own = [g.name for g in towed.gears]
+                if t.steer_gear not in own:
+                    raise ValueError(f"{where}.steer_gear = {t.steer_gear!r}: not one of {t.body}'s gears {own}")
+                if t.steer_gear in steered:
+                    raise ValueError(f"{where}.steer_gear = {t.steer_gear!r}: already steered by {steered[t.steer_gear]}")
+                steered[t.steer_gear] = t.name
+                for p in self.paths:
+                    if t.steer_gear in p.steer_gears:
+                        raise ValueError(f"{where}.steer_gear = {t.steer_gear!r}: also steered by a path")
+            tractor = bodies[t.tractor]
+            # the towed body's tow fitting in deck axes at t = 0
+            hb = towed.initial_heading
+            bx = towed.initial_position[0] + math.cos(hb) * t.attachment[0] - math.sin(hb) * t.attachment[1]
+            by = towed.initial_position[1] + math.sin(hb) * t.attachment[0] + math.cos(hb) * t.attachment[1]
+            horizontal = math.sqrt(t.length**2 - (t.hitch[2] - t.attachment[2]) ** 2)
+            ht = tractor.initial_heading
+            hx = math.cos(ht) * t.hitch[0] - math.sin(ht) * t.hitch[1]
+            hy = math.sin(ht) * t.hitch[0] + math.cos(ht) * t.hitch[1]
+            if tractor.initial_position is None:  # bar straight ahead of the towed body, unloaded
+                ax = bx + horizontal * math.cos(hb)
+                ay = by + horizontal * math.sin(hb)
+                tractor.initial_position = [ax - hx, ay - hy]
+            else:
+                ax = tractor.initial_position[0] + hx
+                ay = tractor.initial_position[1] + hy
+                d = math.dist((ax, ay, t.hitch[2]), (bx, by, t.attachment[2]))
+                if abs(d - t.length) > 1e-3:
+                    raise ValueError(
+                        f"{where}: hitch and attachment are {d:.4f} m apart at t = 0 but length = {t.length:.4f} m; "
+                        f"the rule is |distance - length| <= 1 mm (leave tractors.{t.tractor}.initial_position "
+                        "out to place the tractor on the bar)"
+                    )
