@@ -69,7 +69,7 @@ def test_element_names(model):
 
 
 def test_arrays_frozen(model):
-    assert len(model.arrays) == 11
+    assert len(model.arrays) == 15  # 11 element arrays + tow bars (f, i) + drives (f, i)
     for a in model.arrays:
         assert isinstance(a, np.ndarray)
         assert not a.flags.writeable
@@ -79,18 +79,20 @@ def test_arrays_frozen(model):
 
 
 def test_array_shapes(model):
-    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts = model.arrays
+    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts, tf, ti, df, di = model.arrays
     assert glob.shape == (L.G_NPARAM,)
     assert bf.shape == (1, L.B_NF) and bi.shape == (1, L.B_NI)
     assert gf.shape == (3, L.GF_N) and gi.shape == (3, L.GI_N)
     assert wf.shape == (3, L.WF_N) and wi.shape == (3, L.WI_N)
     assert pf.shape == (1, L.PF_N) and pi.shape == (1, L.PI_N)
     assert pts.shape == (1, 4, 2)
+    assert tf.shape == (0, L.TF_N) and ti.shape == (0, L.TI_N)  # a winch scenario has no tow bar or drive
+    assert df.shape == (0, L.DF_N) and di.shape == (0, L.DI_N)
     assert bi.dtype == gi.dtype == wi.dtype == pi.dtype == np.int64
 
 
 def test_model_arrays_values(model):
-    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts = model.arrays
+    glob, ship, bf, bi, gf, gi, wf, wi, pf, pi, pts, tf, ti, df, di = model.arrays
     assert glob[L.G_GRAVITY] == G
     assert glob[L.G_TRACTION_START] == 10.0
     assert bf[0, L.B_MASS] == MASS

@@ -48,6 +48,8 @@ def _model(gravity=0.0):
         np.zeros((0, L.WF_N)), np.zeros((0, L.WI_N), dtype=np.int64),
         np.zeros((0, L.PF_N)), np.zeros((0, L.PI_N), dtype=np.int64),
         np.zeros((0, 2, 2)),
+        np.zeros((0, L.TF_N)), np.zeros((0, L.TI_N), dtype=np.int64),
+        np.zeros((0, L.DF_N)), np.zeros((0, L.DI_N), dtype=np.int64),
     )  # fmt: skip
     return tuple(_frozen(a) for a in arrays)
 

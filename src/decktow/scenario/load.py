@@ -61,9 +61,61 @@ def _read_raw(source: str | Path) -> dict:
             [f"scenario {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"]
         )
     try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
+    return _resolve_extends(raw, where, path.parent if path.is_file() else None, seen=(str(source),))
+
+
+def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) -> dict:
+    """``extends = "rod-traction"`` (a preset, or a file relative to this one): start from that scenario
+    and merge this file over it (tables merge key by key; arrays and values replace)."""
+    base_name = raw.pop("extends", None)
+    if base_name is None:
+        return raw
+    if not isinstance(base_name, str):
+        raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is a preset name or a file path"])
+    if base_name in seen:
+        raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is no cycle ({' -> '.join(seen)})"])
+    source: str | Path = base_name
+    if base_name not in preset_names() and folder is not None and (folder / base_name).is_file():
+        source = folder / base_name
+    base = _read_raw_seen(source, seen + (base_name,))
+    notes = {**base.get("notes", {}), **raw.get("notes", {})}
+    merged = _merge(base, raw)
+    if notes:
+        merged["notes"] = notes
+    return merged
+
+
+def _read_raw_seen(source, seen):
+    raw = _read_raw_plain(source)
+    path = Path(source)
+    return _resolve_extends(raw, str(source), path.parent if path.is_file() else None, seen)
+
+
+def _read_raw_plain(source) -> dict:
+    path = Path(source)
+    if isinstance(source, str) and source in preset_names():
+        text, where = (_preset_dir() / f"{source}.toml").read_text(encoding="utf-8"), f"preset {source!r}"
+    elif path.is_file():
+        text, where = path.read_text(encoding="utf-8"), str(path)
+    else:
+        raise ScenarioError([f"extends {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"])
+    try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
 
 
 def _parse_override_value(text: str):
