@@ -1,6 +1,9 @@
 """Benchmark of one run: prints JSON.
 
-    python benchmarks/bench_run.py [--scenario three-winch] [--repeat 5]
+    python benchmarks/bench_run.py [--scenario three-winch --scenario rod-traction] [--repeat 5]
+
+With one --scenario it prints one JSON object; by default (the winch and the rod baselines) or with
+several, a JSON list of them.
 
 Measures, on this machine:
 - warm_kernel_s: best wall time of the compiled RK4 kernel over --repeat runs (model compiled once);
@@ -36,22 +39,28 @@ def _timed_subprocess(cmd, env=None, cwd=None) -> float:
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--scenario", default="three-winch")
+    ap.add_argument("--scenario", action="append", help="preset or file (repeatable); default: both baselines")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--skip-cold", action="store_true")
     args = ap.parse_args()
+    scenarios = args.scenario or ["three-winch", "rod-traction"]
+    results = [bench(name, args.repeat, args.skip_cold) for name in scenarios]
+    print(json.dumps(results[0] if len(results) == 1 else results, indent=2))
 
-    sc = decktow.load_scenario(args.scenario)
+
+def bench(scenario: str, repeat: int, skip_cold: bool) -> dict:
+    """Measure one scenario (see the module docstring)."""
+    sc = decktow.load_scenario(scenario)
     model = compile_model(sc)
     run_kernel(model)  # compile / load from cache
     times = []
-    for _ in range(args.repeat):
+    for _ in range(repeat):
         t0 = time.perf_counter()
         _, _, ns, status, _, _ = run_kernel(model)
         times.append(time.perf_counter() - t0)
     warm = min(times)
     out = {
-        "scenario": args.scenario,
+        "scenario": scenario,
         "duration_s": sc.duration,
         "time_step_s": sc.time_step,
         "n_state": model.nstate,
@@ -65,17 +74,17 @@ def main():
     decktow.simulate(sc)
     out["warm_simulate_s"] = time.perf_counter() - t0
     out["peak_memory_MB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    code = f"import decktow; decktow.simulate({args.scenario!r})"
-    if not args.skip_cold:
+    code = f"import decktow; decktow.simulate({scenario!r})"
+    if not skip_cold:
         with tempfile.TemporaryDirectory() as cache:
             env = dict(os.environ, NUMBA_CACHE_DIR=cache)
             out["cold_start_s"] = _timed_subprocess([sys.executable, "-c", code], env=env)
     with tempfile.TemporaryDirectory() as work:
-        cli = [sys.executable, "-m", "decktow", "run", args.scenario, "--out", os.path.join(work, "out"), "--quiet"]
+        cli = [sys.executable, "-m", "decktow", "run", scenario, "--out", os.path.join(work, "out"), "--quiet"]
         _timed_subprocess(cli, cwd=work)  # make sure the cache is warm
         out["cached_cli_s"] = _timed_subprocess(cli, cwd=work)
     out["cpu_count"] = os.cpu_count()
-    print(json.dumps(out, indent=2))
+    return out
 
 
 if __name__ == "__main__":

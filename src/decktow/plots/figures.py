@@ -304,7 +304,11 @@ FIGURE_TIMEOUT_S = 120.0  # a forked renderer that takes longer is killed and th
 
 
 def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
-    """Write the PNG figures of paper section 3 for one run.
+    """Write the PNG figures of one run: the winch paper's section 3 set, or for a run with a tow bar
+    the rod paper's (``fig7_euler_angles.png``, ``fig8_towbar_force.png``,
+    ``fig9_aircraft_tire_lateral_force.png``, ``fig10_tractor_tire_lateral_force.png``,
+    ``gear_force.png``, ``tractor_speed_drive_force.png``, ``sideslip_offground.png``,
+    ``deck_motion.png``).
 
     Parameters
     ----------
@@ -362,8 +366,101 @@ def _render(ds: xr.Dataset, outdir: Path, names: list[str]) -> list[Path]:
     return [save_figure(build(), outdir / name) for name, _, build in _plan(ds) if name in wanted]
 
 
+def _body_tires(ds: xr.Dataset, kind: str) -> list[str]:
+    """Tire labels of the aircraft (``kind="aircraft"``) or of the tractors (``"tractor"``)."""
+    if "tire" not in ds.coords or "tire_body" not in ds.coords:
+        return [str(t) for t in ds["tire"].values] if kind == "aircraft" and "tire" in ds.coords else []
+    tires = [str(t) for t in ds["tire"].values]
+    bodies = [str(b) for b in ds["tire_body"].values]
+    first = bodies[0] if bodies else None  # the aircraft is body 0
+    return [t for t, b in zip(tires, bodies, strict=True) if (b == first) == (kind == "aircraft")]
+
+
+def _both_bodies_euler(ds: xr.Dataset):
+    """Euler angles of the aircraft and the tractor(s), one panel per angle (rod paper Fig. 7)."""
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(PANEL_WIDTH, PANEL_HEIGHT * 3 + 0.5), squeeze=False)
+    names = {"x": "roll", "y": "pitch", "z": "yaw"}
+    for ax, axis in zip(axes[:, 0], ["x", "y", "z"], strict=True):
+        ac = ds["euler_angles"].sel(axis=axis, drop=True).rename("aircraft")
+        time_series(ax, ds, ac, ylabel=f"{names[axis]} [deg]")
+        tr = ds["tractor_euler_angles"].sel(axis=axis, drop=True)
+        if "tractor" in tr.dims:
+            for name in tr["tractor"].values:
+                time_series(ax, ds, tr.sel(tractor=name, drop=True).rename(str(name)), ylabel=f"{names[axis]} [deg]")
+        else:
+            time_series(ax, ds, tr.rename("tractor"), ylabel=f"{names[axis]} [deg]", linestyle="--")
+        handles, labels = ax.get_legend_handles_labels()
+        keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
+        ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
+    for ax in axes[:-1, 0]:
+        ax.set_xlabel("")
+    fig.suptitle("Euler angles of the aircraft and the tractor relative to the deck (cf. rod paper Fig. 7)")
+    return fig
+
+
+def _towbar_figure(ds: xr.Dataset):
+    """Longitudinal and lateral tow-bar force in the aircraft's axes (rod paper Fig. 8)."""
+    da = ds["towbar_force"].sel(component=["longitudinal", "lateral"])
+    da = da.assign_attrs({**da.attrs, "long_name": "tow-bar force"})
+    fig = component_panels(ds, da, "component")
+    fig.suptitle("Tow-bar force on the aircraft, aircraft axes (cf. rod paper Fig. 8)")
+    return fig
+
+
+def _tire_lateral_of(ds: xr.Dataset, kind: str, panel: str):
+    tires = _body_tires(ds, kind)
+    who = "aircraft" if kind == "aircraft" else "tractor"
+    return _single(ds, "tire_force", f"Lateral force of the {who} tires (cf. rod paper Fig. {panel})",
+                   select={"direction": "lateral", "tire": tires}, ylabel="lateral tire force [N]")  # fmt: skip
+
+
+def _drive_figure(ds: xr.Dataset):
+    """Tractor speed against its set point, and the drive force against the traction limit."""
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(PANEL_WIDTH, PANEL_HEIGHT * 2 + 0.5), squeeze=False)
+    time_series(axes[0, 0], ds, "tractor_speed", ylabel="speed [m/s]")
+    time_series(axes[0, 0], ds, "tractor_speed_setpoint", ylabel="speed [m/s]", linestyle="--")
+    time_series(axes[1, 0], ds, "drive_force", ylabel="force [N]")
+    if "drive_traction_limit" in ds.data_vars:
+        time_series(axes[1, 0], ds, "drive_traction_limit", ylabel="force [N]", linestyle="--")
+    for ax in axes[:, 0]:
+        handles, labels = ax.get_legend_handles_labels()
+        keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
+        ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
+    axes[0, 0].set_xlabel("")
+    fig.suptitle("Tractor speed control: speed and drive force (rod paper section 3.4)")
+    return fig
+
+
+def _rod_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
+    """The rod paper's figures (Figs. 7-10) and the run's other figures, for a tow-bar run."""
+    return [
+        ("fig7_euler_angles.png", _has(ds, "euler_angles") and _has(ds, "tractor_euler_angles"),
+         lambda: _both_bodies_euler(ds)),
+        ("fig8_towbar_force.png", _has(ds, "towbar_force") and ds["towbar_force"].ndim == 2,
+         lambda: _towbar_figure(ds)),
+        ("fig9_aircraft_tire_lateral_force.png", _has(ds, "tire_force", direction="lateral"),
+         lambda: _tire_lateral_of(ds, "aircraft", "9")),
+        ("fig10_tractor_tire_lateral_force.png",
+         _has(ds, "tire_force", direction="lateral") and bool(_body_tires(ds, "tractor")),
+         lambda: _tire_lateral_of(ds, "tractor", "10")),
+        ("gear_force.png", _has(ds, "gear_force"),
+         lambda: _single(ds, "gear_force", "Landing-gear and tractor suspension strut forces")),
+        ("tractor_speed_drive_force.png", _has(ds, "tractor_speed") and ds["tractor_speed"].ndim == 1,
+         lambda: _drive_figure(ds)),
+        ("sideslip_offground.png", _has(ds, "sideslip") or _has(ds, "off_ground"), lambda: _flags_figure(ds)),
+        ("deck_motion.png", _has(ds, "deck_motion"),
+         lambda: _panels_figure(ds, "deck_motion", "Ship deck motion: roll, pitch, heave", units=DECK_UNITS)),
+    ]  # fmt: skip
+
+
 def _plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
-    """(file name, variables available, figure builder) of every paper figure, in order."""
+    """(file name, variables available, figure builder) of every paper figure, in order.
+
+    A run with a tow bar gets the rod paper's figure set (:func:`_rod_plan`); any other run the winch
+    paper's.
+    """
+    if "towbar_force" in ds.data_vars:
+        return _rod_plan(ds)
     plan: list[tuple[str, bool, Callable[[], Any]]] = [
         ("fig12_front_rope_force.png", _has(ds, "rope_tension"), lambda: _rope_figure(ds)),
         (
