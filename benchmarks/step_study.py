@@ -6,6 +6,7 @@ writes the table used in docs/step-study.md.
 
     python benchmarks/step_study.py                       # winch baseline
     python benchmarks/step_study.py --set ship.roll.amplitude="13.52 deg" --set ship.roll.period="6 s"
+    python benchmarks/step_study.py rod-traction-ss4 --steps 1,2,4,5   # rod system, sea state 4
 """
 
 from __future__ import annotations
@@ -21,8 +22,17 @@ import decktow
 def metrics(ds):
     lat = np.abs(ds.tire_force.sel(direction="lateral")).max("time")
     settled = ds.gear_force.where(ds.time >= ds.attrs["traction_start_s"], drop=True)
-    out = {
-        "max_front_rope_tension_N": float(ds.rope_tension.sel(winch="front").max()),
+    out = {}
+    if "rope_tension" in ds.data_vars:
+        out["max_front_rope_tension_N"] = float(ds.rope_tension.sel(winch="front").max())
+    if "towbar_force" in ds.data_vars:  # rod system
+        steady = ds.time >= ds.attrs["steady_start_s"]
+        for comp in ("longitudinal", "lateral"):
+            f = ds.towbar_force.sel(component=comp)
+            out[f"max_abs_towbar_{comp}_N"] = float(abs(f).max())
+            fs = f.where(steady, drop=True)
+            out[f"towbar_{comp}_amplitude_N"] = float(0.5 * (fs.max() - fs.min()))
+    out |= {
         "max_abs_lateral_tire_force_N": {str(k): float(v) for k, v in zip(lat.tire.values, lat.values, strict=True)},
         "gear_2_force_max_N": float(settled.sel(gear="gear_2").max()),
         "gear_2_force_min_N": float(settled.sel(gear="gear_2").min()),

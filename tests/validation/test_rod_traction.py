@@ -1,0 +1,341 @@
+"""Whole-model checks of the rod traction system (tractor + tow bar + aircraft, rod paper).
+
+Short runs of the ``rod-traction`` presets: parked statics at t = 0, the tow-bar law in the run's
+own output, symmetry of straight towing in a calm sea, the PID's speed hold, a sea-state-4 run,
+and composition (two tractors; winch and tractor together) as scenario changes only.
+
+Runs are shortened with overrides; the preset's steady_start (20 s) must stay before the end, so
+runs shorter than 20 s also move steady_start.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from importlib import resources
+
+import numpy as np
+import pytest
+
+import decktow
+from decktow.scenario.schema import Scenario
+
+G = 9.80665  # the kernel's gravity [m/s^2]
+M_WHEEL = 150.0  # rod paper Tables 2 and 5: per tire [kg]
+K_BAR, C_BAR, L0 = 4.0e6, 6.0e4, 4.0  # rod paper Table 4 [N/m], [N s/m], [m]
+CALM = ["sea_state=0", "wind.speed=0"]
+ROD_VARS = ("towbar_force", "towbar_length", "towbar_angle", "tractor_speed", "drive_force", "tractor_position",
+            "tractor_velocity", "tractor_euler_angles")  # fmt: skip
+WINCH_VARS = ("rope_tension", "capstan_slip", "rope_free_length", "drum_speed", "winch_motor_force")
+
+
+def _run(name, *overrides):
+    result = decktow.simulate(decktow.load_scenario(name, list(overrides)))
+    assert result.complete, result.message
+    return result
+
+
+def _raw_preset(name="rod-traction") -> dict:
+    text = (resources.files("decktow.scenario.presets") / f"{name}.toml").read_text(encoding="utf-8")
+    return tomllib.loads(text)
+
+
+def _tires_of(ds, body):
+    return [str(t) for t, b in zip(ds.tire.values, ds.tire_body.values, strict=True) if b == body]
+
+
+@pytest.fixture(scope="module")
+def calm_run():
+    """30 s of straight towing on a motionless deck with no wind (steady stage from 20 s)."""
+    return _run("rod-traction", 'duration="30 s"', *CALM)
+
+
+@pytest.fixture(scope="module")
+def ss2_run():
+    return _run("rod-traction", 'duration="30 s"')
+
+
+@pytest.fixture(scope="module")
+def ss4_run():
+    return _run("rod-traction-ss4", 'duration="30 s"')
+
+
+# --- a. parked statics at t = 0 ---------------------------------------------------------------
+
+
+def _two_axle_loads(body_mass, x_front, x_rear, n_front, n_rear):
+    """Per-tire vertical loads: the body's weight split by the lever rule between the axles (CG at
+    x = 0), shared equally by the tires of an axle, plus each tire's own wheel weight."""
+    wb = x_front - x_rear
+    front = body_mass * G * (-x_rear) / wb / n_front + M_WHEEL * G
+    rear = body_mass * G * x_front / wb / n_rear + M_WHEEL * G
+    return front, rear
+
+
+def test_tractor_static_wheel_loads(calm_run):
+    sc, ds = calm_run.scenario, calm_run.data
+    tractor = sc.tractors[0]
+    assert tractor.mass == 4000.0
+    assert [g.position[0] for g in tractor.gears] == [2.0, 2.0, -0.37, -0.37]
+    assert [g.wheel_mass for g in tractor.gears] == [M_WHEEL] * 4
+    fz = ds.tire_force.sel(direction="vertical", time=0)
+    tires = [f"tractor_tire_{i}" for i in range(1, 5)]
+    assert _tires_of(ds, "tractor") == tires
+    f1, f2, f3, f4 = (float(fz.sel(tire=t)) for t in tires)
+    total = (tractor.mass + 4 * M_WHEEL) * G
+    assert f1 + f2 + f3 + f4 == pytest.approx(total, rel=1e-6)
+    front, rear = _two_axle_loads(tractor.mass, 2.0, -0.37, 2, 2)  # 4,533.0 and 18,022.3 N
+    assert [f1, f2, f3, f4] == pytest.approx([front, front, rear, rear], rel=1e-6)
+    assert f1 == pytest.approx(f2, rel=1e-9) and f3 == pytest.approx(f4, rel=1e-9)  # left = right
+    # moment balance about the CG (lever rule) of the whole tractor including the wheels
+    moment = 2.0 * (f1 + f2) - 0.37 * (f3 + f4) - M_WHEEL * G * (2 * 2.0 - 2 * 0.37)
+    assert abs(moment) < 1e-6 * total
+
+
+def test_aircraft_static_wheel_loads(calm_run):
+    sc, ds = calm_run.scenario, calm_run.data
+    fz = ds.tire_force.sel(direction="vertical", time=0)
+    assert _tires_of(ds, "aircraft") == ["tire_1", "tire_2", "tire_3"]
+    nose, left, right = (float(fz.sel(tire=t)) for t in ("tire_1", "tire_2", "tire_3"))
+    total = (sc.aircraft.mass + 3 * M_WHEEL) * G
+    assert nose + left + right == pytest.approx(total, rel=1e-6)
+    front, rear = _two_axle_loads(sc.aircraft.mass, 4.6, -2.0, 1, 2)  # 40,103.3 and 45,898.1 N
+    assert nose == pytest.approx(front, rel=1e-6)
+    assert [left, right] == pytest.approx([rear, rear], rel=1e-6)
+
+
+def test_parked_tow_bar_unloaded_at_t0(calm_run):
+    first = calm_run.data.isel(time=0)
+    assert float(first.towbar_length) == pytest.approx(L0, abs=1e-9)
+    assert np.abs(first.towbar_force.values).max() < 1e-6  # [N]
+    assert float(first.tractor_speed) == 0.0
+
+
+# --- b. the tow-bar law in the run's own output -----------------------------------------------
+
+
+@pytest.mark.parametrize("run", ["calm_run", "ss2_run", "ss4_run"])
+def test_towbar_axial_force_is_spring_plus_damper(run, request):
+    """F = k (L - L0) + c dL/dt, with dL/dt from central differences of the 20 ms samples.
+
+    The central difference's error is c h^2/6 L''' (h = 20 ms): for the smooth tow-bar motion of
+    these runs it stays below 0.02 % of the steady-stage force range (measured 1.5e-6 of it at sea
+    state 2, 1.8e-4 at sea state 4: 4 N of 22.5 kN), so 0.1 % of the range leaves a margin of 5 and
+    still fails on a 1 % error in k (checked below: 1 % of k (L - L0) exceeds twice the tolerance).
+    """
+    ds = request.getfixturevalue(run).data
+    t = ds.time.values
+    length = ds.towbar_length.values
+    axial = ds.towbar_force.sel(component="axial").values
+    predicted = K_BAR * (length - L0) + C_BAR * np.gradient(length, t)
+    steady = t >= ds.attrs["steady_start_s"]
+    span = np.ptp(axial[steady]) + abs(axial[steady]).max() * 1e-3  # calm: nearly constant force
+    err = np.abs(predicted - axial)[steady].max()
+    print(f"{run}: max |k dL + c dL' - F| = {err:.4g} N over a steady range of {np.ptp(axial[steady]):.4g} N")
+    tol = 1e-3 * span
+    assert err <= tol
+    # the bar carries load: a 1 % error in the stiffness would be outside the tolerance
+    assert np.abs(0.01 * K_BAR * (length - L0))[steady].max() > 2 * tol
+
+
+def test_towbar_horizontal_components_follow_the_axial_force(ss4_run):
+    ds = ss4_run.data
+    axial = ds.towbar_force.sel(component="axial").values
+    lon = ds.towbar_force.sel(component="longitudinal").values
+    lat = ds.towbar_force.sel(component="lateral").values
+    # the bar is nearly level: its horizontal part is the axial force, never more
+    assert np.all(np.hypot(lon, lat) <= np.abs(axial) * (1 + 1e-9) + 1e-9)
+    loaded = np.abs(axial) > 100.0
+    assert np.all(np.sign(lon[loaded]) == np.sign(axial[loaded]))  # tension pulls the nose forward
+
+
+def test_calm_steady_bar_tension_is_aircraft_rolling_resistance(calm_run):
+    # tension positive: in steady towing at 1 m/s the bar pulls the aircraft against its tires' rolling
+    # resistance mu_r Fn (regularised as v / sqrt(v^2 + v0^2), v0 = 0.1 m/s, physics/tire.py)
+    ds = calm_run.data.isel(time=-1)
+    fn = ds.tire_force.sel(direction="vertical", tire=_tires_of(calm_run.data, "aircraft")).values.sum()
+    v = float(ds.tractor_speed)
+    expected = 0.02 * fn * v / math.sqrt(v * v + 0.1**2)
+    assert float(ds.towbar_force.sel(component="axial")) == pytest.approx(expected, rel=1e-4)
+    assert float(ds.towbar_force.sel(component="longitudinal")) > 0.0
+    assert float(ds.towbar_length) > L0  # stretched
+
+
+# --- c. straight towing in a calm sea is symmetric --------------------------------------------
+
+
+def test_calm_straight_towing_has_no_lateral_force(calm_run):
+    ds = calm_run.data
+    lateral_bar = np.abs(ds.towbar_force.sel(component="lateral").values).max()
+    lateral_tires = np.abs(ds.tire_force.sel(direction="lateral").values).max()
+    print(f"max |lateral tow-bar force| {lateral_bar:.3g} N, max |lateral tire force| {lateral_tires:.3g} N")
+    assert lateral_bar < 1e-6
+    assert lateral_tires < 1e-6
+    assert np.abs(ds.towbar_angle.values).max() < 1e-9  # [deg]
+
+
+# --- d. the PID speed hold --------------------------------------------------------------------
+
+
+def test_pid_holds_3_6_km_h_within_2_percent(calm_run):
+    ds = calm_run.data
+    assert ds.attrs["steady_start_s"] == 20.0
+    steady = ds.time >= ds.attrs["steady_start_s"]
+    speed = ds.tractor_speed.where(steady, drop=True).values
+    assert speed.size == 501
+    assert speed.min() >= 0.98 and speed.max() <= 1.02, (speed.min(), speed.max())
+    assert float(ds.tractor_speed_setpoint.isel(time=-1)) == pytest.approx(1.0, rel=1e-12)  # 3.6 km/h
+    # the aircraft follows at the same speed
+    assert float(ds.cg_velocity.sel(axis="x").isel(time=-1)) == pytest.approx(1.0, abs=0.02)
+    # the summary reports the same range
+    lo, hi = calm_run.summary["tractor_speed_steady_range_m_s"]
+    assert (lo, hi) == pytest.approx((speed.min(), speed.max()), rel=1e-12)
+
+
+def test_pid_holds_before_traction_start(calm_run):
+    ds = calm_run.data
+    before = ds.time < ds.attrs["traction_start_s"]
+    assert np.abs(ds.tractor_speed_setpoint.where(before, drop=True).values).max() == 0.0
+    assert np.abs(ds.tractor_speed.where(before, drop=True).values).max() < 1e-3  # [m/s]
+
+
+def test_calm_straight_towing_stays_on_the_line(calm_run):
+    ds = calm_run.data
+    assert np.abs(ds.tractor_position.sel(axis="y").values).max() < 1e-9  # [m]
+    assert np.abs(ds.cg_position.sel(axis="y").values).max() < 1e-9
+    assert np.abs(ds.tractor_euler_angles.sel(axis="z").values).max() < 1e-9  # yaw [deg]
+    # u = dF_q/dt: at steady speed u = 0 needs ki * int(e) = 0, so the integral of the speed error
+    # returns to 0 and the distance travelled is the set point's, 1 m/s * (30 s - 2 s) = 28 m
+    # (the aircraft's differs from the tractor's by the change of the bar's sub-mm stretch)
+    dx = float(ds.cg_position.sel(axis="x").isel(time=-1) - ds.cg_position.sel(axis="x").isel(time=0))
+    assert dx == pytest.approx(28.0, abs=0.01)
+
+
+# --- e. sea state 4 ---------------------------------------------------------------------------
+
+
+def test_sea_state_4_run_is_complete_and_finite(ss4_run):
+    ds = ss4_run.data
+    assert ds.attrs["complete"] == 1
+    assert ds.attrs["sea_state"] == 4
+    assert float(ds.time[-1]) == pytest.approx(30.0)
+    for name, da in ds.data_vars.items():
+        assert np.isfinite(np.asarray(da.values, dtype=float)).all(), name
+    # the deck really moves at level 4: roll 13.52 deg
+    assert np.abs(ds.deck_roll.values).max() == pytest.approx(13.52, rel=1e-3)
+
+
+def test_sea_state_4_loads_exceed_sea_state_2(ss2_run, ss4_run):
+    def peak_lateral(run, body):
+        steady = run.summary["max_abs_lateral_tire_force_steady_N"]
+        return max(steady[t] for t in _tires_of(run.data, body))
+
+    a2, a4 = peak_lateral(ss2_run, "aircraft"), peak_lateral(ss4_run, "aircraft")
+    print(f"max steady lateral aircraft tire force: ss2 {a2:.0f} N, ss4 {a4:.0f} N")
+    assert a4 > a2 > 0.0
+    assert peak_lateral(ss4_run, "tractor") > peak_lateral(ss2_run, "tractor")
+    bar2 = ss2_run.summary["max_abs_towbar_force_N"]["axial"]
+    bar4 = ss4_run.summary["max_abs_towbar_force_N"]["axial"]
+    assert bar4 > bar2
+
+
+def test_summary_towbar_metrics_match_the_data(ss2_run):
+    ds, s = ss2_run.data, ss2_run.summary
+    steady = ds.time >= ds.attrs["steady_start_s"]
+    for comp in ("longitudinal", "lateral", "axial"):
+        x = ds.towbar_force.sel(component=comp)
+        assert s["max_abs_towbar_force_N"][comp] == pytest.approx(float(np.abs(x).max()), rel=1e-12)
+        xs = x.where(steady, drop=True).values
+        assert s["towbar_force_amplitude_N"][comp] == pytest.approx(0.5 * np.ptp(xs), rel=1e-12)
+    lat = ds.tire_force.sel(direction="lateral").where(steady, drop=True)
+    for tire in ds.tire.values:
+        assert s["max_abs_lateral_tire_force_steady_N"][str(tire)] == pytest.approx(
+            float(np.abs(lat.sel(tire=tire)).max()), rel=1e-12
+        )
+
+
+# --- f. composition: scenario changes only ----------------------------------------------------
+
+
+def test_two_tractors_are_a_scenario_change():
+    raw = _raw_preset()
+    raw.update(duration="10 s", steady_start="5 s")
+    second = copy.deepcopy(raw["tractors"][0])
+    second["name"] = "tractor2"
+    for gear in second["gears"]:
+        gear["name"] = "tractor2_" + gear["name"]
+    second["drive"]["gears"] = ["tractor2_" + g for g in second["drive"]["gears"]]
+    second["initial_position"] = ["9.47 m", "20 m"]  # no tow bar: placed explicitly, 20 m to the side
+    raw["tractors"].append(second)
+    path2 = copy.deepcopy(raw["path"])
+    path2.update(body="tractor2", control_points=[["9.47 m", "20 m"], ["300 m", "20 m"]],
+                 steer_gear=["tractor2_tractor_gear_1", "tractor2_tractor_gear_2"])  # fmt: skip
+    raw["path"] = [raw["path"], path2]
+    sc = Scenario.model_validate(raw)
+    result = decktow.simulate(sc)
+    assert result.complete, result.message
+    ds = result.data
+    assert ds.sizes["tractor"] == 2
+    assert list(ds.tractor.values) == ["tractor", "tractor2"]
+    assert ds.tractor_position.dims == ("time", "tractor", "axis")
+    assert ds.sizes["tire"] == 3 + 4 + 4
+    assert sorted(set(ds.tire_body.values)) == ["aircraft", "tractor", "tractor2"]
+    assert ds.sizes["path"] == 2
+    # both tractors drive off; the free one stays on its own line, 20 m to the side
+    final = ds.tractor_position.isel(time=-1)
+    assert float(final.sel(tractor="tractor", axis="x")) > 9.47 + 4.0
+    assert float(final.sel(tractor="tractor2", axis="x")) > 9.47 + 4.0
+    assert float(final.sel(tractor="tractor2", axis="y")) == pytest.approx(20.0, abs=0.1)
+    assert np.isfinite(ds.tractor_speed.values).all()
+
+
+def test_winch_and_tractor_together():
+    raw = _raw_preset()
+    raw.update(duration="10 s", steady_start="5 s")
+    winch = copy.deepcopy(_raw_preset("three-winch")["winches"][1])  # a tension-mode winch
+    winch.update(name="tail", deck_point=["-30 m", "0 m", "0 m"], attachment=["-6 m", "0 m", "1.0 m"])
+    winch["control"]["tension"] = "2000 N"  # holds the aircraft back
+    assert winch["control"]["mode"] == "tension"
+    raw["winches"] = [winch]
+    sc = Scenario.model_validate(raw)
+    result = decktow.simulate(sc)
+    assert result.complete, result.message
+    ds = result.data
+    for name in ("rope_tension", "towbar_force", "tractor_speed"):
+        assert name in ds.data_vars, name
+    assert list(ds.winch.values) == ["tail"]
+    late = ds.time >= 8.0
+    np.testing.assert_allclose(ds.rope_tension.sel(winch="tail").where(late, drop=True).values, 2000.0, rtol=0.05)
+    # the bar now also pulls against the winch: more tension than the rod preset's own run
+    base = _run("rod-traction", 'duration="10 s"', 'steady_start="5 s"').data
+    bar = ds.towbar_force.sel(component="axial").where(late, drop=True).values.mean()
+    bar0 = base.towbar_force.sel(component="axial").where(base.time >= 8.0, drop=True).values.mean()
+    assert bar > bar0 + 1000.0
+
+
+# --- g. each system's variables only ----------------------------------------------------------
+
+
+def test_rod_dataset_has_no_winch_variables(calm_run):
+    ds = calm_run.data
+    for name in WINCH_VARS:
+        assert name not in ds.data_vars, name
+    assert "winch" not in ds.dims
+    for name in ROD_VARS:
+        assert name in ds.data_vars, name
+    assert "max_rope_tension_N" not in calm_run.summary
+    assert "capstan_slip" not in calm_run.summary
+
+
+def test_winch_dataset_has_no_towbar_variables():
+    result = _run("three-winch", 'duration="3 s"', 'traction_start="1 s"')
+    ds = result.data
+    for name in ROD_VARS + ("towbar_length", "drive_force_command", "drive_traction_limit"):
+        assert name not in ds.data_vars, name
+    for name in ("rope_tension", "capstan_slip"):
+        assert name in ds.data_vars, name
+    assert "component" not in ds.dims and "tractor" not in ds.dims
+    assert set(ds.tire_body.values) == {"aircraft"}
+    for key in ("max_abs_towbar_force_N", "towbar_force_amplitude_N", "tractor_speed_steady_range_m_s"):
+        assert key not in result.summary, key
