@@ -89,7 +89,6 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
     data_vars["deck_pitch"] = var(("time",), deck[:, 1], "deg", "ship deck pitch angle (winch paper Eq. 11)")
     data_vars["deck_heave"] = var(("time",), deck[:, 2], "m", "ship heave (winch paper Eq. 11)")
     if tractors:
-        tnames = [model.body_names[k] for k in tractors]
         tb = rb[:, tractors]  # (time, tractor, column)
 
         def per_tractor(cols):
@@ -97,10 +96,12 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
             return (("time", "axis"), a[:, 0]) if len(tractors) == 1 else (("time", "tractor", "axis"), a)
 
         for name, cols, units, long_name, scale in (
-            ("tractor_position", slice(L.BO_PX, L.BO_PZ + 1), "m", "tractor CG position in deck axes from the deck origin", 1.0),
-            ("tractor_velocity", slice(L.BO_VX, L.BO_VZ + 1), "m/s", "tractor CG velocity relative to the deck, deck axes", 1.0),
-            ("tractor_euler_angles", slice(L.BO_ROLL, L.BO_YAW + 1), "deg", "tractor Cardan x-y-z angles relative to the deck",
-             180.0 / np.pi),
+            ("tractor_position", slice(L.BO_PX, L.BO_PZ + 1), "m",
+             "tractor CG position in deck axes from the deck origin", 1.0),
+            ("tractor_velocity", slice(L.BO_VX, L.BO_VZ + 1), "m/s",
+             "tractor CG velocity relative to the deck, deck axes", 1.0),
+            ("tractor_euler_angles", slice(L.BO_ROLL, L.BO_YAW + 1), "deg",
+             "tractor Cardan x-y-z angles relative to the deck", 180.0 / np.pi),
         ):  # fmt: skip
             dims, a = per_tractor(cols)
             data_vars[name] = var(dims, a * scale, units, long_name)
@@ -115,13 +116,14 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
         pick = (lambda a: a[:, 0]) if single else (lambda a: a)
         data_vars["towbar_length"] = var(dims, pick(rt[:, :, L.TO_LENGTH]), "m", "tow-bar length between its hinges")
         data_vars["towbar_angle"] = var(dims, pick(np.degrees(rt[:, :, L.TO_ANGLE])), "deg",
-                                        "tow-bar direction from the towed body's x axis in the deck plane, left positive")
+                                        "tow-bar direction from the towed body's x axis in the deck plane, "
+                                        "left positive")  # fmt: skip
     if model.drive_names:
         single = len(model.drive_names) == 1
         dims = ("time",) if single else ("time", "drive")
         pick = (lambda a: a[:, 0]) if single else (lambda a: a)
         for name, col, units, long_name in (
-            ("drive_force", L.DO_FORCE, "N", "tractor drive force applied at the driven wheels (after the traction cap)"),
+            ("drive_force", L.DO_FORCE, "N", "tractor drive force applied at the driven wheels (traction-capped)"),
             ("drive_force_command", L.DO_COMMAND, "N", "tractor drive force commanded by the PID (its state F_q)"),
             ("drive_traction_limit", L.DO_AVAILABLE, "N", "traction the driven tires can carry, sum of mu_x Fn"),
             ("tractor_speed", L.DO_SPEED, "m/s", "tractor travel speed relative to the deck along its heading"),

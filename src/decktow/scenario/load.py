@@ -6,6 +6,7 @@ Nothing in a scenario file is executed: TOML is parsed by :mod:`tomllib` and val
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 import typing
 from importlib import resources
@@ -101,7 +102,8 @@ def _read_raw_plain(source) -> dict:
     elif path.is_file():
         text, where = path.read_text(encoding="utf-8"), str(path)
     else:
-        raise ScenarioError([f"extends {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"])
+        presets = ", ".join(preset_names())
+        raise ScenarioError([f"extends {str(source)!r}: neither a file nor a preset; presets are {presets}"])
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -201,6 +203,11 @@ def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
         msg = err["msg"]
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, ") :]
+        if key == "(top level)":  # a cross-field rule: its message starts with the key it is about
+            m = re.match(r"([a-z_][\w]*(?:\.[\w]+)*)( = |: | )", msg)
+            if m and (m.group(1).split(".")[0] in Scenario.model_fields):
+                lines.append(f"{where}: {msg}")
+                continue
         if err["type"] == "extra_forbidden":
             msg = "unknown key (check the spelling; `decktow show three-winch` lists every key)"
         if err["type"] == "missing":
@@ -316,8 +323,9 @@ def _emit(model: BaseModel, prefix: str, header: str | None, lines: list[str], n
         lines.append(f"{name} = {_fmt_value(value, _unit_of(model, name))}")
     for name in derived:
         h = getattr(model, name)
-        lines.append(f"# {prefix}{name}: set by sea_state (amplitude {format_quantity(h.amplitude, _harmonic_unit(h), _harmonic_si(h))}, "
-                     f"period {format_quantity(h.period, 's', 's')}, phase 0)")  # fmt: skip
+        amplitude = format_quantity(h.amplitude, _harmonic_unit(h), _harmonic_si(h))
+        period = format_quantity(h.period, "s", "s")
+        lines.append(f"# {prefix}{name}: set by sea_state (amplitude {amplitude}, period {period}, phase 0)")
     for name, value in tables:
         _emit(value, f"{prefix}{name}.", f"{(header + '.') if header else ''}{name}", lines, notes, skip=skip)
     for name, items in arrays:

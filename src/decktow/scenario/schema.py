@@ -353,6 +353,25 @@ class Scenario(_Model):
     path: Path | list[Path] | None = None  # one [path] table or several [[path]] tables (one per body)
     notes: dict[str, str] = Field(default_factory=dict)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _sea_state_defaults(cls, data):
+        """With ``sea_state``, a partly written ship.roll / pitch / heave takes the rest from the sea
+        state, so that the conflict check below names the real problem."""
+        if not isinstance(data, dict) or not isinstance(data.get("ship"), dict):
+            return data
+        level = data.get("sea_state")
+        if isinstance(level, bool) or not isinstance(level, int) or level not in SEA_STATES:
+            return data
+        table = sea_state_motion(level)
+        ship = dict(data["ship"])
+        for dof in ("roll", "pitch", "heave"):
+            given = ship.get(dof)
+            if isinstance(given, dict):
+                amplitude, period = table[dof]
+                ship[dof] = {"amplitude": amplitude, "period": period, **given}
+        return {**data, "ship": ship}
+
     @field_validator("sea_state", mode="before")
     @classmethod
     def _sea_state_known(cls, v):
@@ -391,10 +410,11 @@ class Scenario(_Model):
                 setattr(self.ship, dof, cls(amplitude=amplitude, period=period, phase=0.0))
             elif not (math.isclose(given.amplitude, amplitude, rel_tol=1e-9, abs_tol=1e-12)
                       and math.isclose(given.period, period, rel_tol=1e-9)):  # fmt: skip
+                unit, k = ("m", 1.0) if dof == "heave" else ("deg", 180.0 / math.pi)
                 raise ValueError(
-                    f"ship.{dof} = {given.amplitude:.6g}/{given.period:.6g} s conflicts with sea_state = "
-                    f"{self.sea_state} ({amplitude:.6g}/{period:.6g} s, rod paper Table 6): the rule is to give "
-                    "either sea_state or ship.roll/pitch/heave"
+                    f"ship.{dof} = {given.amplitude * k:.6g} {unit} / {given.period:.6g} s conflicts with sea_state = "
+                    f"{self.sea_state} ({amplitude * k:.6g} {unit} / {period:.6g} s, rod paper Table 6): the rule is "
+                    "to give either sea_state or ship.roll/pitch/heave"
                 )
 
     @model_validator(mode="after")
@@ -414,7 +434,9 @@ class Scenario(_Model):
         if self.traction_start >= self.duration:
             raise ValueError(f"traction_start {self.traction_start} s must be before duration {self.duration} s")
         if self.steady_start is not None and not self.traction_start <= self.steady_start < self.duration:
-            raise ValueError(f"steady_start = {self.steady_start} s: the rule is traction_start <= steady_start < duration")
+            raise ValueError(
+                f"steady_start = {self.steady_start} s: the rule is traction_start <= steady_start < duration"
+            )
         body_list = self.bodies
         names = [b.name for b in body_list]
         if len(set(names)) != len(names):
@@ -484,7 +506,8 @@ class Scenario(_Model):
                 if t.steer_gear not in own:
                     raise ValueError(f"{where}.steer_gear = {t.steer_gear!r}: not one of {t.body}'s gears {own}")
                 if t.steer_gear in steered:
-                    raise ValueError(f"{where}.steer_gear = {t.steer_gear!r}: already steered by {steered[t.steer_gear]}")
+                    other = steered[t.steer_gear]
+                    raise ValueError(f"{where}.steer_gear = {t.steer_gear!r}: already steered by {other}")
                 steered[t.steer_gear] = t.name
                 for p in self.paths:
                     if t.steer_gear in p.steer_gears:

@@ -1,0 +1,136 @@
+"""The command line with the rod-traction presets: ``decktow run rod-traction`` and refused input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from decktow.cli import app
+from decktow.scenario.load import load_scenario
+
+# the preset's steady stage starts at 20 s: a 10 s run moves it into the run
+SHORT = ["--set", 'duration="10 s"', "--set", 'steady_start="5 s"']
+ROD_FIGURES = {"fig7_euler_angles.png", "fig8_towbar_force.png", "fig9_aircraft_tire_lateral_force.png",
+               "fig10_tractor_tire_lateral_force.png"}  # fmt: skip
+COMPONENTS = {"longitudinal", "lateral", "axial"}
+
+
+def _invoke(args, cwd, monkeypatch):
+    monkeypatch.chdir(cwd)
+    return CliRunner().invoke(app, args, catch_exceptions=False)
+
+
+def _flat(text: str) -> str:
+    """Output with rich's line wrapping undone."""
+    return " ".join(text.split())
+
+
+@pytest.fixture(scope="module")
+def rod_run(tmp_path_factory):
+    cwd = tmp_path_factory.mktemp("cli_rod")
+    with pytest.MonkeyPatch.context() as mp:
+        result = _invoke(["run", "rod-traction", "--out", str(cwd / "out"), *SHORT], cwd, mp)
+    return result, cwd / "out"
+
+
+def test_rod_run_exit_0(rod_run):
+    result, _ = rod_run
+    assert result.exit_code == 0, result.output
+
+
+def test_rod_run_writes_results_and_summary(rod_run):
+    _, out = rod_run
+    assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml", "figures"}
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["complete"] is True
+    assert summary["final_time_s"] == pytest.approx(10.0)
+    assert set(summary["max_abs_towbar_force_N"]) == COMPONENTS
+    assert set(summary["towbar_force_amplitude_N"]) == COMPONENTS
+    assert summary["max_abs_towbar_force_N"]["axial"] > 1000.0  # the bar pulled the aircraft
+    assert "max_rope_tension_N" not in summary
+    lo, hi = summary["tractor_speed_steady_range_m_s"]
+    assert 0.5 < lo <= hi < 1.5
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
+        assert ds.sizes["time"] == 501
+        assert int(ds.attrs["complete"]) == 1
+        assert ds.attrs["scenario_name"] == "rod-traction"
+        assert "towbar_force" in ds.data_vars and "rope_tension" not in ds.data_vars
+        peak = float(np.abs(ds.towbar_force.sel(component="axial")).max())
+        assert summary["max_abs_towbar_force_N"]["axial"] == pytest.approx(peak, rel=1e-12)
+        assert "tractor_tire_4" in ds.tire.values
+    sc = load_scenario(out / "scenario.toml")
+    assert sc.duration == 10.0 and sc.steady_start == 5.0 and sc.sea_state == 2
+
+
+def test_rod_run_writes_the_rod_paper_figures(rod_run):
+    _, out = rod_run
+    names = {p.name for p in (out / "figures").glob("*.png")}
+    assert ROD_FIGURES <= names, names
+    assert "fig12_front_rope_force.png" not in names  # no winch: no rope figure
+    for name in ROD_FIGURES:
+        data = (out / "figures" / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 1000, name
+
+
+def test_rod_run_prints_towbar_summary(rod_run):
+    result, _ = rod_run
+    text = _flat(result.stdout)
+    assert "max |tow-bar force|" in text
+    assert "tractor speed (steady)" in text
+    assert "max rope tension" not in text
+
+
+def test_ss4_preset_runs(tmp_path, monkeypatch):
+    args = ["run", "rod-traction-ss4", "--out", "o", "-q", "--no-figures", "--set", 'duration="6 s"',
+            "--set", 'steady_start="4 s"']  # fmt: skip
+    result = _invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text(encoding="utf-8"))
+    assert summary["complete"] is True
+    with xr.open_dataset(tmp_path / "o" / "results.nc", engine="h5netcdf") as ds:
+        assert int(ds.attrs["sea_state"]) == 4
+
+
+# --- refused input: exit 2, nothing written --------------------------------------------------
+
+BAD = {
+    "zero-length bar": (["--set", "tow_bars.tow_bar.length=0"], ["tow_bars.tow_bar.length", "greater than 0"]),
+    "negative tractor mass": (["--set", "tractors.tractor.mass=-4000"],
+                              ["tractors.tractor.mass", "-4000", "greater than 0"]),
+    "unknown sea state": (["--set", "sea_state=7"], ["sea_state", "unknown sea state 7"]),
+    "tractor off its bar": (["--set", 'tractors.tractor.initial_position=["10.47 m", "0 m"]'],
+                            ["tow_bars.tow_bar", "5.0000 m apart"]),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize(("extra", "parts"), BAD.values(), ids=BAD.keys())
+def test_rod_run_refused(extra, parts, tmp_path, monkeypatch):
+    result = _invoke(["run", "rod-traction", "--out", "out", *SHORT, *extra], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = _flat(result.stderr)
+    for part in parts:
+        assert part in text, (part, text)
+    assert "nothing was simulated or written" in text
+    assert not (tmp_path / "out").exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_rod_run_duration_before_steady_start_is_refused(tmp_path, monkeypatch):
+    # the preset's steady_start is 20 s: shortening only the duration below it is refused (exit 2),
+    # naming steady_start and the rule, rather than silently dropping the steady-stage metrics
+    result = _invoke(["run", "rod-traction", "--out", "out", "--set", 'duration="10 s"'], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = _flat(result.stderr)
+    assert "steady_start" in text and "traction_start <= steady_start < duration" in text
+    assert not (tmp_path / "out").exists()
+
+
+def test_show_rod_preset(tmp_path, monkeypatch):
+    result = _invoke(["show", "rod-traction-ss4"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert "sea_state = 4" in result.stdout
+    assert "[[tow_bars]]" in result.stdout and "[[tractors]]" in result.stdout
