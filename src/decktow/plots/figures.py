@@ -381,14 +381,16 @@ def _both_bodies_euler(ds: xr.Dataset):
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(PANEL_WIDTH, PANEL_HEIGHT * 3 + 0.5), squeeze=False)
     names = {"x": "roll", "y": "pitch", "z": "yaw"}
     for ax, axis in zip(axes[:, 0], ["x", "y", "z"], strict=True):
-        ac = ds["euler_angles"].sel(axis=axis, drop=True).rename("aircraft")
+        ac = ds["euler_angles"].sel(axis=axis, drop=True).rename("aircraft").assign_attrs(long_name="aircraft")
         time_series(ax, ds, ac, ylabel=f"{names[axis]} [deg]")
         tr = ds["tractor_euler_angles"].sel(axis=axis, drop=True)
         if "tractor" in tr.dims:
             for name in tr["tractor"].values:
-                time_series(ax, ds, tr.sel(tractor=name, drop=True).rename(str(name)), ylabel=f"{names[axis]} [deg]")
+                one = tr.sel(tractor=name, drop=True).rename(str(name)).assign_attrs(long_name=str(name))
+                time_series(ax, ds, one, ylabel=f"{names[axis]} [deg]", linestyle="--")
         else:
-            time_series(ax, ds, tr.rename("tractor"), ylabel=f"{names[axis]} [deg]", linestyle="--")
+            one = tr.rename("tractor").assign_attrs(long_name="tractor")
+            time_series(ax, ds, one, ylabel=f"{names[axis]} [deg]", linestyle="--")
         handles, labels = ax.get_legend_handles_labels()
         keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
         ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
