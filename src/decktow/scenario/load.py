@@ -49,7 +49,8 @@ def preset_descriptions() -> dict[str, str]:
     return out
 
 
-def _read_raw(source: str | Path) -> dict:
+def _read_raw(source: str | Path, seen: tuple = (), what: str = "scenario") -> dict:
+    """The raw TOML dict of a preset or a file, with its ``extends`` chain merged in."""
     path = Path(source)
     if isinstance(source, str) and source in preset_names():
         text = (_preset_dir() / f"{source}.toml").read_text(encoding="utf-8")
@@ -59,13 +60,13 @@ def _read_raw(source: str | Path) -> dict:
         where = str(path)
     else:
         raise ScenarioError(
-            [f"scenario {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"]
+            [f"{what} {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"]
         )
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
-    return _resolve_extends(raw, where, path.parent if path.is_file() else None, seen=(str(source),))
+    return _resolve_extends(raw, where, path.parent if path.is_file() else None, seen=seen + (str(source),))
 
 
 def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) -> dict:
@@ -76,38 +77,17 @@ def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) ->
         return raw
     if not isinstance(base_name, str):
         raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is a preset name or a file path"])
-    if base_name in seen:
-        raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is no cycle ({' -> '.join(seen)})"])
     source: str | Path = base_name
     if base_name not in preset_names() and folder is not None and (folder / base_name).is_file():
         source = folder / base_name
-    base = _read_raw_seen(source, seen + (base_name,))
+    if base_name in seen or str(source) in seen:
+        raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is no cycle ({' -> '.join(seen)})"])
+    base = _read_raw(source, seen, what="extends")
     notes = {**base.get("notes", {}), **raw.get("notes", {})}
     merged = _merge(base, raw)
     if notes:
         merged["notes"] = notes
     return merged
-
-
-def _read_raw_seen(source, seen):
-    raw = _read_raw_plain(source)
-    path = Path(source)
-    return _resolve_extends(raw, str(source), path.parent if path.is_file() else None, seen)
-
-
-def _read_raw_plain(source) -> dict:
-    path = Path(source)
-    if isinstance(source, str) and source in preset_names():
-        text, where = (_preset_dir() / f"{source}.toml").read_text(encoding="utf-8"), f"preset {source!r}"
-    elif path.is_file():
-        text, where = path.read_text(encoding="utf-8"), str(path)
-    else:
-        presets = ", ".join(preset_names())
-        raise ScenarioError([f"extends {str(source)!r}: neither a file nor a preset; presets are {presets}"])
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
 
 
 def _merge(base: dict, over: dict) -> dict:
