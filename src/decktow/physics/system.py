@@ -339,7 +339,7 @@ def rhs(t, y, dy, model, work, out, record):
             e_b = (cd + axis[0] * axis[0] * (1.0 - cd) + sd * ax_x[0],
                    axis[1] * axis[0] * (1.0 - cd) + sd * ax_x[1],
                    axis[2] * axis[0] * (1.0 - cd) + sd * ax_x[2])  # fmt: skip
-        e_i = matvec(R, e_b)
+        e_i = matvec(R, e_b) if ss >= 0 else (R[0], R[3], R[6])  # unsteered: the body's x axis
         bar = gi[j, GI_STEER_BAR]
         if bar >= 0:  # a gear steered by its tow bar rolls along the bar (rod paper section 3.3)
             e_i = (twork[bar, 0], twork[bar, 1], twork[bar, 2])
