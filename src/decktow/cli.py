@@ -1,4 +1,4 @@
-"""Command line: ``decktow run | presets | show``.
+"""Command line: ``decktow run | presets | show | study | studies``.
 
 Exit codes: 0 success; 1 the run stopped early (diverged; partial results written, flagged
 ``complete: false``) or its files could not be written; 2 the input was refused (nothing simulated,
@@ -164,6 +164,107 @@ def show(
 
     sc = _load(scenario, set_)
     sys.stdout.write(to_toml(sc))
+
+
+@app.command()
+def study(
+    name: Annotated[str, typer.Argument(help="built-in study name (see `decktow studies`) or a study TOML file")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="output folder [./decktow-study-NAME]")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", "-j", help="local worker processes [all cores]")] = None,
+    scheduler: Annotated[str | None, typer.Option(help="address of a dask.distributed scheduler")] = None,
+    resume: Annotated[bool, typer.Option(help="finish a study: run only the cases without a result")] = False,
+    set_: Annotated[list[str] | None, typer.Option("--set", help="override for every case, as for run")] = None,
+    figures: Annotated[bool, typer.Option(help="write the comparison figures")] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+):
+    """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
+    from .scenario.load import ScenarioError
+    from .studies import StudyError, load_study, run_study
+    from .studies.compare import study_figures, write_paper_comparison
+
+    try:
+        st = load_study(name, set_ or [])
+    except ScenarioError as exc:
+        err_console.print("[bold red]error:[/] the study was refused; no case was run.")
+        for line in exc.messages:
+            err_console.print(f"  {escape(line)}", soft_wrap=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    out = out or Path(f"decktow-study-{st.name}")
+    if out.exists() and not out.is_dir():
+        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if workers is not None and workers < 1:
+        err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    bar = None if quiet else Progress(TextColumn(f"study {st.name}"), BarColumn(), MofNCompleteColumn(),
+                                      TextColumn("cases"), TimeElapsedColumn(), TextColumn("eta"),
+                                      TimeRemainingColumn(), console=console, transient=False)  # fmt: skip
+    task = None
+
+    def progress(done, total, case):
+        nonlocal task
+        if bar is None:
+            return
+        if task is None:
+            task = bar.add_task("cases", total=total, completed=done)
+        else:
+            bar.update(task, completed=done)
+
+    t0 = time.perf_counter()
+    try:
+        if bar is not None:
+            bar.start()
+        outcome = run_study(st, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress)
+    except StudyError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    finally:
+        if bar is not None:
+            bar.stop()
+    written = ["cases.parquet", "cases.csv", "results/"]
+    if figures:
+        study_figures(st, out)
+        written.append("figures/")
+    rows = []
+    if st.paper or st.trend:
+        rows = write_paper_comparison(st, out)
+        written.append("paper_comparison.csv")
+    if not quiet:
+        if rows:
+            table = Table(title=f"{st.name}: decktow against the paper")
+            for col in ("quantity", "paper", "decktow", "difference"):
+                table.add_column(col)
+            for r in rows:
+                if r["kind"] == "value":
+                    rel = "n/a" if r["relative_difference"] is None else f"{100 * r['relative_difference']:+.1f} %"
+                    dv = "n/a" if r["decktow"] is None else f"{r['decktow']:.5g}"
+                    table.add_row(r["quantity"], f"{r['paper']:.5g}", dv, rel)
+                else:
+                    table.add_row(r["quantity"], r["paper"], r["decktow"], f"reproduced: {r.get('reproduced')}")
+            console.print(table)
+        console.print(f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
+                      f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: "
+                      + ", ".join(written))  # fmt: skip
+    if outcome["failed"]:
+        for case, msg in outcome["failed"].items():
+            err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
+        raise typer.Exit(EXIT_DIVERGED)
+
+
+@app.command()
+def studies():
+    """List the built-in studies."""
+    from .studies import study_descriptions
+
+    table = Table(show_header=True)
+    table.add_column("study")
+    table.add_column("description")
+    for n, desc in study_descriptions().items():
+        table.add_row(n, desc)
+    console.print(table)
 
 
 def main():  # console-script entry point

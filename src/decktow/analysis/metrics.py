@@ -190,6 +190,9 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
           the output interval (median sample spacing) [s].
         - ``cg_displacement_m`` : [dx, dy, dz] last minus first sample of ``cg_position``, in the
           order of the ``axis`` coordinate [m].
+        - ``max_rope_tension_steady_N`` : {winch: float} peak rope tension over the steady stage
+          (the winch paper's "traction stage" after the start surge) [N].
+        - ``max_abs_cg_velocity_m_s`` : {axis: float} peak |cg_velocity| per deck axis [m/s].
         - ``max_abs_lateral_tire_force_steady_N`` : {tire: float} the same peak over the steady stage,
           ``time >= steady_start_s`` (rod paper section 4.3 quotes steady-stage peaks) [N].
         - ``max_abs_towbar_force_N`` : {component: float} peak |towbar_force| per component
@@ -256,6 +259,10 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         out["cg_displacement_m"] = [_finite_or_none(v) for v in (cg.values[-1] - cg.values[0])]
 
     steady = _steady_mask(ds, time)
+    if "rope_tension" in ds.data_vars and steady is not None:
+        out["max_rope_tension_steady_N"] = {label: _nanmax(x[steady]) for label, x in _per_element(ds["rope_tension"])}
+    if "cg_velocity" in ds.data_vars:
+        out["max_abs_cg_velocity_m_s"] = {label: _nanmax(np.abs(x)) for label, x in _per_element(ds["cg_velocity"])}
     lateral = _component(ds, "tire_force", "lateral")
     if lateral is not None and steady is not None:
         out["max_abs_lateral_tire_force_steady_N"] = {

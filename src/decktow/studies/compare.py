@@ -1,0 +1,185 @@
+"""Comparison across a study's cases: overlay figures and the table against the papers' numbers."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..result import atomic_write_text
+from .spec import FigureSpec, Study
+from .store import read_case, result_paths
+
+__all__ = ["paper_comparison", "write_paper_comparison", "study_figures", "default_figures", "comparison_markdown"]
+
+
+def _metric_value(summary: dict, metric: str, element, reduce: str = "max", index: int = 0, bound: int = 0):
+    """One number from a case summary: ``summary[metric][element]``; a list of elements (or None: all)
+    is reduced by max or sum; ``*_intervals_s`` gives interval ``index``'s start (bound 0) or end (1)."""
+    value = summary.get(metric)
+    if value is None:
+        return None
+    if metric.endswith("_intervals_s"):
+        iv = value.get(element, []) if isinstance(element, str) else []
+        return iv[index][bound] if len(iv) > index else None
+    if not isinstance(value, dict):
+        return float(value)
+    if isinstance(element, str):
+        v = value.get(element)
+        return None if v is None else float(v)
+    keys = list(value) if element is None else list(element)
+    vals = [float(value[k]) for k in keys if value.get(k) is not None]
+    if not vals:
+        return None
+    return max(vals) if reduce == "max" else sum(vals)
+
+
+def paper_comparison(study: Study, out: Path) -> list[dict[str, Any]]:
+    """Rows ``quantity, paper, decktow, relative_difference`` (numbers) and trend rows
+    (``paper`` = the statement, ``decktow`` = reproduced yes/no with the values)."""
+    summaries = {}
+    for c in study.cases:
+        rec = read_case(out, c.name)
+        summaries[c.name] = rec.get("summary") if rec and "summary" in rec else None
+    rows = []
+    for p in study.paper:
+        s = summaries.get(p.case)
+        v = None if s is None else _metric_value(s, p.metric, p.element, p.reduce, p.index, p.bound)
+        rel = None if v is None or p.value == 0 else (v - p.value) / abs(p.value)
+        rows.append({"quantity": p.quantity, "paper": p.value, "decktow": v, "relative_difference": rel,
+                     "kind": "value", "source": p.source})  # fmt: skip
+    for t in study.trend:
+        vals = [None if summaries.get(c) is None else _metric_value(summaries[c], t.metric, t.element, t.reduce)
+                for c in t.cases]  # fmt: skip
+        ok = None
+        if all(v is not None for v in vals):
+            pairs = list(zip(vals[:-1], vals[1:], strict=True))
+            ok = all(b > a for a, b in pairs) if t.direction == "increasing" else all(b < a for a, b in pairs)
+        shown = ", ".join(f"{c}: {'n/a' if v is None else f'{v:.4g}'}" for c, v in zip(t.cases, vals, strict=True))
+        rows.append({"quantity": t.statement, "paper": t.direction, "decktow": shown,
+                     "relative_difference": None, "kind": "trend",
+                     "reproduced": None if ok is None else ("yes" if ok else "no"), "source": t.source})  # fmt: skip
+    return rows
+
+
+def write_paper_comparison(study: Study, out: Path) -> list[dict[str, Any]]:
+    rows = paper_comparison(study, out)
+    cols = ["kind", "quantity", "paper", "decktow", "relative_difference", "reproduced", "source"]
+    text = io.StringIO()
+    w = csv.DictWriter(text, fieldnames=cols, lineterminator="\n", extrasaction="ignore")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in cols})
+    atomic_write_text(Path(out) / "paper_comparison.csv", text.getvalue())
+    return rows
+
+
+def default_figures(ds) -> list[FigureSpec]:
+    """One overlay figure per main metric, for a user's sweep."""
+    figs = []
+    if "rope_tension" in ds.data_vars:
+        figs.append(FigureSpec(file="rope_tension.png", title="Rope tension by case", variables=["rope_tension"],
+                               panels="winch"))  # fmt: skip
+    if "towbar_force" in ds.data_vars and ds["towbar_force"].ndim == 2:
+        figs.append(FigureSpec(file="towbar_force.png", title="Tow-bar force by case", variables=["towbar_force"],
+                               panels="component"))  # fmt: skip
+    if "tire_force" in ds.data_vars:
+        figs.append(FigureSpec(file="tire_lateral_force.png", title="Lateral tire force by case",
+                               variables=["tire_force"], select={"direction": "lateral"}, panels="tire"))  # fmt: skip
+    if "gear_force" in ds.data_vars:
+        figs.append(FigureSpec(file="gear_force.png", title="Strut force by case", variables=["gear_force"],
+                               panels="gear"))  # fmt: skip
+    if "cg_velocity" in ds.data_vars:
+        figs.append(FigureSpec(file="cg_velocity.png", title="Aircraft CG velocity by case",
+                               variables=["cg_velocity"], panels="axis"))  # fmt: skip
+    return figs
+
+
+def study_figures(study: Study, out: Path) -> list[Path]:
+    """Draw the study's overlay figures (its [[figure]] rows, or :func:`default_figures`) into out/figures."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from ..plots.figures import PANEL_HEIGHT, PANEL_WIDTH, save_figure
+
+    data = {}
+    for c in study.cases:
+        nc = result_paths(out, c.name)[0]
+        if nc.is_file():
+            with xr.open_dataset(nc, engine="h5netcdf") as ds:
+                data[c.name] = ds.load()
+    if not data:
+        return []
+    specs = study.figure or default_figures(next(iter(data.values())))
+    folder = Path(out) / "figures"
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for spec in specs:
+        first = next(iter(data.values()))
+        if any(v not in first.data_vars for v in spec.variables):
+            continue
+        if len(spec.variables) > 1:
+            panels = [(v, {}) for v in spec.variables]
+        elif spec.panels:
+            da = first[spec.variables[0]].sel(spec.select) if spec.select else first[spec.variables[0]]
+            if spec.panels not in da.dims:
+                continue
+            panels = [(spec.variables[0], {spec.panels: str(x)}) for x in da[spec.panels].values]
+        else:
+            panels = [(spec.variables[0], {})]
+        fig, axes = plt.subplots(len(panels), 1, sharex=True, squeeze=False,
+                                 figsize=(PANEL_WIDTH, max(PANEL_HEIGHT * len(panels) + 0.6, 3.2)))  # fmt: skip
+        for ax, (var, extra) in zip(axes[:, 0], panels, strict=True):
+            for case, ds in data.items():
+                if var not in ds.data_vars:
+                    continue
+                da = ds[var]
+                sel = {**spec.select, **extra}
+                try:
+                    da = da.sel({k: v for k, v in sel.items() if k in da.dims})
+                except KeyError:
+                    continue
+                y = np.asarray(da.values, dtype=float)
+                if y.ndim != 1:
+                    continue
+                ax.plot(ds["time"].values, y, label=case, linewidth=1.2)
+            units = first[var].attrs.get("units", "")
+            label = spec.ylabel or " ".join(str(v) for v in extra.values()) or var
+            ax.set_ylabel(f"{label} [{units}]" if units else label)
+            ax.grid(True, alpha=0.4)
+            if len(spec.variables) > 1:
+                ax.set_title(first[var].attrs.get("long_name", var), fontsize="small")
+        axes[0, 0].legend(loc="upper right", fontsize="small")
+        axes[-1, 0].set_xlabel("time [s]")
+        fig.suptitle(spec.title)
+        written.append(save_figure(fig, folder / spec.file))
+    return written
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "n/a"
+    if isinstance(v, float):
+        return f"{v:.5g}"
+    return str(v)
+
+
+def comparison_markdown(study: Study, rows: list[dict[str, Any]]) -> str:
+    """The comparison rows of one study as a Markdown table."""
+    lines = [f"### {study.name}", "", study.description, "",
+             "| quantity | paper | decktow | relative difference / reproduced |", "|---|---|---|---|"]  # fmt: skip
+    for r in rows:
+        if r["kind"] == "value":
+            rel = "n/a" if r["relative_difference"] is None else f"{100 * r['relative_difference']:+.1f} %"
+            lines.append(f"| {r['quantity']} | {_fmt(r['paper'])} | {_fmt(r['decktow'])} | {rel} |")
+        else:
+            lines.append(f"| trend: {r['quantity']} | {r['paper']} | {r['decktow']} | {r.get('reproduced') or 'n/a'} |")
+    return "\n".join(lines) + "\n"
+

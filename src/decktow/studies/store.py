@@ -1,0 +1,141 @@
+"""A study's output folder: one result per case, written atomically, and the long tables.
+
+Layout of ``--out``::
+
+    study.json              the study's cases and their overrides (checked by --resume)
+    results/<case>.nc       the case's Dataset          (written first)
+    results/<case>.json     its summary, wall time, status (written last: the case is finished)
+    results/<case>.error.json  a case that raised (no .json): rerun by --resume
+    cases.parquet, cases.csv   long format: case, metric, element, value, unit
+    figures/, paper_comparison.csv   (built-in studies)
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from ..result import atomic_write_bytes, atomic_write_text
+
+__all__ = ["finished_cases", "summary_rows", "write_tables", "read_case", "COLUMNS"]
+
+COLUMNS = ["case", "metric", "element", "value", "unit"]
+
+# unit of a summary metric, from its name's suffix
+_SUFFIX_UNITS = [("_m_s", "m/s"), ("_N", "N"), ("_m", "m"), ("_s", "s")]
+
+
+def _unit(metric: str) -> str:
+    for suffix, unit in _SUFFIX_UNITS:
+        if metric.endswith(suffix):
+            return unit
+    return "1"
+
+
+def _num(v) -> float:
+    if v is None:
+        return math.nan
+    if isinstance(v, bool):
+        return 1.0 if v else 0.0
+    return float(v)
+
+
+def summary_rows(case: str, summary: dict[str, Any]) -> list[dict[str, Any]]:
+    """The long-format rows of one case's summary (intervals appear as their durations ``*_time_s``)."""
+    rows = []
+
+    def add(metric, element, value, unit=None):
+        rows.append({"case": case, "metric": metric, "element": element, "value": _num(value),
+                     "unit": unit or _unit(metric)})  # fmt: skip
+
+    for metric, value in summary.items():
+        if metric.endswith("_intervals_s") or metric in ("final_time_s",):
+            continue  # intervals: as sideslip_time_s / off_ground_time_s
+        if metric == "complete":
+            add(metric, "", value, "1")
+        elif metric == "gear_force_range_N":
+            for gear, (lo, hi) in value.items():
+                add("gear_force_min_N", gear, lo)
+                add("gear_force_max_N", gear, hi)
+        elif metric == "tractor_speed_steady_range_m_s":
+            add("tractor_speed_steady_min_m_s", "", value[0])
+            add("tractor_speed_steady_max_m_s", "", value[1])
+        elif metric == "cg_displacement_m":
+            for axis, v in zip("xyz", value, strict=True):
+                add(metric, axis, v)
+        elif isinstance(value, dict):
+            for element, v in value.items():
+                if isinstance(v, dict):  # several tow bars: {bar: {component: v}}
+                    for comp, x in v.items():
+                        add(metric, f"{element}.{comp}", x)
+                else:
+                    add(metric, element, v, "1" if isinstance(v, bool) else None)
+        elif isinstance(value, int | float):
+            add(metric, "", value)
+    return rows
+
+
+def result_paths(out: Path, case: str) -> tuple[Path, Path, Path]:
+    r = Path(out) / "results"
+    return r / f"{case}.nc", r / f"{case}.json", r / f"{case}.error.json"
+
+
+def finished_cases(out: Path) -> set[str]:
+    """Cases with a finished result: their .json (written after the .nc) and .nc both exist."""
+    r = Path(out) / "results"
+    if not r.is_dir():
+        return set()
+    done = set()
+    for j in r.glob("*.json"):
+        if j.name.endswith(".error.json"):
+            continue
+        case = j.name[: -len(".json")]
+        if (r / f"{case}.nc").is_file():
+            done.add(case)
+    return done
+
+
+def read_case(out: Path, case: str) -> dict | None:
+    _, j, e = result_paths(out, case)
+    if j.is_file():
+        return json.loads(j.read_text(encoding="utf-8"))
+    if e.is_file():
+        return json.loads(e.read_text(encoding="utf-8"))
+    return None
+
+
+def write_tables(out: Path, cases: list[str]) -> list[dict[str, Any]]:
+    """Write ``cases.parquet`` and ``cases.csv`` (atomically) from the cases' result files."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    rows: list[dict[str, Any]] = []
+    for case in cases:
+        rec = read_case(out, case)
+        if rec is None:
+            continue
+        if "error" in rec:
+            rows.append({"case": case, "metric": "error", "element": str(rec["error"]), "value": math.nan,
+                         "unit": ""})  # fmt: skip
+            continue
+        rows.extend(summary_rows(case, rec["summary"]))
+        if not rec["summary"].get("complete", True):
+            rows.append({"case": case, "metric": "error", "element": rec.get("message", "incomplete"),
+                         "value": math.nan, "unit": ""})  # fmt: skip
+    table = pa.table({c: [r[c] for r in rows] for c in COLUMNS},
+                     schema=pa.schema([("case", pa.string()), ("metric", pa.string()), ("element", pa.string()),
+                                       ("value", pa.float64()), ("unit", pa.string())]))  # fmt: skip
+    buf = pa.BufferOutputStream()
+    pq.write_table(table, buf)
+    atomic_write_bytes(Path(out) / "cases.parquet", buf.getvalue().to_pybytes())
+    text = io.StringIO()
+    w = csv.DictWriter(text, fieldnames=COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({**r, "value": "" if math.isnan(r["value"]) else repr(r["value"])})
+    atomic_write_text(Path(out) / "cases.csv", text.getvalue())
+    return rows
