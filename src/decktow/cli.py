@@ -197,7 +197,14 @@ def study(
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
 
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     bar = None if quiet else Progress(TextColumn(f"study {st.name}"), BarColumn(), MofNCompleteColumn(),
                                       TextColumn("cases"), TimeElapsedColumn(), TextColumn("eta"),

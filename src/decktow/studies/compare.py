@@ -176,10 +176,13 @@ def comparison_markdown(study: Study, rows: list[dict[str, Any]]) -> str:
     lines = [f"### {study.name}", "", study.description, "",
              "| quantity | paper | decktow | relative difference / reproduced |", "|---|---|---|---|"]  # fmt: skip
     for r in rows:
+        q = str(r["quantity"]).replace("|", "\\|")
         if r["kind"] == "value":
             rel = "n/a" if r["relative_difference"] is None else f"{100 * r['relative_difference']:+.1f} %"
-            lines.append(f"| {r['quantity']} | {_fmt(r['paper'])} | {_fmt(r['decktow'])} | {rel} |")
+            if r["relative_difference"] is None and r["decktow"] is not None and r["decktow"] == r["paper"]:
+                rel = "equal"
+            lines.append(f"| {q} | {_fmt(r['paper'])} | {_fmt(r['decktow'])} | {rel} |")
         else:
-            lines.append(f"| trend: {r['quantity']} | {r['paper']} | {r['decktow']} | {r.get('reproduced') or 'n/a'} |")
+            lines.append(f"| trend: {q} | {r['paper']} | {r['decktow']} | {r.get('reproduced') or 'n/a'} |")
     return "\n".join(lines) + "\n"
 

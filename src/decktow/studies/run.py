@@ -41,9 +41,10 @@ def run_case(case: str, scenario_dump: dict, out: str) -> dict[str, Any]:
         sc = Scenario.model_validate(scenario_dump)
         result = simulate(sc)
         write_netcdf(result.data, nc)
+        simulated = float(result.data["time"].values[-1]) if result.data.sizes["time"] else 0.0
         record = {"case": case, "summary": result.summary, "complete": result.complete,
                   "message": result.message, "wall_time_s": time.perf_counter() - t0,
-                  "simulated_s": float(result.data["time"].values[-1]) if result.data.sizes["time"] else 0.0}  # fmt: skip
+                  "simulated_s": simulated}  # fmt: skip
         atomic_write_text(js, json.dumps(record, indent=1) + "\n")
         err.unlink(missing_ok=True)
         return {"case": case, "ok": result.complete, "message": result.message}

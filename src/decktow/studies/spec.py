@@ -221,7 +221,8 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         named = []
         for values in itertools.product(*(spec.grid[k] for k in keys)):
             # "ship.roll.amplitude" = "5 deg" -> roll.amplitude=5-deg; several keys joined by "__"
-            name = "__".join(f"{'.'.join(k.split('.')[-2:])}={_slug(str(v))}" for k, v in zip(keys, values, strict=True))
+            pairs = list(zip(keys, values, strict=True))
+            name = "__".join(f"{'.'.join(k.split('.')[-2:])}={_slug(str(v))}" for k, v in pairs)
             named.append((name, [f"{k}={toml_value(v)}" for k, v in zip(keys, values, strict=True)]))
     names = [n for n, _ in named]
     problems = []

@@ -1,0 +1,45 @@
+"""Regenerate the tables of docs/paper-comparison.md: run every built-in study, full length.
+
+    python -m decktow.studies.report [--out decktow-paper-studies] [--doc docs/paper-comparison.md]
+
+The tables go between the ``<!-- tables:start -->`` and ``<!-- tables:end -->`` markers of the
+document; the hand-written discussion around them is kept.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..result import atomic_write_text
+from .compare import comparison_markdown, study_figures, write_paper_comparison
+from .run import run_study
+from .spec import load_study, study_names
+
+START, END = "<!-- tables:start -->", "<!-- tables:end -->"
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default="decktow-paper-studies")
+    ap.add_argument("--doc", default="docs/paper-comparison.md")
+    ap.add_argument("--workers", type=int, default=None)
+    args = ap.parse_args(argv)
+    parts = []
+    for name in study_names():
+        study = load_study(name)
+        out = Path(args.out) / name
+        run_study(study, out, workers=args.workers, resume=True)
+        study_figures(study, out)
+        rows = write_paper_comparison(study, out)
+        parts.append(comparison_markdown(study, rows))
+        print(f"{name}: {len(rows)} rows")
+    doc = Path(args.doc)
+    text = doc.read_text(encoding="utf-8") if doc.is_file() else f"# decktow against the papers\n\n{START}\n{END}\n"
+    head, rest = text.split(START, 1)
+    _, tail = rest.split(END, 1)
+    atomic_write_text(doc, head + START + "\n\n" + "\n".join(parts) + "\n" + END + tail)
+
+
+if __name__ == "__main__":
+    main()
