@@ -376,3 +376,32 @@ def test_builtin_figures_name_existing_variables(name, base_outputs):
             else:
                 rest = [d for d in da.dims if d != "time" and d not in fig.select]
             assert not rest, (name, fig.file, var, rest)  # each line is one time series
+
+
+def test_grid_over_signed_values_gives_distinct_cases(tmp_path):
+    # a grid over a phase (or a deck point's y) of both signs is a valid sweep: two cases, two names
+    f = _write(tmp_path, "signed.toml", f"""
+name = "signed"
+base = "three-winch"
+{SHORT}
+[grid]
+"ship.roll.phase" = ["-90 deg", "90 deg"]
+""")
+    st = load_study(f)
+    assert len(st.cases) == 2
+    assert len({c.name for c in st.cases}) == 2
+    assert [c.scenario.ship.roll.phase for c in st.cases] == [pytest.approx(-math.pi / 2), pytest.approx(math.pi / 2)]
+
+
+def test_case_with_unstable_time_step_is_refused_before_any_case_runs(tmp_path):
+    # the model compiler's RK4 step check runs for every case in load_study, as for `decktow run`
+    f = tmp_path / "steps.toml"
+    f.write_text(
+        'name = "steps"\nbase = "three-winch"\n\n[[cases]]\nname = "ok"\n\n'
+        '[[cases]]\nname = "coarse"\nset = { time_step = "20 ms" }\n'
+    )
+    with pytest.raises(ScenarioError) as err:
+        load_study(f)
+    text = "\n".join(err.value.messages)
+    assert "case coarse" in text and "time_step" in text and "RK4" in text
+    assert "case ok" not in text

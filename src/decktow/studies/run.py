@@ -92,6 +92,8 @@ def run_study(
     """
     out = Path(out)
     (out / "results").mkdir(parents=True, exist_ok=True)
+    for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
+        stale.unlink(missing_ok=True)
     manifest_path = out / "study.json"
     manifest = study.manifest()
     have = finished_cases(out)

@@ -31,6 +31,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from ..model.compile import compile_model
 from ..scenario.load import ScenarioError, load_scenario
 from ..scenario.schema import Scenario
 
@@ -164,8 +165,12 @@ def study_descriptions() -> dict[str, str]:
     return out
 
 
-def _slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", text).strip("-") or "x"
+def _slug(value: Any) -> str:
+    """A value as part of a file name: "5 deg" -> "5-deg", "-90 deg" -> "-90-deg" (the sign kept),
+    "5 m/s" -> "5-m-s", a list -> its items joined by "_"."""
+    if isinstance(value, list):
+        return "_".join(_slug(v) for v in value)
+    return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", str(value)).rstrip("-") or "x"
 
 
 def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
@@ -222,7 +227,7 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         for values in itertools.product(*(spec.grid[k] for k in keys)):
             # "ship.roll.amplitude" = "5 deg" -> roll.amplitude=5-deg; several keys joined by "__"
             pairs = list(zip(keys, values, strict=True))
-            name = "__".join(f"{'.'.join(k.split('.')[-2:])}={_slug(str(v))}" for k, v in pairs)
+            name = "__".join(f"{'.'.join(k.split('.')[-2:])}={_slug(v)}" for k, v in pairs)
             named.append((name, [f"{k}={toml_value(v)}" for k, v in zip(keys, values, strict=True)]))
     names = [n for n, _ in named]
     problems = []
@@ -240,6 +245,11 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
             problems.extend(f"case {name}: {m}" for m in exc.messages)
             continue
         sc = sc.model_copy(update={"name": name})
+        try:  # the model compiler's numeric checks (RK4 stability of the step, placement) as well
+            compile_model(sc)
+        except ScenarioError as exc:
+            problems.extend(f"case {name}: {m}" for m in exc.messages)
+            continue
         cases.append(Case(name=name, overrides=common + overrides + list(extra or []), scenario=sc))
     for p in spec.paper:
         if p.case not in names:

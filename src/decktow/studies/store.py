@@ -119,8 +119,9 @@ def write_tables(out: Path, cases: list[str]) -> list[dict[str, Any]]:
         if rec is None:
             continue
         if "error" in rec:
-            rows.append({"case": case, "metric": "error", "element": str(rec["error"]), "value": math.nan,
-                         "unit": ""})  # fmt: skip
+            first = str(rec["error"]).strip().splitlines()[0] if str(rec["error"]).strip() else "error"
+            rows.append({"case": case, "metric": "error", "element": first, "value": math.nan,
+                         "unit": ""})  # fmt: skip  (the whole message and traceback: results/<case>.error.json)
             continue
         rows.extend(summary_rows(case, rec["summary"]))
         if not rec["summary"].get("complete", True):
