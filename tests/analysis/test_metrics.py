@@ -28,6 +28,7 @@ ALL_KEYS = {
     "sideslip_time_s",
     "off_ground_time_s",
     "cg_displacement_m",
+    "max_abs_cg_velocity_m_s",  # added with the studies (winch paper Fig. 17: peak y velocity by path)
     "capstan_slip",
     "complete",
     "final_time_s",

@@ -45,13 +45,13 @@ def test_studies_lists_the_five(tmp_path, monkeypatch):
 
 
 def test_study_refused_when_steady_start_not_before_duration(tmp_path, monkeypatch):
-    # three-winch has steady_start = 12 s: a 12 s study needs an earlier steady_start too
+    # the rod presets have steady_start = 20 s: a 10 s study needs an earlier steady_start too
     out = tmp_path / "D"
-    result = _invoke(["study", "rear-winch-position", "--out", str(out), "--set", 'duration="12 s"', "--quiet"],
+    result = _invoke(["study", "rod-sea-state", "--out", str(out), "--set", 'duration="10 s"', "--quiet"],
                      tmp_path, monkeypatch)  # fmt: skip
     assert result.exit_code == 2, result.output
     text = _flat(result.output)
-    assert "steady_start" in text and "case A" in text
+    assert "steady_start" in text and "case ss2" in text
     assert not out.exists()
 
 
