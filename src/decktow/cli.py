@@ -208,7 +208,8 @@ def study(
 
     bar = None if quiet else Progress(TextColumn(f"study {st.name}"), BarColumn(), MofNCompleteColumn(),
                                       TextColumn("cases"), TimeElapsedColumn(), TextColumn("eta"),
-                                      TimeRemainingColumn(), console=console, transient=False)  # fmt: skip
+                                      TimeRemainingColumn(), console=console, transient=False,
+                                      auto_refresh=False)  # fmt: skip  (no refresh thread: workers are forked)
     task = None
 
     def progress(done, total, case):
@@ -219,6 +220,7 @@ def study(
             task = bar.add_task("cases", total=total, completed=done)
         else:
             bar.update(task, completed=done)
+        bar.refresh()
 
     t0 = time.perf_counter()
     try:

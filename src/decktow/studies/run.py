@@ -58,11 +58,30 @@ class StudyOutcome(dict):
     """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float}``."""
 
 
-def _local_executor(workers: int):
+def _warm_kernel(study: Study) -> None:
+    """Compile (or load from numba's cache) the kernel here, once: forked workers inherit it."""
+    import dataclasses
+
+    from ..model.compile import compile_model
+    from ..simulate import run_kernel
+
+    model = compile_model(study.cases[0].scenario)
+    run_kernel(dataclasses.replace(model, nsteps=1, stride=1))  # same types, so the same machine code
+
+
+def _local_executor(workers: int, study: Study):
+    """A process pool. Where fork exists (Linux, macOS) the kernel is compiled once here first and the
+    workers are forked with it: no worker imports or compiles anything. Elsewhere: spawn."""
     import multiprocessing as mp
 
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle OpenBLAS threads spin on small machines
-    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
+    try:
+        ctx = mp.get_context("fork")
+    except ValueError:
+        ctx = mp.get_context("spawn")
+    if ctx.get_start_method() == "fork":
+        _warm_kernel(study)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
 
 
 def run_study(
@@ -138,7 +157,7 @@ def run_study(
                 for c in todo:
                     finished(run_case(c.name, c.scenario.model_dump(), str(out)))
             else:
-                with _local_executor(n) as pool:
+                with _local_executor(n, study) as pool:
                     pending = {pool.submit(run_case, c.name, c.scenario.model_dump(), str(out)) for c in todo}
                     while pending:
                         complete, pending = wait(pending, return_when=FIRST_COMPLETED)
