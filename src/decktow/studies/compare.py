@@ -49,6 +49,10 @@ def paper_comparison(study: Study, out: Path) -> list[dict[str, Any]]:
     for p in study.paper:
         s = summaries.get(p.case)
         v = None if s is None else _metric_value(s, p.metric, p.element, p.reduce, p.index, p.bound)
+        if p.relative_to is not None:  # a relative change between two cases
+            s0 = summaries.get(p.relative_to)
+            v0 = None if s0 is None else _metric_value(s0, p.metric, p.element, p.reduce, p.index, p.bound)
+            v = None if v is None or not v0 else v / v0 - 1.0
         rel = None if v is None or p.value == 0 else (v - p.value) / abs(p.value)
         rows.append({"quantity": p.quantity, "paper": p.value, "decktow": v, "relative_difference": rel,
                      "kind": "value", "source": p.source})  # fmt: skip

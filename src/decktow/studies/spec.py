@@ -61,6 +61,7 @@ class PaperValue(_Model):
     value: float
     index: int = 0
     bound: Literal[0, 1] = 0
+    relative_to: str | None = None  # a case: compare value(case) / value(relative_to) - 1 (paper: "+39.2 %")
     source: str = ""
 
 
@@ -252,8 +253,9 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
             continue
         cases.append(Case(name=name, overrides=common + overrides + list(extra or []), scenario=sc))
     for p in spec.paper:
-        if p.case not in names:
-            problems.append(f"{where}: paper {p.quantity!r}: case {p.case!r} is not one of {names}")
+        for c in (p.case, p.relative_to):
+            if c is not None and c not in names:
+                problems.append(f"{where}: paper {p.quantity!r}: case {c!r} is not one of {names}")
     for t in spec.trend:
         for c in t.cases:
             if c not in names:
