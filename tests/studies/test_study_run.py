@@ -85,7 +85,9 @@ def three_runs(tmp_path_factory):
     with LocalCluster(n_workers=2, processes=False, threads_per_worker=1, dashboard_address=None) as cluster:
         with Client(cluster) as client:
             dask = run_study(st, tmp / "dask", client=client)
-    return st, tmp, {"local": local, "serial": serial, "dask": dask}, calls
+        # --scheduler ADDRESS: run_study connects its own client to the running scheduler
+        address = run_study(st, tmp / "address", scheduler=cluster.scheduler_address)
+    return st, tmp, {"local": local, "serial": serial, "dask": dask, "address": address}, calls
 
 
 def test_all_cases_run_everywhere(three_runs):
@@ -107,12 +109,12 @@ def test_all_cases_run_everywhere(three_runs):
 
 def test_local_and_dask_give_the_same_numbers(three_runs):
     _, tmp, _, _ = three_runs
-    tables = {k: _read_csv(tmp / k / "cases.csv") for k in ("local", "serial", "dask")}
+    tables = {k: _read_csv(tmp / k / "cases.csv") for k in ("local", "serial", "dask", "address")}
     ref = tables["local"]
     assert ref and {r["case"] for r in ref} == {"calm", "mid", "rough"}
     # rows in study order, whatever order the cases finished in
     assert [r["case"] for r in ref] == sorted((r["case"] for r in ref), key=["calm", "mid", "rough"].index)
-    for key in ("serial", "dask"):
+    for key in ("serial", "dask", "address"):
         other = tables[key]
         assert [(r["case"], r["metric"], r["element"], r["unit"]) for r in other] == \
                [(r["case"], r["metric"], r["element"], r["unit"]) for r in ref], key  # fmt: skip
