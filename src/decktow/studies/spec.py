@@ -32,7 +32,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..model.compile import compile_model
-from ..scenario.load import ScenarioError, load_scenario
+from ..scenario.load import ScenarioError, load_scenario, preset_names
 from ..scenario.schema import Scenario
 
 __all__ = ["Study", "Case", "load_study", "study_names", "study_descriptions", "toml_value"]
@@ -217,7 +217,7 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         raise ScenarioError(lines) from None
 
     base: str | Path = spec.base
-    if folder is not None and spec.base not in _preset_names() and (folder / spec.base).is_file():
+    if folder is not None and spec.base not in preset_names() and (folder / spec.base).is_file():
         base = folder / spec.base
     common = [f"{k}={toml_value(v)}" for k, v in spec.set.items()]
     if spec.cases:
@@ -264,9 +264,3 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         raise ScenarioError(problems)
     return Study(name=spec.name, description=spec.description, base=str(spec.base), cases=cases,
                  paper=spec.paper, trend=spec.trend, figure=spec.figure, builtin=builtin)  # fmt: skip
-
-
-def _preset_names():
-    from ..scenario.load import preset_names
-
-    return preset_names()
