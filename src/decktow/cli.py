@@ -32,8 +32,8 @@ EXIT_DIVERGED = 1
 EXIT_BAD_INPUT = 2
 
 
-def _refuse(exc) -> typer.Exit:
-    err_console.print("[bold red]error:[/] the scenario was refused; nothing was simulated or written.")
+def _refuse(exc, what: str = "the scenario was refused; nothing was simulated or written") -> typer.Exit:
+    err_console.print(f"[bold red]error:[/] {what}.")
     for line in exc.messages:
         err_console.print(f"  {escape(line)}", soft_wrap=True)
     return typer.Exit(EXIT_BAD_INPUT)
@@ -141,17 +141,22 @@ def run(
         raise typer.Exit(EXIT_DIVERGED)
 
 
+def _print_listing(kind: str, descriptions: dict[str, str]) -> None:
+    """A two-column table: built-in name and its description."""
+    table = Table(show_header=True)
+    table.add_column(kind)
+    table.add_column("description")
+    for name, desc in descriptions.items():
+        table.add_row(name, desc)
+    console.print(table)
+
+
 @app.command()
 def presets():
     """List the built-in scenarios."""
     from .scenario.load import preset_descriptions
 
-    table = Table(show_header=True)
-    table.add_column("preset")
-    table.add_column("description")
-    for name, desc in preset_descriptions().items():
-        table.add_row(name, desc)
-    console.print(table)
+    _print_listing("preset", preset_descriptions())
 
 
 @app.command()
@@ -185,10 +190,7 @@ def study(
     try:
         st = load_study(name, set_ or [])
     except ScenarioError as exc:
-        err_console.print("[bold red]error:[/] the study was refused; no case was run.")
-        for line in exc.messages:
-            err_console.print(f"  {escape(line)}", soft_wrap=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise _refuse(exc, "the study was refused; no case was run") from None
     out = out or Path(f"decktow-study-{st.name}")
     if out.exists() and not out.is_dir():
         err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
@@ -268,12 +270,7 @@ def studies():
     """List the built-in studies."""
     from .studies import study_descriptions
 
-    table = Table(show_header=True)
-    table.add_column("study")
-    table.add_column("description")
-    for n, desc in study_descriptions().items():
-        table.add_row(n, desc)
-    console.print(table)
+    _print_listing("study", study_descriptions())
 
 
 def main():  # console-script entry point

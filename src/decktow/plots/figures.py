@@ -376,6 +376,13 @@ def _body_tires(ds: xr.Dataset, kind: str) -> list[str]:
     return [t for t, b in zip(tires, bodies, strict=True) if (b == first) == (kind == "aircraft")]
 
 
+def _legend_once(ax) -> None:
+    """Legend with each label once (several time_series calls on one axes repeat 'traction start')."""
+    handles, labels = ax.get_legend_handles_labels()
+    keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
+    ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
+
+
 def _both_bodies_euler(ds: xr.Dataset):
     """Euler angles of the aircraft and the tractor(s), one panel per angle (rod paper Fig. 7)."""
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(PANEL_WIDTH, PANEL_HEIGHT * 3 + 0.5), squeeze=False)
@@ -391,9 +398,7 @@ def _both_bodies_euler(ds: xr.Dataset):
         else:
             one = tr.rename("tractor").assign_attrs(long_name="tractor")
             time_series(ax, ds, one, ylabel=f"{names[axis]} [deg]", linestyle="--")
-        handles, labels = ax.get_legend_handles_labels()
-        keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
-        ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
+        _legend_once(ax)
     for ax in axes[:-1, 0]:
         ax.set_xlabel("")
     fig.suptitle("Euler angles of the aircraft and the tractor relative to the deck (cf. rod paper Fig. 7)")
@@ -425,9 +430,7 @@ def _drive_figure(ds: xr.Dataset):
     if "drive_traction_limit" in ds.data_vars:
         time_series(axes[1, 0], ds, "drive_traction_limit", ylabel="force [N]", linestyle="--")
     for ax in axes[:, 0]:
-        handles, labels = ax.get_legend_handles_labels()
-        keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
-        ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
+        _legend_once(ax)
     axes[0, 0].set_xlabel("")
     fig.suptitle("Tractor speed control: speed and drive force (rod paper section 3.4)")
     return fig
