@@ -273,6 +273,65 @@ def studies():
     _print_listing("study", study_descriptions())
 
 
+validate_app = typer.Typer(add_completion=False, no_args_is_help=True,
+                           help="Independent checks of decktow against other codes.")  # fmt: skip
+app.add_typer(validate_app, name="validate")
+
+MUJOCO_INSTALL_HINT = ("the MuJoCo check needs the `mujoco` python package: pip install '.[validation]' (from a "
+                       "checkout) or pip install 'decktow[validation]'")  # fmt: skip
+
+
+@validate_app.command("mujoco")
+def validate_mujoco(
+    scenarios: Annotated[
+        list[str] | None, typer.Argument(help="presets or TOML files [three-winch rod-traction]")
+    ] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-validation"),
+    duration: Annotated[float | None, typer.Option(help="simulated time [s] (default: each scenario's)")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", help="override for every scenario, as for run")] = None,
+    fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
+    figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
+):
+    """Build each scenario in MuJoCo, run it and decktow, write validation.csv + figures/ into --out.
+
+    Exit 0: every row within its target (1 % on extremes, 2 % normalised RMS on histories); 1: a row
+    fails; 2: mujoco is not installed, or a scenario / option was refused.
+    """
+    from .validation.mujoco_check import mujoco_available, validate
+
+    if not mujoco_available():
+        err_console.print(f"[bold red]error:[/] {escape(MUJOCO_INSTALL_HINT)}.")
+        raise typer.Exit(EXIT_BAD_INPUT)
+    names = list(scenarios or ["three-winch", "rod-traction"])
+    loaded = [_load(s, set_) for s in names]  # refuse an unknown scenario before anything runs
+    if duration is not None and duration <= 0:
+        err_console.print(f"[bold red]error:[/] --duration = {duration:g}: the rule is > 0.")
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if out.exists() and not out.is_dir():
+        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
+        raise typer.Exit(EXIT_BAD_INPUT)
+    t0 = time.perf_counter()
+    from .scenario.load import ScenarioError
+
+    try:
+        rows = validate(loaded, out, duration=duration, fine=fine, figures=figures)
+    except ScenarioError as exc:
+        raise _refuse(exc) from None
+    table = Table(title="decktow against MuJoCo (same model, RK4 at the scenario's time step)")
+    for col in ("scenario", "quantity", "element", "decktow", "MuJoCo", "difference", "target", "pass"):
+        table.add_column(col, justify="right" if col in ("decktow", "MuJoCo", "difference", "target") else "left")
+    for r in rows:
+        table.add_row(r["scenario"], r["quantity"], r["element"], f"{r['decktow']:.6g}", f"{r['mujoco']:.6g}",
+                      f"{100 * r['relative_difference']:.2g} %", f"{100 * r['target']:g} %",
+                      "yes" if r["pass"] else "[bold red]no[/]")  # fmt: skip
+    console.print(table)
+    failed = [r for r in rows if not r["pass"]]
+    console.print(f"{len(rows) - len(failed)} of {len(rows)} rows within target; {time.perf_counter() - t0:.1f} s; "
+                  f"wrote {out / 'validation.csv'}" + (f", {out / 'figures'}/" if figures else ""))  # fmt: skip
+    if failed:
+        raise typer.Exit(EXIT_DIVERGED)
+
+
 def main():  # console-script entry point
     app()
 

@@ -1,0 +1,106 @@
+"""decktow against MuJoCo on the same model (issue 5): a short version of ``decktow validate mujoco``.
+
+The whole comparison (45 s winch baseline, 60 s rod baseline, plus MuJoCo at dt/4) takes a few
+minutes; here 5 s of each baseline, at the scenario's time step only, with the same targets
+(1 % on every extreme, 2 % normalised RMS on every history).
+
+The winch baseline's drums are braked until ``traction_start`` = 10 s: in its first 5 s the front
+rope carries only about 300 N and the CG moves by millimetres, so the comparison would be nearly
+trivial. The test therefore starts the traction at 1 s (``--set traction_start="1 s"``): in 5 s the
+front rope then reaches about 42 kN, the CG travels about 3.9 m and the gear and lateral tire
+forces swing by 3-10 kN. The rod baseline's traction starts at 2 s: in 5 s the tow-bar force
+reaches about 6 kN and the CG travels about 2.2 m, meaningful as it is.
+"""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+from typer.testing import CliRunner
+
+import decktow
+from decktow.cli import app
+from decktow.validation import mujoco_check
+
+WINCH_5S = ["traction_start=1 s"]
+
+
+def _check_rows(rows):
+    assert rows
+    bad = [r for r in rows if not r["pass"]]
+    assert not bad, "\n".join(f"{r['quantity']} {r['element']}: {r['decktow']:.6g} vs {r['mujoco']:.6g} "
+                              f"({100 * r['relative_difference']:.3g} %)" for r in bad)  # fmt: skip
+    for r in rows:
+        target = mujoco_check.NRMS_TARGET if r["quantity"].endswith("_history") else mujoco_check.EXTREME_TARGET
+        assert r["target"] == target
+        assert r["relative_difference"] <= target
+
+
+@pytest.fixture(scope="module")
+def _mujoco():
+    return pytest.importorskip("mujoco", reason="the MuJoCo check needs `pip install '.[validation]'` (package mujoco)")
+
+
+def test_mujoco_behaves_as_the_check_assumes(_mujoco):
+    checks = mujoco_check.mujoco_self_check()
+    assert all(checks.values()), checks
+
+
+def test_mjcf_maps_elements(_mujoco):
+    sc = decktow.load_scenario("rod-traction")
+    xml = mujoco_check.build_mjcf(sc)
+    m = _mujoco.MjModel.from_xml_string(xml)
+    assert m.nbody == 1 + 1 + 2 + 7  # world, deck, aircraft + tractor, 7 wheels
+    assert m.njnt == 2 + 7 and m.ntendon == 1
+    assert m.na == 7 * 3 + 3 + 2  # tire deflections and spin; drive; path
+    assert m.ngeom > 0 and not m.geom_contype.any() and not m.geom_conaffinity.any()
+    assert m.opt.gravity[2] == pytest.approx(-9.80665)
+
+
+@pytest.mark.parametrize("name, overrides", [("three-winch", WINCH_5S), ("rod-traction", [])])
+def test_five_seconds_agree(_mujoco, name, overrides):
+    sc = decktow.load_scenario(name, overrides)
+    runs = {}
+    rows = mujoco_check.compare(sc, duration=5.0, fine=False, _runs=runs)
+    _check_rows(rows)
+    # the compared window is not trivial
+    extremes = {(r["quantity"], r["element"]): r["decktow"] for r in rows}
+    if name == "three-winch":
+        assert extremes[("max_rope_tension", "front")] > 20e3
+        assert extremes[("cg_displacement", "x")] > 2.0
+    else:
+        assert extremes[("max_abs_towbar_axial_force", "axial")] > 3e3
+        assert extremes[("cg_displacement", "x")] > 1.0
+    assert min(v for (q, _), v in extremes.items() if q == "gear_force_range") > 100.0
+    assert runs["mujoco"].attrs["complete"] == 1
+
+
+def test_cli_without_mujoco_exits_2(monkeypatch, tmp_path):
+    monkeypatch.setattr(mujoco_check, "mujoco_available", lambda: False)
+    result = CliRunner().invoke(app, ["validate", "mujoco", "--out", str(tmp_path / "v")], catch_exceptions=False)
+    assert result.exit_code == 2
+    assert "pip install" in result.output and "validation" in result.output
+    assert not (tmp_path / "v").exists()
+
+
+def test_cli_unknown_scenario_exits_2(_mujoco, tmp_path):
+    result = CliRunner().invoke(app, ["validate", "mujoco", "no-such-preset", "--out", str(tmp_path / "v")],
+                                catch_exceptions=False)  # fmt: skip
+    assert result.exit_code == 2
+    assert not (tmp_path / "v").exists()
+
+
+def test_cli_run_writes_validation_csv(_mujoco, tmp_path):
+    out = tmp_path / "v"
+    result = CliRunner().invoke(app, ["validate", "mujoco", "rod-traction", "--duration", "1", "--no-fine",
+                                      "--out", str(out)], catch_exceptions=False)  # fmt: skip
+    assert result.exit_code == 0, result.output
+    with open(out / "validation.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0])[:8] == ["scenario", "quantity", "element", "decktow", "mujoco", "relative_difference",
+                                 "target", "pass"]  # fmt: skip
+    assert {r["scenario"] for r in rows} == {"rod-traction"}
+    assert all(r["pass"] == "True" for r in rows)
+    assert (out / "figures" / "rod-traction_gear_force_history.png").is_file()
+    assert not list(out.glob(".*.tmp"))
