@@ -35,6 +35,11 @@ def skew(r):
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
+def full(M):
+    """The symmetric matrix whose lower triangle the kernel stores (the strict upper is unused)."""
+    return np.tril(M) + np.tril(M, -1).T
+
+
 def bare_body(force=(0.0, 0.0, 0.0), moment=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
     M = np.zeros((6, 6))
     rhs = np.zeros(6)
@@ -84,6 +89,9 @@ def test_solve_spd6_refuses_indefinite_matrices():
 def test_init_body_system_newton_euler(f, mo, w):
     """diag(m, m, m, Ixx, Iyy, Izz) and rhs (F, M - omega x I omega) (Eqs. 1-2)."""
     M, rhs = bare_body(f, mo, w)
+    M_used = np.full((6, 6), 7.0)
+    init_body_system(M_used, np.zeros(6), MASS, *INERTIA, f, mo, w)  # a reused work array
+    np.testing.assert_array_equal(np.tril(M_used), np.diag([MASS, MASS, MASS, *INERTIA]))
     np.testing.assert_array_equal(M, np.diag([MASS, MASS, MASS, *INERTIA]))
     Iw = np.array(INERTIA) * np.array(w)
     np.testing.assert_allclose(rhs, np.concatenate([f, np.array(mo) - np.cross(w, Iw)]), atol=1e-9)
@@ -112,8 +120,8 @@ def test_add_wheel_keeps_the_matrix_symmetric_positive_definite(wheels):
     M, rhs = bare_body()
     for mw, rho, axis in wheels:
         add_wheel(M, rhs, mw, rho, axis, 0.0, (0.0, 0.0, 0.0))
-    np.testing.assert_array_equal(M, M.T)
-    assert np.linalg.eigvalsh(M).min() > 0.0
+    np.testing.assert_array_equal(np.triu(M, 1), 0.0)  # only the lower triangle is stored
+    assert np.linalg.eigvalsh(full(M)).min() > 0.0
     assert solve_spd6(M.copy(), np.ones(6))
 
 
@@ -126,7 +134,7 @@ def test_add_wheel_closed_form(mw, rho, axis, h, bias):
     a = np.array(axis)
     G = np.hstack([np.eye(3), -skew(rho)])
     P = np.eye(3) - np.outer(a, a)
-    np.testing.assert_allclose(M - M0, mw * G.T @ P @ G, atol=1e-9 * mw * (1 + np.dot(rho, rho)))
+    np.testing.assert_allclose(full(M) - full(M0), mw * G.T @ P @ G, atol=1e-9 * mw * (1 + np.dot(rho, rho)))
     k = a * h + mw * np.array(bias)
     np.testing.assert_allclose(rhs - rhs0, -np.concatenate([k, np.cross(rho, k)]), atol=1e-9 * (1 + np.abs(k).max()))
 

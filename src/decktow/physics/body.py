@@ -32,6 +32,9 @@ _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=Fa
 def init_body_system(M, rhs, mass, ixx, iyy, izz, force, moment, omega):
     """Start the 6x6 system of a bare rigid body: diag(m, m, m, I) and the rhs (F, M - w x I w).
 
+    The system is symmetric and only its lower triangle is stored: this zeroes the lower triangle
+    and leaves the strict upper triangle as it was.
+
     Parameters
     ----------
     M : ndarray (6, 6), rhs : ndarray (6,)
@@ -45,7 +48,7 @@ def init_body_system(M, rhs, mass, ixx, iyy, izz, force, moment, omega):
         Angular velocity, body axes [rad/s].
     """
     for i in range(6):
-        for j in range(6):
+        for j in range(i + 1):  # the lower triangle: the only part add_wheel and solve_spd6 use
             M[i, j] = 0.0
     M[0, 0] = mass
     M[1, 1] = mass
@@ -74,7 +77,7 @@ def add_load(rhs, force, moment):
     rhs[5] += moment[2]
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)  # 7 calls per rhs: inlined, a call costs more than its body
 def add_wheel(M, rhs, wheel_mass, rho, axis, axial_rhs, bias):
     """Add one strut-guided wheel to a body's 6x6 system.
 
@@ -93,7 +96,8 @@ def add_wheel(M, rhs, wheel_mass, rho, axis, axial_rhs, bias):
 
     Notes
     -----
-    The external forces on the wheel (tire force, its weight) are added to the rhs by the caller;
+    Only the lower triangle of M is updated (the system is symmetric; solve_spd6 reads no other
+    entry). The external forces on the wheel (tire force, its weight) are added to the rhs by the caller;
     this adds the inertial coupling and moves ``axis h_j + m_j bias`` to the rhs.
     """
     m = wheel_mass
@@ -111,16 +115,34 @@ def add_wheel(M, rhs, wheel_mass, rho, axis, axial_rhs, bias):
     rhs[3] -= mk[0]
     rhs[4] -= mk[1]
     rhs[5] -= mk[2]
-    # skew matrix [rho]x
-    sk = ((0.0, -rho[2], rho[1]), (rho[2], 0.0, -rho[0]), (-rho[1], rho[0], 0.0))
-    for i in range(3):
-        for j in range(3):
-            pij = (1.0 if i == j else 0.0) - axis[i] * axis[j]
-            M[i, j] += m * pij
-            c12 = m * (-sk[i][j] - axis[i] * s[j])
-            M[i, 3 + j] += c12
-            M[3 + j, i] += c12
-            M[3 + i, 3 + j] += m * ((rr if i == j else 0.0) - rho[i] * rho[j] - s[i] * s[j])
+    # lower triangle only (solve_spd6 reads no other entry): the translational and rotational
+    # 3x3 blocks on and below their diagonals, and the whole coupling block M[3:6, 0:3]
+    ax0, ax1, ax2 = axis
+    r0, r1, r2 = rho
+    s0, s1, s2 = s
+    M[0, 0] += m * (1.0 - ax0 * ax0)
+    M[1, 0] -= m * ax1 * ax0
+    M[1, 1] += m * (1.0 - ax1 * ax1)
+    M[2, 0] -= m * ax2 * ax0
+    M[2, 1] -= m * ax2 * ax1
+    M[2, 2] += m * (1.0 - ax2 * ax2)
+    # coupling M[3 + j, i] = m (-[rho]x[i, j] - axis_i s_j)
+    M[3, 0] -= m * ax0 * s0
+    M[3, 1] += m * (-r2 - ax1 * s0)
+    M[3, 2] += m * (r1 - ax2 * s0)
+    M[4, 0] += m * (r2 - ax0 * s1)
+    M[4, 1] -= m * ax1 * s1
+    M[4, 2] += m * (-r0 - ax2 * s1)
+    M[5, 0] += m * (-r1 - ax0 * s2)
+    M[5, 1] += m * (r0 - ax1 * s2)
+    M[5, 2] -= m * ax2 * s2
+    # rotational block m (|rho|^2 I - rho rho^T - s s^T)
+    M[3, 3] += m * (rr - r0 * r0 - s0 * s0)
+    M[4, 3] -= m * (r1 * r0 + s1 * s0)
+    M[4, 4] += m * (rr - r1 * r1 - s1 * s1)
+    M[5, 3] -= m * (r2 * r0 + s2 * s0)
+    M[5, 4] -= m * (r2 * r1 + s2 * s1)
+    M[5, 5] += m * (rr - r2 * r2 - s2 * s2)
 
 
 @njit(**_JIT)

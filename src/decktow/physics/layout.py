@@ -77,7 +77,10 @@ DO_FORCE, DO_COMMAND, DO_AVAILABLE, DO_SPEED, DO_SETPOINT = range(5)
 DO_N = 5
 
 # work-array sizes (simulate.allocate)
-POSE_N = 21  # per body: R (9), r (3), v (3), omega (3), gravity in body axes (3)
+# per body: R (9), r (3), v (3), omega (3), then in body axes: gravity (3), deck normal (3), CG height
+# above the deck plane (1), CG from the ship's rotation centre (3), ship origin velocity (3), ship
+# angular velocity (3), CG velocity (3)
+POSE_N = 37
 SHIP_CACHE_N = 22  # time, R (9), origin (3), origin velocity (3), omega (3), angles (3)
 GW_N = 1  # per gear: the wheel's axial right-hand side h_j
 

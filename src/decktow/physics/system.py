@@ -188,14 +188,22 @@ def _body_pose(y, s):
 
 
 @njit(**_JIT)
-def _store_pose(pose, b, R, r, v, w, g_b):
+def _store_pose(pose, b, R, r, v, w, g_b, n_b, height0, rO_b, vO_b, ws_b, v_b):
+    """Per-body quantities shared by its gears (layout.POSE_*): the gear loop works in body axes."""
+    p = pose[b]
     for i in range(9):
-        pose[b, i] = R[i]
+        p[i] = R[i]
     for i in range(3):
-        pose[b, 9 + i] = r[i]
-        pose[b, 12 + i] = v[i]
-        pose[b, 15 + i] = w[i]
-        pose[b, 18 + i] = g_b[i]
+        p[9 + i] = r[i]
+        p[12 + i] = v[i]
+        p[15 + i] = w[i]
+        p[18 + i] = g_b[i]
+        p[21 + i] = n_b[i]
+        p[25 + i] = rO_b[i]
+        p[28 + i] = vO_b[i]
+        p[31 + i] = ws_b[i]
+        p[34 + i] = v_b[i]
+    p[24] = height0
 
 
 @njit(**_JIT)
@@ -239,7 +247,10 @@ def rhs(t, y, dy, model, work, out, record):
         s = bi[b, BI_STATE]
         R, r, v, w = _body_pose(y, s)
         g_b = matTvec(R, (0.0, 0.0, -grav))
-        _store_pose(pose, b, R, r, v, w, g_b)
+        # deck quantities in body axes, once per body for all its gears
+        rO = vsub(r, Os)
+        _store_pose(pose, b, R, r, v, w, g_b, matTvec(R, n), vdot(n, vsub(r, Od)), matTvec(R, rO),
+                    matTvec(R, Vs), matTvec(R, ws), matTvec(R, v))  # fmt: skip
         m = bf[b, B_MASS]
         # wind at the CG (winch paper Eq. 12): a constant force in the frame, from model.compile
         fwb = matTvec(R, (bf[b, B_WIND_FX], bf[b, B_WIND_FY], 0.0))
@@ -305,9 +316,18 @@ def rhs(t, y, dy, model, work, out, record):
         dwork[d_, 1] = 0.0
 
     # --- gears: strut (Eq. 8), tire vertical (Eq. 9) and horizontal (Eq. 10) ------------------
+    # Everything per gear is in its body's axes: the deck normal n_b, the CG height above the deck
+    # plane and the deck motion come from the per-body block that the body loop stored.
+    last_ss = -1
+    cd = 1.0
+    sd = 0.0
     for j in range(ng):
         b = gi[j, GI_BODY]
-        R, r, v, w = _pose(pose, b)
+        p = pose[b]
+        w = (p[15], p[16], p[17])
+        g_b = (p[18], p[19], p[20])  # gravity in body axes
+        n_b = (p[21], p[22], p[23])
+        rO_b = (p[25], p[26], p[27])  # CG from the ship's rotation centre
         s = gi[j, GI_STATE]
         d1 = y[s]
         d1d = y[s + 1]
@@ -316,14 +336,15 @@ def rhs(t, y, dy, model, work, out, record):
         spin = y[s + 4]
         axis = (gf[j, GF_AX], gf[j, GF_AY], gf[j, GF_AZ])
         rho = (gf[j, GF_X] + axis[0] * d1, gf[j, GF_Y] + axis[1] * d1, gf[j, GF_Z] + axis[2] * d1)
-        pw = vadd(r, matvec(R, rho))
-        vw = vadd(v, matvec(R, vadd(vcross(w, rho), vscale(axis, d1d))))
         radius = gf[j, GF_R]
-        height = vdot(n, vsub(pw, Od))
+        height = p[24] + vdot(n_b, rho)  # wheel centre above the deck plane
         comp = radius - height
-        pc = vsub(pw, vscale(n, height))
-        vrel = vsub(vw, deck_velocity_at(Os, Vs, ws, pc))
-        comp_rate = -vdot(n, vrel)
+        # wheel-centre velocity minus the deck's at the contact point pc = p_w - n height
+        vw = vadd((p[34], p[35], p[36]), vadd(vcross(w, rho), vscale(axis, d1d)))
+        pc_rel = vsub(vadd(rO_b, rho), vscale(n_b, height))
+        vdeck = vadd((p[28], p[29], p[30]), vcross((p[31], p[32], p[33]), pc_rel))
+        vrel = vsub(vw, vdeck)
+        comp_rate = -vdot(n_b, vrel)
         fn = tire_normal_force(comp, comp_rate, gf[j, GF_KZ], gf[j, GF_CZ])
         if comp > radius:
             status = STATUS_PENETRATION
@@ -334,24 +355,24 @@ def rhs(t, y, dy, model, work, out, record):
         ss = gi[j, GI_STEER_STATE]
         if ss >= 0:
             steer = y[ss]
-            cd, sd = math.cos(steer), math.sin(steer)
+            if ss != last_ss:  # gears steered by one state (a steered axle) share the trigonometry
+                cd, sd = math.cos(steer), math.sin(steer)
+                last_ss = ss
             ax_x = vcross(axis, (1.0, 0.0, 0.0))
             e_b = (cd + axis[0] * axis[0] * (1.0 - cd) + sd * ax_x[0],
                    axis[1] * axis[0] * (1.0 - cd) + sd * ax_x[1],
                    axis[2] * axis[0] * (1.0 - cd) + sd * ax_x[2])  # fmt: skip
-        e_i = matvec(R, e_b) if ss >= 0 else (R[0], R[3], R[6])  # unsteered: the body's x axis
         bar = gi[j, GI_STEER_BAR]
         if bar >= 0:  # a gear steered by its tow bar rolls along the bar (rod paper section 3.3)
-            e_i = (twork[bar, 0], twork[bar, 1], twork[bar, 2])
-        e_roll = vsub(e_i, vscale(n, vdot(e_i, n)))
+            R = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8])
+            e_b = matTvec(R, (twork[bar, 0], twork[bar, 1], twork[bar, 2]))
+        e_roll = vsub(e_b, vscale(n_b, vdot(e_b, n_b)))
         e_roll = vscale(e_roll, 1.0 / vnorm(e_roll))
         if bar >= 0 and record:
-            xb = matvec(R, (1.0, 0.0, 0.0))
-            x_d = vsub(xb, vscale(n, vdot(xb, n)))
-            steer = math.atan2(vdot(n, vcross(x_d, e_roll)), vdot(x_d, e_roll))
-        e_lat = vcross(n, e_roll)
-        w_i = matvec(R, w)
-        vs = vsub(vrel, vscale(vcross(w_i, n), height))  # contact material point, spin excluded
+            x_d = vsub((1.0, 0.0, 0.0), vscale(n_b, n_b[0]))
+            steer = math.atan2(vdot(n_b, vcross(x_d, e_roll)), vdot(x_d, e_roll))
+        e_lat = vcross(n_b, e_roll)
+        vs = vsub(vrel, vscale(vcross(w, n_b), height))  # contact material point, spin excluded
         slip_x = vdot(e_roll, vs) - radius * spin
         slip_y = vdot(e_lat, vs)
         fx, dlx_rate, slide_x = stick_slip(dlx, slip_x, gf[j, GF_KX], gf[j, GF_CX], gf[j, GF_MUX] * fn)
@@ -368,13 +389,10 @@ def rhs(t, y, dy, model, work, out, record):
             spin_acc += fq * radius / gf[j, GF_JW]  # J dOmega/dt = T - R Fx - rolling, T = F R
             dwork[drv, 0] += cap
             dwork[drv, 1] += fq
-        f_i = vadd(vadd(vscale(e_roll, fx), vscale(e_lat, fy)), vscale(n, fn))
-        f_b = matTvec(R, f_i)
-        e_roll_b = matTvec(R, e_roll)
-        m_b = vadd(vcross(rho, f_b), vscale(e_roll_b, height * fy))
+        f_b = vadd(vadd(vscale(e_roll, fx), vscale(e_lat, fy)), vscale(n_b, fn))
+        m_b = vadd(vcross(rho, f_b), vscale(e_roll, height * fy))
         fs = strut_force(d1, d1d, gf[j, GF_KS], gf[j, GF_CS])
         mw = gf[j, GF_MW]
-        g_b = (pose[b, 18], pose[b, 19], pose[b, 20])  # gravity in body axes
         wheel_ext = vadd(f_b, vscale(g_b, mw))
         bias = vadd(vcross(w, vcross(w, rho)), vscale(vcross(w, axis), 2.0 * d1d))
         h = vdot(axis, wheel_ext) - fs - mw * vdot(axis, bias)
