@@ -2,8 +2,8 @@
 
     python -m decktow.validation.report [--docs docs] [--skip-mujoco]
 
-Runs the MuJoCo check (:mod:`decktow.validation.mujoco_check`) on the winch and the rod baselines at
-their full durations (about 2 minutes with the dt/4 MuJoCo runs), writes its figures to
+Runs the MuJoCo check (:mod:`decktow.validation.mujoco_check`) on the winch and the rod baselines and on
+the rod sea-state-4 case at their full durations (about 4 minutes with the dt/4 MuJoCo runs), writes its figures to
 ``docs/validation/`` and its table to ``docs/validation/validation.csv``, runs the analytic set
 (:mod:`decktow.validation.analytic`), and rewrites ``docs/validation.md`` from the two sections. Every
 number in the document is measured by this command; nothing is typed in by hand.
@@ -19,6 +19,8 @@ import time
 from pathlib import Path
 
 BASELINES = ("three-winch", "rod-traction")
+# a third scenario where tires slide sideways and lift off the deck (the baselines never do)
+STRESS = ("rod-traction-ss4",)
 
 INTRO = """# Validation
 
@@ -58,11 +60,12 @@ equation bodies), so an error in that model relative to the papers would be copi
 below checks the laws and the integrator against closed forms instead, and `docs/paper-comparison.md`
 against the papers' numbers.
 
-The baselines never make a tire slide, a capstan slip or a wheel lift off. During development the
-check was also run on two stress cases (`--set`) in which the nose tire side-slips and the front
-capstan slips (winch), and the tractor's front tires side-slip and the drive sits at its traction
-limit (rod); both agreed to 2.5e-10. Lift-off is not exercised by this check (the tests of
-`decktow.physics.tire` and the rod sea-state-4 run cover it).
+The baselines never make a tire slide, a capstan slip or a wheel lift off, so the table also holds
+`rod-traction-ss4` (sea state 4, 13 m/s wind), where they do (the counts are given under the
+table): the stick-slip switch and the contact loss are compared there too. During development the
+check was also run on two more stress cases (`--set`) in which the nose tire side-slips and the
+front capstan slips (winch), and the tractor's front tires side-slip and the drive sits at its
+traction limit (rod); both agreed to 2.5e-10.
 
 Differences that come from a real modelling difference: MuJoCo needs a positive inertia for the
 point-mass wheel bodies, so they carry 1e-6 kg m^2 about each axis (decktow: zero); the effect is
@@ -82,6 +85,17 @@ def _atomic_write(path: Path, text: str) -> None:
             os.unlink(tmp)
 
 
+def _events(names) -> dict:
+    """Output samples in which any tire side-slips or is off the ground, per scenario (decktow runs)."""
+    from ..simulate import simulate
+
+    out = {}
+    for name in names:
+        ds = simulate(name).data
+        out[name] = (int(ds.sideslip.any("tire").sum()), int(ds.off_ground.any("tire").sum()))
+    return out
+
+
 def build(docs: Path, skip_mujoco: bool = False) -> str:
     """Run both checks and return the text of docs/validation.md (figures written under docs/validation/)."""
     from .analytic import analytic_markdown, analytic_rows
@@ -95,17 +109,21 @@ def build(docs: Path, skip_mujoco: bool = False) -> str:
         import mujoco
 
         t0 = time.perf_counter()
-        rows = validate(BASELINES, docs / "validation", duration=None, fine=True, figures=True)
+        rows = validate(BASELINES + STRESS, docs / "validation", duration=None, fine=True, figures=True)
         wall = time.perf_counter() - t0
+        events = _events(BASELINES + STRESS)
         passed = sum(bool(r["pass"]) for r in rows)
         worst = max(r["relative_difference"] for r in rows)
         parts.append(markdown(rows, "validation/figures"))
         parts.append(
             f"{passed} of {len(rows)} rows within target; the largest difference is {worst:.2g} (relative). "
-            f"MuJoCo {mujoco.__version__}, Python {platform.python_version()}, {wall:.0f} s for both baselines "
+            f"MuJoCo {mujoco.__version__}, Python {platform.python_version()}, {wall:.0f} s for the three scenarios "
             "with the dt/4 runs (the force callbacks are Python: about 0.3 ms per RK4 stage). The table is also "
             "in `docs/validation/validation.csv`.\n"
         )
+        parts.append("Tire events in decktow's runs of these scenarios (output samples with the flag set, any tire):\n")
+        parts.append("| scenario | sideslip samples | off-ground samples |\n|---|---:|---:|")
+        parts.append("\n".join(f"| {k} | {a} | {b} |" for k, (a, b) in events.items()) + "\n")
     t0 = time.perf_counter()
     arows = analytic_rows(fast=False)
     parts.append(analytic_markdown(arows))
