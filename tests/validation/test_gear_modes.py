@@ -24,6 +24,7 @@ import pytest
 import scipy.linalg as sl
 
 from decktow.model.compile import compile_model
+from decktow.validation.analytic import gear_parameters, linear_9dof_matrices, spectrum_peak
 
 G = 9.80665
 GEARS = ("gear_1", "gear_2", "gear_3")
@@ -40,19 +41,7 @@ def _low_damping_overrides():
 
 
 def _parameters(sc):
-    ac = sc.aircraft
-    xs = np.array([g.position[0] for g in ac.gears])
-    ys = np.array([g.position[1] for g in ac.gears])
-    ks = np.array([g.strut_stiffness for g in ac.gears])
-    kz = np.array([g.tire.vertical_stiffness for g in ac.gears])
-    mw = np.array([g.wheel_mass for g in ac.gears])
-    radius = np.array([g.tire.radius for g in ac.gears])
-    m = ac.mass
-    # three-gear statics: sum S = m g, sum S y = 0, sum S x = 0 (strut loads carry the fuselage only)
-    S = np.linalg.solve(np.vstack([np.ones(3), ys, xs]), [m * G, 0.0, 0.0])
-    # wheel centre below the CG at static equilibrium (body z up): R - tire compression - CG height
-    a = radius - (S + mw * G) / kz - ac.cg_height
-    return dict(m=m, I=np.array(ac.inertia), xs=xs, ys=ys, ks=ks, kz=kz, mw=mw, S=S, a=a)
+    return gear_parameters(sc.aircraft, G)
 
 
 def _k3(p):
@@ -87,55 +76,11 @@ def corrected_3dof(p):
     return _hz(K, np.diag([p["m"], p["I"][0] + d_inertia, p["I"][1] + d_inertia]))
 
 
-def linear_9dof_matrices(p, cs=None, cz=None):
-    """M, C, K of q = (X, Y, Z, phi, theta, psi, d1_1, d1_2, d1_3), small motion about the static state.
-
-    T = 1/2 m |V|^2 + 1/2 w.Iw + sum 1/2 m_w |v_wheel|^2, v_wheel = V + w x (x, y, a) + e_z dd1;
-    V = sum 1/2 k_s d1^2 + 1/2 k_z (Z + y phi - x theta + d1)^2 - 1/2 S |a| (phi^2 + theta^2)
-    (the last term: a tilted body lifts its wheels by |a| (phi^2 + theta^2) / 2 against the preload);
-    dampers c_s on dd1/dt and c_z on the wheel's vertical speed, like the springs.
-    """
-    n = 9
-    cs = np.zeros(3) if cs is None else cs
-    cz = np.zeros(3) if cz is None else cz
-    M = np.zeros((n, n))
-    K = np.zeros((n, n))
-    C = np.zeros((n, n))
-    M[0, 0] = M[1, 1] = M[2, 2] = p["m"]
-    M[3, 3], M[4, 4], M[5, 5] = p["I"]
-    for j in range(3):
-        x, y, a = p["xs"][j], p["ys"][j], p["a"][j]
-        J = np.zeros((3, n))  # wheel-centre velocity = J qdot
-        J[0, 0], J[0, 4], J[0, 5] = 1.0, a, -y
-        J[1, 1], J[1, 3], J[1, 5] = 1.0, -a, x
-        J[2, 2], J[2, 3], J[2, 4], J[2, 6 + j] = 1.0, y, -x, 1.0
-        M += p["mw"][j] * J.T @ J
-        K[6 + j, 6 + j] += p["ks"][j]
-        C[6 + j, 6 + j] += cs[j]
-        K += p["kz"][j] * np.outer(J[2], J[2])
-        C += cz[j] * np.outer(J[2], J[2])
-        K[3, 3] -= p["S"][j] * abs(a)
-        K[4, 4] -= p["S"][j] * abs(a)
-    return M, C, K
-
-
 def lagrangian_9dof(p):
     """Undamped natural frequencies [Hz] of the 9-DOF linearisation, the free motions dropped."""
-    M, _, K = linear_9dof_matrices(p)
+    M, K = linear_9dof_matrices(p)
     f = _hz(K, M)
     return f[f > 1e-6]  # drop the three free motions (surge, sway, yaw)
-
-
-def spectrum_peak(x, dt, fmin, fmax):
-    """Frequency [Hz] of the largest spectral peak of x in (fmin, fmax)."""
-    x = np.asarray(x, dtype=float) - np.mean(x)
-    nfft = 16 * len(x)
-    X = np.abs(np.fft.rfft(x * np.hanning(len(x)), nfft))
-    f = np.fft.rfftfreq(nfft, dt)
-    band = np.nonzero((f > fmin) & (f < fmax))[0]
-    i = band[np.argmax(X[band])]
-    la, lb, lc = np.log(X[i - 1 : i + 2])
-    return (i + 0.5 * (la - lc) / (la - 2 * lb + lc)) * (f[1] - f[0])
 
 
 KICK = {  # initial velocities added to the static state

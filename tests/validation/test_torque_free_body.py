@@ -14,10 +14,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from decktow.physics import layout as L
-from decktow.physics import ship as S
 from decktow.physics.frames import quat_to_matrix
 from decktow.physics.integrate import rk4
 from decktow.simulate import allocate_for
+from decktow.validation.analytic import free_body_model
 
 MASS = 13_000.0
 INERTIA = np.array([18_000.0, 32_666.7, 50_666.7])  # Table 1
@@ -25,33 +25,8 @@ OMEGA0 = (0.3, 0.5, -0.2)
 DT, DURATION, STRIDE = 1e-3, 10.0, 10
 
 
-def _frozen(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)  # compile_model freezes its arrays: same numba signature, no recompilation
-    return a
-
-
 def _model(gravity=0.0):
-    glob = np.zeros(L.G_NPARAM)
-    glob[L.G_GRAVITY] = gravity
-    ship = np.zeros(S.SHIP_NPARAM)
-    for p in (S.SHIP_ROLL_PERIOD, S.SHIP_PITCH_PERIOD, S.SHIP_HEAVE_PERIOD):
-        ship[p] = 10.0  # amplitudes are 0; periods must be finite
-    bf = np.zeros((1, L.B_NF))
-    bf[0, L.B_MASS] = MASS
-    bf[0, L.B_IXX : L.B_IZZ + 1] = INERTIA
-    bi = np.zeros((1, L.B_NI), dtype=np.int64)
-    bi[0, L.BI_STATE] = 0
-    arrays = (
-        glob, ship, bf, bi,
-        np.zeros((0, L.GF_N)), np.zeros((0, L.GI_N), dtype=np.int64),
-        np.zeros((0, L.WF_N)), np.zeros((0, L.WI_N), dtype=np.int64),
-        np.zeros((0, L.PF_N)), np.zeros((0, L.PI_N), dtype=np.int64),
-        np.zeros((0, 2, 2)),
-        np.zeros((0, L.TF_N)), np.zeros((0, L.TI_N), dtype=np.int64),
-        np.zeros((0, L.DF_N)), np.zeros((0, L.DI_N), dtype=np.int64),
-    )  # fmt: skip
-    return tuple(_frozen(a) for a in arrays)
+    return free_body_model(INERTIA, gravity, MASS)
 
 
 def _run(model, y0, nsteps, stride):

@@ -173,8 +173,10 @@ def gear_parameters(aircraft, gravity=GRAVITY):
     return dict(m=m, I=np.array(aircraft.inertia, dtype=float), xs=xs, ys=ys, ks=ks, kz=kz, mw=mw, S=S, a=a)
 
 
-def linear_9dof_matrices(p):
-    """Mass and stiffness matrices M, K of the aircraft on three gears, small motion about static.
+def linear_9dof_matrices(p, strut_damping=None, tire_damping=None):
+    """Mass and stiffness matrices M, K of the aircraft on three gears, small motion about static;
+    with ``strut_damping`` c_s and ``tire_damping`` c_z [N s/m] (arrays, one per gear) also the
+    damping matrix: then returns M, C, K.
 
     Generalised coordinates q = (X, Y, Z [m], phi, theta, psi [rad], d1_1, d1_2, d1_3 [m]): CG
     displacement, small rotations about the body x, y, z axes, strut strokes. From Lagrange's
@@ -189,17 +191,22 @@ def linear_9dof_matrices(p):
 
     Symbols: m [kg], I [kg m^2] (Ixx, Iyy, Izz), m_w [kg], k_s, k_z [N/m], S_j [N] static strut load,
     (x_j, y_j) [m] gear position, a_j [m] wheel-centre height relative to the CG (see
-    :func:`gear_parameters`).
+    :func:`gear_parameters`). The dampers act like the springs: c_s on dd1_j/dt, c_z on the wheel
+    centre's vertical speed.
 
     References
     ----------
     Winch paper Eqs. 8-9 (strut and tire springs), Tables 1-2; small oscillations about
     equilibrium: H. Goldstein, C. Poole, J. Safko, Classical Mechanics, 3rd ed., ch. 6. The same
-    linearisation is tests/validation/test_gear_modes.py::linear_9dof_matrices.
+    linearisation is used by tests/validation/test_gear_modes.py.
     """
     n = 9
     M = np.zeros((n, n))
     K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    damped = strut_damping is not None or tire_damping is not None
+    cs = np.zeros(3) if strut_damping is None else np.asarray(strut_damping, dtype=float)
+    cz = np.zeros(3) if tire_damping is None else np.asarray(tire_damping, dtype=float)
     M[0, 0] = M[1, 1] = M[2, 2] = p["m"]
     M[3, 3], M[4, 4], M[5, 5] = p["I"]
     for j in range(3):
@@ -210,10 +217,12 @@ def linear_9dof_matrices(p):
         J[2, 2], J[2, 3], J[2, 4], J[2, 6 + j] = 1.0, y, -x, 1.0
         M += p["mw"][j] * J.T @ J
         K[6 + j, 6 + j] += p["ks"][j]
+        C[6 + j, 6 + j] += cs[j]
         K += p["kz"][j] * np.outer(J[2], J[2])
+        C += cz[j] * np.outer(J[2], J[2])
         K[3, 3] -= p["S"][j] * abs(a)
         K[4, 4] -= p["S"][j] * abs(a)
-    return M, K
+    return (M, C, K) if damped else (M, K)
 
 
 def linear_9dof_modes(p):
@@ -536,11 +545,12 @@ def natural_frequency_rows(fast=False):
     return rows
 
 
-def _free_body_model(inertia, gravity):
+def free_body_model(inertia, gravity, mass=13_000.0):
     """One rigid body, no gears, winches, paths, tow bars or drives; motionless ship, no wind.
 
-    The model tuple of model/compile.py built by hand (tests/validation/test_torque_free_body.py),
-    with the arrays frozen as compile_model freezes them (same numba signature: no recompilation).
+    The model tuple of model/compile.py built by hand (a scenario cannot switch gravity off), with
+    the arrays frozen as compile_model freezes them (same numba signature: no recompilation). Used
+    here and by tests/validation/test_torque_free_body.py.
     """
     from ..physics import layout as L
     from ..physics import ship as S
@@ -551,7 +561,7 @@ def _free_body_model(inertia, gravity):
     for period in (S.SHIP_ROLL_PERIOD, S.SHIP_PITCH_PERIOD, S.SHIP_HEAVE_PERIOD):
         ship[period] = 10.0  # amplitudes are 0; periods must be finite
     bf = np.zeros((1, L.B_NF))
-    bf[0, L.B_MASS] = 13_000.0
+    bf[0, L.B_MASS] = mass
     bf[0, L.B_IXX : L.B_IZZ + 1] = inertia
     bi = np.zeros((1, L.B_NI), dtype=np.int64)
     arrays = (
@@ -584,7 +594,7 @@ def _run_free_body(inertia, omega0, gravity, duration, dt, stride):
     y0[10:13] = omega0
     y0.setflags(write=False)  # as compile_model's y0: the same cached kernel signature
     work, out, rec, rec_state = allocate_for(1, 0, 0, 0, L.BODY_NSTATE, ns)
-    nsamp, status, _, _, _ = rk4(_free_body_model(inertia, gravity), y0, 0.0, dt, nsteps, stride, work, out, rec,
+    nsamp, status, _, _, _ = rk4(free_body_model(inertia, gravity), y0, 0.0, dt, nsteps, stride, work, out, rec,
                                  rec_state)  # fmt: skip
     if status != L.STATUS_OK or nsamp != ns:
         raise RuntimeError(f"free body: run stopped (status {status}, {nsamp} of {ns} samples)")
