@@ -212,3 +212,11 @@ def test_to_toml_reloads_to_an_equal_scenario(name, tmp_path):
     # the derived ship motion is written as comments, not as keys that would conflict on reload
     assert "roll" not in tomllib.loads(text)["ship"]
     assert again.tractors[0].initial_position == sc.tractors[0].initial_position
+
+
+def test_a_shorter_rod_run_is_told_which_steady_start_to_set():
+    with pytest.raises(ScenarioError) as err:
+        load_scenario("rod-traction", ["duration=10 s"])
+    text = str(err.value)
+    assert "steady_start = 20 s" in text and "duration = 10 s" in text and 'steady_start="6 s"' in text
+    assert load_scenario("rod-traction", ["duration=10 s", "steady_start=6 s"]).steady_start == 6.0

@@ -434,10 +434,11 @@ class Scenario(_Model):
         if self.traction_start >= self.duration:
             raise ValueError(f"traction_start {self.traction_start} s must be before duration {self.duration} s")
         if self.steady_start is not None and not self.traction_start <= self.steady_start < self.duration:
+            mid = 0.5 * (self.traction_start + self.duration)
             raise ValueError(
                 f"steady_start = {self.steady_start:g} s: the rule is traction_start <= steady_start < duration "
                 f"(here traction_start = {self.traction_start:g} s, duration = {self.duration:g} s; a shorter run "
-                f"needs its own steady_start, e.g. --set steady_start=\"{0.5 * (self.traction_start + self.duration):g} s\")"
+                f'needs its own steady_start, e.g. --set steady_start="{mid:g} s")'
             )
         body_list = self.bodies
         names = [b.name for b in body_list]
