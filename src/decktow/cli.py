@@ -7,6 +7,7 @@ nothing written).
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import time
@@ -281,13 +282,21 @@ MUJOCO_INSTALL_HINT = ("the MuJoCo check needs the `mujoco` python package: pip 
                        "checkout) or pip install 'decktow[validation]'")  # fmt: skip
 
 
+def _duration_overrides(sc, duration: float) -> list[str]:
+    """--set items for a shorter or longer comparison: the duration, and a steady_start inside it."""
+    items = [f'duration="{duration!r} s"']
+    if sc.steady_start is not None and sc.steady_start >= duration:  # not compared; keep it valid
+        items.append(f'steady_start="{0.5 * (sc.traction_start + duration)!r} s"')
+    return items
+
+
 @validate_app.command("mujoco")
 def validate_mujoco(
     scenarios: Annotated[
-        list[str] | None, typer.Argument(help="presets or TOML files [three-winch rod-traction]")
+        list[str] | None, typer.Argument(help="presets or TOML files (default: three-winch rod-traction)")
     ] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-validation"),
-    duration: Annotated[float | None, typer.Option(help="simulated time [s] (default: each scenario's)")] = None,
+    duration: Annotated[float | None, typer.Option(help="simulated time in s (default: each scenario's)")] = None,
     set_: Annotated[list[str] | None, typer.Option("--set", help="override for every scenario, as for run")] = None,
     fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
     figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
@@ -303,10 +312,13 @@ def validate_mujoco(
         err_console.print(f"[bold red]error:[/] {escape(MUJOCO_INSTALL_HINT)}.")
         raise typer.Exit(EXIT_BAD_INPUT)
     names = list(scenarios or ["three-winch", "rod-traction"])
-    loaded = [_load(s, set_) for s in names]  # refuse an unknown scenario before anything runs
-    if duration is not None and duration <= 0:
-        err_console.print(f"[bold red]error:[/] --duration = {duration:g}: the rule is > 0.")
+    if duration is not None and not (math.isfinite(duration) and duration > 0):
+        err_console.print(f"[bold red]error:[/] --duration = {duration:g}: the rule is a finite number of seconds > 0.")
         raise typer.Exit(EXIT_BAD_INPUT)
+    loaded = [_load(s, set_) for s in names]  # refuse an unknown scenario before anything runs
+    if duration is not None:  # the scenario's own rules apply to the new duration (output steps...)
+        loaded = [_load(s, list(set_ or []) + _duration_overrides(sc, duration))
+                  for s, sc in zip(names, loaded, strict=True)]  # fmt: skip
     if out.exists() and not out.is_dir():
         err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
         raise typer.Exit(EXIT_BAD_INPUT)
@@ -314,7 +326,7 @@ def validate_mujoco(
     from .scenario.load import ScenarioError
 
     try:
-        rows = validate(loaded, out, duration=duration, fine=fine, figures=figures)
+        rows = validate(loaded, out, duration=None, fine=fine, figures=figures)
     except ScenarioError as exc:
         raise _refuse(exc) from None
     table = Table(title="decktow against MuJoCo (same model, RK4 at the scenario's time step)")

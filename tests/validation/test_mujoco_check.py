@@ -24,6 +24,9 @@ from decktow.cli import app
 from decktow.validation import mujoco_check
 
 WINCH_5S = ["traction_start=1 s"]
+# a winch case where the nose tire side-slips and the front capstan slips (the baselines never do)
+WINCH_STRESS = ["traction_start=1 s", "winches.front.capstan.tail_tension=40 N",
+                "aircraft.gears.gear_1.tire.friction_lateral=0.05"]  # fmt: skip
 
 
 def _check_rows(rows):
@@ -31,7 +34,11 @@ def _check_rows(rows):
     bad = [r for r in rows if not r["pass"]]
     assert not bad, "\n".join(f"{r['quantity']} {r['element']}: {r['decktow']:.6g} vs {r['mujoco']:.6g} "
                               f"({100 * r['relative_difference']:.3g} %)" for r in bad)  # fmt: skip
+    assert {r["element"] for r in rows if r["quantity"] == "run_complete"} >= {"decktow", "mujoco"}
     for r in rows:
+        if r["quantity"] == "run_complete":
+            assert r["mujoco"] == 1.0 and r["decktow"] == 1.0
+            continue
         target = mujoco_check.NRMS_TARGET if r["quantity"].endswith("_history") else mujoco_check.EXTREME_TARGET
         assert r["target"] == target
         assert r["relative_difference"] <= target
@@ -76,6 +83,44 @@ def test_five_seconds_agree(_mujoco, name, overrides):
     assert runs["mujoco"].attrs["complete"] == 1
 
 
+@pytest.mark.parametrize("name, overrides, duration, flags", [
+    ("three-winch", WINCH_STRESS, 5.0, ("sideslip", "capstan_slip")),
+    ("rod-traction-ss4", [], 48.0, ("sideslip", "off_ground")),  # the first lift-off comes at 46.4 s
+])  # fmt: skip
+def test_sliding_slipping_and_lift_off_agree(_mujoco, name, overrides, duration, flags):
+    """The stick-slip switch, capstan slip and contact loss, compared over runs in which they happen."""
+    sc = decktow.load_scenario(name, overrides)
+    runs = {}
+    rows = mujoco_check.compare(sc, duration=duration, fine=False, _runs=runs)
+    for flag in flags:  # the events really happen in the compared window
+        assert int(runs["decktow"][flag].sum()) > 0, flag
+    _check_rows(rows)
+
+
+def test_a_run_that_stops_early_fails_the_comparison(_mujoco, monkeypatch):
+    real = mujoco_check.run_mujoco
+
+    def stopped(sc, duration=None, time_step=None):
+        ds = real(sc, duration, time_step)
+        ds = ds.isel(time=slice(0, ds.sizes["time"] // 2))
+        ds.attrs["complete"] = 0
+        return ds
+
+    monkeypatch.setattr(mujoco_check, "run_mujoco", stopped)
+    rows = mujoco_check.compare(decktow.load_scenario("rod-traction"), duration=3.0, fine=False)
+    failed = [r for r in rows if not r["pass"]]
+    assert [(r["quantity"], r["element"]) for r in failed] == [("run_complete", "mujoco")]
+
+
+def test_duration_keeps_the_scenario_rules(_mujoco, tmp_path):
+    for bad in ("0.03", "nan", "inf", "-1"):
+        result = CliRunner().invoke(app, ["validate", "mujoco", "rod-traction", "--duration", bad, "--no-fine",
+                                          "--out", str(tmp_path / "v")], catch_exceptions=False)  # fmt: skip
+        assert result.exit_code == 2, (bad, result.output)
+        assert "duration" in result.output
+    assert not (tmp_path / "v").exists()
+
+
 def test_cli_without_mujoco_exits_2(monkeypatch, tmp_path):
     monkeypatch.setattr(mujoco_check, "mujoco_available", lambda: False)
     result = CliRunner().invoke(app, ["validate", "mujoco", "--out", str(tmp_path / "v")], catch_exceptions=False)
@@ -93,7 +138,7 @@ def test_cli_unknown_scenario_exits_2(_mujoco, tmp_path):
 
 def test_cli_run_writes_validation_csv(_mujoco, tmp_path):
     out = tmp_path / "v"
-    result = CliRunner().invoke(app, ["validate", "mujoco", "rod-traction", "--duration", "1", "--no-fine",
+    result = CliRunner().invoke(app, ["validate", "mujoco", "rod-traction", "--duration", "3", "--no-fine",
                                       "--out", str(out)], catch_exceptions=False)  # fmt: skip
     assert result.exit_code == 0, result.output
     with open(out / "validation.csv", newline="") as fh:

@@ -26,14 +26,26 @@ def test_report_command_writes_the_analytic_document(tmp_path):
     assert not list(tmp_path.glob(".*.tmp")), "atomic write left a temporary file"
 
 
+def _typed(r):
+    out = dict(r)
+    for k in ("decktow", "mujoco", "relative_difference", "target"):
+        out[k] = float(r[k])
+    out["fine_difference"] = float(r["fine_difference"]) if r["fine_difference"] not in ("", None) else None
+    out["pass"] = r["pass"] == "True"
+    return out
+
+
 def test_committed_document_matches_its_table_and_figures():
     text = (DOCS / "validation.md").read_text()
-    rows = list(csv.DictReader((DOCS / "validation" / "validation.csv").open()))
+    rows = [_typed(r) for r in csv.DictReader((DOCS / "validation" / "validation.csv").open())]
     scenarios = {r["scenario"] for r in rows}
     assert set(report.BASELINES + report.STRESS) == scenarios
-    assert all(r["pass"] in ("True", "true", "1") for r in rows), "a committed row fails its target"
-    for r in rows:  # every row of the csv is in the document's table
-        assert f"| {r['scenario']} | {r['quantity']} | {r['element']} |" in text
+    assert all(r["pass"] for r in rows), "a committed row fails its target"
+    assert {r["element"] for r in rows if r["quantity"] == "run_complete"} == {"decktow", "mujoco", "mujoco_fine"}
+    # the document's MuJoCo table is the csv, number for number (nothing typed in by hand)
+    from decktow.validation.mujoco_check import markdown  # imports without mujoco (mujoco is lazy)
+
+    assert markdown(rows, "validation/figures") in text
     for link in [line for line in text.splitlines() if line.startswith("![")]:
         target = link[link.index("(") + 1 : link.rindex(")")]
         assert (DOCS / target).is_file(), target

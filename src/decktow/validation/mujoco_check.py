@@ -24,8 +24,10 @@ What MuJoCo does itself (native elements)
 What is applied as forces each RK4 stage (MuJoCo has no such element)
 ---------------------------------------------------------------------
 Tire-deck contact, ropes with capstans, drums and PIDs, the wind, the tractor drive and the path
-follower's steering; their laws are written again below in plain Python/numpy from the papers and
-docs/assumptions.md (nothing is imported from ``decktow.physics``). One ``mujoco.set_mjcb_passive``
+follower's steering; their laws are written again below in plain Python/numpy from the papers,
+docs/assumptions.md and the kernel's documented equations (nothing is imported from
+``decktow.physics``; the initial state is decktow's ``y0`` from ``decktow.model.compile``, so an
+error there would be shared). One ``mujoco.set_mjcb_passive``
 callback computes, inside every RK4 stage's forward pass (MuJoCo calls it in ``mj_passive``, after
 the position and velocity stages and before actuation), all these forces -- added with
 ``mj_applyFT`` into ``d.qfrc_passive`` -- and the derivatives of all auxiliary states. The
@@ -66,6 +68,8 @@ FINE_FACTOR = 4  # the second MuJoCo run uses time_step / FINE_FACTOR
 
 
 # small 3-vector helpers on tuples (numpy is slow on 3-element arrays; R is row-major, 9 floats)
+CG_DISPLACEMENT_FLOOR = 1e-3  # [m] scale of a CG displacement axis that hardly moves
+
 def _add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
@@ -949,9 +953,16 @@ def _initial_mujoco_state(mujoco, m, d, sc, model):
 
 
 def _with_duration(sc, duration):
+    """The scenario with another duration, validated again by the schema (its rules hold: a whole
+    number of output steps, traction_start before the end...). A ``steady_start`` at or after the new
+    end is dropped to its default (the midpoint): the comparison does not use it."""
     if duration is None:
         return sc
-    return sc.model_copy(update={"duration": float(duration)})
+    data = sc.model_dump()
+    data["duration"] = float(duration)
+    if data.get("steady_start") is not None and data["steady_start"] >= data["duration"]:
+        data["steady_start"] = None
+    return type(sc).model_validate(data)
 
 
 def run_mujoco(scenario, duration: float | None = None, time_step: float | None = None) -> xr.Dataset:
@@ -1128,9 +1139,10 @@ def compare(scenario, duration: float | None = None, fine: bool = True, _runs: d
     - extremes (``max_rope_tension`` of the speed-controlled winch, ``max_abs_towbar_axial_force``,
       ``lateral_tire_force_range`` and ``gear_force_range`` = max - min over the run, per element):
       relative difference ``|mujoco - decktow| / |decktow|``, target 1 %;
-    - ``cg_displacement`` (last minus first aircraft CG position in deck axes, per axis): difference
-      over the length of decktow's displacement vector ``|d_mj - d_dt|_i / |d_dt|`` (a component near
-      zero has no relative difference of its own), target 1 %;
+    - ``cg_displacement`` (last minus first aircraft CG position in deck axes, per axis): relative
+      difference per axis ``|d_mj - d_dt|_i / max(|d_dt,i|, 1 mm)`` (an axis that hardly moves is
+      judged on a 1 mm scale, ``CG_DISPLACEMENT_FLOOR``), target 1 %;
+    - ``run_complete`` per side (decktow, MuJoCo, MuJoCo dt/4): a run that stopped early fails.
     - ``*_history``: the time histories, normalised RMS difference ``RMS(mujoco - decktow) /
       (max - min of decktow)``; the decktow and mujoco columns hold each side's range; target 2 %.
     """
@@ -1153,6 +1165,9 @@ def compare(scenario, duration: float | None = None, fine: bool = True, _runs: d
                 "mujoco_fine": mjf.attrs["wall_time_s"] if fine else None,
             },
         )
+    complete = {"decktow": bool(res.complete), "mujoco": bool(mj.attrs["complete"])}
+    if fine:
+        complete["mujoco_fine"] = bool(mjf.attrs["complete"])
     n = min(dt_ds.sizes["time"], mj.sizes["time"])
     if not np.allclose(dt_ds.time.values[:n], mj.time.values[:n], atol=1e-9):
         raise RuntimeError("decktow and MuJoCo output grids differ")
@@ -1160,6 +1175,11 @@ def compare(scenario, duration: float | None = None, fine: bool = True, _runs: d
     if mjf is not None:
         mjf = mjf.isel(time=slice(0, n))
     rows = []
+    # a run that stopped early is a failed comparison, whatever its shorter common part shows
+    for side, ok in complete.items():
+        rows.append(dict(scenario=sc.name, quantity="run_complete", element=side, decktow=float(complete["decktow"]),
+                         mujoco=float(ok), relative_difference=0.0 if ok else 1.0, target=0.0,
+                         **{"pass": ok}, mujoco_fine=None, fine_difference=None, unit="-"))  # fmt: skip
 
     def row(quantity, element, a, b, rel, target, fine_val, fine_diff, unit):
         rows.append(dict(scenario=sc.name, quantity=quantity, element=element, decktow=a, mujoco=b,
@@ -1172,8 +1192,8 @@ def compare(scenario, duration: float | None = None, fine: bool = True, _runs: d
             ref = np.array([_extreme(_series(dt_ds, var, dim, e), kind) for e in elements])
             got = np.array([_extreme(_series(mj, var, dim, e), kind) for e in elements])
             fin = np.array([_extreme(_series(mjf, var, dim, e), kind) for e in elements]) if fine else None
-            norm = float(np.linalg.norm(ref)) or 1.0
             for i, e in enumerate(elements):
+                norm = max(abs(ref[i]), CG_DISPLACEMENT_FLOOR)  # per axis; a ~zero axis on a 1 mm scale
                 row(
                     quantity,
                     e,
@@ -1334,8 +1354,9 @@ def markdown(rows, figure_dir_relative: str = "figures") -> str:
     """A markdown section for docs/validation.md: the table and links to the overlay figures."""
     lines = ["## decktow against MuJoCo", "",
              "Same scenario, same laws, same initial state, both by fixed-step RK4 at the scenario's time step. "
-             "Extremes: |mujoco - decktow| / |decktow| (CG displacement: over the length of decktow's displacement "
-             "vector), target 1 %. Histories: RMS(mujoco - decktow) / range(decktow), target 2 % (the decktow and "
+             "Extremes: |mujoco - decktow| / |decktow| (CG displacement: per axis, over max(|decktow|, 1 mm)), "
+             "target 1 %. `run_complete`: each run reached the end (1) or stopped early (0, a failure). "
+             "Histories: RMS(mujoco - decktow) / range(decktow), target 2 % (the decktow and "
              "mujoco columns hold the ranges). `MuJoCo dt/4`: MuJoCo's own discretisation difference.", "",
              "| scenario | quantity | element | decktow | MuJoCo | difference | target | pass | MuJoCo dt/4 diff. |",
              "|---|---|---|---:|---:|---:|---:|---|---:|"]  # fmt: skip
