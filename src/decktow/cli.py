@@ -1,4 +1,4 @@
-"""Command line: ``decktow run | presets | show | study | studies``.
+"""Command line: ``decktow run | presets | show | study | studies | validate mujoco``.
 
 Exit codes: 0 success; 1 the run stopped early (diverged; partial results written, flagged
 ``complete: false``) or its files could not be written; 2 the input was refused (nothing simulated,
