@@ -47,13 +47,13 @@ the current stage's; free-joint qvel convention; slide-joint and tendon spring-d
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 import time as _time
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
+from ..result import atomic_path, atomic_write_text
 
 __all__ = ["mujoco_available", "mujoco_self_check", "build_mjcf", "run_mujoco", "compare", "validate", "markdown",
            "EXTREME_TARGET", "NRMS_TARGET"]  # fmt: skip
@@ -1249,19 +1249,6 @@ COLUMNS = ["scenario", "quantity", "element", "decktow", "mujoco", "relative_dif
            "mujoco_fine", "fine_difference", "unit"]  # fmt: skip
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def _csv(rows) -> str:
     import csv
     import io
@@ -1313,15 +1300,11 @@ def _figures(sc, runs, rows, fig_dir: Path) -> list[Path]:
         fig.suptitle(f"{sc.name}: {quantity.replace('_', ' ')}, decktow vs MuJoCo", fontsize=10)
         fig.tight_layout()
         path = fig_dir / f"{sc.name}_{quantity}.png"
-        fd, tmp = tempfile.mkstemp(dir=fig_dir, prefix=f".{path.name}.", suffix=".png")
-        os.close(fd)
         try:
-            fig.savefig(tmp, dpi=90)
-            os.replace(tmp, path)
+            with atomic_path(path) as tmp:
+                fig.savefig(tmp, dpi=90, format="png")
         finally:
             plt.close(fig)
-            if os.path.exists(tmp):
-                os.unlink(tmp)
         written.append(path)
     return written
 
@@ -1346,7 +1329,7 @@ def validate(
         rows += r
         if figures:
             _figures(_with_duration(sc, duration), runs, r, out / "figures")
-    _atomic_write(out / "validation.csv", _csv(rows))
+    atomic_write_text(out / "validation.csv", _csv(rows))
     return rows
 
 

@@ -12,11 +12,11 @@ number in the document is measured by this command; nothing is typed in by hand.
 from __future__ import annotations
 
 import argparse
-import os
 import platform
-import tempfile
 import time
 from pathlib import Path
+
+from ..result import atomic_write_text
 
 BASELINES = ("three-winch", "rod-traction")
 # cases where tires slide sideways, a capstan slips and wheels lift off the deck (the baselines never
@@ -87,18 +87,6 @@ below the round-off agreement shown.
 """
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def _events(names) -> dict:
     """Output samples with a tire side-slipping, a tire off the ground, a capstan slipping (decktow runs)."""
     from ..simulate import simulate
@@ -157,7 +145,7 @@ def main(argv=None) -> None:
     ap.add_argument("--skip-mujoco", action="store_true", help="only the analytic set (keeps no MuJoCo section)")
     args = ap.parse_args(argv)
     text = build(args.docs, args.skip_mujoco)
-    _atomic_write(args.docs / "validation.md", text)
+    atomic_write_text(args.docs / "validation.md", text)
     print(f"wrote {args.docs / 'validation.md'}")
 
 
