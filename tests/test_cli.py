@@ -10,30 +10,19 @@ import tomllib
 
 import pytest
 import xarray as xr
-from typer.testing import CliRunner
 
-from decktow.cli import app
+from cli_helpers import flat, invoke
 from decktow.scenario.load import load_scenario
 
 SHORT = ["--set", 'duration="3 s"', "--set", 'traction_start="1 s"']
 OUTPUTS = {"results.nc", "summary.json", "scenario.toml", "figures"}
 
 
-def _invoke(args, cwd, monkeypatch):
-    monkeypatch.chdir(cwd)
-    return CliRunner().invoke(app, args, catch_exceptions=False)
-
-
-def _flat(text: str) -> str:
-    """Output with rich's line wrapping undone."""
-    return " ".join(text.split())
-
-
 @pytest.fixture(scope="module")
 def good_run(tmp_path_factory):
     cwd = tmp_path_factory.mktemp("cli_run")
     with pytest.MonkeyPatch.context() as mp:
-        result = _invoke(["run", "three-winch", "--out", str(cwd / "out"), *SHORT], cwd, mp)
+        result = invoke(["run", "three-winch", "--out", str(cwd / "out"), *SHORT], cwd, mp)
     return result, cwd / "out"
 
 
@@ -45,7 +34,7 @@ def diverged_run(tmp_path_factory):
     args = ["run", "--out", str(cwd / "out"), "--set", 'aircraft.mass="2e5 kg"', "--set", 'initial_state="touching"',
             *SHORT, "--set", 'time_step="0.5 ms"']  # fmt: skip
     with pytest.MonkeyPatch.context() as mp:
-        result = _invoke(args, cwd, mp)
+        result = invoke(args, cwd, mp)
     return result, cwd / "out"
 
 
@@ -75,28 +64,28 @@ def test_run_writes_outputs(good_run):
 
 def test_run_prints_summary(good_run):
     result, _ = good_run
-    text = _flat(result.stdout)
+    text = flat(result.stdout)
     assert "max rope tension" in text
     assert "front" in text
     assert "wrote" in text
 
 
 def test_run_quiet_no_figures(tmp_path, monkeypatch):
-    result = _invoke(["run", "--out", "q", "--quiet", "--no-figures", *SHORT], tmp_path, monkeypatch)
+    result = invoke(["run", "--out", "q", "--quiet", "--no-figures", *SHORT], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     assert result.stdout.strip() == ""
     assert {p.name for p in (tmp_path / "q").iterdir()} == {"results.nc", "summary.json", "scenario.toml"}
 
 
 def test_run_default_out_folder(tmp_path, monkeypatch):
-    result = _invoke(["run", "-q", "--no-figures", *SHORT], tmp_path, monkeypatch)
+    result = invoke(["run", "-q", "--no-figures", *SHORT], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     assert (tmp_path / "decktow-out" / "results.nc").is_file()
 
 
 def test_run_scenario_toml_repeats(good_run, tmp_path, monkeypatch):
     _, out = good_run
-    result = _invoke(["run", str(out / "scenario.toml"), "--out", "rep", "-q", "--no-figures"], tmp_path, monkeypatch)
+    result = invoke(["run", str(out / "scenario.toml"), "--out", "rep", "-q", "--no-figures"], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     first = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     again = json.loads((tmp_path / "rep" / "summary.json").read_text(encoding="utf-8"))
@@ -108,13 +97,13 @@ def test_run_scenario_toml_repeats(good_run, tmp_path, monkeypatch):
 
 
 def test_presets(tmp_path, monkeypatch):
-    result = _invoke(["presets"], tmp_path, monkeypatch)
+    result = invoke(["presets"], tmp_path, monkeypatch)
     assert result.exit_code == 0
     assert "three-winch" in result.stdout
 
 
 def test_show_prints_toml_that_loads_back(tmp_path, monkeypatch):
-    result = _invoke(["show", "three-winch"], tmp_path, monkeypatch)
+    result = invoke(["show", "three-winch"], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     text = result.stdout
     raw = tomllib.loads(text)
@@ -131,7 +120,7 @@ def test_show_prints_toml_that_loads_back(tmp_path, monkeypatch):
 
 
 def test_show_with_override(tmp_path, monkeypatch):
-    result = _invoke(["show", "--set", 'ship.roll.amplitude="9.1 deg"'], tmp_path, monkeypatch)
+    result = invoke(["show", "--set", 'ship.roll.amplitude="9.1 deg"'], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     assert tomllib.loads(result.stdout)["ship"]["roll"]["amplitude"] == "9.1 deg"
 
@@ -152,9 +141,9 @@ BAD = {
 
 @pytest.mark.parametrize(("extra", "parts"), BAD.values(), ids=BAD.keys())
 def test_run_refused(extra, parts, tmp_path, monkeypatch):
-    result = _invoke(["run", "--out", "out", *SHORT, *extra], tmp_path, monkeypatch)
+    result = invoke(["run", "--out", "out", *SHORT, *extra], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
-    text = _flat(result.stderr)
+    text = flat(result.stderr)
     for part in parts:
         assert part in text, (part, text)
     assert "nothing was simulated or written" in text
@@ -162,9 +151,9 @@ def test_run_refused(extra, parts, tmp_path, monkeypatch):
 
 
 def test_run_missing_file(tmp_path, monkeypatch):
-    result = _invoke(["run", "missing.toml", "--out", "out"], tmp_path, monkeypatch)
+    result = invoke(["run", "missing.toml", "--out", "out"], tmp_path, monkeypatch)
     assert result.exit_code == 2
-    text = _flat(result.stderr)
+    text = flat(result.stderr)
     assert "missing.toml" in text
     assert "neither a file nor a preset" in text
     assert "three-winch" in text
@@ -173,21 +162,21 @@ def test_run_missing_file(tmp_path, monkeypatch):
 
 def test_run_invalid_toml(tmp_path, monkeypatch):
     (tmp_path / "bad.toml").write_text("duration = [\n", encoding="utf-8")
-    result = _invoke(["run", "bad.toml", "--out", "out"], tmp_path, monkeypatch)
+    result = invoke(["run", "bad.toml", "--out", "out"], tmp_path, monkeypatch)
     assert result.exit_code == 2
-    assert "not valid TOML" in _flat(result.stderr)
+    assert "not valid TOML" in flat(result.stderr)
     assert not (tmp_path / "out").exists()
 
 
 def test_show_refused(tmp_path, monkeypatch):
-    result = _invoke(["show", "--set", "wind.sped=3"], tmp_path, monkeypatch)
+    result = invoke(["show", "--set", "wind.sped=3"], tmp_path, monkeypatch)
     assert result.exit_code == 2
-    assert "wind.sped" in _flat(result.stderr)
+    assert "wind.sped" in flat(result.stderr)
     assert result.stdout == ""
 
 
 def test_nothing_executed_from_set(tmp_path, monkeypatch):
-    result = _invoke(["run", "--out", "out", "--set", "duration=__import__('os').system('touch X')"], tmp_path,
+    result = invoke(["run", "--out", "out", "--set", "duration=__import__('os').system('touch X')"], tmp_path,
                      monkeypatch)  # fmt: skip
     assert result.exit_code == 2
     assert not (tmp_path / "X").exists()
@@ -198,7 +187,7 @@ def test_module_entry_point_exit_code(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "decktow", "run", "--out", "out", "--set", 'aircraft.mass="-5 kg"'],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)  # fmt: skip
     assert proc.returncode == 2, proc.stderr
-    assert "aircraft.mass" in _flat(proc.stderr)
+    assert "aircraft.mass" in flat(proc.stderr)
     assert not (tmp_path / "out").exists()
 
 
@@ -212,7 +201,7 @@ def test_diverged_exit_1(diverged_run):
 
 def test_diverged_message_names_time_and_element(diverged_run):
     result, _ = diverged_run
-    text = _flat(result.stderr)
+    text = flat(result.stderr)
     assert "incomplete" in text
     match = re.search(r"t = (\d+\.\d+) s", text)
     assert match and 0.0 < float(match.group(1)) < 3.0  # stopped before the 3 s end, at a named time
@@ -235,7 +224,7 @@ def test_diverged_writes_partial_results(diverged_run):
 
 def test_out_that_is_a_file_is_refused_before_simulating(tmp_path, monkeypatch):
     (tmp_path / "afile").write_text("keep me")
-    result = _invoke(["run", "--out", "afile", *SHORT], tmp_path, monkeypatch)
+    result = invoke(["run", "--out", "afile", *SHORT], tmp_path, monkeypatch)
     assert result.exit_code == 2
-    assert "not a folder" in _flat(result.stderr)
+    assert "not a folder" in flat(result.stderr)
     assert (tmp_path / "afile").read_text() == "keep me"

@@ -7,9 +7,8 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
-from typer.testing import CliRunner
 
-from decktow.cli import app
+from cli_helpers import flat, invoke
 from decktow.scenario.load import load_scenario
 
 # the preset's steady stage starts at 20 s: a 10 s run moves it into the run
@@ -19,21 +18,11 @@ ROD_FIGURES = {"fig7_euler_angles.png", "fig8_towbar_force.png", "fig9_aircraft_
 COMPONENTS = {"longitudinal", "lateral", "axial"}
 
 
-def _invoke(args, cwd, monkeypatch):
-    monkeypatch.chdir(cwd)
-    return CliRunner().invoke(app, args, catch_exceptions=False)
-
-
-def _flat(text: str) -> str:
-    """Output with rich's line wrapping undone."""
-    return " ".join(text.split())
-
-
 @pytest.fixture(scope="module")
 def rod_run(tmp_path_factory):
     cwd = tmp_path_factory.mktemp("cli_rod")
     with pytest.MonkeyPatch.context() as mp:
-        result = _invoke(["run", "rod-traction", "--out", str(cwd / "out"), *SHORT], cwd, mp)
+        result = invoke(["run", "rod-traction", "--out", str(cwd / "out"), *SHORT], cwd, mp)
     return result, cwd / "out"
 
 
@@ -78,7 +67,7 @@ def test_rod_run_writes_the_rod_paper_figures(rod_run):
 
 def test_rod_run_prints_towbar_summary(rod_run):
     result, _ = rod_run
-    text = _flat(result.stdout)
+    text = flat(result.stdout)
     assert "max |tow-bar force|" in text
     assert "tractor speed (steady)" in text
     assert "max rope tension" not in text
@@ -87,7 +76,7 @@ def test_rod_run_prints_towbar_summary(rod_run):
 def test_ss4_preset_runs(tmp_path, monkeypatch):
     args = ["run", "rod-traction-ss4", "--out", "o", "-q", "--no-figures", "--set", 'duration="6 s"',
             "--set", 'steady_start="4 s"']  # fmt: skip
-    result = _invoke(args, tmp_path, monkeypatch)
+    result = invoke(args, tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     summary = json.loads((tmp_path / "o" / "summary.json").read_text(encoding="utf-8"))
     assert summary["complete"] is True
@@ -109,9 +98,9 @@ BAD = {
 
 @pytest.mark.parametrize(("extra", "parts"), BAD.values(), ids=BAD.keys())
 def test_rod_run_refused(extra, parts, tmp_path, monkeypatch):
-    result = _invoke(["run", "rod-traction", "--out", "out", *SHORT, *extra], tmp_path, monkeypatch)
+    result = invoke(["run", "rod-traction", "--out", "out", *SHORT, *extra], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
-    text = _flat(result.stderr)
+    text = flat(result.stderr)
     for part in parts:
         assert part in text, (part, text)
     assert "nothing was simulated or written" in text
@@ -122,15 +111,15 @@ def test_rod_run_refused(extra, parts, tmp_path, monkeypatch):
 def test_rod_run_duration_before_steady_start_is_refused(tmp_path, monkeypatch):
     # the preset's steady_start is 20 s: shortening only the duration below it is refused (exit 2),
     # naming steady_start and the rule, rather than silently dropping the steady-stage metrics
-    result = _invoke(["run", "rod-traction", "--out", "out", "--set", 'duration="10 s"'], tmp_path, monkeypatch)
+    result = invoke(["run", "rod-traction", "--out", "out", "--set", 'duration="10 s"'], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
-    text = _flat(result.stderr)
+    text = flat(result.stderr)
     assert "steady_start" in text and "traction_start <= steady_start < duration" in text
     assert not (tmp_path / "out").exists()
 
 
 def test_show_rod_preset(tmp_path, monkeypatch):
-    result = _invoke(["show", "rod-traction-ss4"], tmp_path, monkeypatch)
+    result = invoke(["show", "rod-traction-ss4"], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     assert "sea_state = 4" in result.stdout
     assert "[[tow_bars]]" in result.stdout and "[[tractors]]" in result.stdout

@@ -5,26 +5,19 @@ from __future__ import annotations
 import csv
 import json
 import math
+import sys
+from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 import xarray as xr
-from typer.testing import CliRunner
 
-from decktow.cli import app
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from cli_helpers import flat, invoke  # noqa: E402
 from decktow.studies import load_study, study_descriptions
 
 BUILTIN = ["rear-winch-position", "rod-sea-state", "rod-speed", "sea-wind", "trajectory"]
 SHORT = ["--set", 'duration="12 s"', "--set", 'steady_start="11 s"']
-
-
-def _invoke(args, cwd, monkeypatch):
-    monkeypatch.chdir(cwd)
-    return CliRunner().invoke(app, args, catch_exceptions=False)
-
-
-def _flat(text: str) -> str:
-    return " ".join(text.split())
 
 
 def _read_csv(path):
@@ -33,9 +26,9 @@ def _read_csv(path):
 
 
 def test_studies_lists_the_five(tmp_path, monkeypatch):
-    result = _invoke(["studies"], tmp_path, monkeypatch)
+    result = invoke(["studies"], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
-    text = _flat(result.output)
+    text = flat(result.output)
     for name in BUILTIN:
         assert name in text
     descriptions = study_descriptions()
@@ -47,22 +40,22 @@ def test_studies_lists_the_five(tmp_path, monkeypatch):
 def test_study_refused_when_steady_start_not_before_duration(tmp_path, monkeypatch):
     # the rod presets have steady_start = 20 s: a 10 s study needs an earlier steady_start too
     out = tmp_path / "D"
-    result = _invoke(["study", "rod-sea-state", "--out", str(out), "--set", 'duration="10 s"', "--quiet"],
+    result = invoke(["study", "rod-sea-state", "--out", str(out), "--set", 'duration="10 s"', "--quiet"],
                      tmp_path, monkeypatch)  # fmt: skip
     assert result.exit_code == 2, result.output
-    text = _flat(result.output)
+    text = flat(result.output)
     assert "steady_start" in text and "case ss2" in text
     assert not out.exists()
 
 
 def test_study_unknown_name_refused(tmp_path, monkeypatch):
-    result = _invoke(["study", "no-such-study", "--out", str(tmp_path / "D"), "--quiet"], tmp_path, monkeypatch)
+    result = invoke(["study", "no-such-study", "--out", str(tmp_path / "D"), "--quiet"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
-    assert "rear-winch-position" in _flat(result.output)  # the built-in names are listed
+    assert "rear-winch-position" in flat(result.output)  # the built-in names are listed
 
 
 def test_study_bad_workers_refused(tmp_path, monkeypatch):
-    result = _invoke(["study", "rear-winch-position", "--out", str(tmp_path / "D"), "--workers", "0", *SHORT,
+    result = invoke(["study", "rear-winch-position", "--out", str(tmp_path / "D"), "--workers", "0", *SHORT,
                       "--quiet"], tmp_path, monkeypatch)  # fmt: skip
     assert result.exit_code == 2, result.output
     assert not (tmp_path / "D" / "results").exists()
@@ -73,7 +66,7 @@ def rear_winch(tmp_path_factory):
     cwd = tmp_path_factory.mktemp("cli_study")
     out = cwd / "D"
     with pytest.MonkeyPatch.context() as mp:  # default --workers: a local process pool
-        result = _invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--quiet"], cwd, mp)
+        result = invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--quiet"], cwd, mp)
     return result, out
 
 
@@ -145,12 +138,12 @@ def test_rear_winch_paper_comparison(rear_winch):
 def test_rear_winch_resume_is_a_no_op(rear_winch, tmp_path, monkeypatch):
     _, out = rear_winch
     stamp = {p.name: p.stat().st_mtime_ns for p in (out / "results").iterdir()}
-    result = _invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--resume", "--no-figures"],
+    result = invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--resume", "--no-figures"],
                      tmp_path, monkeypatch)  # fmt: skip
     assert result.exit_code == 0, result.output
-    assert "0 case(s) run, 3 already finished, 0 failed" in _flat(result.output)
+    assert "0 case(s) run, 3 already finished, 0 failed" in flat(result.output)
     assert {p.name: p.stat().st_mtime_ns for p in (out / "results").iterdir()} == stamp
     # without --resume the same folder is refused
-    result = _invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--quiet"], tmp_path, monkeypatch)
+    result = invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--quiet"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
-    assert "--resume" in _flat(result.output)
+    assert "--resume" in flat(result.output)
