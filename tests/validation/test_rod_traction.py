@@ -162,6 +162,40 @@ def test_calm_steady_bar_tension_is_aircraft_rolling_resistance(calm_run):
     assert float(ds.towbar_length) > L0  # stretched
 
 
+def test_calm_steady_towing_tractor_pitch_moment_balance(calm_run):
+    """In steady towing the tractor with its wheels is in pitch equilibrium under external loads only.
+
+    About the tractor's CG, body y axis (x forward, z up; M_y = z F_x - x F_z): the deck's forces on
+    the tires at their contact points (x_i, -h), the rolling-resistance couples mu_r Fn R on the
+    wheels, the wheels' weights, and the tow bar's pull at the hitch. The drive torque is internal
+    (motor between body and wheel): its reaction on the body cancels the torque on the wheel. Left
+    out, the drive force would act at the axle instead of the ground, about 1 kN m off here.
+    Small-angle geometry (tractor pitch about 4e-4 rad): a residual of some 10 N m is expected.
+    """
+    sc, ds = calm_run.scenario, calm_run.data
+    tractor, bar = sc.tractors[0], sc.tow_bars[0]
+    end = ds.isel(time=slice(-101, None)).mean("time")  # the last 2 s of the steady stage
+    assert abs(float(end.tractor_speed) - 1.0) < 0.02
+    h = float(end.tractor_position.sel(axis="z"))  # CG height above the deck
+    v = float(end.tractor_speed)
+    moment, scale = 0.0, 0.0
+    for k, gear in enumerate(tractor.gears):
+        tire = end.tire_force.sel(tire=f"tractor_tire_{k + 1}")
+        fx, fn = float(tire.sel(direction="longitudinal")), float(tire.sel(direction="vertical"))
+        x = gear.position[0]
+        rolling = gear.tire.rolling_resistance * fn * gear.tire.radius * v / math.sqrt(v * v + 0.1**2)
+        moment += -h * fx - x * fn + x * gear.wheel_mass * G - rolling
+        scale = max(scale, abs(x * fn))
+    axial = float(end.towbar_force.sel(component="axial"))
+    ez = (bar.hitch[2] - bar.attachment[2]) / float(end.towbar_length)  # level bar: 0
+    fx_bar, fz_bar = -axial * math.sqrt(1.0 - ez * ez), -axial * ez  # on the tractor, toward the aircraft
+    moment += (bar.hitch[2] - h) * fx_bar - bar.hitch[0] * fz_bar
+    drive_arm = tractor.gears[2].tire.radius * float(end.drive_force)  # the moment a missing reaction would leave
+    print(f"pitch-moment residual {moment:.1f} N m (largest term {scale:.0f} N m, F_q R = {drive_arm:.0f} N m)")
+    assert drive_arm > 500.0
+    assert abs(moment) < 0.05 * drive_arm
+
+
 # --- c. straight towing in a calm sea is symmetric --------------------------------------------
 
 

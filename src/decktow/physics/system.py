@@ -379,6 +379,7 @@ def rhs(t, y, dy, model, work, out, record):
         fy, dly_rate, slide_y = stick_slip(dly, slip_y, gf[j, GF_KY], gf[j, GF_CY], gf[j, GF_MUY] * fn)
         spin_acc = spin_acceleration(fx, fn, spin, radius, gf[j, GF_MUR], gf[j, GF_JW])
         drv = gi[j, GI_DRIVE]
+        drive_torque = 0.0
         if drv >= 0:  # rear-wheel drive: this wheel's share of F_q, capped by its traction mu_x Fn
             cap = gf[j, GF_MUX] * fn
             fq = y[di[drv, DI_STATE]] * df[drv, DF_SHARE]
@@ -386,11 +387,14 @@ def rhs(t, y, dy, model, work, out, record):
                 fq = cap
             elif fq < -cap:
                 fq = -cap
-            spin_acc += fq * radius / gf[j, GF_JW]  # J dOmega/dt = T - R Fx - rolling, T = F R
+            drive_torque = fq * radius  # T = F R on the wheel about its axle e_lat, -T on the body
+            spin_acc += drive_torque / gf[j, GF_JW]  # J dOmega/dt = T - R Fx - rolling
             dwork[drv, 0] += cap
             dwork[drv, 1] += fq
         f_b = vadd(vadd(vscale(e_roll, fx), vscale(e_lat, fy)), vscale(n_b, fn))
-        m_b = vadd(vcross(rho, f_b), vscale(e_roll, height * fy))
+        # the lateral force acts at the contact point; the longitudinal one's moment about the axle
+        # goes to the wheel's spin, and the drive's reaction -T e_lat to the body
+        m_b = vadd(vcross(rho, f_b), vsub(vscale(e_roll, height * fy), vscale(e_lat, drive_torque)))
         fs = strut_force(d1, d1d, gf[j, GF_KS], gf[j, GF_CS])
         mw = gf[j, GF_MW]
         wheel_ext = vadd(f_b, vscale(g_b, mw))

@@ -758,6 +758,8 @@ class _Plant:
             flat = _sc(e_lat, fy)
             F = _add(_add(_sc(e_roll, fx), flat), _sc(n, fn))
             T = _cr(_sub(pc, pw), flat)  # the lateral force acts at the contact point
+            if fd != 0.0:  # the drive torque F R turns the wheel about e_lat; its reaction turns the body
+                T = _sub(T, _sc(e_lat, fd * g["R"]))
             mj.mj_applyFT(m, d, F, T, pw, g["wid"], qfrc)
             tire_out.append((fx, fy, fn))
 
