@@ -15,6 +15,7 @@ import xarray as xr
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from cli_helpers import flat, invoke  # noqa: E402
 from decktow.studies import load_study, study_descriptions
+from decktow.studies.run import code_fingerprint
 
 BUILTIN = ["rear-winch-position", "rod-sea-state", "rod-speed", "sea-wind", "trajectory"]
 SHORT = ["--set", 'duration="12 s"', "--set", 'steady_start="11 s"']
@@ -107,7 +108,8 @@ def test_rear_winch_study_tables(rear_winch):
     # the overrides reached the cases: the manifest lists them
     manifest = json.loads((out / "study.json").read_text(encoding="utf-8"))
     st = load_study("rear-winch-position", ['duration="12 s"', 'steady_start="11 s"'])
-    assert manifest == st.manifest()
+    assert {k: v for k, v in manifest.items() if k != "decktow"} == st.manifest()
+    assert manifest["decktow"] == code_fingerprint()  # the code that computed the cases
 
 
 def test_rear_winch_paper_comparison(rear_winch):

@@ -18,6 +18,7 @@ from typer.testing import CliRunner
 from decktow.cli import app
 from decktow.studies import StudyError, load_study, run_case, run_study
 from decktow.studies.compare import write_paper_comparison
+from decktow.studies.run import code_fingerprint
 from decktow.studies.store import finished_cases, result_paths
 
 SHORT = 'set = { duration = "4 s", traction_start = "1 s", steady_start = "2 s" }'
@@ -104,7 +105,7 @@ def test_all_cases_run_everywhere(three_runs):
             assert rec["case"] == n and rec["complete"] is True
             assert rec["simulated_s"] == pytest.approx(4.0)
         manifest = json.loads((tmp / key / "study.json").read_text(encoding="utf-8"))
-        assert manifest == st.manifest()
+        assert manifest == {**st.manifest(), "decktow": code_fingerprint()}
 
 
 def test_local_and_dask_give_the_same_numbers(three_runs):
@@ -155,6 +156,41 @@ def test_rerun_without_resume_refused_and_resume_skips(three_runs, tmp_path):
     other = load_study(tmp / "three.toml", ['wind.speed="6 m/s"'])
     with pytest.raises(StudyError, match="different study"):
         run_study(other, out, workers=1, resume=True)
+
+
+def test_resume_refused_when_the_code_changed(three_runs, tmp_path):
+    """Cases computed by other decktow code (another fingerprint, or none recorded) are not mixed in."""
+    import shutil
+
+    st, tmp, _, _ = three_runs
+    out = tmp_path / "copy"
+    shutil.copytree(tmp / "serial", out)
+    manifest = json.loads((out / "study.json").read_text(encoding="utf-8"))
+    assert manifest["decktow"] == code_fingerprint()
+    for fingerprint in ("0123456789abcdef", None):
+        changed = dict(manifest, decktow=fingerprint) if fingerprint else st.manifest()
+        (out / "study.json").write_text(json.dumps(changed), encoding="utf-8")
+        mtimes = {p.name: p.stat().st_mtime_ns for p in (out / "results").iterdir()}
+        with pytest.raises(StudyError, match="other decktow code") as err:
+            run_study(st, out, workers=1, resume=True)
+        assert (fingerprint or "not recorded") in str(err.value) and code_fingerprint() in str(err.value)
+        assert {p.name: p.stat().st_mtime_ns for p in (out / "results").iterdir()} == mtimes  # nothing rerun
+
+
+def test_code_fingerprint_follows_the_kernel_sources(monkeypatch, tmp_path):
+    import decktow.studies.run as run_mod
+
+    fake = tmp_path / "decktow" / "studies"
+    fake.mkdir(parents=True)
+    (tmp_path / "decktow" / "physics").mkdir()
+    kernel = tmp_path / "decktow" / "physics" / "tire.py"
+    kernel.write_text("x = 1\n")
+    monkeypatch.setattr(run_mod, "__file__", str(fake / "run.py"))
+    monkeypatch.setattr(run_mod, "_RESULT_SOURCES", ("physics",))
+    first = code_fingerprint()
+    assert code_fingerprint() == first  # deterministic
+    kernel.write_text("x = 2\n")
+    assert code_fingerprint() != first
 
 
 # --- b. kill a running study, then resume it ---------------------------------------------------

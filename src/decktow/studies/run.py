@@ -22,7 +22,7 @@ from ..result import atomic_write_text, write_netcdf
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
-__all__ = ["run_case", "run_study", "StudyOutcome", "StudyError"]
+__all__ = ["run_case", "run_study", "StudyOutcome", "StudyError", "code_fingerprint"]
 
 
 class StudyError(ValueError):
@@ -52,6 +52,28 @@ def run_case(case: str, scenario_dump: dict, out: str) -> dict[str, Any]:
         record = {"case": case, "error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
         atomic_write_text(err, json.dumps(record, indent=1) + "\n")
         return {"case": case, "ok": False, "message": record["error"]}
+
+
+# the sources that decide a case's numbers: a --resume across a change of any of them is refused
+_RESULT_SOURCES = ("physics", "model", "scenario", "analysis", "simulate.py", "result.py")
+
+
+def code_fingerprint() -> str:
+    """sha256 (first 16 hex digits) over decktow's version and the sources that decide a case's numbers
+    (kernel, model compiler, scenario schema and presets, metrics, result builder)."""
+    import hashlib
+
+    root = Path(__file__).resolve().parents[1]
+    from .. import __version__
+
+    digest = hashlib.sha256(__version__.encode())
+    for name in _RESULT_SOURCES:
+        path = root / name
+        files = sorted(f for f in path.rglob("*") if f.suffix in (".py", ".toml")) if path.is_dir() else [path]
+        for f in files:
+            digest.update(f.relative_to(root).as_posix().encode())
+            digest.update(f.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 class StudyOutcome(dict):
@@ -114,13 +136,17 @@ def run_study(
     for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
         stale.unlink(missing_ok=True)
     manifest_path = out / "study.json"
-    manifest = study.manifest()
+    manifest = {**study.manifest(), "decktow": code_fingerprint()}
     have = finished_cases(out)
     if manifest_path.is_file():
         old = json.loads(manifest_path.read_text(encoding="utf-8"))
-        if resume and old != manifest:
+        if resume and {k: v for k, v in old.items() if k != "decktow"} != study.manifest():
             raise StudyError(f"--resume: {out} holds a different study ({old.get('name')!r} with cases "
                              f"{sorted(old.get('cases', {}))}); the rule is the same study file and --set")  # fmt: skip
+        if resume and have and old.get("decktow") != manifest["decktow"]:
+            raise StudyError(f"--resume: the {len(have)} finished case(s) in {out} were computed by other decktow "
+                             f"code (fingerprint {old.get('decktow', 'not recorded')}, this is {manifest['decktow']}); "
+                             "the rule is the same decktow for all cases of a study: use another --out")  # fmt: skip
         if not resume and have:
             raise StudyError(f"{out} already holds results of {len(have)} case(s); the rule is --resume to finish "
                              "them or another --out")  # fmt: skip

@@ -2,7 +2,7 @@
 
 Layout of ``--out``::
 
-    study.json              the study's cases and their overrides (checked by --resume)
+    study.json              the study's cases, their overrides and decktow's code fingerprint (checked by --resume)
     results/<case>.nc       the case's Dataset          (written first)
     results/<case>.json     its summary, wall time, status (written last: the case is finished)
     results/<case>.error.json  a case that raised (no .json): rerun by --resume
