@@ -166,11 +166,12 @@ def test_calm_steady_towing_tractor_pitch_moment_balance(calm_run):
     """In steady towing the tractor with its wheels is in pitch equilibrium under external loads only.
 
     About the tractor's CG, body y axis (x forward, z up; M_y = z F_x - x F_z): the deck's forces on
-    the tires at their contact points (x_i, -h), the rolling-resistance couples mu_r Fn R on the
-    wheels, the wheels' weights, and the tow bar's pull at the hitch. The drive torque is internal
+    the tires at their contact points (x_i, -h), the rolling-resistance couples mu_r Fn h on the
+    wheels (h: the loaded height), the wheels' weights, and the tow bar's pull at the hitch. The drive
+    torque is internal
     (motor between body and wheel): its reaction on the body cancels the torque on the wheel. Left
     out, the drive force would act at the axle instead of the ground, about 1 kN m off here.
-    Small-angle geometry (tractor pitch about 4e-4 rad): a residual of some 10 N m is expected.
+    Small-angle geometry (tractor pitch about 4e-4 rad) leaves a residual of a few N m.
     """
     sc, ds = calm_run.scenario, calm_run.data
     tractor, bar = sc.tractors[0], sc.tow_bars[0]
@@ -183,7 +184,8 @@ def test_calm_steady_towing_tractor_pitch_moment_balance(calm_run):
         tire = end.tire_force.sel(tire=f"tractor_tire_{k + 1}")
         fx, fn = float(tire.sel(direction="longitudinal")), float(tire.sel(direction="vertical"))
         x = gear.position[0]
-        rolling = gear.tire.rolling_resistance * fn * gear.tire.radius * v / math.sqrt(v * v + 0.1**2)
+        arm = gear.tire.radius - float(end.tire_deflection.sel(tire=f"tractor_tire_{k + 1}", direction="vertical"))
+        rolling = gear.tire.rolling_resistance * fn * arm * v / math.sqrt(v * v + 0.1**2)  # at the loaded height
         moment += -h * fx - x * fn + x * gear.wheel_mass * G - rolling
         scale = max(scale, abs(x * fn))
     axial = float(end.towbar_force.sel(component="axial"))
@@ -193,7 +195,7 @@ def test_calm_steady_towing_tractor_pitch_moment_balance(calm_run):
     drive_arm = tractor.gears[2].tire.radius * float(end.drive_force)  # the moment a missing reaction would leave
     print(f"pitch-moment residual {moment:.1f} N m (largest term {scale:.0f} N m, F_q R = {drive_arm:.0f} N m)")
     assert drive_arm > 500.0
-    assert abs(moment) < 0.05 * drive_arm
+    assert abs(moment) < 0.02 * drive_arm
 
 
 # --- c. straight towing in a calm sea is symmetric --------------------------------------------

@@ -373,11 +373,13 @@ def rhs(t, y, dy, model, work, out, record):
             steer = math.atan2(vdot(n_b, vcross(x_d, e_roll)), vdot(x_d, e_roll))
         e_lat = vcross(n_b, e_roll)
         vs = vsub(vrel, vscale(vcross(w, n_b), height))  # contact material point, spin excluded
-        slip_x = vdot(e_roll, vs) - radius * spin
+        # the contact force acts at the loaded height below the axle: that is the spin's lever arm, in
+        # the rolling kinematics and in the torques alike, so angular momentum is conserved exactly
+        slip_x = vdot(e_roll, vs) - height * spin
         slip_y = vdot(e_lat, vs)
         fx, dlx_rate, slide_x = stick_slip(dlx, slip_x, gf[j, GF_KX], gf[j, GF_CX], gf[j, GF_MUX] * fn)
         fy, dly_rate, slide_y = stick_slip(dly, slip_y, gf[j, GF_KY], gf[j, GF_CY], gf[j, GF_MUY] * fn)
-        spin_acc = spin_acceleration(fx, fn, spin, radius, gf[j, GF_MUR], gf[j, GF_JW])
+        spin_acc = spin_acceleration(fx, fn, spin, height, gf[j, GF_MUR], gf[j, GF_JW])
         drv = gi[j, GI_DRIVE]
         drive_torque = 0.0
         if drv >= 0:  # rear-wheel drive: this wheel's share of F_q, capped by its traction mu_x Fn
@@ -387,8 +389,8 @@ def rhs(t, y, dy, model, work, out, record):
                 fq = cap
             elif fq < -cap:
                 fq = -cap
-            drive_torque = fq * radius  # T = F R on the wheel about its axle e_lat, -T on the body
-            spin_acc += drive_torque / gf[j, GF_JW]  # J dOmega/dt = T - R Fx - rolling
+            drive_torque = fq * height  # T = F h on the wheel about its axle e_lat, -T on the body
+            spin_acc += drive_torque / gf[j, GF_JW]  # J dOmega/dt = T - h Fx - rolling
             dwork[drv, 0] += cap
             dwork[drv, 1] += fq
         f_b = vadd(vadd(vscale(e_roll, fx), vscale(e_lat, fy)), vscale(n_b, fn))

@@ -106,7 +106,9 @@ def spin_acceleration(longitudinal_force, normal_force, spin_rate, radius, rolli
     spin_rate : float
         Omega, positive rolling forward [rad/s].
     radius : float
-        R [m].
+        Lever arm of the contact force about the axle [m]: the kernel passes the loaded height
+        h = R - d2 of the wheel centre above the deck, the arm it also uses in the slip ``v - h Omega``,
+        so that the tire's moment on the wheel and on the body add up exactly.
     rolling_resistance : float
         mu_r [-].
     spin_inertia : float

@@ -254,7 +254,8 @@ def wheel_spin_acceleration(f_x, f_n, spin, radius, mu_r, inertia, drive_force=0
     """Wheel spin acceleration ``dOmega/dt = (-R F_x - mu_r F_n R s(Omega R) + F_d R) / J`` [rad/s^2].
 
     F_x [N]: deck force along the rolling direction; F_n [N]; Omega [rad/s] (forward rolling
-    positive); R [m]; mu_r [-]; J [kg m^2]; F_d [N]: drive force on a driven wheel (torque F_d R). The
+    positive); R [m]: the lever arm, the loaded height; mu_r [-]; J [kg m^2]; F_d [N]: drive force on a
+    driven wheel (torque F_d R). The
     sign of the rolling resistance is regularised: ``s(x) = x / sqrt(x^2 + v0^2)``, v0 = 0.1 m/s.
 
     References
@@ -741,7 +742,7 @@ class _Plant:
             e_lat = _cr(n, e_roll)
             vs = _add(vrel, _cr(w, _sub(pc, pw)))  # contact material point of the wheel, spin excluded
             spin = act[g["a_sp"]]
-            slip_x = _dot(e_roll, vs) - g["R"] * spin
+            slip_x = _dot(e_roll, vs) - height * spin  # lever arm: the loaded height
             slip_y = _dot(e_lat, vs)
             fx, ddx, _ = coulomb_spring_damper(act[g["a_dx"]], slip_x, g["kx"], g["cx"], g["mux"] * fn)
             fy, ddy, _ = coulomb_spring_damper(act[g["a_dy"]], slip_y, g["ky"], g["cy"], g["muy"] * fn)
@@ -754,12 +755,12 @@ class _Plant:
                 applied[i] += fd
             adot[g["a_dx"]] = ddx
             adot[g["a_dy"]] = ddy
-            adot[g["a_sp"]] = wheel_spin_acceleration(fx, fn, spin, g["R"], g["mur"], g["J"], fd)
+            adot[g["a_sp"]] = wheel_spin_acceleration(fx, fn, spin, height, g["mur"], g["J"], fd)
             flat = _sc(e_lat, fy)
             F = _add(_add(_sc(e_roll, fx), flat), _sc(n, fn))
             T = _cr(_sub(pc, pw), flat)  # the lateral force acts at the contact point
             if fd != 0.0:  # the drive torque F R turns the wheel about e_lat; its reaction turns the body
-                T = _sub(T, _sc(e_lat, fd * g["R"]))
+                T = _sub(T, _sc(e_lat, fd * height))
             mj.mj_applyFT(m, d, F, T, pw, g["wid"], qfrc)
             tire_out.append((fx, fy, fn))
 
