@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from decktow.physics.winch import capstan_capacity, capstan_rope, drum_acceleration
+from decktow.physics.winch import capstan_capacity, capstan_rope, drum_acceleration, motor_speed_limit
 
 SETTINGS = settings(deadline=None, max_examples=300)
 
@@ -89,3 +89,26 @@ def test_drum_acceleration_newton_on_the_rope_line(motor, T, F2, meq):
     # in equilibrium the motor holds the tight-minus-loose difference
     assert drum_acceleration(T - F2, T, F2, meq) == pytest.approx(0.0, abs=1e-9)
     assert np.sign(drum_acceleration(T - F2 + 1.0, T, F2, meq)) == 1.0
+
+
+# --- the drive's torque-speed envelope -------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("v_d", "share"), [(-20.0, 1.0), (-8.0, 1.0), (0.0, 1.0), (4.0, 1.0), (5.0, 0.75),
+                                            (6.0, 0.5), (7.0, 0.25), (8.0, 0.0), (9.0, 0.0), (1e6, 0.0)])  # fmt: skip
+def test_motor_speed_limit_envelope(v_d, share):
+    """Full pull up to v_max / 2 in the pull's direction, linear to zero at v_max (8 m/s here)."""
+    assert motor_speed_limit(60e3, v_d, 8.0) == pytest.approx(60e3 * share, rel=1e-15, abs=1e-9)
+    # a pay-out pull (negative) mirrors it: limited while the drum pays out fast
+    assert motor_speed_limit(-60e3, -v_d, 8.0) == pytest.approx(-60e3 * share, rel=1e-15, abs=1e-9)
+
+
+@SETTINGS
+@given(st.floats(min_value=-1e5, max_value=1e5), st.floats(min_value=-50.0, max_value=50.0),
+       st.floats(min_value=0.1, max_value=20.0))  # fmt: skip
+def test_motor_speed_limit_never_raises_or_reverses_the_pull(force, v_d, v_max):
+    f = motor_speed_limit(force, v_d, v_max)
+    assert abs(f) <= abs(force)
+    assert f * force >= 0.0
+    if (v_d if force >= 0 else -v_d) >= v_max:  # at or beyond the no-load speed: no pull
+        assert f == 0.0

@@ -164,6 +164,7 @@ def compile_model(sc: Scenario) -> Model:
         wf[k, L.WF_TENSION_MOTOR] = c.tension - w.capstan.tail_tension  # tension mode: T = set point at rest
         wf[k, L.WF_KP], wf[k, L.WF_KI], wf[k, L.WF_KD], wf[k, L.WF_TF] = c.kp, c.ki, c.kd, c.derivative_filter
         wf[k, L.WF_FMAX] = c.max_force
+        wf[k, L.WF_VMAX] = c.max_line_speed
         wi[k, L.WI_BODY] = body_names.index(w.body)
         wi[k, L.WI_MODE] = L.WINCH_MODE_SPEED if c.mode == "speed" else L.WINCH_MODE_TENSION
         wi[k, L.WI_STATE] = alloc(f"winch_{w.name}", L.WINCH_STATES)
@@ -317,6 +318,9 @@ def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names, pf
         kr = wf[k, L.WF_EA] / y0[wi[k, L.WI_STATE]]
         modes.append((_mode_rate(wf[k, L.WF_MEQ], wf[k, L.WF_TAU] * kr, kr), f"winch {name} drum on its rope"))
         modes.append((1.0 / wf[k, L.WF_TF], f"winch {name} PID derivative filter"))
+        # the motor's torque-speed taper: dF/dv = 2 F / v_max on the drum's equivalent mass
+        pull = max(wf[k, L.WF_FMAX], abs(wf[k, L.WF_TENSION_MOTOR]))
+        modes.append((2.0 * pull / (wf[k, L.WF_VMAX] * wf[k, L.WF_MEQ]), f"winch {name} motor speed limit"))
     for p, name in enumerate(path_names):
         modes.append((1.0 / pf[p, L.PF_STEER_TAU], f"{name} steering actuator"))
         modes.append((pf[p, L.PF_GAIN], f"{name} nearest-point tracking"))

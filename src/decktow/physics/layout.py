@@ -27,8 +27,8 @@ GEAR_NSTATE = len(GEAR_STATES)
 
 # winches (rope + capstan + drum + controller) ------------------------------------------------
 (WF_DX, WF_DY, WF_DZ, WF_AX, WF_AY, WF_AZ, WF_EA, WF_TAU, WF_TAIL, WF_MEQ,
- WF_SPEED, WF_TENSION_MOTOR, WF_KP, WF_KI, WF_KD, WF_TF, WF_FMAX, WF_CAPACITY) = range(18)  # fmt: skip
-WF_N = 18
+ WF_SPEED, WF_TENSION_MOTOR, WF_KP, WF_KI, WF_KD, WF_TF, WF_FMAX, WF_CAPACITY, WF_VMAX) = range(19)  # fmt: skip
+WF_N = 19
 WI_BODY, WI_STATE, WI_MODE = 0, 1, 2
 WI_N = 3
 WINCH_MODE_SPEED, WINCH_MODE_TENSION = 0, 1

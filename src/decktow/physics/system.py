@@ -156,6 +156,7 @@ from .layout import (
     WF_TAU,
     WF_TENSION_MOTOR,
     WF_TF,
+    WF_VMAX,
     WI_BODY,
     WI_MODE,
     WI_STATE,
@@ -172,7 +173,7 @@ from .rope import rope_tension
 from .ship import deck_point, deck_velocity_at, ship_state_cached
 from .tire import spin_acceleration, stick_slip, tire_normal_force
 from .towbar import towbar_force
-from .winch import capstan_rope, drum_acceleration
+from .winch import capstan_rope, drum_acceleration, motor_speed_limit
 
 # no allocation inside the kernel: without NRT there are no reference-count operations
 _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
@@ -456,6 +457,7 @@ def rhs(t, y, dy, model, work, out, record):
                                            wf[k, WF_TF], wf[k, WF_FMAX])  # fmt: skip
             else:
                 motor = wf[k, WF_TENSION_MOTOR]  # constant pull (schema: tension <= max_force)
+            motor = motor_speed_limit(motor, drum_speed, wf[k, WF_VMAX])  # the drive's torque-speed envelope
             drum_acc = drum_acceleration(motor, tension, wf[k, WF_TAIL], wf[k, WF_MEQ])
         dy[s] = free_rate
         dy[s + 1] = drum_acc

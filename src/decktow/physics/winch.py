@@ -81,3 +81,36 @@ def drum_acceleration(motor_force, rope_tension, tail_tension, equivalent_mass):
     difference; F_motor is the motor torque over the drum radius [N].
     """
     return (motor_force - (rope_tension - tail_tension)) / equivalent_mass
+
+
+@njit(**_JIT)
+def motor_speed_limit(motor_force, drum_speed, max_line_speed):
+    """Motor pull [N] the drive can give at drum surface speed v_d: a linear torque-speed envelope.
+
+    ``F = F_cmd * clip(2 (1 - u / v_max), 0, 1)`` with ``u = v_d sign(F_cmd)``: the full commanded pull
+    while the drum runs in the pull's direction below half the no-load line speed v_max, falling
+    linearly to zero at v_max (a motor's torque-speed curve; a hydraulic drive's flow limit, smoothed
+    so that fixed-step RK4 stays stable). Against the pull's direction (a reel-in pull while the drum
+    pays out) the full pull holds. Without it a drum whose rope slips on the capstan, loaded only by
+    capacity minus tail tension, would speed up without bound.
+
+    Parameters
+    ----------
+    motor_force : float
+        F_cmd, the PID's or the tension set point's motor pull at the drum surface [N].
+    drum_speed : float
+        v_d, drum surface reel-in speed [m/s].
+    max_line_speed : float
+        v_max, no-load line speed [m/s], > 0.
+
+    References
+    ----------
+    Not in the winch paper (its motor model is not given): docs/assumptions.md, "Winch control".
+    """
+    u = drum_speed if motor_force >= 0.0 else -drum_speed
+    share = 2.0 * (1.0 - u / max_line_speed)
+    if share >= 1.0:
+        return motor_force
+    if share <= 0.0:
+        return 0.0
+    return motor_force * share

@@ -293,6 +293,8 @@ class WinchControl(_Model):
     kd: Q("N*s**2/m", "N*s**2/m", Ge(0)) = 0.0
     derivative_filter: Q("s", "s", Gt(0)) = 0.05
     max_force: Q("N", "N", Gt(0)) = 1.0e5
+    # no-load line speed: the pull falls linearly from full at half of it to zero at it
+    max_line_speed: Q("m/s", "m/s", Gt(0)) = 8.0
 
     @model_validator(mode="after")
     def _mode_ok(self):

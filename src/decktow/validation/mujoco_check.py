@@ -327,6 +327,18 @@ def winch_pid(error, integral, filtered, kp, ki, kd, t_f, limit):
     return u, dint, deriv
 
 
+def motor_envelope(motor, drum_speed, no_load_speed):
+    """Motor pull the drive gives at drum surface speed v_d [N]: full below v_max / 2 in the pull's direction,
+    linear to zero at v_max, zero beyond; full against the pull's direction.
+
+    References
+    ----------
+    docs/assumptions.md, "Winch control" (`max_line_speed`).
+    """
+    along = drum_speed * math.copysign(1.0, motor) if motor != 0.0 else drum_speed
+    return motor * min(1.0, max(0.0, 2.0 - 2.0 * along / no_load_speed))
+
+
 def drum_acceleration(motor, tension, tail, equivalent_mass):
     """Drum surface acceleration ``dv_d/dt = (F_m - (T - F2)) / (J / r^2)`` [m/s^2], reel-in positive.
 
@@ -647,6 +659,7 @@ class _Plant:
                 meq=w.drum.inertia / w.drum.radius**2, speed_mode=c.mode == "speed", speed=c.speed,
                 motor_tension=c.tension - w.capstan.tail_tension, kp=c.kp, ki=c.ki, kd=c.kd, tf=c.derivative_filter,
                 fmax=c.max_force,
+                vmax=c.max_line_speed,
                 a=[self.act[f"winch_{w.name}.{s}"] for s in ("free_length", "drum_speed", "pid_integral",
                                                               "pid_filter")],
             ))  # fmt: skip
@@ -788,6 +801,7 @@ class _Plant:
                                                    wch["tf"], wch["fmax"])  # fmt: skip
                 else:
                     motor = wch["motor_tension"]
+                motor = motor_envelope(motor, vd, wch["vmax"])
                 dacc = drum_acceleration(motor, Tn, wch["tail"], wch["meq"])
             adot[a0], adot[a1], adot[a2], adot[a3] = dL0, dacc, dint, dfilt
             tensions.append(Tn)
