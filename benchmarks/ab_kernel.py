@@ -1,0 +1,95 @@
+"""Interleaved in-process A/B timing of kernel variants: prints JSON.
+
+    python benchmarks/ab_kernel.py PHYSICS_DIR_A PHYSICS_DIR_B [...] [--rounds 30] [--scenario rod-traction]
+
+Each PHYSICS_DIR is a copy of ``src/decktow/physics`` (edited or not). Every copy is imported as its
+own package, so all of them are compiled into one process; one model (compiled by the installed
+decktow) then runs on each copy's RK4 in turn, round after round, alternating the order. The host's
+drift (this development VM's speed changes up to 3.5x within an hour) hits all variants alike, so the
+per-round ratio to the first variant is far steadier than timings from separate processes: an A/A
+control of identical copies gave a median ratio within 1-2 % and an interquartile range of about
++-3 % over 30-40 rounds. Pin to one CPU (``taskset -c 1``) as well. The variants must keep the
+physics' array layout (layout.py) compatible with the installed model compiler; each variant's final
+state is compared with the first's (``final_state_max_rel_diff``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+
+def _load(path: str, name: str):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(path, "__init__.py"),
+                                                  submodule_search_locations=[path])  # fmt: skip
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return importlib.import_module(name + ".integrate"), importlib.import_module(name + ".layout")
+
+
+def _buffers(L, model):
+    _, _, bf, _, gf, _, wf, _, pf, _, _, tf, _, df, _ = model.arrays
+    nb, ng, nw, npath, ntow, ndrive = (a.shape[0] for a in (bf, gf, wf, pf, tf, df))
+    ns = model.nsteps // model.stride + 1
+    work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((ng, L.GW_N)), np.zeros((nb, L.POSE_N)),
+            np.full(L.SHIP_CACHE_N, np.nan), np.zeros((ntow, L.TW_N)), np.zeros((ndrive, L.DW_N)))  # fmt: skip
+    out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),
+           np.zeros((npath, L.PO_N)), np.zeros((ntow, L.TO_N)), np.zeros((ndrive, L.DO_N)))  # fmt: skip
+    rec = tuple(np.full((ns,) + a.shape, np.nan) for a in out)
+    return work, out, rec, np.full((ns, model.nstate), np.nan)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dirs", nargs="+", help="copies of src/decktow/physics; the first is the reference")
+    ap.add_argument("--rounds", type=int, default=30)
+    ap.add_argument("--scenario", default="rod-traction")
+    args = ap.parse_args()
+    os.environ.setdefault("NUMBA_CACHE_DIR", tempfile.mkdtemp(prefix="decktow-ab-"))
+    import decktow
+    from decktow.model import compile_model
+
+    model = compile_model(decktow.load_scenario(args.scenario))
+    variants = []
+    for k, d in enumerate(args.dirs):
+        integrate, layout = _load(os.path.abspath(d), f"_decktow_ab_variant{k}")
+        variants.append((integrate.rk4, _buffers(layout, model)))
+
+    def run(rk4, bufs):
+        work, out, rec, states = bufs
+        t0 = time.perf_counter()
+        ns = rk4(model.arrays, model.y0, 0.0, model.dt, model.nsteps, model.stride, work, out, rec, states)[0]
+        return time.perf_counter() - t0, states[ns - 1].copy()
+
+    finals = [run(*v)[1] for v in variants]  # also compiles every variant
+    times = [[] for _ in variants]
+    for r in range(args.rounds):
+        order = range(len(variants)) if r % 2 == 0 else reversed(range(len(variants)))
+        for k in order:
+            times[k].append(run(*variants[k])[0])
+    per_rhs = 1e9 / (4 * model.nsteps)
+    rows = []
+    for k, d in enumerate(args.dirs):
+        ratios = [times[k][i] / times[0][i] for i in range(args.rounds)]
+        q = statistics.quantiles(ratios, n=4) if args.rounds >= 4 else [min(ratios), 0.0, max(ratios)]
+        diff = np.abs(finals[k] - finals[0]) / (np.abs(finals[0]) + 1e-9)
+        rows.append({"variant": d, "best_ns_per_rhs": round(min(times[k]) * per_rhs, 1),
+                     "median_ns_per_rhs": round(statistics.median(times[k]) * per_rhs, 1),
+                     "median_ratio_to_first": round(statistics.median(ratios), 4),
+                     "ratio_iqr": [round(q[0], 4), round(q[2], 4)],
+                     "final_state_max_rel_diff": float(diff.max())})  # fmt: skip
+    print(json.dumps({"scenario": args.scenario, "rounds": args.rounds, "variants": rows}, indent=2))
+
+
+if __name__ == "__main__":
+    main()
