@@ -55,7 +55,8 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
         data_vars["drum_speed"] = var(("time", "winch"), rw[:, :, L.WO_DRUM_SPEED], "m/s",
                                       "capstan drum surface speed, reel-in positive")  # fmt: skip
         data_vars["winch_motor_force"] = var(("time", "winch"), rw[:, :, L.WO_MOTOR], "N",
-                                             "winch motor pull at the drum surface (PID output in speed mode)")
+                                             "winch motor pull at the drum surface (the PID's output in speed "
+                                             "mode), within the drive's torque-speed envelope")
     g = rg[:, ac_gears]
     data_vars["gear_force"] = var(("time", "gear"), g[:, :, L.GO_STRUT], "N",
                                   "landing-gear strut axial force, compression positive")  # fmt: skip

@@ -255,8 +255,8 @@ def wheel_spin_acceleration(f_x, f_n, spin, radius, mu_r, inertia, drive_force=0
 
     F_x [N]: deck force along the rolling direction; F_n [N]; Omega [rad/s] (forward rolling
     positive); R [m]: the lever arm, the loaded height; mu_r [-]; J [kg m^2]; F_d [N]: drive force on a
-    driven wheel (torque F_d R). The
-    sign of the rolling resistance is regularised: ``s(x) = x / sqrt(x^2 + v0^2)``, v0 = 0.1 m/s.
+    driven wheel (torque F_d R). The sign of the rolling resistance is regularised:
+    ``s(x) = x / sqrt(x^2 + v0^2)``, v0 = 0.1 m/s.
 
     References
     ----------
@@ -772,7 +772,7 @@ class _Plant:
             flat = _sc(e_lat, fy)
             F = _add(_add(_sc(e_roll, fx), flat), _sc(n, fn))
             T = _cr(_sub(pc, pw), flat)  # the lateral force acts at the contact point
-            if fd != 0.0:  # the drive torque F R turns the wheel about e_lat; its reaction turns the body
+            if fd != 0.0:  # the drive torque F h turns the wheel about e_lat; its reaction turns the body
                 T = _sub(T, _sc(e_lat, fd * height))
             mj.mj_applyFT(m, d, F, T, pw, g["wid"], qfrc)
             tire_out.append((fx, fy, fn))
