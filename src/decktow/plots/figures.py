@@ -123,8 +123,18 @@ def time_series(
     ax.set_xlabel("time [s]")
     ax.set_ylabel(ylabel if ylabel is not None else _units_label(da))
     ax.grid(True, alpha=0.4)
-    ax.legend(loc="upper right", fontsize="small")
+    _place_legend(ax)
     return lines
+
+
+def _place_legend(ax, handles=None, labels=None) -> None:
+    """A legend inside the axes for up to four entries, beside them (right) for more, off the data."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    if len(labels) > 4:
+        ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0.0)
+    else:
+        ax.legend(handles, labels, loc="upper right", fontsize="small")
 
 
 def component_panels(
@@ -233,7 +243,7 @@ def _rope_figure(ds: xr.Dataset):
         else:
             line.set_linewidth(1.0)
             line.set_alpha(0.6)
-    ax.legend(loc="upper right", fontsize="small")  # rebuilt so the handles show the new styles
+    _place_legend(ax)  # rebuilt so the handles show the new styles
     fig.suptitle(f"Rope force of the winches, {front} highlighted (cf. paper Fig. 12)")
     return fig
 
@@ -290,7 +300,7 @@ def _flags_figure(ds: xr.Dataset):
         # overlapping 0/1 steps: draw earlier tires wider so every tire stays visible
         for k, line in enumerate(lines):
             line.set_linewidth(max(3.0 - 0.8 * k, 0.8))
-        ax.legend(loc="upper right", fontsize="small")
+        _place_legend(ax)  # rebuilt so the handles show the widths
         ax.set_ylim(-0.1, 1.15)
         ax.set_yticks([0, 1])
         ax.set_title(title, fontsize="medium")
@@ -380,7 +390,7 @@ def _legend_once(ax) -> None:
     """Legend with each label once (several time_series calls on one axes repeat 'traction start')."""
     handles, labels = ax.get_legend_handles_labels()
     keep = {lab: h for h, lab in zip(handles, labels, strict=True)}
-    ax.legend(keep.values(), keep.keys(), loc="upper right", fontsize="small")
+    _place_legend(ax, list(keep.values()), list(keep.keys()))
 
 
 def _both_bodies_euler(ds: xr.Dataset):
