@@ -9,11 +9,12 @@ document; the hand-written discussion around them is kept.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from ..result import atomic_write_text
 from .compare import comparison_markdown, study_figures, write_paper_comparison
-from .run import run_study
+from .run import StudyError, run_study
 from .spec import load_study, study_names
 
 START, END = "<!-- tables:start -->", "<!-- tables:end -->"
@@ -29,7 +30,11 @@ def main(argv: list[str] | None = None) -> None:
     for name in study_names():
         study = load_study(name)
         out = Path(args.out) / name
-        run_study(study, out, workers=args.workers, resume=True)
+        try:
+            run_study(study, out, workers=args.workers, resume=True)
+        except StudyError as exc:  # e.g. results of other decktow code in --out: exit 2, as the CLI
+            print(f"error: {exc}", file=sys.stderr)
+            raise SystemExit(2) from None
         study_figures(study, out)
         rows = write_paper_comparison(study, out)
         parts.append(comparison_markdown(study, rows))
