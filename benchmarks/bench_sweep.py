@@ -8,6 +8,8 @@ Measures, on this machine:
   local executor on 1 worker and on --workers workers: wall time, cases per second, simulated
   seconds per wall second; speedup = rate(N) / rate(1). Worker start-up (spawn, imports, loading the
   cached kernel) is included, as a user sees it.
+- sweep_N_workers_no_timeseries: the same sweep keeping only the summaries (`--no-timeseries`: no
+  per-case NetCDF); no_timeseries_speedup = its rate over sweep_N_workers'.
 - study_sea_wind_s: wall time of `decktow study sea-wind` in a fresh process (warm numba cache).
 - study_sea_wind_cold_s: the same with an empty numba cache (compilation included).
 """
@@ -33,16 +35,16 @@ def _sweep_file(folder: Path, ncases: int) -> Path:
     return path
 
 
-def _run_sweep(path: Path, out: Path, workers: int) -> dict:
+def _run_sweep(path: Path, out: Path, workers: int, timeseries: bool = True) -> dict:
     from decktow.studies import load_study, run_study
 
     study = load_study(path)
     t0 = time.perf_counter()
-    outcome = run_study(study, out, workers=workers)
+    outcome = run_study(study, out, workers=workers, timeseries=timeseries)
     wall = time.perf_counter() - t0
     n = len(study.cases)
     simulated = sum(c.scenario.duration for c in study.cases)
-    return {"workers": workers, "cases": n, "failed": len(outcome["failed"]), "wall_s": wall,
+    return {"workers": workers, "timeseries": timeseries, "cases": n, "failed": len(outcome["failed"]), "wall_s": wall,
             "cases_per_s": n / wall, "simulated_s_per_wall_s": simulated / wall}  # fmt: skip
 
 
@@ -61,6 +63,9 @@ def main():
         out["sweep_1_worker"] = one
         out[f"sweep_{args.workers}_workers"] = many
         out["speedup"] = many["cases_per_s"] / one["cases_per_s"]
+        lean = _run_sweep(sweep, tmp / "lean", args.workers, timeseries=False)
+        out[f"sweep_{args.workers}_workers_no_timeseries"] = lean
+        out["no_timeseries_speedup"] = lean["cases_per_s"] / many["cases_per_s"]
         cmd = [sys.executable, "-m", "decktow", "study", "sea-wind", "--out", str(tmp / "sw"), "--quiet"]
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)

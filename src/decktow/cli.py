@@ -181,6 +181,8 @@ def study(
     resume: Annotated[bool, typer.Option(help="finish a study: run only the cases without a result")] = False,
     set_: Annotated[list[str] | None, typer.Option("--set", help="override for every case, as for run")] = None,
     figures: Annotated[bool, typer.Option(help="write the comparison figures")] = True,
+    timeseries: Annotated[bool, typer.Option(help="write each case's results/<case>.nc; --no-timeseries keeps "
+                                                  "only the summaries (faster for large sweeps, no figures)")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
@@ -229,7 +231,8 @@ def study(
     try:
         if bar is not None:
             bar.start()
-        outcome = run_study(st, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress)
+        outcome = run_study(st, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress,
+                            timeseries=timeseries)  # fmt: skip
     except StudyError as exc:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
@@ -237,9 +240,11 @@ def study(
         if bar is not None:
             bar.stop()
     written = ["cases.parquet", "cases.csv", "results/"]
-    if figures:
+    if figures and timeseries:
         study_figures(st, out)
         written.append("figures/")
+    elif figures and not quiet:
+        console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
     rows = []
     if st.paper or st.trend:
         rows = write_paper_comparison(st, out)

@@ -108,7 +108,7 @@ def test_rear_winch_study_tables(rear_winch):
     # the overrides reached the cases: the manifest lists them
     manifest = json.loads((out / "study.json").read_text(encoding="utf-8"))
     st = load_study("rear-winch-position", ['duration="12 s"', 'steady_start="11 s"'])
-    assert {k: v for k, v in manifest.items() if k != "decktow"} == st.manifest()
+    assert {k: v for k, v in manifest.items() if k != "decktow"} == {**st.manifest(), "timeseries": True}
     assert manifest["decktow"] == code_fingerprint()  # the code that computed the cases
 
 
@@ -149,3 +149,19 @@ def test_rear_winch_resume_is_a_no_op(rear_winch, tmp_path, monkeypatch):
     result = invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--quiet"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
     assert "--resume" in flat(result.output)
+
+
+def test_no_timeseries_study_writes_summaries_only(rear_winch, tmp_path, monkeypatch):
+    """--no-timeseries: the same tables, no per-case .nc, no figures (and it says so)."""
+    _, full = rear_winch
+    out = tmp_path / "lean"
+    result = invoke(["study", "rear-winch-position", "--out", str(out), *SHORT, "--no-timeseries", "--workers", "1"],
+                    tmp_path, monkeypatch)  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "no figures" in flat(result.output)
+    assert not list((out / "results").glob("*.nc")) and not (out / "figures").exists()
+    assert sorted(p.name for p in (out / "results").glob("*.json")) == ["A.json", "B.json", "C.json"]
+    lean_rows = [r for r in _read_csv(out / "cases.csv") if r["value"] != ""]
+    full_rows = [r for r in _read_csv(full / "cases.csv") if r["value"] != ""]
+    assert lean_rows == full_rows
+    assert _read_csv(out / "paper_comparison.csv") == _read_csv(full / "paper_comparison.csv")

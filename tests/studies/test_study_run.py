@@ -105,7 +105,7 @@ def test_all_cases_run_everywhere(three_runs):
             assert rec["case"] == n and rec["complete"] is True
             assert rec["simulated_s"] == pytest.approx(4.0)
         manifest = json.loads((tmp / key / "study.json").read_text(encoding="utf-8"))
-        assert manifest == {**st.manifest(), "decktow": code_fingerprint()}
+        assert manifest == {**st.manifest(), "timeseries": True, "decktow": code_fingerprint()}
 
 
 def test_local_and_dask_give_the_same_numbers(three_runs):
@@ -192,6 +192,24 @@ def test_code_fingerprint_follows_the_kernel_sources(monkeypatch, tmp_path):
     kernel.write_text("x = 2\n")
     assert code_fingerprint() != first
 
+
+
+def test_no_timeseries_keeps_the_same_summaries_and_resumes(three_runs, tmp_path):
+    """--no-timeseries: no results/<case>.nc, the same cases.csv numbers, a resume that skips, and a
+    resume with the other choice refused (the two layouts are not mixed)."""
+    st, tmp, _, _ = three_runs
+    out = tmp_path / "lean"
+    outcome = run_study(st, out, workers=2, timeseries=False)
+    assert outcome["failed"] == {} and sorted(outcome["done"]) == ["calm", "mid", "rough"]
+    assert not list((out / "results").glob("*.nc"))
+    assert finished_cases(out, timeseries=False) == {"calm", "mid", "rough"}
+    assert _values(_read_csv(out / "cases.csv")) == _values(_read_csv(tmp / "serial" / "cases.csv"))
+    again = run_study(st, out, workers=1, resume=True, timeseries=False)
+    assert again["done"] == [] and sorted(again["skipped"]) == ["calm", "mid", "rough"]
+    with pytest.raises(StudyError, match="timeseries"):
+        run_study(st, out, workers=1, resume=True)  # with time series: another layout
+    manifest = json.loads((out / "study.json").read_text(encoding="utf-8"))
+    assert manifest["timeseries"] is False
 
 # --- b. kill a running study, then resume it ---------------------------------------------------
 

@@ -29,8 +29,9 @@ class StudyError(ValueError):
     """The study cannot start (for example an --out with other results and no --resume)."""
 
 
-def run_case(case: str, scenario_dump: dict, out: str) -> dict[str, Any]:
-    """Simulate one case and write its result files. Runs in a worker; returns a small status dict."""
+def run_case(case: str, scenario_dump: dict, out: str, timeseries: bool = True) -> dict[str, Any]:
+    """Simulate one case and write its result files (``timeseries=False``: the summary .json only, no .nc).
+    Runs in a worker; returns a small status dict."""
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from ..scenario.schema import Scenario
     from ..simulate import simulate
@@ -40,7 +41,8 @@ def run_case(case: str, scenario_dump: dict, out: str) -> dict[str, Any]:
     try:
         sc = Scenario.model_validate(scenario_dump)
         result = simulate(sc)
-        write_netcdf(result.data, nc)
+        if timeseries:
+            write_netcdf(result.data, nc)
         simulated = float(result.data["time"].values[-1]) if result.data.sizes["time"] else 0.0
         record = {"case": case, "summary": result.summary, "complete": result.complete,
                   "message": result.message, "wall_time_s": time.perf_counter() - t0,
@@ -115,6 +117,7 @@ def run_study(
     client=None,
     resume: bool = False,
     progress: Callable[[int, int, str], None] | None = None,
+    timeseries: bool = True,
 ) -> StudyOutcome:
     """Run every case of ``study`` that has no finished result in ``out``.
 
@@ -130,19 +133,26 @@ def run_study(
         Keep the finished cases in ``out`` and run the rest. Without it ``out`` must hold no results.
     progress : callable, optional
         Called as ``progress(done, total, case)`` after each case.
+    timeseries : bool
+        Write each case's Dataset (``results/<case>.nc``). False keeps only the summaries
+        (``results/<case>.json``, ``cases.parquet``/``.csv``): for large sweeps, where the NetCDF
+        write is most of a case's time. Part of the study's identity: --resume keeps the choice.
     """
     out = Path(out)
     (out / "results").mkdir(parents=True, exist_ok=True)
     for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
         stale.unlink(missing_ok=True)
     manifest_path = out / "study.json"
-    manifest = {**study.manifest(), "decktow": code_fingerprint()}
-    have = finished_cases(out)
+    identity = {**study.manifest(), "timeseries": timeseries}
+    manifest = {**identity, "decktow": code_fingerprint()}
+    have = finished_cases(out, timeseries)
     if manifest_path.is_file():
         old = json.loads(manifest_path.read_text(encoding="utf-8"))
-        if resume and {k: v for k, v in old.items() if k != "decktow"} != study.manifest():
+        old_identity = {"timeseries": True, **{k: v for k, v in old.items() if k != "decktow"}}
+        if resume and old_identity != identity:
             raise StudyError(f"--resume: {out} holds a different study ({old.get('name')!r} with cases "
-                             f"{sorted(old.get('cases', {}))}); the rule is the same study file and --set")  # fmt: skip
+                             f"{sorted(old.get('cases', {}))}, timeseries {old_identity['timeseries']}); the rule is "
+                             "the same study file, --set and --timeseries/--no-timeseries")  # fmt: skip
         if resume and have and old.get("decktow") != manifest["decktow"]:
             raise StudyError(f"--resume: the {len(have)} finished case(s) in {out} were computed by other decktow "
                              f"code (fingerprint {old.get('decktow', 'not recorded')}, this is {manifest['decktow']}); "
@@ -176,15 +186,16 @@ def run_study(
 
     if todo:
         if client is not None or scheduler is not None:
-            _run_dask(todo, out, client, scheduler, finished)
+            _run_dask(todo, out, client, scheduler, finished, timeseries)
         else:
             n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
             if n == 1:
                 for c in todo:
-                    finished(run_case(c.name, c.scenario.model_dump(), str(out)))
+                    finished(run_case(c.name, c.scenario.model_dump(), str(out), timeseries))
             else:
                 with _local_executor(n, study) as pool:
-                    pending = {pool.submit(run_case, c.name, c.scenario.model_dump(), str(out)) for c in todo}
+                    pending = {pool.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries)
+                               for c in todo}  # fmt: skip
                     while pending:
                         complete, pending = wait(pending, return_when=FIRST_COMPLETED)
                         for f in complete:
@@ -197,15 +208,15 @@ def run_study(
     return StudyOutcome(done=done, skipped=skipped, failed=failed, wall_s=time.perf_counter() - t0)
 
 
-def _run_dask(todo, out, client, scheduler, finished):
+def _run_dask(todo, out, client, scheduler, finished, timeseries=True):
     from dask.distributed import Client, as_completed
 
     own = client is None
     if own:
         client = Client(scheduler)
     try:
-        futures = [client.submit(run_case, c.name, c.scenario.model_dump(), str(out), key=f"decktow-{c.name}-{id(c)}",
-                                 pure=False) for c in todo]  # fmt: skip
+        futures = [client.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries,
+                                 key=f"decktow-{c.name}-{id(c)}", pure=False) for c in todo]  # fmt: skip
         for f in as_completed(futures):
             finished(f.result())
     finally:

@@ -3,7 +3,7 @@
 Layout of ``--out``::
 
     study.json              the study's cases, their overrides and decktow's code fingerprint (checked by --resume)
-    results/<case>.nc       the case's Dataset          (written first)
+    results/<case>.nc       the case's Dataset          (written first; not with --no-timeseries)
     results/<case>.json     its summary, wall time, status (written last: the case is finished)
     results/<case>.error.json  a case that raised (no .json): rerun by --resume
     cases.parquet, cases.csv   long format: case, metric, element, value, unit
@@ -84,8 +84,9 @@ def result_paths(out: Path, case: str) -> tuple[Path, Path, Path]:
     return r / f"{case}.nc", r / f"{case}.json", r / f"{case}.error.json"
 
 
-def finished_cases(out: Path) -> set[str]:
-    """Cases with a finished result: their .json (written after the .nc) and .nc both exist."""
+def finished_cases(out: Path, timeseries: bool = True) -> set[str]:
+    """Cases with a finished result: their .json (written after the .nc) exists, and their .nc unless the
+    study keeps no time series."""
     r = Path(out) / "results"
     if not r.is_dir():
         return set()
@@ -94,7 +95,7 @@ def finished_cases(out: Path) -> set[str]:
         if j.name.endswith(".error.json"):
             continue
         case = j.name[: -len(".json")]
-        if (r / f"{case}.nc").is_file():
+        if not timeseries or (r / f"{case}.nc").is_file():
             done.add(case)
     return done
 
