@@ -208,6 +208,9 @@ def test_no_timeseries_keeps_the_same_summaries_and_resumes(three_runs, tmp_path
     assert again["done"] == [] and sorted(again["skipped"]) == ["calm", "mid", "rough"]
     with pytest.raises(StudyError, match="timeseries"):
         run_study(st, out, workers=1, resume=True)  # with time series: another layout
+    with pytest.raises(StudyError, match="--resume"):
+        run_study(st, out, workers=1)  # a plain re-run does not overwrite the finished summaries
+    assert not list((out / "results").glob("*.nc"))
     manifest = json.loads((out / "study.json").read_text(encoding="utf-8"))
     assert manifest["timeseries"] is False
 

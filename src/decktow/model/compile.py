@@ -319,7 +319,8 @@ def _check_time_step(dt, gear_names, gf, winch_names, wf, y0, wi, path_names, pf
         modes.append((_mode_rate(wf[k, L.WF_MEQ], wf[k, L.WF_TAU] * kr, kr), f"winch {name} drum on its rope"))
         modes.append((1.0 / wf[k, L.WF_TF], f"winch {name} PID derivative filter"))
         # the motor's torque-speed taper: dF/dv = 2 F / v_max on the drum's equivalent mass
-        pull = max(wf[k, L.WF_FMAX], abs(wf[k, L.WF_TENSION_MOTOR]))
+        speed_mode = wi[k, L.WI_MODE] == L.WINCH_MODE_SPEED
+        pull = wf[k, L.WF_FMAX] if speed_mode else abs(wf[k, L.WF_TENSION_MOTOR])  # the largest pull it makes
         modes.append((2.0 * pull / (wf[k, L.WF_VMAX] * wf[k, L.WF_MEQ]), f"winch {name} motor speed limit"))
     for p, name in enumerate(path_names):
         modes.append((1.0 / pf[p, L.PF_STEER_TAU], f"{name} steering actuator"))

@@ -457,7 +457,10 @@ def rhs(t, y, dy, model, work, out, record):
                                            wf[k, WF_TF], wf[k, WF_FMAX])  # fmt: skip
             else:
                 motor = wf[k, WF_TENSION_MOTOR]  # constant pull (schema: tension <= max_force)
-            motor = motor_speed_limit(motor, drum_speed, wf[k, WF_VMAX])  # the drive's torque-speed envelope
+            available = motor_speed_limit(motor, drum_speed, wf[k, WF_VMAX])  # the drive's torque-speed envelope
+            if available != motor and d_int * motor > 0.0:
+                d_int = 0.0  # anti-windup: the envelope caps the pull the error asks for
+            motor = available
             drum_acc = drum_acceleration(motor, tension, wf[k, WF_TAIL], wf[k, WF_MEQ])
         dy[s] = free_rate
         dy[s + 1] = drum_acc

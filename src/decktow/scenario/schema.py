@@ -302,6 +302,9 @@ class WinchControl(_Model):
             raise ValueError("speed mode needs kp > 0 or ki > 0")
         if self.mode == "tension" and self.tension > self.max_force:
             raise ValueError(f"tension {self.tension} N exceeds max_force {self.max_force} N")
+        if self.mode == "speed" and self.speed >= 0.5 * self.max_line_speed:
+            raise ValueError(f"speed {self.speed:g} m/s is not below half of max_line_speed {self.max_line_speed:g} "
+                             "m/s, where the drive's pull starts to fall; the rule is speed < max_line_speed / 2")
         return self
 
 

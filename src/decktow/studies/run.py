@@ -145,7 +145,8 @@ def run_study(
     manifest_path = out / "study.json"
     identity = {**study.manifest(), "timeseries": timeseries}
     manifest = {**identity, "decktow": code_fingerprint()}
-    have = finished_cases(out, timeseries)
+    have = finished_cases(out, timeseries)  # finished in this layout: skipped by --resume
+    have_any = finished_cases(out, timeseries=False)  # any finished case (.json): refused without --resume
     if manifest_path.is_file():
         old = json.loads(manifest_path.read_text(encoding="utf-8"))
         old_identity = {"timeseries": True, **{k: v for k, v in old.items() if k != "decktow"}}
@@ -153,14 +154,14 @@ def run_study(
             raise StudyError(f"--resume: {out} holds a different study ({old.get('name')!r} with cases "
                              f"{sorted(old.get('cases', {}))}, timeseries {old_identity['timeseries']}); the rule is "
                              "the same study file, --set and --timeseries/--no-timeseries")  # fmt: skip
-        if resume and have and old.get("decktow") != manifest["decktow"]:
-            raise StudyError(f"--resume: the {len(have)} finished case(s) in {out} were computed by other decktow "
+        if resume and have_any and old.get("decktow") != manifest["decktow"]:
+            raise StudyError(f"--resume: the {len(have_any)} finished case(s) in {out} were computed by other decktow "
                              f"code (fingerprint {old.get('decktow', 'not recorded')}, this is {manifest['decktow']}); "
                              "the rule is the same decktow for all cases of a study: use another --out")  # fmt: skip
-        if not resume and have:
-            raise StudyError(f"{out} already holds results of {len(have)} case(s); the rule is --resume to finish "
+        if not resume and have_any:
+            raise StudyError(f"{out} already holds results of {len(have_any)} case(s); the rule is --resume to finish "
                              "them or another --out")  # fmt: skip
-    elif have and not resume:
+    elif have_any and not resume:
         raise StudyError(f"{out} already holds results; the rule is --resume or another --out")
     atomic_write_text(manifest_path, json.dumps(manifest, indent=1) + "\n")
 

@@ -801,7 +801,10 @@ class _Plant:
                                                    wch["tf"], wch["fmax"])  # fmt: skip
                 else:
                     motor = wch["motor_tension"]
-                motor = motor_envelope(motor, vd, wch["vmax"])
+                capped = motor_envelope(motor, vd, wch["vmax"])
+                if capped != motor and dint * motor > 0.0:  # no integration into the envelope's cap
+                    dint = 0.0
+                motor = capped
                 dacc = drum_acceleration(motor, Tn, wch["tail"], wch["meq"])
             adot[a0], adot[a1], adot[a2], adot[a3] = dL0, dacc, dint, dfilt
             tensions.append(Tn)
