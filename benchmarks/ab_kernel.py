@@ -37,18 +37,6 @@ def _load(path: str, name: str):
     return importlib.import_module(name + ".integrate"), importlib.import_module(name + ".layout")
 
 
-def _buffers(L, model):
-    _, _, bf, _, gf, _, wf, _, pf, _, _, tf, _, df, _ = model.arrays
-    nb, ng, nw, npath, ntow, ndrive = (a.shape[0] for a in (bf, gf, wf, pf, tf, df))
-    ns = model.nsteps // model.stride + 1
-    work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((ng, L.GW_N)), np.zeros((nb, L.POSE_N)),
-            np.full(L.SHIP_CACHE_N, np.nan), np.zeros((ntow, L.TW_N)), np.zeros((ndrive, L.DW_N)))  # fmt: skip
-    out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),
-           np.zeros((npath, L.PO_N)), np.zeros((ntow, L.TO_N)), np.zeros((ndrive, L.DO_N)))  # fmt: skip
-    rec = tuple(np.full((ns,) + a.shape, np.nan) for a in out)
-    return work, out, rec, np.full((ns, model.nstate), np.nan)
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dirs", nargs="+", help="copies of src/decktow/physics; the first is the reference")
@@ -58,12 +46,13 @@ def main():
     os.environ.setdefault("NUMBA_CACHE_DIR", tempfile.mkdtemp(prefix="decktow-ab-"))
     import decktow
     from decktow.model import compile_model
+    from decktow.simulate import allocate
 
     model = compile_model(decktow.load_scenario(args.scenario))
     variants = []
     for k, d in enumerate(args.dirs):
         integrate, layout = _load(os.path.abspath(d), f"_decktow_ab_variant{k}")
-        variants.append((integrate.rk4, _buffers(layout, model)))
+        variants.append((integrate.rk4, allocate(model, layout)))
 
     def run(rk4, bufs):
         work, out, rec, states = bufs

@@ -23,16 +23,20 @@ _STATUS_TEXT = {
 }
 
 
-def allocate(model: Model):
-    """Scratch (work), per-evaluation outputs (out) and sample buffers (rec) for one run."""
+def allocate(model: Model, layout=L):
+    """Scratch (work), per-evaluation outputs (out) and sample buffers (rec) for one run.
+
+    ``layout``: the kernel's layout module (benchmarks/ab_kernel.py passes a kernel copy's own).
+    """
     _, _, bf, _, gf, _, wf, _, pf, _, _, tf, _, df, _ = model.arrays
     return allocate_for(bf.shape[0], gf.shape[0], wf.shape[0], pf.shape[0], model.nstate,
-                        model.nsteps // model.stride + 1, tf.shape[0], df.shape[0])  # fmt: skip
+                        model.nsteps // model.stride + 1, tf.shape[0], df.shape[0], layout)  # fmt: skip
 
 
 def allocate_for(nb: int, ng: int, nw: int, npath: int, nstate: int, nsamples: int, ntow: int = 0,
-                 ndrive: int = 0):  # fmt: skip
+                 ndrive: int = 0, layout=L):  # fmt: skip
     """The kernel's work, out, rec and rec_state arrays for the given element counts."""
+    L = layout  # this call's layout module
     work = (np.zeros((nb, 6, 6)), np.zeros((nb, 6)), np.zeros((ng, L.GW_N)), np.zeros((nb, L.POSE_N)),
             np.full(L.SHIP_CACHE_N, np.nan), np.zeros((ntow, L.TW_N)), np.zeros((ndrive, L.DW_N)))  # fmt: skip
     out = (np.zeros((ng, L.GO_N)), np.zeros((nw, L.WO_N)), np.zeros((nb, L.BO_N)), np.zeros(L.SO_N),

@@ -145,8 +145,9 @@ def run_study(
     manifest_path = out / "study.json"
     identity = {**study.manifest(), "timeseries": timeseries}
     manifest = {**identity, "decktow": code_fingerprint()}
-    have = finished_cases(out, timeseries)  # finished in this layout: skipped by --resume
     have_any = finished_cases(out, timeseries=False)  # any finished case (.json): refused without --resume
+    # finished in this layout (with its .nc when the study keeps time series): skipped by --resume
+    have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     if manifest_path.is_file():
         old = json.loads(manifest_path.read_text(encoding="utf-8"))
         old_identity = {"timeseries": True, **{k: v for k, v in old.items() if k != "decktow"}}
