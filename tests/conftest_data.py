@@ -16,7 +16,7 @@ GEARS = ("gear_1", "gear_2", "gear_3")
 TIRES = ("tire_1", "tire_2", "tire_3")
 DIRECTIONS = ("longitudinal", "lateral", "vertical")
 AXES = ("x", "y", "z")
-DOFS = ("roll", "pitch", "heave")
+DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
 def make_dataset(
@@ -84,7 +84,8 @@ def make_dataset(
     velocity = np.concatenate([1.4 + 0.1 * np.sin(w * t), 0.3 * np.sin(2 * w * t), 0.01 * np.sin(5 * w * t)], axis=1)
     position = np.concatenate([1.4 * t, 0.3 / (2 * w) * (1 - np.cos(2 * w * t)), 0.0 * t], axis=1)
     euler = np.concatenate([0.5 * np.sin(w * t), 0.2 * np.sin(w * t), 20.0 * np.sin(0.5 * w * t)], axis=1)
-    deck = np.concatenate([5.0 * np.sin(w * t), 2.0 * np.sin(w * t), 0.2 * np.sin(1.5 * w * t)], axis=1)
+    z = np.zeros_like(t)
+    deck = np.concatenate([z, z, 0.2 * np.sin(1.5 * w * t), 5.0 * np.sin(w * t), 2.0 * np.sin(w * t), z], axis=1)
 
     def var(dims, values, units, long_name):
         return xr.Variable(dims, values, attrs={"units": units, "long_name": long_name})
@@ -100,7 +101,7 @@ def make_dataset(
         "cg_position": var(("time", "axis"), position, "m", "centre of mass position"),
         "cg_velocity": var(("time", "axis"), velocity, "m/s", "centre of mass velocity"),
         "euler_angles": var(("time", "axis"), euler, "deg", "Cardan angles"),
-        "deck_motion": var(("time", "dof"), deck, "deg, deg, m", "deck motion (roll, pitch, heave)"),
+        "deck_motion": var(("time", "dof"), deck, "m, m, m, deg, deg, deg", "deck motion (surge ... yaw)"),
     }
     for name in drop:
         data_vars.pop(name)

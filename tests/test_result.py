@@ -129,7 +129,7 @@ def test_contract_coordinates(ds):
     assert ds["tire"].values.tolist() == TIRES
     assert ds["direction"].values.tolist() == DIRECTIONS
     assert ds["axis"].values.tolist() == AXES
-    assert ds["dof"].values.tolist() == ["roll", "pitch", "heave"]
+    assert ds["dof"].values.tolist() == ["surge", "sway", "heave", "roll", "pitch", "yaw"]
 
 
 def test_flags_are_0_1_integers(ds):
@@ -155,7 +155,7 @@ def test_values_at_start(ds):
     assert vertical.sum() == pytest.approx((13000 + 3 * 150) * G, rel=1e-6)
     assert first["tire_deflection"].sel(direction="vertical").values == pytest.approx(vertical / 2.8e6, rel=1e-6)
     assert first["rope_tension"].values == pytest.approx([0, 0, 0], abs=1e-6)
-    assert first["deck_motion"].values == pytest.approx([0, 0, 0], abs=1e-12)  # zero phases
+    assert first["deck_motion"].values == pytest.approx([0] * 6, abs=1e-12)  # zero phases
     assert first["cg_position"].values == pytest.approx([0.0, 0.0, 2.8], abs=1e-9)
     assert first["euler_angles"].values == pytest.approx([0, 0, 0], abs=1e-9)
 

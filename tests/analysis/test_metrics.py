@@ -18,6 +18,7 @@ from conftest_data import make_dataset  # noqa: E402
 from decktow.analysis import intervals, summary  # noqa: E402
 
 ALL_KEYS = {
+    "deck_significant_amplitude",
     "max_rope_tension_N",
     "time_of_max_rope_tension_s",
     "max_abs_lateral_tire_force_N",

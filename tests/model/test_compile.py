@@ -265,4 +265,4 @@ def test_every_model_array_has_an_element_block_or_a_fixed_size():
 
     arrays = bare_arrays()
     assert arrays._fields == ModelArrays._fields
-    assert all(a.shape[0] == 0 for name, a in arrays._asdict().items() if name not in ("glob", "ship"))
+    assert all(a.shape[0] == 0 for name, a in arrays._asdict().items() if name not in ("glob", "ship", "ship_table"))

@@ -157,7 +157,14 @@ def test_save_figure_failure_leaves_no_temp_and_closes(tmp_path, monkeypatch):
 def test_deck_motion_panel_units():
     fig = figures._panels_figure(make_dataset(n=40), "deck_motion", "t", units=figures.DECK_UNITS)
     try:
-        assert [ax.get_ylabel() for ax in fig.axes] == ["roll [deg]", "pitch [deg]", "heave [m]"]
+        assert [ax.get_ylabel() for ax in fig.axes] == [
+            "surge [m]",
+            "sway [m]",
+            "heave [m]",
+            "roll [deg]",
+            "pitch [deg]",
+            "yaw [deg]",
+        ]
     finally:
         plt.close(fig)
 

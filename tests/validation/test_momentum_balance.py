@@ -49,7 +49,7 @@ def momentum_balance(model, t, y):
     dy = np.zeros_like(y)
     rhs(t, y, dy, model.arrays, work, out, True, True)
     gear_out, winch_out = out.gear, out.winch
-    Rs, Os, Vs, ws, _ = ship_state(ship, t)
+    Rs, Os, Vs, ws, _ = ship_state(ship, a.ship_table, t)
     n = np.array(Rs).reshape(3, 3)[:, 2]
     Od = np.array(deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))[0])
     g = np.array([0.0, 0.0, -glob[L.G_GRAVITY]])

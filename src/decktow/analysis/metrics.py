@@ -170,6 +170,7 @@ _REDUCTIONS = {
     "max": lambda time, x, dt: _nanmax(x),
     "max_abs": lambda time, x, dt: _nanmax(np.abs(x)),
     "min": lambda time, x, dt: None if _nanmax(-x) is None else -_nanmax(-x),
+    "significant_amplitude": lambda time, x, dt: None if np.all(np.isnan(x)) else _finite_or_none(2.0 * np.nanstd(x)),
     "time_of_min": lambda time, x, dt: None if np.all(np.isnan(x)) else float(time[int(np.nanargmin(x))]),
     "strikes": lambda time, x, dt: [a for a, _ in intervals(time, x <= 0.0)],  # start of each touch
     "flag_time": lambda time, x, dt: float(np.count_nonzero(x > 0)) * dt,

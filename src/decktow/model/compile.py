@@ -23,7 +23,7 @@ from .elements.stability import RK4_STABILITY
 
 __all__ = ["Model", "ElementView", "compile_model", "bare_arrays", "check_time_step"]
 
-_FIXED = {"glob": (L.G_NPARAM,), "ship": (S.SHIP_NPARAM,)}  # arrays of no element block
+_FIXED = {"glob": (L.G_NPARAM,), "ship": (S.SHIP_NPARAM,), "ship_table": (1, S.TAB_N)}  # arrays of no element block
 # kernel element codes (1000 kind + index)
 _ELEMENT_KINDS = {L.ELEMENT_GEAR: "gear", L.ELEMENT_BODY: "body", L.ELEMENT_HARD_POINT: "hard_point"}
 

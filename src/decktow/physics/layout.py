@@ -113,8 +113,11 @@ WO_N = 7
 # stability (physics/tipover.py): force-angle margin [N m], its minimum angle [rad], tip ratios lateral, longitudinal
 BO_MARGIN, BO_MARGIN_ANGLE, BO_TIP_LAT, BO_TIP_LON = 12, 13, 14, 15
 BO_N = 16
-SO_ROLL, SO_PITCH, SO_HEAVE = 0, 1, 2
-SO_N = 3
+# ship: the reference point's six motions (surge, sway, heave [m], roll, pitch, yaw [rad]), then the
+# deck origin's displacement from its mean position and its velocity (frame axes)
+SO_SURGE, SO_SWAY, SO_HEAVE, SO_ROLL, SO_PITCH, SO_YAW = range(6)
+SO_DECK_X, SO_DECK_Y, SO_DECK_Z, SO_DECK_VX, SO_DECK_VY, SO_DECK_VZ = range(6, 12)
+SO_N = 12
 PO_STEER_CMD, PO_CROSS_TRACK, PO_U = 0, 1, 2
 PO_N = 3
 TO_FX, TO_FY, TO_AXIAL, TO_LENGTH, TO_ANGLE = range(5)  # force on the towed body in its axes; bar angle
@@ -127,7 +130,7 @@ DO_N = 6
 # above the deck plane (1), CG from the ship's rotation centre (3), ship origin velocity (3), ship
 # angular velocity (3), CG velocity (3)
 POSE_N = 37
-SHIP_CACHE_N = 22  # time, R (9), origin (3), origin velocity (3), omega (3), angles (3)
+SHIP_CACHE_N = 25  # time, R (9), origin (3), origin velocity (3), omega (3), motions (6)
 GW_N = 1  # per gear: the wheel's axial right-hand side h_j
 GC_N = 8  # per gear, body axes: contact point from the body CG (3), deck force on the tire (3), Fn, wheel height
 

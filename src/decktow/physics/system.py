@@ -31,9 +31,6 @@ from .layout import (
     ELEMENT_HARD_POINT,
     G_GRAVITY,
     G_TRACTION_START,
-    SO_HEAVE,
-    SO_PITCH,
-    SO_ROLL,
     STATUS_DECK_PENETRATION,
     STATUS_OK,
     STATUS_OVERTURNED,
@@ -41,7 +38,7 @@ from .layout import (
     STATUS_SINGULAR,
 )
 from .path import path_stage
-from .ship import deck_point, ship_state_cached
+from .ship import deck_point, ship_record, ship_state_cached
 from .tiedown import tiedown_stage
 from .tipover import tipover_stage
 from .towbar import towbar_stage
@@ -54,7 +51,8 @@ class ModelArrays(NamedTuple):
     """Constant arrays of one model (read-only). ``*_f``: float parameters, ``*_i``: integer indices."""
 
     glob: np.ndarray  # (layout.G_NPARAM,) gravity, traction start
-    ship: np.ndarray  # (ship.SHIP_NPARAM,) harmonic deck motion and deck origin
+    ship: np.ndarray  # (ship.SHIP_NPARAM,) motion source, harmonic deck motion, deck origin (spot)
+    ship_table: np.ndarray  # (n, ship.TAB_N) six-DOF motion table at the RK4 stage times (table mode)
     body_f: np.ndarray  # (nbody, B_NF)
     body_i: np.ndarray  # (nbody, B_NI)
     gear_f: np.ndarray  # (ngear, GF_N)
@@ -121,12 +119,10 @@ def rhs(t, y, dy, model, work, out, record, check):
     """
     m = model
     active = t >= m.glob[G_TRACTION_START]
-    Rs, Os, Vs, ws, angles = ship_state_cached(m.ship, t, work.ship_cache)
+    Rs, Os, Vs, ws, motion = ship_state_cached(m.ship, m.ship_table, t, work.ship_cache)
+    Od, Vd = deck_point(m.ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     if record:
-        out.ship[0, SO_ROLL] = angles[0]
-        out.ship[0, SO_PITCH] = angles[1]
-        out.ship[0, SO_HEAVE] = angles[2]
-    Od, _ = deck_point(m.ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
+        ship_record(m.ship, motion, Od, Vd, out.ship)
     deck = (Rs, Os, Vs, ws, Od, (Rs[2], Rs[5], Rs[8]))  # the last: deck normal, frame components
     body_stage(
         y, m.body_f, m.body_i, m.glob[G_GRAVITY], deck, work.pose, work.body_matrix, work.body_rhs, out.body, record

@@ -35,7 +35,8 @@ PANEL_WIDTH = 7.0
 PANEL_HEIGHT = 1.8
 #: Units of the ``deck_motion`` components as fixed by the Dataset contract (one ``units`` attribute
 #: cannot describe a mixed deg/deg/m variable).
-DECK_UNITS = {"roll": "deg", "pitch": "deg", "heave": "m"}
+DECK_TITLE = "Deck motion at the deck origin: surge, sway, heave, roll, pitch, yaw"
+DECK_UNITS = {"surge": "m", "sway": "m", "heave": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
 
 
 def _units_label(da: xr.DataArray, units: str | None = None) -> str:
@@ -499,7 +500,12 @@ def _rod_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
         (
             "deck_motion.png",
             _has(ds, "deck_motion"),
-            lambda: _panels_figure(ds, "deck_motion", "Ship deck motion: roll, pitch, heave", units=DECK_UNITS),
+            lambda: _panels_figure(
+                ds,
+                "deck_motion",
+                DECK_TITLE,
+                units=DECK_UNITS,
+            ),
         ),
     ]
 
@@ -572,7 +578,12 @@ def _paper_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
         (
             "deck_motion.png",
             _has(ds, "deck_motion"),
-            lambda: _panels_figure(ds, "deck_motion", "Ship deck motion: roll, pitch, heave", units=DECK_UNITS),
+            lambda: _panels_figure(
+                ds,
+                "deck_motion",
+                DECK_TITLE,
+                units=DECK_UNITS,
+            ),
         ),
     ]
     return plan

@@ -24,6 +24,8 @@ __all__ = [
     "Unit",
     "Harmonic",
     "Ship",
+    "ShipParticulars",
+    "Sea",
     "Wind",
     "Tire",
     "Gear",
@@ -127,18 +129,107 @@ class LinearHarmonic(Harmonic):
     amplitude: Q("m", "m", Ge(0), Le(20))
 
 
-class Ship(_Model):
-    """Harmonic roll, pitch and heave of the ship (winch paper section 2.1.4, Eq. 11).
+class ShipParticulars(_Model):
+    """Main particulars of a ship for the parametric RAO model (decktow.sea.parametric, docs/sea.md):
+    closed-form heave and pitch (Jensen, Mansour and Olsen 2004) and a single-DOF roll oscillator."""
 
-    roll, pitch and heave may be left out when the scenario names a ``sea_state``: they then come
-    from the rod paper's Table 6 (identical to the winch paper's Table 6 for levels 1-4).
+    length: Q("m", "m", Gt(0), Le(500))  # length between perpendiculars
+    beam: Q("m", "m", Gt(0), Le(100))
+    draught: Q("m", "m", Gt(0), Le(40))
+    block_coefficient: Annotated[float, Gt(0.3), Le(1.0)]
+    gm: Q("m", "m", Gt(0), Le(20))  # transverse metacentric height
+    roll_period: Q("s", "s", Gt(0), Le(60))  # natural roll period
+    roll_damping: Annotated[float, Gt(0), Lt(1)] = 0.05  # roll damping ratio (fraction of critical)
+
+
+class Ship(_Model):
+    """The ship's motion and where the deck origin is on it.
+
+    Either the papers' harmonic roll, pitch and heave (winch paper section 2.1.4, Eq. 11), given here
+    or by the scenario's ``sea_state`` (rod paper Table 6), or an irregular sea (the scenario's
+    ``[sea]`` table) through the ship's motion transfer functions: a packaged or user RAO set
+    (``rao``) or the parametric model of ``[ship.particulars]``; or a measured motion file
+    (``sea.motion``).
+
+    ``spot``: the deck origin (the aircraft's start point, origin of every deck coordinate) relative
+    to the ship's motion reference point, in ship axes (x forward, y to port, z up) [m]. The papers'
+    presets put it on the rotation centre (0, 0, 0); ``deck_origin`` is accepted as its old name.
+    ``speed``: the ship's forward speed: the synthetic wind (winch paper Eq. 12) and, in an
+    irregular sea, the encounter frequencies and the RAO's speed.
     """
 
     roll: AngularHarmonic | None = None
     pitch: AngularHarmonic | None = None
     heave: LinearHarmonic | None = None
-    speed: Q("m/s", "m/s", Ge(0)) = 0.0
-    deck_origin: V("m", 3) = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    speed: Q("m/s", "m/s", Ge(0), Le(30)) = 0.0
+    spot: V("m", 3) = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    rao: str | None = None  # packaged RAO set ("supply", "s175") or a RAO file (.nc or .csv)
+    particulars: ShipParticulars | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _old_name(cls, data):
+        if isinstance(data, dict) and "deck_origin" in data:
+            if "spot" in data:
+                raise ValueError("give ship.spot or its old name ship.deck_origin, not both")
+            data = {("spot" if k == "deck_origin" else k): v for k, v in data.items()}
+        return data
+
+    @model_validator(mode="after")
+    def _one_rao(self):
+        if self.rao is not None and self.particulars is not None:
+            raise ValueError("ship.rao and [ship.particulars] are two RAO sources: the rule is one of them")
+        if self.spot and any(abs(v) > 500.0 for v in self.spot):
+            raise ValueError(f"ship.spot = {self.spot} m: the rule is within 500 m of the motion reference point")
+        return self
+
+
+SPECTRA = ("jonswap", "pierson-moskowitz", "bretschneider", "ittc", "table")
+
+
+class Sea(_Model):
+    """An irregular sea (issue 14, docs/sea.md): a wave spectrum and direction, synthesised with random
+    phases through the ship's RAOs into a six-degree-of-freedom motion; or a measured motion file.
+
+    ``heading``: where the waves come from, measured from the bow: 180 deg head seas, 90 deg beam seas
+    from starboard, 0 deg following seas. It is also the waves' direction of travel measured from
+    the ship's x axis toward y (port), the convention of ``wind.direction``: a wind along the waves
+    has ``wind.direction = sea.heading``. ``spreading``: exponent s of cos^2s spreading about it (0:
+    long-crested). ``ramp``: the motion grows from zero over this time (a half-cosine), so the bodies,
+    placed at rest on the deck at t = 0, do not start with a jolt; the summary's statistics include it.
+    """
+
+    spectrum: Literal[SPECTRA] = "jonswap"
+    hs: Q("m", "m", Gt(0), Le(20)) | None = None  # significant wave height
+    tp: Q("s", "s", Gt(0), Le(40)) | None = None  # peak period (JONSWAP, Pierson-Moskowitz, Bretschneider)
+    t1: Q("s", "s", Gt(0), Le(40)) | None = None  # mean period (ITTC two-parameter)
+    gamma: Annotated[float, Ge(1), Le(10)] = 3.3  # JONSWAP peak enhancement
+    table: str | None = None  # spectrum = "table": CSV file of omega_rad_per_s, s_m2_s
+    heading: Q("rad", "deg", Ge(-2 * math.pi), Le(2 * math.pi)) = math.pi
+    spreading: Annotated[float, Ge(0), Le(50)] = 0.0
+    components: Annotated[int, Ge(50), Le(5000)] = 300
+    seed: Annotated[int, Ge(0)] = 1
+    random_amplitudes: bool = False  # Rayleigh amplitudes instead of deterministic ones
+    ramp: Q("s", "s", Ge(0)) = 10.0
+    motion: str | None = None  # measured deck-motion file (CSV or NetCDF) instead of a spectrum
+
+    @model_validator(mode="after")
+    def _complete(self):
+        if self.motion is not None:
+            given = [k for k in ("hs", "tp", "t1", "table") if getattr(self, k) is not None]
+            if given:
+                raise ValueError(
+                    f"sea.motion is a measured motion file; sea.{', sea.'.join(given)} describe a spectrum: "
+                    "the rule is one of the two"
+                )
+            return self
+        if self.hs is None:
+            raise ValueError("sea.hs: required key is missing (or give sea.motion, a measured motion file)")
+        need = {"jonswap": "tp", "pierson-moskowitz": "tp", "bretschneider": "tp", "ittc": "t1", "table": "table"}
+        key = need[self.spectrum]
+        if getattr(self, key) is None:
+            raise ValueError(f"sea.{key}: required key for spectrum = {self.spectrum!r} is missing")
+        return self
 
 
 class Wind(_Model):
@@ -487,6 +578,7 @@ class Scenario(_Model):
     initial_state: Literal["static", "touching"] = "static"
     sea_state: Annotated[int, Ge(0), Le(max(SEA_STATES))] | None = None  # rod paper Table 6 level
     ship: Ship
+    sea: Sea | None = None  # irregular sea or measured motion (instead of the harmonic motion)
     wind: Wind = Field(default_factory=Wind)
     aircraft: Aircraft
     tractors: list[Tractor] = Field(default_factory=list)
@@ -539,8 +631,26 @@ class Scenario(_Model):
         """The aircraft first, then the tractors: the kernel's body order."""
         return [self.aircraft, *self.tractors]
 
+    def _check_sea(self):
+        """``[sea]`` replaces the harmonic motion: refuse the two together; a spectrum needs RAOs."""
+        harmonic = [f"ship.{d}" for d in ("roll", "pitch", "heave") if getattr(self.ship, d) is not None]
+        if self.sea_state is not None:
+            harmonic.insert(0, "sea_state")
+        if harmonic:
+            raise ValueError(
+                f"[sea] and {', '.join(harmonic)} together: the rule is either an irregular sea or measured "
+                "motion ([sea]) or the papers' harmonic motion (sea_state or ship.roll/pitch/heave), not both"
+            )
+        if self.sea.motion is None and self.ship.rao is None and self.ship.particulars is None:
+            raise ValueError(
+                'an irregular sea needs the ship\'s RAOs: give ship.rao (e.g. "supply") or [ship.particulars]'
+            )
+
     def _apply_sea_state(self):
         """Fill ship.roll / pitch / heave from ``sea_state``; refuse a conflicting explicit value."""
+        if self.sea is not None:
+            self._check_sea()
+            return
         if self.sea_state is None:
             for dof in ("roll", "pitch", "heave"):
                 if getattr(self.ship, dof) is None:

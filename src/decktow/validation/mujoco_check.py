@@ -647,7 +647,7 @@ _MODELLED = {
         *("tie_down_load", "min_stability_margin", "max_sideslip_time", "lift_off_allowed"),
         *("max_relative_roll", "max_relative_pitch"),
     },
-    "Ship": {"roll", "pitch", "heave", "speed", "deck_origin"},
+    "Ship": {"roll", "pitch", "heave", "speed", "spot"},
     "AngularHarmonic": _HARMONIC,
     "LinearHarmonic": _HARMONIC,
     "Harmonic": _HARMONIC,
@@ -862,7 +862,7 @@ class _Plant:
         derives l0 from a ``pretension``); a chain given by ``slack_length`` needs no entry."""
         self.mj, self.m, self.sc = mujoco, m, sc
         self.ts = sc.traction_start
-        self.deck_origin = tuple(float(v) for v in sc.ship.deck_origin)
+        self.deck_origin = tuple(float(v) for v in sc.ship.spot)
         oid = lambda kind, name: int(mujoco.mj_name2id(m, kind, name))  # noqa: E731
         OB, OJ, OS, OA = (
             mujoco.mjtObj.mjOBJ_BODY,

@@ -45,7 +45,8 @@ class Output:
     int: the element dimension is dropped, e.g. the aircraft's own variables).
 
     ``summaries``: ``(reduction, summary key, label)`` per element: ``"max"`` (largest sample),
-    ``"min"``, ``"max_abs"``, ``"time_of_min"`` (time of the smallest sample [s]), ``"flag_time"``
+    ``"min"``, ``"max_abs"``, ``"significant_amplitude"`` (2 x the standard deviation),
+    ``"time_of_min"`` (time of the smallest sample [s]), ``"flag_time"``
     (flagged samples times the output interval [s]),
     ``"flag_intervals"`` (``[t0, t1]`` runs, see ``analysis.metrics.intervals``) or ``"first_flag_time"``
     (the first flagged sample's time [s], None when never flagged); ``label`` names
@@ -119,7 +120,7 @@ def fittings_at_start(build, y0, body: int, attachment, deck_fitting):
     q = y0[s + 3 : s + 7]
     R = F.quat_to_matrix.py_func(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
     pa = F.vadd.py_func(tuple(y0[s : s + 3]), F.matvec.py_func(R, tuple(attachment)))
-    Rs, Os, Vs, ws, _ = S.ship_state.py_func(a["ship"], 0.0)
+    Rs, Os, Vs, ws, _ = S.ship_state.py_func(a["ship"], a["ship_table"], 0.0)
     pd, _ = S.deck_point.py_func(a["ship"], Rs, Os, ws, Vs, tuple(deck_fitting))
     return R, pa, pd
 

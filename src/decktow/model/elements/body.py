@@ -163,11 +163,31 @@ def initial(build, y0) -> None:
         idx, tire_comp, strut_comp, _ = build.info["static"][k]
         if sc.initial_state == "static":  # parked: each gear at its static load (level, CG at cg_height)
             place_body(
-                y0, a["body_i"][k, L.BI_STATE], b, idx, a["gear_f"], a["gear_i"], a["ship"], strut_comp, tire_comp
+                y0,
+                a["body_i"][k, L.BI_STATE],
+                b,
+                idx,
+                a["gear_f"],
+                a["gear_i"],
+                a["ship"],
+                strut_comp,
+                tire_comp,
+                a["ship_table"],
             )
         else:  # struts extended, tires just touching: the body then settles on its gears
             zeros = np.zeros(len(idx))
-            place_body(y0, a["body_i"][k, L.BI_STATE], b, idx, a["gear_f"], a["gear_i"], a["ship"], zeros, zeros)
+            place_body(
+                y0,
+                a["body_i"][k, L.BI_STATE],
+                b,
+                idx,
+                a["gear_f"],
+                a["gear_i"],
+                a["ship"],
+                zeros,
+                zeros,
+                a["ship_table"],
+            )
 
 
 def support_polygons(bodies):
@@ -222,9 +242,10 @@ def coords(model) -> dict:
     return c
 
 
-def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp):
+def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, table):
     """Place a body at t = 0 with strut compressions ``strut_target`` [m] and tire compressions
-    ``tire_comp`` [m] at its gears (deck taken as at t = 0).
+    ``tire_comp`` [m] at its gears (deck taken as at t = 0; ``ship``, ``table``: ModelArrays.ship and
+    .ship_table).
 
     Height, roll and pitch are found by a few Gauss-Newton steps on the exact geometry: each step
     fits the plane of the residual strut compressions at the gears.
@@ -235,7 +256,7 @@ def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp):
     xs = ch * gf[gear_idx, L.GF_X] - sh * gf[gear_idx, L.GF_Y]
     ys = sh * gf[gear_idx, L.GF_X] + ch * gf[gear_idx, L.GF_Y]
     P = np.column_stack([np.ones_like(xs), ys, -xs])
-    Rs, Os, Vs, ws, _ = ship_state(ship, 0.0)
+    Rs, Os, Vs, ws, _ = ship_state(ship, table, 0.0)
     n = (Rs[2], Rs[5], Rs[8])
     Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     pose = np.zeros(3)  # z, phi, theta

@@ -107,6 +107,7 @@ def initial(build, y0) -> None:
             a["ship"],
             strut_comp + load / gf[idx, L.GF_KS],
             tire_comp + load / gf[idx, L.GF_KZ],
+            a["ship_table"],
         )
         for j in idx:  # the tires' horizontal deflections carry the chains' horizontal pull: F = -k delta
             for _, row, _, state in _gear_springs(build, b, j)[1:]:
