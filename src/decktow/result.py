@@ -55,6 +55,7 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
             "status": message,
             "time_step_s": float(model.dt),
             "limits": json.dumps(limits_from_scenario(scenario)),  # what the verdict judges against [SI]
+            **{k: (json.dumps(v) if isinstance(v, list) else v) for k, v in getattr(model, "sea", {}).items()},
             "Conventions": "CF-1.10",
             "source": "decktow (https://github.com/decktow/decktow)",
         }

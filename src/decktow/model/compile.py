@@ -58,6 +58,7 @@ class Model:
     gear_body: list[int] = field(default_factory=list)  # body index of each gear
     body_kinds: tuple = ()  # "aircraft" or "tractor" per body
     state_prefix: dict = field(default_factory=dict, repr=False)  # per kind: each element's state-name prefix
+    sea: dict = field(default_factory=dict)  # the irregular or measured sea's description (results.nc attributes)
 
     @property
     def nstate(self) -> int:
@@ -161,6 +162,7 @@ def compile_model(sc: Scenario) -> Model:
         gear_body=build.info["gear_body"],
         body_kinds=build.info["body_kinds"],
         state_prefix={kind: tuple(v) for kind, v in build.state_prefix.items()},
+        sea=build.info.get("sea", {}),
     )
 
 

@@ -71,7 +71,24 @@ def _read_raw(source: str | Path, seen: tuple = (), what: str = "scenario") -> d
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
+    if path.is_file() and not (isinstance(source, str) and source in preset_names()):
+        _resolve_files(raw, path.parent)
     return _resolve_extends(raw, where, path.parent if path.is_file() else None, seen=seen + (str(source),))
+
+
+# keys that name a data file: relative paths are relative to the scenario file that writes them
+_FILE_KEYS = (("ship", "rao"), ("sea", "motion"), ("sea", "table"))
+_PACKAGED_RAO = ("s175", "supply")
+
+
+def _resolve_files(raw: dict, folder: Path) -> None:
+    """Make the data-file keys of one scenario file (``ship.rao``, ``sea.motion``, ``sea.table``)
+    absolute, relative to that file's folder (a packaged RAO name stays a name)."""
+    for table, key in _FILE_KEYS:
+        value = raw.get(table, {}).get(key) if isinstance(raw.get(table), dict) else None
+        if not isinstance(value, str) or (key == "rao" and value in _PACKAGED_RAO) or Path(value).is_absolute():
+            continue
+        raw[table][key] = str((folder / value).resolve())
 
 
 def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) -> dict:

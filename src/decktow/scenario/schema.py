@@ -200,7 +200,7 @@ class Sea(_Model):
     """
 
     spectrum: Literal[SPECTRA] = "jonswap"
-    hs: Q("m", "m", Gt(0), Le(20)) | None = None  # significant wave height
+    hs: Q("m", "m", Gt(0), Le(20)) | None = None  # significant wave height (not with a table: its own)
     tp: Q("s", "s", Gt(0), Le(40)) | None = None  # peak period (JONSWAP, Pierson-Moskowitz, Bretschneider)
     t1: Q("s", "s", Gt(0), Le(40)) | None = None  # mean period (ITTC two-parameter)
     gamma: Annotated[float, Ge(1), Le(10)] = 3.3  # JONSWAP peak enhancement
@@ -222,6 +222,12 @@ class Sea(_Model):
                     f"sea.motion is a measured motion file; sea.{', sea.'.join(given)} describe a spectrum: "
                     "the rule is one of the two"
                 )
+            return self
+        if self.spectrum == "table":
+            if self.table is None:
+                raise ValueError('sea.table: required key for spectrum = "table" is missing (a CSV file)')
+            if self.hs is not None:
+                raise ValueError('sea.hs with spectrum = "table": the table is used as given (Hs = 4 sqrt(m0))')
             return self
         if self.hs is None:
             raise ValueError("sea.hs: required key is missing (or give sea.motion, a measured motion file)")

@@ -102,8 +102,112 @@ def compile(build) -> None:
     ship[S.SHIP_SPEED] = sc.ship.speed
     ship[S.SHIP_MODE] = S.SHIP_MODE_HARMONIC
     table = np.zeros((1, S.TAB_N))  # read only in table mode
+    if sc.sea is not None:
+        half = 0.5 * sc.time_step  # the RK4 stage times: a half-step grid from t = 0
+        n = 2 * int(round(sc.duration / sc.time_step)) + 1
+        table, build.info["sea"] = sea_motion_table(sc, half, n)
+        ship[S.SHIP_MODE], ship[S.SHIP_TABLE_T0], ship[S.SHIP_TABLE_RATE] = S.SHIP_MODE_TABLE, 0.0, 1.0 / half
     build.arrays["glob"], build.arrays["ship"], build.arrays["ship_table"] = glob, ship, table
     build.names[KIND] = ["ship"]
+
+
+def _spectrum(sea):
+    """S(omega) [m^2 s] of the scenario's ``[sea]`` (decktow.sea.spectra) and its description."""
+    from ...sea import spectra as SP
+
+    if sea.spectrum == "jonswap":
+        return (lambda w: SP.jonswap(w, sea.hs, sea.tp, sea.gamma)), {"sea_tp_s": sea.tp, "sea_gamma": sea.gamma}
+    if sea.spectrum in ("pierson-moskowitz", "bretschneider"):
+        return (lambda w: SP.pierson_moskowitz(w, sea.hs, sea.tp)), {"sea_tp_s": sea.tp}
+    if sea.spectrum == "ittc":
+        return (lambda w: SP.ittc(w, sea.hs, sea.t1)), {"sea_t1_s": sea.t1}
+    table = SP.read_spectrum_csv(sea.table)  # used as given: its Hs is 4 sqrt(m0)
+    hs = 4.0 * float(np.sqrt(SP.spectral_moment(table.omega, table.s)))
+    return table, {"sea_table": str(sea.table), "sea_hs_m": hs}
+
+
+def ship_rao(sc):
+    """The ship's RAO (decktow.sea.rao.RAO): the packaged or user set ``ship.rao``, or the parametric
+    model of ``[ship.particulars]`` (decktow.sea.parametric)."""
+    from ...sea.parametric import parametric_rao
+    from ...sea.rao import load_rao
+
+    if sc.ship.rao is not None:
+        return load_rao(sc.ship.rao), str(sc.ship.rao)
+    p = sc.ship.particulars
+    rao = parametric_rao(
+        p.length,
+        p.beam,
+        p.draught,
+        p.block_coefficient,
+        p.gm,
+        roll_period=p.roll_period,
+        roll_damping=p.roll_damping,
+        speed=np.array([sc.ship.speed]),
+    )
+    return rao, "parametric ([ship.particulars], docs/sea.md)"
+
+
+def _ramp(table: np.ndarray, dt: float, ramp: float) -> None:
+    """Let the motion grow from zero over ``ramp`` [s]: f -> r f, f' -> r f' + r' f with the half-cosine
+    r(t) = (1 - cos(pi t / ramp)) / 2 (continuous value and rate at both ends)."""
+    if ramp <= 0.0:
+        return
+    t = np.arange(table.shape[0]) * dt
+    on = t < ramp
+    r = 0.5 * (1.0 - np.cos(np.pi * t[on] / ramp))
+    dr = 0.5 * np.pi / ramp * np.sin(np.pi * t[on] / ramp)
+    table[on, S.TAB_RATE :] = r[:, None] * table[on, S.TAB_RATE :] + dr[:, None] * table[on, : S.TAB_RATE]
+    table[on, : S.TAB_RATE] *= r[:, None]
+
+
+def sea_motion_table(sc, dt: float, n: int):
+    """The ship's six-DOF motion table at ``j dt``, j = 0..n-1, and the sea's description (results.nc
+    attributes). An irregular sea: random-phase synthesis through the RAO (decktow.sea.synthesis); a
+    measured motion: its file resampled (decktow.sea.measured). Errors become ScenarioErrors."""
+    from ...scenario.load import ScenarioError
+    from ...sea.measured import measured_table
+    from ...sea.synthesis import sea_components, table_from_components
+
+    sea = sc.sea
+    try:
+        if sea.motion is not None:
+            table = measured_table(sea.motion, 0.0, dt, n)
+            meta = {"sea_kind": "measured", "sea_motion_file": str(sea.motion)}
+        else:
+            spectrum, meta = _spectrum(sea)
+            rao, source = ship_rao(sc)
+            comp = sea_components(
+                spectrum,
+                rao,
+                float(np.degrees(sea.heading)),
+                speed=sc.ship.speed,
+                spreading=sea.spreading,
+                seed=sea.seed,
+                components=sea.components,
+                random_amplitudes=sea.random_amplitudes,
+            )
+            table = table_from_components(comp, 0.0, dt, n)
+            meta = {
+                "sea_kind": "irregular",
+                "sea_spectrum": sea.spectrum,
+                "sea_hs_m": sea.hs,
+                **meta,  # a table spectrum replaces sea_hs_m by its own
+                "sea_heading_deg": float(np.degrees(sea.heading)),
+                "sea_spreading": sea.spreading,
+                "sea_components": sea.components,
+                "sea_seed": sea.seed,
+                "sea_random_amplitudes": int(sea.random_amplitudes),
+                "ship_speed_m_s": sc.ship.speed,
+                "ship_rao": source,
+            }
+    except (ValueError, OSError) as exc:
+        raise ScenarioError([f"[sea]: {exc}"]) from None
+    table = np.ascontiguousarray(table, dtype=np.float64)
+    _ramp(table, dt, sea.ramp)
+    meta["sea_ramp_s"] = sea.ramp
+    meta["ship_spot_m"] = [float(v) for v in sc.ship.spot]
+    return table, meta
 
 
 def coords(model) -> dict:
