@@ -106,11 +106,46 @@ def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) ->
     if base_name in seen or str(source) in seen:
         raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is no cycle ({' -> '.join(seen)})"])
     base = _read_raw(source, seen, what="extends")
+    _motion_replaces(base, raw)
     notes = {**base.get("notes", {}), **raw.get("notes", {})}
     merged = _merge(base, raw)
     if notes:
         merged["notes"] = notes
     return merged
+
+
+_HARMONIC_KEYS = ("roll", "pitch", "heave")
+
+
+def _motion_kind(raw: dict) -> str | None:
+    """``"sea"`` if ``raw`` describes an irregular or measured sea, ``"harmonic"`` if the papers' motion."""
+    if isinstance(raw.get("sea"), dict):
+        return "sea"
+    ship = raw.get("ship") if isinstance(raw.get("ship"), dict) else {}
+    if raw.get("sea_state") is not None or any(k in ship for k in _HARMONIC_KEYS):
+        return "harmonic"
+    return None
+
+
+def _motion_replaces(base: dict, over: dict) -> None:
+    """A file (or an override) that gives one kind of ship motion replaces the other kind it extends:
+    ``[sea]`` over a harmonic base drops the base's sea_state and ship.roll/pitch/heave, and harmonic
+    motion over a sea base drops its [sea] (within one file, both together are refused)."""
+    kind, base_kind = _motion_kind(over), _motion_kind(base)
+    if kind is None or base_kind is None or kind == base_kind:
+        return
+    if kind == "sea":
+        base.pop("sea_state", None)
+        if isinstance(base.get("ship"), dict):
+            base["ship"] = {k: v for k, v in base["ship"].items() if k not in _HARMONIC_KEYS}
+        base["notes"] = {k: v for k, v in base.get("notes", {}).items() if not _harmonic_note(k)}
+    else:
+        base.pop("sea", None)
+        base["notes"] = {k: v for k, v in base.get("notes", {}).items() if not k.startswith("sea.")}
+
+
+def _harmonic_note(key: str) -> bool:
+    return key == "sea_state" or any(key.startswith(f"ship.{d}") for d in _HARMONIC_KEYS)
 
 
 def _merge(base: dict, over: dict, where: str = "") -> dict:
@@ -296,6 +331,13 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
     else:
         raw = _read_raw(source)
     for assignment in overrides or []:
+        key = assignment.split("=", 1)[0].strip()
+        if key.startswith("sea.") and _motion_kind(raw) == "harmonic":  # --set sea.hs=...: the sea replaces
+            _motion_replaces(raw, {"sea": {}})
+        elif (key == "sea_state" or key.split(".")[:2] in (["ship", d] for d in _HARMONIC_KEYS)) and _motion_kind(
+            raw
+        ) == "sea":
+            _motion_replaces(raw, {"sea_state": 0})
         apply_override(raw, assignment)
     label = f"scenario {source.name!r}" if isinstance(source, Scenario) else str(source)
     try:

@@ -97,7 +97,10 @@ def compile(build) -> None:
         (S.SHIP_PITCH_AMP, sc.ship.pitch),
         (S.SHIP_HEAVE_AMP, sc.ship.heave),
     ):
-        ship[base], ship[base + 1], ship[base + 2] = h.amplitude, h.period, h.phase
+        if h is None:  # [sea]: the harmonic motion is not read, its periods only need to be finite
+            ship[base], ship[base + 1], ship[base + 2] = 0.0, 1.0, 0.0
+        else:
+            ship[base], ship[base + 1], ship[base + 2] = h.amplitude, h.period, h.phase
     ship[S.SHIP_DECK_X : S.SHIP_DECK_Z + 1] = sc.ship.spot
     ship[S.SHIP_SPEED] = sc.ship.speed
     ship[S.SHIP_MODE] = S.SHIP_MODE_HARMONIC
@@ -148,6 +151,28 @@ def ship_rao(sc):
     return rao, "parametric ([ship.particulars], docs/sea.md)"
 
 
+FROUDE_TOLERANCE = 0.05  # ship.speed may differ from the nearest RAO speed by this Froude number
+
+
+def _speed_rule(rao, speed: float) -> dict:
+    """Refuse a ship speed the RAO set has no data near: the nearest tabulated speed is used when the
+    Froude numbers U / sqrt(g Lpp) differ by at most FROUDE_TOLERANCE (strip-theory RAOs change
+    little over such a step; the encounter frequency always uses the true speed)."""
+    speeds = np.asarray(rao.speed, dtype=float)
+    lpp = float(rao.particulars.get("lpp_m", 0.0) or 0.0)
+    if speeds.min() <= speed <= speeds.max() or lpp <= 0.0:
+        return {}
+    nearest = float(speeds[np.argmin(np.abs(speeds - speed))])
+    dfn = abs(speed - nearest) / np.sqrt(9.80665 * lpp)
+    if dfn > FROUDE_TOLERANCE:
+        raise ValueError(
+            f"ship.speed = {speed:.4g} m/s is outside the RAO's speeds ({speeds.min():.4g} .. {speeds.max():.4g} m/s) "
+            f"by a Froude number of {dfn:.3f}: the rule is at most {FROUDE_TOLERANCE} (use a RAO set with that "
+            "speed, e.g. s175, or [ship.particulars])"
+        )
+    return {"ship_rao_speed_m_s": nearest}
+
+
 def _ramp(table: np.ndarray, dt: float, ramp: float) -> None:
     """Let the motion grow from zero over ``ramp`` [s]: f -> r f, f' -> r f' + r' f with the half-cosine
     r(t) = (1 - cos(pi t / ramp)) / 2 (continuous value and rate at both ends)."""
@@ -177,6 +202,7 @@ def sea_motion_table(sc, dt: float, n: int):
         else:
             spectrum, meta = _spectrum(sea)
             rao, source = ship_rao(sc)
+            meta.update(_speed_rule(rao, sc.ship.speed))
             comp = sea_components(
                 spectrum,
                 rao,
