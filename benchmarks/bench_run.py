@@ -13,6 +13,12 @@ Measures, on this machine:
   decktow.simulate once, compilation included;
 - cached_cli_s: `decktow run` end to end (files and figures written) in a fresh process with a warm cache;
 - peak_memory_MB: peak resident memory of this process after the warm runs.
+
+With --sea: instead, each harmonic baseline against its irregular-sea preset (three-winch vs
+three-winch-irregular, rod-traction vs rod-traction-irregular), the two kernels timed alternately
+in this one process (the VM drifts), best of --repeat each: ``irregular_over_harmonic`` is the ratio
+of the best warm kernel times; and ``table_build_600s_s``, the time to build the motion table of a
+600 s run at the preset's step (decktow.model.elements.ship.sea_motion_table), best of --repeat.
 """
 
 from __future__ import annotations
@@ -42,7 +48,11 @@ def main():
     ap.add_argument("--scenario", action="append", help="preset or file (repeatable); default: both baselines")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--skip-cold", action="store_true")
+    ap.add_argument("--sea", action="store_true", help="harmonic vs irregular kernels, and the table build time")
     args = ap.parse_args()
+    if args.sea:
+        print(json.dumps(bench_sea(args.repeat), indent=2))
+        return
     scenarios = args.scenario or ["three-winch", "rod-traction"]
     results = [bench(name, args.repeat, args.skip_cold) for name in scenarios]
     print(json.dumps(results[0] if len(results) == 1 else results, indent=2))
@@ -84,6 +94,42 @@ def bench(scenario: str, repeat: int, skip_cold: bool) -> dict:
         _timed_subprocess(cli, cwd=work)  # make sure the cache is warm
         out["cached_cli_s"] = _timed_subprocess(cli, cwd=work)
     out["cpu_count"] = os.cpu_count()
+    return out
+
+
+def bench_sea(repeat: int) -> dict:
+    """Harmonic presets against their irregular-sea versions, alternately in one process."""
+    from decktow.model.elements.ship import sea_motion_table
+
+    out = {"repeat": repeat, "pairs": []}
+    for harmonic, irregular in (("three-winch", "three-winch-irregular"), ("rod-traction", "rod-traction-irregular")):
+        models = [compile_model(decktow.load_scenario(name)) for name in (harmonic, irregular)]
+        for m in models:
+            run_kernel(m)
+        best = [float("inf"), float("inf")]
+        for _ in range(repeat):
+            for k, m in enumerate(models):
+                t0 = time.perf_counter()
+                run_kernel(m)
+                best[k] = min(best[k], time.perf_counter() - t0)
+        out["pairs"].append(
+            {
+                "harmonic": harmonic,
+                "irregular": irregular,
+                "harmonic_kernel_s": best[0],
+                "irregular_kernel_s": best[1],
+                "irregular_over_harmonic": best[1] / best[0],
+            }
+        )
+    sc = decktow.load_scenario("rod-traction-irregular", ["duration=600 s"])
+    n = 2 * int(round(sc.duration / sc.time_step)) + 1
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        sea_motion_table(sc, 0.5 * sc.time_step, n)
+        times.append(time.perf_counter() - t0)
+    out["table_build_600s_s"] = min(times)
+    out["table_rows"] = n
     return out
 
 

@@ -42,7 +42,8 @@ def measured_vs_harmonic(tmp_path_factory):
     values, rates = harmonic_record(base, t)
     write_measured_csv(folder / "motion.csv", t, values, rates)
     (folder / "measured.toml").write_text(
-        'extends = "rod-traction-ss4"\nduration = "12 s"\nsteady_start = "6 s"\n[sea]\nmotion = "motion.csv"\nramp = "0 s"\n',
+        'extends = "rod-traction-ss4"\nduration = "12 s"\nsteady_start = "6 s"\n'
+        '[sea]\nmotion = "motion.csv"\nramp = "0 s"\n',
         encoding="utf-8",
     )
     harmonic = decktow.simulate(base)
