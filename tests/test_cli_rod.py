@@ -41,7 +41,7 @@ def test_rod_run_writes_results_and_summary(rod_run):
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["complete"] is True
     assert summary["final_time_s"] == pytest.approx(10.0)
-    assert summary["format_version"] == 2
+    assert summary["format_version"] == 3
     assert set(summary["max_abs_towbar_force_N"]) == set(summary["towbar_force_amplitude_N"]) == {"tow_bar"}
     assert set(summary["max_abs_towbar_force_N"]["tow_bar"]) == COMPONENTS
     assert set(summary["towbar_force_amplitude_N"]["tow_bar"]) == COMPONENTS
@@ -53,7 +53,7 @@ def test_rod_run_writes_results_and_summary(rod_run):
     with xr.open_dataset(out / "results.nc", engine="h5netcdf") as ds:
         assert ds.sizes["time"] == 501
         assert int(ds.attrs["complete"]) == 1
-        assert int(ds.attrs["format_version"]) == 2
+        assert int(ds.attrs["format_version"]) == 3
         assert ds.attrs["scenario_name"] == "rod-traction"
         assert "towbar_force" in ds.data_vars and "rope_tension" not in ds.data_vars
         assert ds.towbar_force.dims == ("time", "tow_bar", "component")
@@ -154,7 +154,7 @@ def test_summary_table_lists_every_tow_bar_and_drive():
     from decktow.cli import _summary_table
 
     summary = {
-        "format_version": 2,
+        "format_version": 3,
         "max_abs_towbar_force_N": {"tow_bar": {"axial": 1234.5}, "tow_bar_2": {"axial": 678.9}},
         "towbar_force_amplitude_N": {"tow_bar": {"axial": 10.0}, "tow_bar_2": {"axial": None}},
         "tractor_speed_steady_range_m_s": {"tractor": [0.98, 1.02], "tractor2": [None, None]},

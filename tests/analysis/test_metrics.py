@@ -222,7 +222,7 @@ def test_missing_variables_are_omitted_not_zero_filled():
 def test_time_only_dataset():
     ds = xr.Dataset(coords={"time": np.array([0.0, 1.0])})
     empty = {"safe": True, "violations": [], "not_evaluated": [], "limits_source": {}}  # no limits, no status
-    assert summary(ds) == {"format_version": 2, "final_time_s": 1.0, "verdict": empty}
+    assert summary(ds) == {"format_version": 3, "final_time_s": 1.0, "verdict": empty}
 
 
 def test_tow_bar_and_drive_metrics_are_per_element():

@@ -41,7 +41,7 @@ __all__ = ["FORMAT_VERSION", "intervals", "summary"]
 
 #: Version of the output contract (README.md, "Output contract"), in the Dataset's ``format_version``
 #: attribute and in the summary. 2: element dimensions are present even for one element.
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 
 TIME = "time"
 
