@@ -150,6 +150,11 @@ def test_the_parametric_rao_runs_from_particulars(tmp_path):
         '[ship.particulars]\nlength = "82.8 m"\nbeam = "19.2 m"\ndraught = "6 m"\nblock_coefficient = 0.7\n'
         'gm = "1.5 m"\nroll_period = "9.5 s"\n[sea]\nhs = "3.25 m"\ntp = "9.7 s"\nheading = "150 deg"\n'
     )
+    with pytest.raises(ScenarioError, match="ship.spot: required"):
+        decktow.load_scenario(f)  # a parametric ship has no known deck: the spot must be given
+    f.write_text(
+        f.read_text().replace("[ship.particulars]", '[ship]\nspot = ["-30 m", "0 m", "3 m"]\n[ship.particulars]')
+    )
     r = decktow.simulate(f)
     assert r.complete
     assert "parametric" in r.data.attrs["ship_rao"]
@@ -168,3 +173,16 @@ def test_cli_refuses_a_bad_measured_file_before_running(tmp_path):
     assert p.returncode == 2, p.stderr + p.stdout
     assert "motion.csv" in p.stderr + p.stdout
     assert not (out / "results.nc").exists()
+
+
+def test_a_packaged_rao_brings_a_deck_spot_and_the_papers_spot_is_dropped():
+    """[sea] over a harmonic preset: the preset's spot (on the rotation centre, the papers' reading) goes
+    with its motion; the packaged ship's documented deck spot applies unless one is given."""
+    from decktow.scenario.schema import DEFAULT_SPOTS
+
+    sc = decktow.load_scenario("three-winch", ["sea.hs=3 m", "sea.tp=9 s", "ship.rao=s175"])
+    assert sc.ship.spot == list(DEFAULT_SPOTS["s175"])
+    assert "default" in sc.notes["ship.spot"]
+    given = ['ship.spot=["-1 m", "0 m", "1 m"]', "sea.hs=3 m", "sea.tp=9 s", "ship.rao=s175"]
+    assert decktow.load_scenario("three-winch", given).ship.spot == [-1.0, 0.0, 1.0]
+    assert decktow.load_scenario("three-winch-irregular", ["sea_state=2"]).ship.spot == [0.0, 0.0, 0.0]

@@ -130,10 +130,16 @@ def _motion_kind(raw: dict) -> str | None:
 def _motion_replaces(base: dict, over: dict) -> None:
     """A file (or an override) that gives one kind of ship motion replaces the other kind it extends:
     ``[sea]`` over a harmonic base drops the base's sea_state and ship.roll/pitch/heave, and harmonic
-    motion over a sea base drops its [sea] (within one file, both together are refused)."""
+    motion over a sea base drops its [sea] (within one file, both together are refused); either way the
+    base's ship.spot is dropped with its motion."""
     kind, base_kind = _motion_kind(over), _motion_kind(base)
     if kind is None or base_kind is None or kind == base_kind:
         return
+    # the base's spot belongs to its kind of motion (the papers: on the rotation centre); the new kind
+    # brings its own default (schema.DEFAULT_SPOTS) unless this file or override gives one
+    if isinstance(base.get("ship"), dict):
+        base["ship"] = {k: v for k, v in base["ship"].items() if k not in ("spot", "deck_origin")}
+    base["notes"] = {k: v for k, v in base.get("notes", {}).items() if k not in ("ship.spot", "ship.deck_origin")}
     if kind == "sea":
         base.pop("sea_state", None)
         if isinstance(base.get("ship"), dict):
@@ -330,14 +336,15 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
         )
     else:
         raw = _read_raw(source)
-    for assignment in overrides or []:
-        key = assignment.split("=", 1)[0].strip()
-        if key.startswith("sea.") and _motion_kind(raw) == "harmonic":  # --set sea.hs=...: the sea replaces
-            _motion_replaces(raw, {"sea": {}})
-        elif (key == "sea_state" or key.split(".")[:2] in (["ship", d] for d in _HARMONIC_KEYS)) and _motion_kind(
-            raw
-        ) == "sea":
+    keys = [a.split("=", 1)[0].strip() for a in overrides or []]
+    # an override of the other kind of motion replaces the scenario's (before any override is applied,
+    # so that e.g. --set ship.spot=... given first is kept)
+    if any(k.startswith("sea.") for k in keys) and _motion_kind(raw) == "harmonic":
+        _motion_replaces(raw, {"sea": {}})
+    elif any(k == "sea_state" or k.split(".")[:2] in (["ship", d] for d in _HARMONIC_KEYS) for k in keys):
+        if _motion_kind(raw) == "sea":
             _motion_replaces(raw, {"sea_state": 0})
+    for assignment in overrides or []:
         apply_override(raw, assignment)
     label = f"scenario {source.name!r}" if isinstance(source, Scenario) else str(source)
     try:

@@ -162,7 +162,7 @@ class Ship(_Model):
     pitch: AngularHarmonic | None = None
     heave: LinearHarmonic | None = None
     speed: Q("m/s", "m/s", Ge(0), Le(30)) = 0.0
-    spot: V("m", 3) = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    spot: V("m", 3) | None = None  # None: the default of the motion source (see DEFAULT_SPOTS)
     rao: str | None = None  # packaged RAO set ("supply", "s175") or a RAO file (.nc or .csv)
     particulars: ShipParticulars | None = None
 
@@ -179,10 +179,23 @@ class Ship(_Model):
     def _one_rao(self):
         if self.rao is not None and self.particulars is not None:
             raise ValueError("ship.rao and [ship.particulars] are two RAO sources: the rule is one of them")
-        if self.spot and any(abs(v) > 500.0 for v in self.spot):
+        if self.spot is not None and any(abs(v) > 500.0 for v in self.spot):
             raise ValueError(f"ship.spot = {self.spot} m: the rule is within 500 m of the motion reference point")
         return self
 
+
+# ship.spot when it is not given. The papers' harmonic motion and a measured record: (0, 0, 0) (the
+# rotation centre; the record's own point). A packaged RAO set: a deck-handling spot on its ship
+# (docs/sea.md, "The spot"). A user RAO file or [ship.particulars]: none, ship.spot is required.
+DEFAULT_SPOTS = {
+    # 82.8 m supply vessel: the aft working deck, 25 m aft of the reference point (the LCG, 5.4 m aft of
+    # midships) and 2 m above it (reference point at the 6.0 m waterline, main deck about 8 m above keel)
+    "supply": (-25.0, 0.0, 2.0),
+    # S-175 container ship (Lpp 175 m, depth 15.4 m, draught 9.5 m): a spot on the after deck 70 m aft
+    # of midships (67.5 m aft of the reference point at the LCG) at the main deck, 5.85 m above the
+    # reference point (which is at the 9.55 m VCG)
+    "s175": (-67.5, 0.0, 5.85),
+}
 
 SPECTRA = ("jonswap", "pierson-moskowitz", "bretschneider", "ittc", "table")
 
@@ -651,12 +664,29 @@ class Scenario(_Model):
             raise ValueError(
                 'an irregular sea needs the ship\'s RAOs: give ship.rao (e.g. "supply") or [ship.particulars]'
             )
+        if self.ship.spot is None:
+            if self.sea.motion is not None:
+                self.ship.spot = [0.0, 0.0, 0.0]
+            elif self.ship.rao in DEFAULT_SPOTS:
+                self.ship.spot = list(DEFAULT_SPOTS[self.ship.rao])
+                self.notes.setdefault(
+                    "ship.spot",
+                    f"default for ship.rao = {self.ship.rao!r}: a deck-handling spot on that ship (docs/sea.md).",
+                )
+            else:
+                raise ValueError(
+                    "ship.spot: required with a user RAO file or [ship.particulars] (the deck origin relative to "
+                    'the motion reference point, x forward, y port, z up, e.g. spot = ["-30 m", "0 m", "6 m"] for '
+                    "a flight deck 30 m aft and 6 m above it): the deck motion depends on it"
+                )
 
     def _apply_sea_state(self):
         """Fill ship.roll / pitch / heave from ``sea_state``; refuse a conflicting explicit value."""
         if self.sea is not None:
             self._check_sea()
             return
+        if self.ship.spot is None:
+            self.ship.spot = [0.0, 0.0, 0.0]  # the papers: the deck origin on the rotation centre
         if self.sea_state is None:
             for dof in ("roll", "pitch", "heave"):
                 if getattr(self.ship, dof) is None:
