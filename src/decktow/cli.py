@@ -152,8 +152,12 @@ def _declared_rows(table: Table, summary: dict) -> None:
 
     for blk in BLOCKS:
         for o in blk.OUTPUTS:
+            units = [u.strip() for u in o.units.split(",")]  # one per component (deck_motion: m, m, m, deg, ...)
             for reduction, key, label in o.summaries:
-                for element, value in summary.get(key, {}).items():
+                for k, (element, value) in enumerate(summary.get(key, {}).items()):
+                    unit = units[k] if len(units) > 1 and k < len(units) else o.units
+                    if reduction == "significant_amplitude" and value == 0.0:
+                        continue  # a motion the run does not have (the papers' surge, sway, yaw)
                     if reduction == "flag_intervals":
                         text = _fmt_intervals(value)
                     elif reduction == "strikes":  # times [s] of each touch; none: no row
@@ -164,10 +168,12 @@ def _declared_rows(table: Table, summary: dict) -> None:
                         text = "not reached" if reduction == "first_flag_time" else "n/a"
                     elif reduction in ("flag_time", "first_flag_time", "time_of_min"):
                         text = f"{value:.2f} s"
-                    elif o.units == "1":
+                    elif unit == "1":
                         text = f"{value:.3f}"
+                    elif reduction == "significant_amplitude":
+                        text = f"{value:,.2f} {unit}"
                     else:
-                        text = f"{value:,.1f} {o.units}"
+                        text = f"{value:,.1f} {unit}"
                     table.add_row(escape(label), element, text)
 
 

@@ -25,13 +25,16 @@ OUTPUTS = (
         "deck_motion",
         _DECK,
         "m, m, m, deg, deg, deg",
-        "deck origin motion: displacement from its mean position (surge, sway, heave) [m] and the deck's "
-        "roll, pitch, yaw [deg]",
+        "deck motion at the deck origin",
         dim="ship",
         component="dof",
         scale=_SCALE6,
         rows=lambda model: _ROW,
-        attrs={"units_by_dof": _DOF_UNITS},
+        attrs={
+            "units_by_dof": _DOF_UNITS,
+            "description": "displacement of the deck origin from its mean position (surge, sway, heave) [m] "
+            "and the deck's roll, pitch, yaw [deg]",
+        },
         # 2 x the standard deviation over the run (DNV-RP-C205 3.3: significant amplitude of a
         # narrow-band Gaussian process); for a harmonic motion it is sqrt(2) x its amplitude
         summaries=(("significant_amplitude", "deck_significant_amplitude", "deck significant amplitude"),),
@@ -40,7 +43,7 @@ OUTPUTS = (
         "ship_motion",
         (L.SO_SURGE, L.SO_SWAY, L.SO_HEAVE, L.SO_ROLL, L.SO_PITCH, L.SO_YAW),
         "m, m, m, deg, deg, deg",
-        "ship motion at its motion reference point: surge, sway, heave [m], roll, pitch, yaw [deg]",
+        "ship motion at its motion reference point",
         dim="ship",
         component="dof",
         scale=_SCALE6,
