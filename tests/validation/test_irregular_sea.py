@@ -186,3 +186,18 @@ def test_a_packaged_rao_brings_a_deck_spot_and_the_papers_spot_is_dropped():
     given = ['ship.spot=["-1 m", "0 m", "1 m"]', "sea.hs=3 m", "sea.tp=9 s", "ship.rao=s175"]
     assert decktow.load_scenario("three-winch", given).ship.spot == [-1.0, 0.0, 1.0]
     assert decktow.load_scenario("three-winch-irregular", ["sea_state=2"]).ship.spot == [0.0, 0.0, 0.0]
+
+
+@pytest.mark.slow
+def test_mujoco_reads_the_same_table_and_agrees():
+    """The MuJoCo check re-derives the six-DOF kinematics (A_z A_x A_y, its angular velocity) from the
+    same motion table. It validates integration and kinematics, not the sea (the table is decktow's)
+    nor the force laws (the check re-implements the same ones)."""
+    from decktow.validation import mujoco_check
+
+    if not mujoco_check.mujoco_available():
+        pytest.skip("mujoco is not installed (the [mujoco] extra)")
+    rows = mujoco_check.compare("rod-traction-irregular", duration=6.0, fine=False)
+    assert rows and all(r["pass"] for r in rows), [r for r in rows if not r["pass"]]
+    worst = max(float(r["relative_difference"]) for r in rows)
+    assert worst < 1e-8

@@ -186,6 +186,44 @@ def ship_kinematics(ship, t):
     return R, (0.0, 0.0, z), (0.0, 0.0, dz), (dphi, dth * cp, dth * sp)
 
 
+def table_kinematics(table, rate, t):
+    """Six-DOF ship kinematics from a motion table (irregular or measured seas, decktow.sea).
+
+    Row ``j = round(t rate)`` (clamped to the table) holds the reference point's x, y, z [m], roll
+    phi, pitch theta, yaw psi [rad] and their rates. The ship axes are turned by
+    ``R_s = A_z(psi) A_x(phi) A_y(theta)``; its angular velocity, frame components, is
+    ``omega_s = dpsi/dt e_z + A_z(psi) (dphi/dt e_x + dtheta/dt A_x(phi) e_y)``.
+
+    Returns the same four tuples as :func:`ship_kinematics`.
+
+    References
+    ----------
+    docs/sea.md and docs/assumptions.md, "Real seas" (the attitude's order of rotations); the
+    angular velocity of a product of rotations, e.g. Goldstein, *Classical Mechanics*, section 4.9.
+    """
+    j = min(max(int(math.floor(t * rate + 0.5)), 0), len(table) - 1)
+    x, y, z, phi, th, psi, dx, dy, dz, dphi, dth, dpsi = (float(v) for v in table[j])
+    cp, sp, ct, st, cs, ss = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
+    A = (ct, 0.0, st, sp * st, cp, -sp * ct, -cp * st, sp, cp * ct)  # A_x(phi) A_y(theta)
+    Z = (cs, -ss, 0.0, ss, cs, 0.0, 0.0, 0.0, 1.0)  # A_z(psi)
+    R = tuple(sum(Z[3 * r + k] * A[3 * k + c] for k in range(3)) for r in range(3) for c in range(3))
+    w = _mv(Z, (dphi, dth * cp, dth * sp))
+    return R, (x, y, z), (dx, dy, dz), (w[0], w[1], w[2] + dpsi)
+
+
+def _ship_motion(sc, dt: float):
+    """``t -> (R_s, origin, origin_velocity, omega)``: the papers' harmonic motion, or the six-DOF
+    table of an irregular / measured sea at this check's RK4 stage times (a half-step grid of ``dt``).
+    The table comes from decktow.sea (decktow's own synthesis): the check re-derives the kinematics
+    from it, not the sea."""
+    if sc.sea is None:
+        return lambda t: ship_kinematics(sc.ship, t)
+    from ..model.elements.ship import sea_motion_table
+
+    table, _ = sea_motion_table(sc, 0.5 * dt, 2 * int(round(sc.duration / dt)) + 1)
+    return lambda t: table_kinematics(table, 2.0 / dt, t)
+
+
 def deck_material_velocity(origin, origin_velocity, omega, p):
     """Velocity [m/s] of the deck material point at frame position p [m]: ``v_O + omega_s x (p - O)``.
 
@@ -638,7 +676,7 @@ _HARMONIC = {"amplitude", "period", "phase"}
 _MODELLED = {
     "Scenario": {
         *("name", "description", "notes", "limits", "duration", "time_step", "output_step", "traction_start"),
-        *("steady_start", "initial_state", "sea_state", "ship", "wind", "aircraft", "tractors", "tow_bars"),
+        *("steady_start", "initial_state", "sea_state", "ship", "sea", "wind", "aircraft", "tractors", "tow_bars"),
         *("winches", "path", "tie_downs"),
     },
     # the verdict's limits judge the outputs and change nothing of the dynamics
@@ -647,7 +685,13 @@ _MODELLED = {
         *("tie_down_load", "min_stability_margin", "max_sideslip_time", "lift_off_allowed"),
         *("max_relative_roll", "max_relative_pitch"),
     },
-    "Ship": {"roll", "pitch", "heave", "speed", "spot"},
+    "Ship": {"roll", "pitch", "heave", "speed", "spot", "rao", "particulars"},
+    # the sea and the RAOs only make the motion table, which the check reads as decktow does
+    "Sea": {
+        *("spectrum", "hs", "tp", "t1", "gamma", "table", "heading", "spreading", "components", "seed"),
+        *("random_amplitudes", "ramp", "motion"),
+    },
+    "ShipParticulars": {*("length", "beam", "draught", "block_coefficient", "gm", "roll_period", "roll_damping")},
     "AngularHarmonic": _HARMONIC,
     "LinearHarmonic": _HARMONIC,
     "Harmonic": _HARMONIC,
@@ -857,12 +901,13 @@ def build_mjcf(scenario, time_step: float | None = None) -> str:
 class _Plant:
     """The callbacks' state: index maps, parameters, the aux derivatives and the output records."""
 
-    def __init__(self, mujoco, m, sc, unstretched=None):
+    def __init__(self, mujoco, m, sc, unstretched=None, dt=None):
         """``unstretched``: {tie-down name: unstretched length l0 [m]} (decktow's compiled model, which
         derives l0 from a ``pretension``); a chain given by ``slack_length`` needs no entry."""
         self.mj, self.m, self.sc = mujoco, m, sc
         self.ts = sc.traction_start
         self.deck_origin = tuple(float(v) for v in sc.ship.spot)
+        self.ship_at = _ship_motion(sc, sc.time_step if dt is None else dt)
         oid = lambda kind, name: int(mujoco.mj_name2id(m, kind, name))  # noqa: E731
         OB, OJ, OS, OA = (
             mujoco.mjtObj.mjOBJ_BODY,
@@ -1036,7 +1081,7 @@ class _Plant:
         mj = self.mj
         t = d.time
         active = t >= self.ts
-        Rs, O, V0, ws = ship_kinematics(self.sc.ship, t)
+        Rs, O, V0, ws = self.ship_at(t)
         n = (Rs[2], Rs[5], Rs[8])  # deck normal: the deck z axis, frame components
         Od = _add(O, _mv(Rs, self.deck_origin))
         act = d.act.tolist()
@@ -1436,7 +1481,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
     d = mujoco.MjData(m)
     _initial_mujoco_state(mujoco, m, d, sc, model)
     unstretched = {c.name: model.tie_down(c.name).params["slack_length"] for c in sc.tie_downs}
-    plant = _Plant(mujoco, m, sc, unstretched)
+    plant = _Plant(mujoco, m, sc, unstretched, dt)
     deck_mocap = m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "deck")]
     quat = np.zeros(4)
     t0 = _time.perf_counter()
@@ -1446,7 +1491,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         mujoco.set_mjcb_act_dyn(plant.act_dyn)
         for step in range(nsteps + 1):
             d.time = step * dt  # the same time grid as decktow's rk4 (t0 + step dt), no accumulated sum
-            Rs, O, _, _ = ship_kinematics(sc.ship, d.time)  # deck display only
+            Rs, O, _, _ = plant.ship_at(d.time)  # deck display only
             mujoco.mju_mat2Quat(quat, np.asarray(Rs))
             d.mocap_pos[deck_mocap] = O
             d.mocap_quat[deck_mocap] = quat
