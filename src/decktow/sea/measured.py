@@ -106,7 +106,9 @@ def _from_columns(src: str, header, get, rows) -> MeasuredMotion:
         bad = np.argwhere(~np.isfinite(arr))
         if bad.size:
             r = bad[0][0]
-            raise ValueError(f"{src}: column {name}, row {rows[r]}: {arr[r, 0]!r} is not finite (rule: finite values)")
+            raise ValueError(
+                f"{src}: column {name}, row {rows[r]}: {float(arr[r, 0])!r} is not finite (rule: finite values)"
+            )
     if rate_arr is not None:
         bad = np.argwhere(~np.isfinite(rate_arr))
         if bad.size:
@@ -120,8 +122,8 @@ def _from_columns(src: str, header, get, rows) -> MeasuredMotion:
     if bad.size:
         r = bad[0] + 1
         raise ValueError(
-            f"{src}: column {TIME}, row {rows[r]}: {t[r]!r} s is not greater than the row before ({t[r - 1]!r} s) "
-            "(rule: time strictly increasing)"
+            f"{src}: column {TIME}, row {rows[r]}: {float(t[r])!r} s is not greater than the row before "
+            f"({float(t[r - 1])!r} s) (rule: time strictly increasing)"
         )
     return MeasuredMotion(t, values, rate_arr, src, cols)
 
@@ -188,13 +190,13 @@ def resample(rec: MeasuredMotion, t0: float, dt: float, n: int) -> np.ndarray:
     t_end = t0 + (n - 1) * dt
     if t[0] > t0 + 1e-9 * max(1.0, abs(t0)):
         raise ValueError(
-            f"{src}: column {TIME}, row 1: the record starts at {t[0]!r} s, after the required start {t0!r} s "
-            "(rule: the record covers the run)"
+            f"{src}: column {TIME}, first row: the record starts at {float(t[0])!r} s, after the required start "
+            f"{float(t0)!r} s (rule: the record covers the run)"
         )
     if t[-1] < t_end - 1e-9 * max(1.0, abs(t_end)):
         raise ValueError(
-            f"{src}: column {TIME}, last row: the record ends at {t[-1]!r} s, before the required end {t_end!r} s "
-            "(rule: the record covers the run)"
+            f"{src}: column {TIME}, last row: the record ends at {float(t[-1])!r} s, before the required end "
+            f"{float(t_end)!r} s (rule: the record covers the run)"
         )
     if rec.rates is not None:
         splines = [CubicHermiteSpline(t, rec.values[:, i], rec.rates[:, i]) for i in range(6)]

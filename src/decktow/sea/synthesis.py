@@ -13,8 +13,11 @@ Components: the band [omega_lo, omega_hi] is cut into K equal bins of width d om
 drawn uniformly inside bin k (jitter: the record has no period, it never repeats); the amplitude
 is ``a_k = sqrt(2 S(omega_k) d omega)`` or, with ``random_amplitudes``, Rayleigh distributed with
 ``E[a_k^2] = 2 S(omega_k) d omega``; eps_k is uniform in [0, 2 pi). With spreading (s > 0), beta_k =
-mean heading + an offset drawn from the cos-2s distribution by stratified sampling (the K
-quantiles ``(p_k + v_k) / K``, p a random permutation, v uniform), one direction per component.
+mean heading + an offset drawn from the cos-2s distribution at the quantile
+``u_k = frac(v_0 + k (sqrt(5) - 1) / 2 + (v_k - 1/2) / K)`` (a golden-ratio sequence in frequency
+order with a random start and jitter), one direction per component: every run of neighbouring
+frequencies spans the spreading evenly, which a random draw per component does not (with random
+directions the S-175's pitch std in a spread sea was 10 % off its spectral value; docs/sea.md).
 Everything comes from ``np.random.default_rng(seed)`` in a fixed order, so a seed gives the same
 numbers bit for bit.
 
@@ -52,6 +55,8 @@ __all__ = [
     "spectral_stats",
     "default_band",
 ]
+
+_GOLDEN = 0.5 * (math.sqrt(5.0) - 1.0)
 
 MOTION_COLUMNS = (
     "surge_m",
@@ -196,7 +201,6 @@ def sea_components(
     rng = np.random.default_rng(seed)
     jitter = rng.random(K)
     phase = rng.uniform(0.0, 2.0 * math.pi, K)
-    perm = rng.permutation(K)
     v = rng.random(K)
     u_amp = rng.random(K)
     dw = (hi - lo) / K
@@ -206,7 +210,10 @@ def sea_components(
         raise ValueError("spectrum: S(omega) must be finite and >= 0")
     var = 2.0 * s * dw
     amplitude = np.sqrt(-var * np.log1p(-u_amp)) if random_amplitudes else np.sqrt(var)
-    offsets = np.degrees(spreading_quantile((perm + v) / K, spreading)) if spreading > 0 else np.zeros(K)
+    # direction quantiles: a golden-ratio sequence in frequency order (random start), so every run of
+    # neighbouring frequencies spans the spreading evenly; jittered within +-1/(2K)
+    u_dir = np.mod(v[0] + np.arange(K) * _GOLDEN + (v - 0.5) / K, 1.0)
+    offsets = np.degrees(spreading_quantile(u_dir, spreading)) if spreading > 0 else np.zeros(K)
     beta = np.mod(float(heading) + offsets, 360.0)
     omega_e = encounter_frequency(omega, speed, beta, g)
     H = rao.evaluate(omega, beta, speed, outside=outside)
