@@ -6,6 +6,8 @@ starboard, 0 deg following; see :mod:`decktow.sea.rao` and docs/sea.md.
 """
 
 from .encounter import encounter_frequency, wave_number
+from .measured import measured_table, read_measured, resample
+from .parametric import parametric_rao
 from .rao import DOFS, RAO, load_rao, read_rao_csv, read_rao_netcdf, read_re1, write_rao_csv
 from .spectra import (
     TableSpectrum,
@@ -18,9 +20,31 @@ from .spectra import (
     spectral_moment,
     spreading_weights,
 )
+from .synthesis import (
+    MOTION_COLUMNS,
+    MotionComponents,
+    acceleration_at,
+    motion_at,
+    motion_table,
+    sea_components,
+    spectral_stats,
+    table_from_components,
+)
 
 __all__ = [
     "DOFS",
+    "MOTION_COLUMNS",
+    "MotionComponents",
+    "acceleration_at",
+    "measured_table",
+    "motion_at",
+    "motion_table",
+    "parametric_rao",
+    "read_measured",
+    "resample",
+    "sea_components",
+    "spectral_stats",
+    "table_from_components",
     "RAO",
     "TableSpectrum",
     "bretschneider",

@@ -383,14 +383,23 @@ def motion_table(
 
 
 def motion_at(comp: MotionComponents, times, order: int = 0, block: int = 8192) -> np.ndarray:
-    """The ``order``-th time derivative (0, 1, 2) of the six motions at arbitrary ``times`` [s]: (N, 6).
+    """The ``order``-th time derivative (0, 1, 2, 3) of the six motions at ``times`` [s]: (N, 6).
 
-    ``Re(sum_k (i omega_e,k)^order response_k exp(i omega_e,k t))``, summed directly in blocks.
-    Units [m, rad] / s^order.
+    ``Re(sum_k (i omega_e,k)^order response_k exp(i omega_e,k t))``, summed directly: for evenly
+    spaced times (outputs) by the chunked products of :func:`table_from_components` (method
+    "direct"), otherwise in blocks of exponentials. Units [m, rad] / s^order.
     """
     if order not in (0, 1, 2, 3):
         raise ValueError(f"order = {order!r}: 0 (motion), 1 (rate), 2 (acceleration) or 3")
     t = np.asarray(times, dtype=float).ravel()
+    if t.size > 64:
+        d = np.diff(t)
+        if (
+            d[0] > 0
+            and np.all(np.abs(d - d[0]) <= 1e-9 * d[0])
+            and abs(t[-1] - (t[0] + (t.size - 1) * d[0])) <= 1e-9 * max(1.0, abs(t[-1]))
+        ):
+            return np.ascontiguousarray(_exact(comp, float(t[0]), float(d[0]), t.size, (order,)))
     coef = comp.response * ((1j * comp.omega_e) ** order)[:, None]
     out = np.empty((t.size, 6))
     for i in range(0, t.size, block):
