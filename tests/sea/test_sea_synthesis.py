@@ -97,7 +97,8 @@ def test_table_rows_equal_direct_sums(ship, heading, speed):
     assert np.all(np.abs(T[rows, :6] - Y.motion_at(comp, t)) <= 1e-10 * scale + 1e-15)
     assert np.all(np.abs(T[rows, 6:] - Y.motion_at(comp, t, 1)) <= 1e-10 * scale * wmax + 1e-15)
     D = Y.table_from_components(comp, t0, dt, 5001, method="direct")
-    assert np.allclose(D[:, :6], Y.motion_at(comp, t0 + np.arange(5001) * dt), rtol=0, atol=1e-13)
+    plain = np.real(np.exp(1j * np.multiply.outer(t0 + np.arange(5001) * dt, comp.omega_e)) @ comp.response)
+    assert np.allclose(D[:, :6], plain, rtol=0, atol=1e-13)
     # the rate columns are the time derivative of the value columns
     fd = (T[2:, :6] - T[:-2, :6]) / (2 * dt)
     assert np.allclose(fd, T[1:-1, 6:], rtol=0, atol=2e-6 * np.abs(T[:, 6:]).max())

@@ -393,13 +393,9 @@ def motion_at(comp: MotionComponents, times, order: int = 0, block: int = 8192) 
         raise ValueError(f"order = {order!r}: 0 (motion), 1 (rate), 2 (acceleration) or 3")
     t = np.asarray(times, dtype=float).ravel()
     if t.size > 64:
-        d = np.diff(t)
-        if (
-            d[0] > 0
-            and np.all(np.abs(d - d[0]) <= 1e-9 * d[0])
-            and abs(t[-1] - (t[0] + (t.size - 1) * d[0])) <= 1e-9 * max(1.0, abs(t[-1]))
-        ):
-            return np.ascontiguousarray(_exact(comp, float(t[0]), float(d[0]), t.size, (order,)))
+        step = (t[-1] - t[0]) / (t.size - 1)
+        if step > 0 and np.all(np.abs(np.diff(t) - step) <= 1e-9 * step):
+            return np.ascontiguousarray(_exact(comp, float(t[0]), float(step), t.size, (order,)))
     coef = comp.response * ((1j * comp.omega_e) ** order)[:, None]
     out = np.empty((t.size, 6))
     for i in range(0, t.size, block):
