@@ -158,11 +158,11 @@ def update(doc: Path, names=None) -> None:
     for name, fn in TABLES.items():
         if names and name not in names:
             continue
-        pat = re.compile(rf"(<!-- sea:{name} -->\n).*?(\n<!-- /sea:{name} -->)", re.S)
+        pat = re.compile(rf"(<!-- sea:{name} -->\n)(?:.*?\n)?(<!-- /sea:{name} -->)", re.S)
         if not pat.search(text):
             raise SystemExit(f"{doc}: no <!-- sea:{name} --> ... <!-- /sea:{name} --> block")
         body = fn()
-        text = pat.sub(lambda m, body=body: m.group(1) + body + m.group(2), text)
+        text = pat.sub(lambda m, body=body: m.group(1) + body + "\n" + m.group(2), text)
     doc.write_text(text, encoding="utf-8")
 
 
