@@ -209,6 +209,17 @@ class RAO:
         out[w > om[-1]] = 0.0
         return out.reshape(shape + (6,))
 
+    def on_grid(self, omega, heading_deg: float, speed: float = 0.0, outside: str = "nearest") -> np.ndarray:
+        """:meth:`evaluate` at one heading on many frequencies (the same numbers, faster): complex (N, 6)."""
+        tab = self.at(heading_deg, speed, outside)  # (nf, 6), exact tabulated frequencies
+        w = np.asarray(omega, dtype=float).ravel()
+        out = np.empty((w.size, 6), dtype=complex)
+        for d in range(6):
+            out[:, d].real = np.interp(w, self.omega, tab[:, d].real)
+            out[:, d].imag = np.interp(w, self.omega, tab[:, d].imag)
+        out[w > self.omega[-1]] = 0.0
+        return out
+
     def at(self, heading_deg: float, speed: float = 0.0, outside: str = "nearest") -> np.ndarray:
         """H on the tabulated frequencies at one heading [deg] and speed [m/s]: complex (nf, 6)."""
         return self.evaluate(self.omega, np.full(self.omega.shape, float(heading_deg)), speed, outside)

@@ -430,8 +430,8 @@ def spectral_stats(
     Parameters
     ----------
     omega : ndarray, optional
-        Integration grid [rad/s]; default 20001 points from 1e-3 rad/s to the RAO's highest frequency
-        (trapezoidal rule).
+        Integration grid [rad/s]; default 8001 points from 1e-3 rad/s to the RAO's highest frequency
+        (trapezoidal rule; 20001 points change the S-175's and the supply vessel's values by < 1e-5).
     directions : int
         Number of directions over +-90 deg for spreading (weights :func:`spreading_weights`).
 
@@ -441,7 +441,7 @@ def spectral_stats(
         ``{dof: {"std": sqrt(m0) [m or rad], "tz": Tz [s], "m0": m0, "m2": m2}}`` for :data:`DOFS`.
     """
     spec = _spectrum_callable(spectrum)
-    w = np.linspace(1e-3, float(rao.omega[-1]), 20001) if omega is None else np.asarray(omega, dtype=float)
+    w = np.linspace(1e-3, float(rao.omega[-1]), 8001) if omega is None else np.asarray(omega, dtype=float)
     s = np.asarray(spec(w), dtype=float)
     if spreading > 0:
         off = np.linspace(-90.0, 90.0, int(directions))
@@ -450,15 +450,17 @@ def spectral_stats(
         off, wts = off[keep], wts[keep]
     else:
         off, wts = np.zeros(1), np.ones(1)
-    m0 = np.zeros(6)
-    m2 = np.zeros(6)
+    acc0 = np.zeros((w.size, 6))
+    acc2 = np.zeros((w.size, 6))
     for o, wt in zip(off, wts, strict=True):
         beta = np.mod(float(heading) + o, 360.0)
-        H = rao.evaluate(w, np.full(w.shape, beta), speed, outside=outside)
-        resp = (np.abs(H) ** 2) * s[:, None]
+        H = rao.on_grid(w, beta, speed, outside=outside)
+        resp = (H.real**2 + H.imag**2) * (wt * s)[:, None]
         we = encounter_frequency(w, speed, beta, g)
-        m0 += wt * np.trapezoid(resp, w, axis=0)
-        m2 += wt * np.trapezoid(resp * (we**2)[:, None], w, axis=0)
+        acc0 += resp
+        acc2 += resp * (we**2)[:, None]
+    m0 = np.trapezoid(acc0, w, axis=0)
+    m2 = np.trapezoid(acc2, w, axis=0)
     out = {}
     for i, d in enumerate(DOFS):
         tz = 2.0 * math.pi * math.sqrt(m0[i] / m2[i]) if m2[i] > 0 else math.nan
