@@ -146,7 +146,7 @@ def test_long_waves_heave_follows_the_elevation():
 def test_spectral_stats_long_crested_equals_plain_integral():
     rao = load_rao("supply")
     st = Y.spectral_stats(SEA, rao, 150.0)
-    w = np.linspace(1e-3, rao.omega[-1], 20001)
+    w = np.linspace(1e-3, rao.omega[-1], 8001)  # the default grid
     H = rao.evaluate(w, 150.0)
     m0 = np.trapezoid(np.abs(H[:, 2]) ** 2 * SEA(w), w)
     assert st["heave"]["std"] == pytest.approx(math.sqrt(m0), rel=1e-12)
