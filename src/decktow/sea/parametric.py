@@ -45,8 +45,9 @@ decay, not from JMO; yaw is 0. The motion reference point is midship on the wate
 References
 ----------
 Jensen, J. J., Mansour, A. E. and Olsen, A. S. (2004), Estimation of ship motions using
-closed-form expressions, Ocean Engineering 31(1), 61-85. (Implemented from the published
-formulas as recalled; every formula used is the one written above.)
+closed-form expressions, Ocean Engineering 31(1), 61-85. (Implemented from the paper as recalled,
+without a copy at hand; kappa, A, f, F, G and |eta| agree with the MSS toolbox's
+``waveresponse345.m`` (Fossen, MIT), which uses B where JMO's box has the beam Cb B.)
 IMO (2008), International Code on Intact Stability (2008 IS Code), Resolution MSC.267(85), Part A
 2.3.4 (roll period).
 Lloyd, A. R. J. M. (1989), *Seakeeping: Ship Behaviour in Rough Weather*, Ellis Horwood, chapter 9
