@@ -13,8 +13,11 @@ Components: the band [omega_lo, omega_hi] is cut into K equal bins of width d om
 drawn uniformly inside bin k (jitter: the record has no period, it never repeats); the amplitude
 is ``a_k = sqrt(2 S(omega_k) d omega)`` or, with ``random_amplitudes``, Rayleigh distributed with
 ``E[a_k^2] = 2 S(omega_k) d omega``; eps_k is uniform in [0, 2 pi). With spreading (s > 0), beta_k =
-mean heading + an offset drawn from the cos-2s distribution by stratified sampling (the K
-quantiles ``(p_k + v_k) / K``, p a random permutation, v uniform), one direction per component.
+mean heading + an offset drawn from the cos-2s distribution at the quantile
+``u_k = frac(v_0 + k (sqrt(5) - 1) / 2 + (v_k - 1/2) / K)`` (a golden-ratio sequence in frequency
+order with a random start and jitter), one direction per component: every run of neighbouring
+frequencies spans the spreading evenly, which a random draw per component does not (with random
+directions the S-175's pitch std in a spread sea was 10 % off its spectral value; docs/sea.md).
 Everything comes from ``np.random.default_rng(seed)`` in a fixed order, so a seed gives the same
 numbers bit for bit.
 
@@ -52,6 +55,8 @@ __all__ = [
     "spectral_stats",
     "default_band",
 ]
+
+_GOLDEN = 0.5 * (math.sqrt(5.0) - 1.0)
 
 MOTION_COLUMNS = (
     "surge_m",
@@ -196,7 +201,6 @@ def sea_components(
     rng = np.random.default_rng(seed)
     jitter = rng.random(K)
     phase = rng.uniform(0.0, 2.0 * math.pi, K)
-    perm = rng.permutation(K)
     v = rng.random(K)
     u_amp = rng.random(K)
     dw = (hi - lo) / K
@@ -206,7 +210,10 @@ def sea_components(
         raise ValueError("spectrum: S(omega) must be finite and >= 0")
     var = 2.0 * s * dw
     amplitude = np.sqrt(-var * np.log1p(-u_amp)) if random_amplitudes else np.sqrt(var)
-    offsets = np.degrees(spreading_quantile((perm + v) / K, spreading)) if spreading > 0 else np.zeros(K)
+    # direction quantiles: a golden-ratio sequence in frequency order (random start), so every run of
+    # neighbouring frequencies spans the spreading evenly; jittered within +-1/(2K)
+    u_dir = np.mod(v[0] + np.arange(K) * _GOLDEN + (v - 0.5) / K, 1.0)
+    offsets = np.degrees(spreading_quantile(u_dir, spreading)) if spreading > 0 else np.zeros(K)
     beta = np.mod(float(heading) + offsets, 360.0)
     omega_e = encounter_frequency(omega, speed, beta, g)
     H = rao.evaluate(omega, beta, speed, outside=outside)
@@ -376,14 +383,19 @@ def motion_table(
 
 
 def motion_at(comp: MotionComponents, times, order: int = 0, block: int = 8192) -> np.ndarray:
-    """The ``order``-th time derivative (0, 1, 2) of the six motions at arbitrary ``times`` [s]: (N, 6).
+    """The ``order``-th time derivative (0, 1, 2, 3) of the six motions at ``times`` [s]: (N, 6).
 
-    ``Re(sum_k (i omega_e,k)^order response_k exp(i omega_e,k t))``, summed directly in blocks.
-    Units [m, rad] / s^order.
+    ``Re(sum_k (i omega_e,k)^order response_k exp(i omega_e,k t))``, summed directly: for evenly
+    spaced times (outputs) by the chunked products of :func:`table_from_components` (method
+    "direct"), otherwise in blocks of exponentials. Units [m, rad] / s^order.
     """
     if order not in (0, 1, 2, 3):
         raise ValueError(f"order = {order!r}: 0 (motion), 1 (rate), 2 (acceleration) or 3")
     t = np.asarray(times, dtype=float).ravel()
+    if t.size > 64:
+        step = (t[-1] - t[0]) / (t.size - 1)
+        if step > 0 and np.all(np.abs(np.diff(t) - step) <= 1e-9 * step):
+            return np.ascontiguousarray(_exact(comp, float(t[0]), float(step), t.size, (order,)))
     coef = comp.response * ((1j * comp.omega_e) ** order)[:, None]
     out = np.empty((t.size, 6))
     for i in range(0, t.size, block):
@@ -418,8 +430,8 @@ def spectral_stats(
     Parameters
     ----------
     omega : ndarray, optional
-        Integration grid [rad/s]; default 20001 points from 1e-3 rad/s to the RAO's highest frequency
-        (trapezoidal rule).
+        Integration grid [rad/s]; default 8001 points from 1e-3 rad/s to the RAO's highest frequency
+        (trapezoidal rule; 20001 points change the S-175's and the supply vessel's values by < 1e-5).
     directions : int
         Number of directions over +-90 deg for spreading (weights :func:`spreading_weights`).
 
@@ -429,7 +441,7 @@ def spectral_stats(
         ``{dof: {"std": sqrt(m0) [m or rad], "tz": Tz [s], "m0": m0, "m2": m2}}`` for :data:`DOFS`.
     """
     spec = _spectrum_callable(spectrum)
-    w = np.linspace(1e-3, float(rao.omega[-1]), 20001) if omega is None else np.asarray(omega, dtype=float)
+    w = np.linspace(1e-3, float(rao.omega[-1]), 8001) if omega is None else np.asarray(omega, dtype=float)
     s = np.asarray(spec(w), dtype=float)
     if spreading > 0:
         off = np.linspace(-90.0, 90.0, int(directions))
@@ -438,15 +450,17 @@ def spectral_stats(
         off, wts = off[keep], wts[keep]
     else:
         off, wts = np.zeros(1), np.ones(1)
-    m0 = np.zeros(6)
-    m2 = np.zeros(6)
+    acc0 = np.zeros((w.size, 6))
+    acc2 = np.zeros((w.size, 6))
     for o, wt in zip(off, wts, strict=True):
         beta = np.mod(float(heading) + o, 360.0)
-        H = rao.evaluate(w, np.full(w.shape, beta), speed, outside=outside)
-        resp = (np.abs(H) ** 2) * s[:, None]
+        H = rao.on_grid(w, beta, speed, outside=outside)
+        resp = (H.real**2 + H.imag**2) * (wt * s)[:, None]
         we = encounter_frequency(w, speed, beta, g)
-        m0 += wt * np.trapezoid(resp, w, axis=0)
-        m2 += wt * np.trapezoid(resp * (we**2)[:, None], w, axis=0)
+        acc0 += resp
+        acc2 += resp * (we**2)[:, None]
+    m0 = np.trapezoid(acc0, w, axis=0)
+    m2 = np.trapezoid(acc2, w, axis=0)
     out = {}
     for i, d in enumerate(DOFS):
         tz = 2.0 * math.pi * math.sqrt(m0[i] / m2[i]) if m2[i] > 0 else math.nan
