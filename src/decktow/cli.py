@@ -103,7 +103,12 @@ def _summary_table(summary: dict) -> Table:
         table.add_row("max |lateral tire force|", tire, f"{value:,.1f} N")
     for gear, (lo, hi) in summary.get("gear_force_range_N", {}).items():
         table.add_row("gear force range (traction)", gear, f"{lo:,.0f} .. {hi:,.0f} N")
-    for key, label in (("sideslip_intervals_s", "sideslip"), ("off_ground_intervals_s", "off ground")):
+    flags = (
+        ("sideslip_intervals_s", "sideslip"),
+        ("sliding_intervals_s", "sliding"),
+        ("off_ground_intervals_s", "off ground"),
+    )
+    for key, label in flags:
         for tire, iv in summary.get(key, {}).items():
             table.add_row(escape(f"{label} [s]"), tire, _fmt_intervals(iv))  # escape: rich reads [s] as markup
     if "cg_displacement_m" in summary:
@@ -128,7 +133,9 @@ def _verdict_rows(table: Table, verdict: dict | None) -> None:
     if not verdict:
         return
     n = len(verdict.get("violations", []))
-    if verdict.get("safe"):
+    if verdict.get("safe") is None and not n:
+        table.add_row("[bold yellow]verdict[/]", "", "[bold yellow]NOT JUDGED[/] (no limits)")
+    elif verdict.get("safe"):
         table.add_row("[bold green]verdict[/]", "", "[bold green]SAFE[/]")
     else:
         table.add_row("[bold red]verdict[/]", "", f"[bold red]NOT SAFE[/] ({n} violation{'s' if n != 1 else ''})")

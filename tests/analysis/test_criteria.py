@@ -220,3 +220,91 @@ def test_studies_rows_have_safe_and_violations():
     d = {"safe": True, "violations": [], "not_evaluated": [], "limits_source": {}}
     rows = {r["metric"]: r for r in summary_rows("c1", {"verdict": d})}
     assert rows["safe"]["value"] == 1.0 and rows["violations"]["value"] == 0.0
+
+
+def test_sliding_time_judges_the_any_direction_flag_not_sideslip():
+    slide = np.zeros((T.size, 1), dtype=np.int8)
+    slide[[4, 5], 0] = 1  # a lengthwise skid: sliding, no sideslip
+    ds = _ds(
+        {"max_sideslip_time": 0.0, "max_sliding_time": 0.1},
+        sideslip=(("time", "tire"), 0 * slide),
+        sliding=(("time", "tire"), slide),
+    ).assign_coords(tire=["tire_2"])
+    v = _one(verdict(ds))
+    assert (v["criterion"], v["element"], v["value"], v["time_s"]) == (
+        "max_sliding_time",
+        "tire_2",
+        pytest.approx(0.2),
+        pytest.approx(0.5),
+    )
+
+
+def test_tractor_tire_load_reads_the_tractors_tires_only():
+    f = np.zeros((T.size, 2, 3))
+    f[4, 0, 2] = 9000.0  # aircraft tire: not judged by tractor_tire_load
+    f[6, 1, 2] = 3000.0
+    ds = _ds({"tractor_tire_load": 2500.0}, tire_force=(("time", "tire", "direction"), f))
+    ds = ds.assign_coords(tire=["tire_1", "tractor_tire_1"], tire_body=("tire", ["aircraft", "tractor"]))
+    v = _one(verdict(ds))
+    assert (v["criterion"], v["element"], v["value"], v["time_s"]) == (
+        "tractor_tire_load",
+        "tractor_tire_1",
+        3000.0,
+        pytest.approx(0.6),
+    )
+    d = verdict(ds.sel(tire=["tire_1"]))  # no tractor tire: not evaluated, not silently safe
+    assert d["safe"] and [n["criterion"] for n in d["not_evaluated"]] == ["tractor_tire_load"]
+
+
+def test_a_dataset_without_limits_is_not_judged_safe():
+    ds = _ds({})
+    del ds.attrs["limits"]
+    d = verdict(ds)
+    assert d["safe"] is None and [n["criterion"] for n in d["not_evaluated"]] == ["limits"]
+    ds.attrs["complete"] = 0  # incomplete: unsafe whatever the limits
+    assert verdict(ds)["safe"] is False
+    rows = {r["metric"]: r for r in summary_rows("c1", {"verdict": d})}
+    assert math.isnan(rows["safe"]["value"])
+
+
+def test_a_dataset_without_complete_says_so():
+    ds = _ds({})
+    del ds.attrs["complete"]
+    d = verdict(ds)
+    assert [n["criterion"] for n in d["not_evaluated"]] == ["run_incomplete"]
+
+
+def test_missing_data_is_listed_not_skipped():
+    nan = np.full((T.size, 1), np.nan)
+    # an all-NaN column
+    d = verdict(_ds({"rope_safe_working_load": 1.0}, rope_tension=(("time", "winch"), nan)).assign_coords(winch=["a"]))
+    assert d["safe"] and [(n["criterion"], n["reason"][:2]) for n in d["not_evaluated"]] == [
+        ("rope_safe_working_load", "a:")
+    ]
+    # aircraft criteria, but no gear of the aircraft in the run
+    g = np.full((T.size, 1), 5.0)
+    ds = _ds({"strut_force": 1.0}, gear_force=(("time", "gear"), g))
+    ds = ds.assign_coords(gear=["tractor_gear_1"], gear_body=("gear", ["tractor"]))
+    assert [n["criterion"] for n in verdict(ds)["not_evaluated"]] == ["strut_force"]
+    # a rated chain without its column
+    t = np.zeros((T.size, 1))
+    ds = _ds({"tie_down_load": {"a": 1.0, "b": 1.0}}, tie_down_tension=(("time", "tie_down"), t))
+    d = verdict(ds.assign_coords(tie_down=["a"]))
+    assert [(n["criterion"], n["reason"][:2]) for n in d["not_evaluated"]] == [("tie_down_load", "b:")]
+    # a summary margin of None
+    s = {"min_stability_margin": {"aircraft": None}, "time_of_min_stability_margin_s": {"aircraft": None}}
+    d = verdict(_ds({"min_stability_margin": 0.0}), s)
+    assert [n["criterion"] for n in d["not_evaluated"]] == ["min_stability_margin"]
+
+
+def test_stability_margin_from_the_summary_has_the_margins_unit():
+    s = {"min_stability_margin": {"aircraft": -5.0}, "time_of_min_stability_margin_s": {"aircraft": 2.0}}
+    assert _one(verdict(_ds({"min_stability_margin": 0.0}), s))["unit"] == "N m"
+
+
+@pytest.mark.parametrize("preset", ["three-winch", "rod-traction", "secured-helicopter"])
+def test_presets_judge_every_limit_they_set(preset):
+    """The presets' limits all have their data: nothing in not_evaluated (checked on the resolved limits)."""
+    lim = limits_from_scenario(load_scenario(preset))
+    assert lim["min_stability_margin"] == 0.0 and lim["max_sliding_time"] == 0.0
+    assert ("tractor_tire_load" in lim) == (preset == "rod-traction")

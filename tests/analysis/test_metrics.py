@@ -220,8 +220,12 @@ def test_missing_variables_are_omitted_not_zero_filled():
 
 def test_time_only_dataset():
     ds = xr.Dataset(coords={"time": np.array([0.0, 1.0])})
-    empty = {"safe": True, "violations": [], "not_evaluated": [], "limits_source": {}}  # no limits, no status
-    assert summary(ds) == {"format_version": 2, "final_time_s": 1.0, "verdict": empty}
+    # no limits, no status: not judged, and the verdict says what it could not check (issue 12)
+    out = summary(ds)
+    assert set(out) == {"format_version", "final_time_s", "verdict"} and out["final_time_s"] == 1.0
+    v = out["verdict"]
+    assert v["safe"] is None and v["violations"] == [] and v["limits_source"] == {}
+    assert [n["criterion"] for n in v["not_evaluated"]] == ["limits", "run_incomplete"]
 
 
 def test_tow_bar_and_drive_metrics_are_per_element():

@@ -68,7 +68,7 @@ def test_sticking_tire_opposes_its_deflection_and_sliding_tire_is_capped():
     assert (sx, sy) == (0.0, 0.0) and (dlx_rate, dly_rate) == (0.0, 0.0)
     fx, fy, _, _, sx, sy, _, _, _ = _contact(1e4, (0.0, 3.0, 0.0))  # sliding sideways at 3 m/s
     assert fy == pytest.approx(-0.5 * 1e4, rel=1e-15) and sy == 1.0
-    assert fx == 0.0 and sx == 0.0
+    assert fx == 0.0 and sx == 1.0  # sx: sliding in any direction (here sideways), sy: sideslip
 
 
 def test_off_the_ground_carries_nothing():
@@ -144,7 +144,7 @@ def test_an_elliptic_tire_at_its_limit_carries_the_point_of_the_ellipse():
     from decktow.physics.tire import friction_ellipse
 
     cap_x, cap_y = 5e3, 2.5e3
-    fx, fy, rx, ry, slide = friction_ellipse(4e-3, 4e-3, 0.0, 0.0, 1e6, 1e4, 1e6, 1e4, cap_x, cap_y)
+    fx, fy, rx, ry, slide, _ = friction_ellipse(4e-3, 4e-3, 0.0, 0.0, 1e6, 1e4, 1e6, 1e4, cap_x, cap_y)
     assert (fx / cap_x) ** 2 + (fy / cap_y) ** 2 == pytest.approx(1.0, rel=1e-12) and slide == 1.0
     assert fx / fy == pytest.approx(1.0, rel=1e-12)  # along the trial force (4 kN, 4 kN)
     # each spring-damper carries its share: k d + c dd/dt = -F
@@ -156,6 +156,35 @@ def test_no_friction_one_way_leaves_the_other_way_its_friction():
     """mu_x = 0 (the schema allows it) must not remove the lateral force: each way is its own slider."""
     from decktow.physics.tire import friction_ellipse, stick_slip
 
-    fx, fy, rx, ry, slide = friction_ellipse(0.0, 1e-3, 0.0, 0.0, 1e6, 1e4, 1e6, 1e4, 0.0, 5000.0)
+    fx, fy, rx, ry, slide, _ = friction_ellipse(0.0, 1e-3, 0.0, 0.0, 1e6, 1e4, 1e6, 1e4, 0.0, 5000.0)
     assert fy == pytest.approx(stick_slip(1e-3, 0.0, 1e6, 1e4, 5000.0)[0]) == pytest.approx(-1000.0)
     assert fx == 0.0 and ry == 0.0 and slide == 0.0
+
+
+@pytest.mark.parametrize("ellipse", [0.0, 1.0])
+def test_a_lengthwise_skid_slides_without_sideslip(ellipse):
+    """A wheel skidding along its rolling direction (a braked or driven wheel at mu_x Fn) slides, but
+    sideslip (the lateral demand alone above mu_y Fn, the paper's L_y > L_y,max) is not set."""
+    fn = 1e4
+    _, _, _, _, sliding, sideslip, _, _, _ = _contact(fn, (1.0, 0.0, 0.0), dly=1e-3, ellipse=ellipse)
+    assert (sliding, sideslip) == (1.0, 0.0)
+    # lateral slip only: both flags (sideslip implies sliding)
+    _, _, _, _, sliding, sideslip, _, _, _ = _contact(fn, (0.0, 1.0, 0.0), ellipse=ellipse)
+    assert (sliding, sideslip) == (1.0, 1.0)
+
+
+def test_ellipse_flags_at_a_few_points():
+    """friction_ellipse: sliding when (T_x/C_x)^2 + (T_y/C_y)^2 > 1, sideslip when |T_y| > C_y (hand values)."""
+    from decktow.physics.tire import friction_ellipse
+
+    k, c, cap = 1e6, 1e4, 5e3  # T = k d with zero slip velocity
+    cases = {  # (d_x, d_y) [m] -> (sliding, sideslip)
+        (3e-3, 3e-3): (0.0, 0.0),  # r2 = 0.72: sticks
+        (4e-3, 4e-3): (1.0, 0.0),  # r2 = 1.28: slides diagonally, |T_y| = 4 kN < 5 kN
+        (6e-3, 0.0): (1.0, 0.0),  # lengthwise skid
+        (1e-3, 5.5e-3): (1.0, 1.0),  # |T_y| = 5.5 kN > 5 kN
+        (0.0, -5.01e-3): (1.0, 1.0),
+    }
+    for (dx, dy), flags in cases.items():
+        out = friction_ellipse(dx, dy, 0.0, 0.0, k, c, k, c, cap, cap)
+        assert out[4:] == flags, (dx, dy, out)

@@ -14,7 +14,11 @@ A verdict is data::
 
 ``time_s`` is the first sample at which the limit is exceeded, ``value`` the worst value over the
 run. A run that did not complete (diverged, overturned, deck penetration) is never safe: it gets the
-violation ``run_incomplete`` with its status.
+violation ``run_incomplete`` with its status. Nothing is skipped silently: a criterion (or one element
+of it) that has a limit but no data to judge (no output, no element of the body it applies to, only NaN
+samples, a summary value of None) is listed in ``not_evaluated`` with the reason; a Dataset without the
+``limits`` attribute (nothing to judge against) gets ``safe = None`` and a ``limits`` entry there, and
+one without the ``complete`` attribute a ``run_incomplete`` entry.
 """
 
 from __future__ import annotations
@@ -37,9 +41,11 @@ CRITERIA = {
     "towbar_compression": ("towbar_compression", "N"),
     "strut_force": ("strut_force", "N"),
     "tire_load": ("tire_load", "N"),
+    "tractor_tire_load": ("tractor_tire_load", "N"),
     "tie_down_load": ("tie_down_load", "N"),
     "min_stability_margin": ("min_stability_margin", "N m"),  # the force-angle margin's unit (stability_margin)
     "max_sideslip_time": ("max_sideslip_time", "s"),
+    "max_sliding_time": ("max_sliding_time", "s"),
     "lift_off": ("lift_off_allowed", "s"),
     "max_relative_roll": ("max_relative_roll", "deg"),
     "max_relative_pitch": ("max_relative_pitch", "deg"),
@@ -51,8 +57,10 @@ _KEYS = (
     "towbar_compression",
     "strut_force",
     "tire_load",
+    "tractor_tire_load",
     "min_stability_margin",
     "max_sideslip_time",
+    "max_sliding_time",
     "lift_off_allowed",
     "max_relative_roll",
     "max_relative_pitch",
@@ -108,6 +116,14 @@ def _aircraft_only(ds: xr.Dataset, dim: str, aircraft: str | None) -> list[str] 
     return [str(e) for e, b in zip(ds[dim].values, ds[body].values, strict=True) if str(b) == aircraft]
 
 
+def _other_bodies(ds: xr.Dataset, dim: str, aircraft: str | None) -> list[str]:
+    """Labels of `dim` (gear / tire) that belong to a body other than the aircraft (the tractors')."""
+    body = f"{dim}_body"
+    if body not in ds.coords or aircraft is None or dim not in ds.coords:
+        return []
+    return [str(e) for e, b in zip(ds[dim].values, ds[body].values, strict=True) if str(b) != aircraft]
+
+
 class _Judge:
     """Collects the violations and the criteria that could not be evaluated."""
 
@@ -119,13 +135,24 @@ class _Judge:
     def missing(self, criterion: str, reason: str) -> None:
         self.not_evaluated.append({"criterion": criterion, "reason": reason})
 
+    def judgeable(self, criterion: str, element: str, x: np.ndarray) -> bool:
+        """False (and a ``not_evaluated`` entry) when `x` has no finite sample to judge."""
+        if x.size and np.isfinite(x).any():
+            return True
+        self.missing(criterion, f"{element}: no finite sample (all NaN or empty)")
+        return False
+
     def above(self, criterion: str, element: str, x: np.ndarray, limit: float, unit: str) -> None:
-        """Violation when any sample of `x` is above `limit` (NaN samples ignored)."""
+        """Violation when any sample of `x` is above `limit` (NaN samples ignored; all NaN: not evaluated)."""
+        if not self.judgeable(criterion, element, x):
+            return
         over = np.nan_to_num(x, nan=-np.inf) > limit
         if over.any():
             self.add(criterion, element, _first_time(self.time, over), _f(np.nanmax(x)), limit, unit)
 
     def below(self, criterion: str, element: str, x: np.ndarray, limit: float, unit: str) -> None:
+        if not self.judgeable(criterion, element, x):
+            return
         under = np.nan_to_num(x, nan=np.inf) < limit
         if under.any():
             self.add(criterion, element, _first_time(self.time, under), _f(np.nanmin(x)), limit, unit)
@@ -147,6 +174,9 @@ def _per_element_limit(j: _Judge, ds, criterion, var, dim, limit, unit, *, only=
     if var not in ds.data_vars:
         j.missing(criterion, f"the run has no {var!r} output")
         return
+    if only is not None and not only:
+        j.missing(criterion, f"no {dim} of the body it applies to in the run")
+        return
     da = ds[var]
     for label, x in _columns(da, dim):
         if only is not None and label not in only:
@@ -154,44 +184,72 @@ def _per_element_limit(j: _Judge, ds, criterion, var, dim, limit, unit, *, only=
         j.above(criterion, label, x if transform is None else transform(x), limit, unit)
 
 
+def _tire_load(j: _Judge, ds: xr.Dataset, criterion: str, limit: float, only) -> None:
+    """The normal tire force of the tires in `only` (None: all) against `limit`."""
+    if "tire_force" not in ds.data_vars:
+        j.missing(criterion, "the run has no 'tire_force' output")
+        return
+    if only is not None and not only:
+        j.missing(criterion, "no tire of the body it applies to in the run")
+        return
+    normal = ds["tire_force"].sel(direction="vertical", drop=True)
+    for label, x in _columns(normal, "tire"):
+        if only is None or label in only:
+            j.above(criterion, label, x, limit, "N")
+
+
 def _stability(j: _Judge, ds: xr.Dataset, summary: dict, limit: float) -> None:
     """The stability margin (defined with the overturning outputs, docs/criteria.md) against its minimum."""
+    unit = CRITERIA["min_stability_margin"][1]
     if "stability_margin" in ds.data_vars:
         da = ds["stability_margin"]
-        unit = str(da.attrs.get("units", "1"))
+        unit = str(da.attrs.get("units", unit))
         dim = next(d for d in da.dims if d != TIME)
         for label, x in _columns(da, dim):
             j.below("min_stability_margin", label, x, limit, unit)
         return
     mins = summary.get("min_stability_margin")
-    if isinstance(mins, dict):
+    if isinstance(mins, dict) and mins:
         at = summary.get("time_of_min_stability_margin_s") or {}
         for body, v in mins.items():
-            if v is not None and v < limit:
-                j.add("min_stability_margin", body, at.get(body), float(v), limit, "1")
+            if v is None or not math.isfinite(float(v)):
+                j.missing("min_stability_margin", f"{body}: the summary's minimum is missing (None or not finite)")
+            elif v < limit:
+                j.add("min_stability_margin", body, at.get(body), float(v), limit, unit)
         return
     j.missing("min_stability_margin", "the run has no stability margin output")
 
 
-def _sideslip(j: _Judge, ds: xr.Dataset, dt: float, limit: float, only) -> None:
-    if "sideslip" not in ds.data_vars:
-        j.missing("max_sideslip_time", "the run has no 'sideslip' output")
+def _flag_time(j: _Judge, ds: xr.Dataset, criterion: str, var: str, dt: float, limit: float, only) -> None:
+    """Accumulated time of a 0/1 tire flag (``sideslip``, ``sliding``) against `limit` [s]."""
+    if var not in ds.data_vars:
+        j.missing(criterion, f"the run has no {var!r} output")
         return
-    for label, x in _columns(ds["sideslip"], "tire"):
+    if only is not None and not only:
+        j.missing(criterion, "no tire of the aircraft in the run")
+        return
+    for label, x in _columns(ds[var], "tire"):
         if only is not None and label not in only:
+            continue
+        if not j.judgeable(criterion, label, x):
             continue
         accumulated = np.cumsum(x > 0) * dt
         over = accumulated > limit + 1e-9
         if over.any():
-            j.add("max_sideslip_time", label, _first_time(j.time, over), float(accumulated[-1]), limit, "s")
+            j.add(criterion, label, _first_time(j.time, over), float(accumulated[-1]), limit, "s")
 
 
 def _lift_off(j: _Judge, ds: xr.Dataset, dt: float, only) -> None:
     if "off_ground" not in ds.data_vars:
         j.missing("lift_off", "the run has no 'off_ground' output")
         return
+    if only is not None and not only:
+        j.missing("lift_off", "no tire of the aircraft in the run")
+        return
     for label, x in _columns(ds["off_ground"], "tire"):
         if only is not None and label not in only:
+            continue
+        if not j.judgeable("lift_off", label, x):
             continue
         flag = x > 0
         if flag.any():
@@ -220,7 +278,8 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
     ----------
     ds : xarray.Dataset
         The run's result Dataset (``metrics`` module contract), with the attribute ``limits`` (JSON of
-        :func:`limits_from_scenario`); without it only the run's completeness is judged.
+        :func:`limits_from_scenario`); without it only the run's completeness is judged and ``safe`` is
+        None unless the run is incomplete (not judged; ``not_evaluated`` says why).
     summary : dict, optional
         The run's summary (``analysis.summary``): the stability margin's minimum is read there when
         the Dataset has no ``stability_margin`` variable.
@@ -228,7 +287,8 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``safe``, ``violations``, ``not_evaluated``, ``limits_source`` (plain JSON values).
+        ``safe`` (True, False, or None when the Dataset has no limits to judge against and completed),
+        ``violations``, ``not_evaluated``, ``limits_source`` (plain JSON values).
     """
     summary = summary or {}
     raw = ds.attrs.get("limits")
@@ -237,8 +297,13 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
     dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
     j = _Judge(time)
     aircraft = limits.get("aircraft")
+    judged = isinstance(raw, str) and bool(raw)
+    if not judged:
+        j.missing("limits", "the Dataset has no 'limits' attribute: no limit was checked")
 
-    if "complete" in ds.attrs and not int(ds.attrs["complete"]):
+    if "complete" not in ds.attrs:
+        j.missing("run_incomplete", "the Dataset has no 'complete' attribute: whether the run completed is unknown")
+    elif not int(ds.attrs["complete"]):
         status = str(ds.attrs.get("status", "incomplete"))
         j.add("run_incomplete", status, float(time[-1]) if time.size else None, None, None, "")
 
@@ -261,33 +326,35 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
             j, ds, "strut_force", "gear_force", "gear", limits["strut_force"], "N", only=gears, transform=np.abs
         )
     if "tire_load" in limits:
-        if "tire_force" in ds.data_vars:
-            normal = ds["tire_force"].sel(direction="vertical", drop=True)
-            for label, x in _columns(normal, "tire"):
-                if tires is None or label in tires:
-                    j.above("tire_load", label, x, limits["tire_load"], "N")
-        else:
-            j.missing("tire_load", "the run has no 'tire_force' output")
+        _tire_load(j, ds, "tire_load", limits["tire_load"], tires)
+    if "tractor_tire_load" in limits:
+        _tire_load(j, ds, "tractor_tire_load", limits["tractor_tire_load"], _other_bodies(ds, "tire", aircraft))
     if "tie_down_load" in limits:
         rated = limits["tie_down_load"]
         if "tie_down_tension" in ds.data_vars:
+            present = {str(c) for c in ds["tie_down"].values}
             for label, x in _columns(ds["tie_down_tension"], "tie_down"):
                 if label in rated:
                     j.above("tie_down_load", label, x, rated[label], "N")
+            for chain in sorted(set(rated) - present):
+                j.missing("tie_down_load", f"{chain}: the chain has no 'tie_down_tension' column")
         elif rated:
             j.missing("tie_down_load", "the run has no 'tie_down_tension' output")
     if "min_stability_margin" in limits:
         _stability(j, ds, summary, limits["min_stability_margin"])
     if "max_sideslip_time" in limits:
-        _sideslip(j, ds, dt, limits["max_sideslip_time"], tires)
+        _flag_time(j, ds, "max_sideslip_time", "sideslip", dt, limits["max_sideslip_time"], tires)
+    if "max_sliding_time" in limits:
+        _flag_time(j, ds, "max_sliding_time", "sliding", dt, limits["max_sliding_time"], tires)
     if limits.get("lift_off_allowed") is False:
         _lift_off(j, ds, dt, tires)
     for key, axis in (("max_relative_roll", "x"), ("max_relative_pitch", "y")):
         if key in limits:
             _attitude(j, ds, key, axis, limits[key], aircraft or "aircraft")
 
+    safe = not j.violations if (judged or j.violations) else None
     return {
-        "safe": not j.violations,
+        "safe": safe,
         "violations": j.violations,
         "not_evaluated": j.not_evaluated,
         "limits_source": dict(limits.get("source", {})),

@@ -223,9 +223,10 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         - ``gear_force_range_N`` : {gear: [min, max]} of ``gear_force`` over ``time >=
           traction_start_s``, i.e. after the self-balance (settling) stage; over all samples when the
           attribute is missing or no sample lies there [N].
-        - ``sideslip_intervals_s``, ``off_ground_intervals_s`` : {tire: [[t0, t1], ...]} as
-          returned by :func:`intervals` [s].
-        - ``sideslip_time_s``, ``off_ground_time_s`` : {tire: float} number of flagged samples times
+        - ``sideslip_intervals_s``, ``sliding_intervals_s``, ``off_ground_intervals_s`` : {tire: [[t0,
+          t1], ...]} as returned by :func:`intervals` [s] (sideslip: lateral demand above mu_y Fn;
+          sliding: in any direction).
+        - ``sideslip_time_s``, ``sliding_time_s``, ``off_ground_time_s`` : {tire: float} number of flagged samples times
           the output interval (median sample spacing) [s].
         - ``cg_displacement_m`` : [dx, dy, dz] last minus first sample of ``cg_position``, in the
           order of the ``axis`` coordinate [m].
@@ -292,7 +293,7 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         out["gear_force_range_N"] = ranges
 
     dt = _output_interval(time)
-    for name in ("sideslip", "off_ground"):
+    for name in ("sideslip", "sliding", "off_ground"):
         if name in ds.data_vars:
             runs: dict[str, list[list[float]]] = {}
             durations: dict[str, float] = {}

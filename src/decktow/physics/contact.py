@@ -94,23 +94,25 @@ def wheel_contact(fn, vrel, omega, normal, height, spin, heading, dlx, dly, tire
     Returns
     -------
     tuple
-        (fx, fy, dlx_rate, dly_rate, slide_x, slide_y, spin_acc, e_roll, e_lat): forces along the
-        rolling and lateral directions [N], deflection rates [m/s], sliding flags (1.0 sliding),
-        spin acceleration [rad/s^2] and the two unit directions (body axes).
+        (fx, fy, dlx_rate, dly_rate, sliding, sideslip, spin_acc, e_roll, e_lat): forces along the
+        rolling and lateral directions [N], deflection rates [m/s], the flags (1.0 when set): ``sliding``
+        the tire slides in any direction (at the friction ellipse, or either cap of Eq. 10), ``sideslip``
+        the lateral demand alone exceeds mu_y Fn (the winch paper's L_y > L_y,max, with either friction
+        limit), spin acceleration [rad/s^2] and the two unit directions (body axes).
     """
     kx, cx, mux, ky, cy, muy, mur, jw, ellipse = tire
     e_roll, e_lat = rolling_axes(heading, normal)
     slip_x, slip_y = slip_velocities(vrel, omega, normal, height, spin, e_roll, e_lat)
     if ellipse > 0.0:  # the resultant limited by the friction ellipse (the default)
-        fx, fy, dlx_rate, dly_rate, slide_x = friction_ellipse(
+        fx, fy, dlx_rate, dly_rate, sliding, sideslip = friction_ellipse(
             dlx, dly, slip_x, slip_y, kx, cx, ky, cy, mux * fn, muy * fn
         )
-        slide_y = slide_x
     else:  # the winch paper's Eq. 10: each direction capped on its own
         fx, dlx_rate, slide_x = stick_slip(dlx, slip_x, kx, cx, mux * fn)
-        fy, dly_rate, slide_y = stick_slip(dly, slip_y, ky, cy, muy * fn)
+        fy, dly_rate, sideslip = stick_slip(dly, slip_y, ky, cy, muy * fn)
+        sliding = slide_x if slide_x > sideslip else sideslip
     spin_acc = spin_acceleration(fx, fn, spin, height, mur, jw)
-    return fx, fy, dlx_rate, dly_rate, slide_x, slide_y, spin_acc, e_roll, e_lat
+    return fx, fy, dlx_rate, dly_rate, sliding, sideslip, spin_acc, e_roll, e_lat
 
 
 @njit(**_STAGE)

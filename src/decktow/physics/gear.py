@@ -45,9 +45,9 @@ from .layout import (
     GO_FN,
     GO_FX,
     GO_FY,
-    GO_LONGSLIP,
     GO_OFFGROUND,
     GO_SIDESLIP,
+    GO_SLIDING,
     GO_STEER,
     GO_STRUT,
 )
@@ -214,7 +214,7 @@ def gear_stage(
             culprit = j
         e_b, steer, last_ss, cd, sd = wheel_heading(y, gear_i, j, axis, p, tow_dir, last_ss, cd, sd)
         tire = (g[GF_KX], g[GF_CX], g[GF_MUX], g[GF_KY], g[GF_CY], g[GF_MUY], g[GF_MUR], g[GF_JW], g[GF_ELLIPSE])
-        fx, fy, dlx_rate, dly_rate, slide_x, slide_y, spin_acc, e_roll, e_lat = wheel_contact(
+        fx, fy, dlx_rate, dly_rate, sliding, sideslip, spin_acc, e_roll, e_lat = wheel_contact(
             fn, vrel, (p[15], p[16], p[17]), n_b, height, spin, e_b, dlx, dly, tire
         )
         # torque through the axle: a drive's F h, or a set brake's (one branch for a free wheel: a per-wheel
@@ -242,7 +242,7 @@ def gear_stage(
             o = gear_out[j]
             o[GO_STRUT], o[GO_FX], o[GO_FY], o[GO_FN] = fs, fx, fy, fn
             o[GO_DX], o[GO_DY], o[GO_DZ] = dlx, dly, (comp if comp > 0.0 else 0.0)
-            o[GO_SIDESLIP], o[GO_OFFGROUND], o[GO_LONGSLIP] = slide_y, (1.0 if fn <= 0.0 else 0.0), slide_x
+            o[GO_SIDESLIP], o[GO_OFFGROUND], o[GO_SLIDING] = sideslip, (1.0 if fn <= 0.0 else 0.0), sliding
             o[GO_STEER] = steer
     return culprit
 

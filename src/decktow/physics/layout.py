@@ -105,7 +105,7 @@ DRIVE_NSTATE = len(DRIVE_STATES)
 DW_N = 2  # per drive: available traction sum(mu_x Fn) of its wheels (1), applied drive force (1)
 
 # outputs, written by every right-hand-side evaluation ---------------------------------------
-(GO_STRUT, GO_FX, GO_FY, GO_FN, GO_DX, GO_DY, GO_DZ, GO_SIDESLIP, GO_OFFGROUND, GO_LONGSLIP, GO_STEER) = range(11)
+(GO_STRUT, GO_FX, GO_FY, GO_FN, GO_DX, GO_DY, GO_DZ, GO_SIDESLIP, GO_OFFGROUND, GO_SLIDING, GO_STEER) = range(11)
 GO_N = 11
 WO_TENSION, WO_SLIP, WO_FREE_LENGTH, WO_DRUM_SPEED, WO_MOTOR, WO_LENGTH, WO_END_OF_TRAVEL = range(7)
 WO_N = 7

@@ -109,8 +109,12 @@ def friction_ellipse(dx, dy, vx, vy, kx, cx, ky, cy, cap_x, cap_y):
 
     Returns
     -------
-    (fx, fy, dx_rate, dy_rate, sliding) : the deck's force on the tire [N], deflection rates [m/s],
-    1.0 while the resultant is at the ellipse (then both directions slide), else 0.0.
+    (fx, fy, dx_rate, dy_rate, sliding, sideslip) : the deck's force on the tire [N], deflection rates
+    [m/s]; ``sliding`` 1.0 while the resultant is at the ellipse (the tire slides, in the direction of
+    the trial force), else 0.0; ``sideslip`` 1.0 while the lateral demand alone exceeds the lateral
+    friction, ``|T_y| > mu_y Fn`` (the winch paper's L_y > L_y,max, the same test as
+    :func:`stick_slip` makes laterally), else 0.0. A braked or driven wheel skidding lengthwise slides
+    without sideslip; ``sideslip`` implies ``sliding``.
 
     References
     ----------
@@ -120,16 +124,16 @@ def friction_ellipse(dx, dy, vx, vy, kx, cx, ky, cy, cap_x, cap_y):
     if cap_x <= 0.0 or cap_y <= 0.0:  # off the ground (both 0), or no friction one way (mu = 0): caps apart
         fx, rx, sx = stick_slip(dx, vx, kx, cx, cap_x)
         fy, ry, sy = stick_slip(dy, vy, ky, cy, cap_y)
-        return fx, fy, rx, ry, sx if sx > sy else sy
+        return fx, fy, rx, ry, sx if sx > sy else sy, sy
     tx = kx * dx + cx * vx
     ty = ky * dy + cy * vy
     r2 = (tx / cap_x) ** 2 + (ty / cap_y) ** 2
     if r2 <= 1.0:
-        return -tx, -ty, vx, vy, 0.0
+        return -tx, -ty, vx, vy, 0.0, 0.0
     s = 1.0 / math.sqrt(r2)
     px = tx * s
     py = ty * s
-    return -px, -py, (px - kx * dx) / cx, (py - ky * dy) / cy, 1.0
+    return -px, -py, (px - kx * dx) / cx, (py - ky * dy) / cy, 1.0, (1.0 if abs(ty) > cap_y else 0.0)
 
 
 @njit(**_JIT)

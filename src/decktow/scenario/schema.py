@@ -455,9 +455,10 @@ class Limits(_Model):
     """Load and motion limits a run is judged against (``decktow.analysis.criteria``, docs/criteria.md).
 
     Every key is optional: a limit left out is not checked. ``tie_down_load`` defaults to each chain's
-    own ``rated_load``. ``strut_force``, ``tire_load``, ``max_sideslip_time`` and ``lift_off_allowed``
-    apply to the aircraft's gears and tires; ``max_relative_roll`` / ``max_relative_pitch`` to every
-    body (aircraft and tractors), relative to the deck.
+    own ``rated_load``. ``strut_force``, ``tire_load``, ``max_sideslip_time``, ``max_sliding_time`` and
+    ``lift_off_allowed`` apply to the aircraft's gears and tires, ``tractor_tire_load`` to the tractors'
+    tires; ``min_stability_margin``, ``max_relative_roll`` / ``max_relative_pitch`` to every body
+    (aircraft and tractors), relative to the deck.
     """
 
     rope_safe_working_load: Q("N", "kN", Gt(0)) | None = None  # per rope, peak tension
@@ -465,9 +466,11 @@ class Limits(_Model):
     towbar_compression: Q("N", "kN", Gt(0)) | None = None  # tow-bar axial compression
     strut_force: Q("N", "kN", Gt(0)) | None = None  # |strut axial force|, each aircraft gear
     tire_load: Q("N", "kN", Gt(0)) | None = None  # tire normal force, each aircraft tire
+    tractor_tire_load: Q("N", "kN", Gt(0)) | None = None  # tire normal force, each tractor tire
     tie_down_load: Q("N", "kN", Gt(0)) | None = None  # chain tension; None: each chain's rated_load
     min_stability_margin: Annotated[float, Ge(0)] | None = None  # the stability margin's own units (docs/criteria.md)
-    max_sideslip_time: Q("s", "s", Ge(0)) | None = None  # accumulated sideslip per aircraft tire
+    max_sideslip_time: Q("s", "s", Ge(0)) | None = None  # accumulated sideslip (lateral) per aircraft tire
+    max_sliding_time: Q("s", "s", Ge(0)) | None = None  # accumulated sliding (any direction) per aircraft tire
     lift_off_allowed: bool | None = None  # false: any aircraft tire off the deck is a violation
     max_relative_roll: Q("rad", "deg", Gt(0), Le(math.pi)) | None = None  # |roll| relative to the deck, each body
     max_relative_pitch: Q("rad", "deg", Gt(0), Le(math.pi)) | None = None  # |pitch| relative to the deck

@@ -58,8 +58,9 @@ def summary_rows(case: str, summary: dict[str, Any]) -> list[dict[str, Any]]:
             continue  # intervals: as sideslip_time_s / off_ground_time_s; the version is no metric
         if metric == "complete":
             add(metric, "", value, "1")
-        elif metric == "verdict":  # the verdict as safe 0/1 and the number of violations
-            add("safe", "", bool(value.get("safe")), "1")
+        elif metric == "verdict":  # the verdict as safe 0/1 (NaN: not judged) and the number of violations
+            safe = value.get("safe")
+            add("safe", "", None if safe is None else bool(safe), "1")
             add("violations", "", len(value.get("violations", [])), "1")
         elif metric == "gear_force_range_N":
             for gear, (lo, hi) in value.items():

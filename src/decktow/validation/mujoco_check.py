@@ -645,7 +645,7 @@ _MODELLED = {
     "Limits": {
         *("rope_safe_working_load", "towbar_tension", "towbar_compression", "strut_force", "tire_load"),
         *("tie_down_load", "min_stability_margin", "max_sideslip_time", "lift_off_allowed"),
-        *("max_relative_roll", "max_relative_pitch"),
+        *("max_relative_roll", "max_relative_pitch", "tractor_tire_load", "max_sliding_time"),
     },
     "Ship": {"roll", "pitch", "heave", "speed", "deck_origin"},
     "AngularHarmonic": _HARMONIC,

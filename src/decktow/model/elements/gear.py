@@ -46,6 +46,14 @@ OUTPUTS = (
         dim="tire",
         dtype="int8",
     ),
+    Output(
+        "sliding",
+        L.GO_SLIDING,
+        "1",
+        "tire sliding in any direction: resultant at the friction limit",
+        dim="tire",
+        dtype="int8",
+    ),
     Output("off_ground", L.GO_OFFGROUND, "1", "tire off the deck (no normal force)", dim="tire", dtype="int8"),
     Output("steer_angle", L.GO_STEER, "deg", "wheel steering angle about the strut axis", dim="tire", scale="deg"),
 )
