@@ -147,3 +147,23 @@ def test_decktow_run_secured_helicopter_writes_the_chains(tmp_path, monkeypatch)
         assert 0.0 < summary["tie_down_slack_time_s"][c] < 60.0
     assert (out / "figures" / "tie_down_tension.png").stat().st_size > 10_000
     assert re.search(r"max tie-down tension\W+front_left\W+\d[\d,]*\.\d N", flat(result.output))
+
+
+def test_a_taut_slack_length_chain_takes_part_in_the_settling():
+    """A chain given by slack_length, taut once the body settles, is in the compile-time statics: the run
+    starts balanced. (Before, its pull was left out: the pretensioned chains went from 4.5 kN to
+    4.1-5.2 kN and the slack one from 4.2 to 1.8 kN within 6 s, the CG moving 0.4 mm sideways.)"""
+    base = decktow.load_scenario("secured-helicopter", ["sea_state=0", 'wind.speed="0 m/s"', 'duration="10 s"'])
+    d = base.model_dump()
+    for c in d["tie_downs"]:
+        if c["name"] == "front_left":  # 1.5 mm shorter than its fittings' distance when settled on the others
+            c["pretension"], c["slack_length"] = None, 2.7703893 - 0.0015
+    r = simulate(Scenario.model_validate(d))
+    tension = r.data["tie_down_tension"]
+    start, end = tension.isel(time=0), tension.sel(time=slice(8.0, 10.0))
+    assert float(start.sel(tie_down="front_left")) > 2e3  # taut from the start
+    assert end.sel(tie_down="front_left").values == pytest.approx(float(start.sel(tie_down="front_left")), rel=2e-2)
+    for name in ("front_right", "rear_left", "rear_right"):
+        assert end.sel(tie_down=name).values == pytest.approx(4.5e3, rel=1e-2)
+    cg = r.data["cg_position"].sel(axis=["x", "y"]).values
+    assert float(np.abs(cg - cg[0]).max()) < 1e-4

@@ -83,15 +83,20 @@ def initial(build, y0) -> None:
 
     The body's settling q under the chains' pull comes from the linear statics of :func:`settling`;
     its gears take the extra loads (strut and tire compressions, tire deflections) and the body is
-    placed on them again (``body.place_body``). A body whose chains are all given by slack_length
-    stays parked at its gears' static loads.
+    placed on them again (``body.place_body``). The body's chains given by ``slack_length`` take part
+    in the settling when they are taut there: their tension k (l(q) - l0), linear in q, is solved with
+    the gears' statics (active-set iteration), so that the run starts settled under all its chains. A
+    body whose chains are all given by slack_length stays parked at its gears' static loads (its taut
+    chains, if any, pull from t = 0).
     """
     a, chains = build.arrays, build.scenario.tie_downs
     tf, ti, gf, gi = a["tie_f"], a["tie_i"], a["gear_f"], a["gear_i"]
     for b in sorted({int(ti[k, T.TDI_BODY]) for k in range(len(chains)) if chains[k].pretension is not None}):
         mine = [k for k in range(len(chains)) if ti[k, T.TDI_BODY] == b and chains[k].pretension is not None]
         rows = np.array([_chain_row(build, y0, k)[1:] for k in mine])
-        q = settling(build, b, -(rows.T @ np.array([chains[k].pretension for k in mine])))
+        load = -(rows.T @ np.array([chains[k].pretension for k in mine]))
+        slack = [k for k in range(len(chains)) if ti[k, T.TDI_BODY] == b and chains[k].pretension is None]
+        q = _settle_with_slack_chains(build, b, y0, load, slack)
         idx, tire_comp, strut_comp, _ = build.info["static"][b]
         extra = np.array([-_gear_springs(build, b, j)[0][1] @ q for j in idx])  # more compression: body lower
         keff = gf[idx, L.GF_KS] * gf[idx, L.GF_KZ] / (gf[idx, L.GF_KS] + gf[idx, L.GF_KZ])
@@ -113,6 +118,38 @@ def initial(build, y0) -> None:
                 y0[gi[j, L.GI_STATE] + state] = row @ q
         for k in mine:
             tf[k, T.TDF_SLACK_LENGTH] = _chain_row(build, y0, k)[0] - chains[k].pretension / chains[k].stiffness
+
+
+def _settle_with_slack_chains(build, b, y0, load, slack) -> np.ndarray:
+    """Settling q of body b under the pretensioned chains' `load` and the slack_length chains `slack`
+    that are taut at q: (K + sum k_s r_s (P r_s)^T) q = load - sum k_s r_s (l_s - l0_s) over the taut
+    ones, the taut set found by iteration (at most one pass per chain). No taut chain: plain
+    :func:`settling`.
+
+    P keeps the parts of q that the start state realises as a pose (height, roll, pitch:
+    ``body.place_body``); the horizontal parts and yaw are held as the tires' deflections, the body
+    is not moved there, so they do not stretch the chain. With the full r_s the start state was off
+    balance by k_s r_s . q (measured: a 3 kN chain moved the calm secured helicopter 0.4 mm).
+    """
+    q = settling(build, b, load)
+    if not slack:
+        return q
+    chains, tf = build.scenario.tie_downs, build.arrays["tie_f"]
+    rows = {k: np.array(_chain_row(build, y0, k)) for k in slack}
+    posed = np.array([0.0, 0.0, 1.0, 1.0, 1.0, 0.0])  # (u_x, u_y, u_z, theta_x, theta_y, theta_z)
+    taut: set = set()
+    for _ in range(len(slack) + 1):
+        now = {k for k in slack if rows[k][0] + (posed * rows[k][1:]) @ q - tf[k, T.TDF_SLACK_LENGTH] > 0.0}
+        if now == taut:
+            break
+        taut = now
+        extra_k, extra_load = np.zeros((6, 6)), np.array(load, dtype=float)
+        for k in sorted(taut):
+            r, stiff = rows[k][1:], chains[k].stiffness
+            extra_k += stiff * np.outer(r, posed * r)
+            extra_load -= stiff * r * (rows[k][0] - tf[k, T.TDF_SLACK_LENGTH])
+        q = settling(build, b, extra_load, extra_k)
+    return q
 
 
 def _chain_row(build, y0, k) -> list:
@@ -146,13 +183,14 @@ def _gear_springs(build, b, j) -> list:
     return [(k, np.concatenate([d, np.cross(p, d)]), kind, state) for k, p, d, kind, state in specs]
 
 
-def settling(build, b, load) -> np.ndarray:
+def settling(build, b, load, extra=None) -> np.ndarray:
     """Small static motion q = (u [m], theta [rad]) of body b on its gears under the generalised ``load``
     (force [N] and moment [N m] about the CG, body axes): K q = load with the gears' springs of
-    :func:`_gear_springs`. The weight's moment under rotation is neglected (a few per cent of the
-    gears' roll and pitch stiffness); a body free to roll in x takes the least-norm motion.
+    :func:`_gear_springs` (plus the 6x6 stiffness ``extra``, e.g. taut slack_length chains). The
+    weight's moment under rotation is neglected (a few per cent of the gears' roll and pitch
+    stiffness); a body free to roll in x takes the least-norm motion.
     """
-    K = np.zeros((6, 6))
+    K = np.zeros((6, 6)) if extra is None else np.array(extra, dtype=float)
     for j in np.flatnonzero(build.arrays["gear_i"][:, L.GI_BODY] == b):
         for k, row, _, _ in _gear_springs(build, b, j):
             K += k * np.outer(row, row)
