@@ -170,3 +170,44 @@ def test_no_traction_start_line_at_the_runs_start():
     time_series(ax, ds, "rope_tension")
     assert "traction start" not in [ln.get_label() for ln in ax.get_lines()]
     plt.close(fig)
+
+
+def _stability_dataset():
+    import json
+
+    import xarray as xr
+
+    t = np.round(np.arange(0, 10.0, 0.1), 9)
+    m = np.stack([1e4 * np.cos(t / 2) + 2e3, 5e3 + 0 * t], axis=1)  # aircraft dips below 0
+    clearance = np.ones((t.size, 2))
+    clearance[(t >= 3.0) & (t < 3.3), 0] = -0.01  # a tail strike at 3.0 s
+    clearance[(t >= 7.0) & (t < 7.2), 0] = 0.0  # another touch at 7.0 s
+    ds = xr.Dataset(
+        {
+            "stability_margin": (("time", "body"), m, {"units": "N m", "long_name": "margin"}),
+            "hard_point_clearance": (("time", "hard_point"), clearance, {"units": "m"}),
+        },
+        coords={"time": t, "body": ["aircraft", "tractor"], "hard_point": ["aircraft.tail_skid", "tractor.fl"]},
+    )
+    ds.attrs.update(
+        {"overturned_body": "aircraft", "overturned_time_s": 9.5, "limits": json.dumps({"min_stability_margin": 500.0})}
+    )
+    return ds
+
+
+def test_stability_events_are_the_min_the_overturn_and_the_strikes():
+    ev = figures.stability_events(_stability_dataset())
+    t_min = ev["aircraft"]["min"][0]
+    assert t_min == pytest.approx(2 * np.pi, abs=0.06) and ev["aircraft"]["min"][1] == pytest.approx(-8e3, rel=1e-3)
+    assert ev["aircraft"]["overturned"] == 9.5 and ev["tractor"]["overturned"] is None
+    assert ev["aircraft"]["strikes"] == {"aircraft.tail_skid": [pytest.approx(3.0), pytest.approx(7.0)]}
+    assert ev["tractor"]["strikes"] == {}
+
+
+def test_stability_figure_marks_its_events(tmp_path):
+    fig = figures._stability_figure(_stability_dataset(), "margin")
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    assert any(s.startswith("min -8,000 N m") for s in labels), labels
+    assert "overturned 9.50 s" in labels and "strike aircraft.tail_skid" in labels
+    assert "tip-over onset (0)" in labels and "limit 500 N m" in labels
+    assert_png(save_figure(fig, tmp_path / "stability_margin.png"))

@@ -519,8 +519,80 @@ def _declared_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
         for o in blk.OUTPUTS:
             if o.figure is not None:
                 name, title = o.figure
+                if o.name == "stability_margin":  # with its events marked
+                    plan.append((name, _has(ds, o.name), lambda title=title: _stability_figure(ds, title)))
+                    continue
                 plan.append((name, _has(ds, o.name), lambda var=o.name, title=title: _single(ds, var, title)))
     return plan
+
+
+def stability_events(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
+    """The events the stability figure marks, per body: ``min`` (time [s], value [N m]) of the margin,
+    ``overturned`` (time [s] or None, attributes ``overturned_body`` / ``overturned_time_s``) and
+    ``strikes`` {hard point: [start time of each touch, s]} of the body's hard points (``<body>.<point>``,
+    clearance <= 0)."""
+    from ..analysis.metrics import intervals
+
+    da = ds["stability_margin"]
+    time = ds[TIME].values
+    tipped = ds.attrs.get("overturned_body")
+    out: dict[str, dict[str, Any]] = {}
+    for body in [str(b) for b in da["body"].values]:
+        x = np.asarray(da.sel(body=body).values, dtype=float)
+        finite = np.isfinite(x)
+        i = int(np.nanargmin(np.where(finite, x, np.nan))) if finite.any() else None
+        strikes = {}
+        if "hard_point_clearance" in ds.data_vars:
+            for hp in [str(h) for h in ds["hard_point"].values]:
+                if hp.split(".", 1)[0] == body:
+                    c = np.asarray(ds["hard_point_clearance"].sel(hard_point=hp).values, dtype=float)
+                    touches = [a for a, _ in intervals(time, c <= 0.0)]
+                    if touches:
+                        strikes[hp] = touches
+        out[body] = {
+            "min": None if i is None else (float(time[i]), float(x[i])),
+            "overturned": float(ds.attrs["overturned_time_s"]) if tipped is not None and str(tipped) == body else None,
+            "strikes": strikes,
+        }
+    return out
+
+
+def _stability_figure(ds: xr.Dataset, title: str):
+    """The force-angle margin of every body, one panel each (their scales differ), with the tip-over onset
+    (0), the scenario's ``min_stability_margin`` limit, the minimum, the overturn stop and hard-point
+    strikes marked (:func:`stability_events`)."""
+    import json
+
+    da = ds["stability_margin"]
+    bodies = [str(b) for b in da["body"].values]
+    events = stability_events(ds)
+    raw = ds.attrs.get("limits")
+    limit = json.loads(raw).get("min_stability_margin") if isinstance(raw, str) and raw else None
+    fig, axes = plt.subplots(
+        len(bodies), 1, sharex=True, figsize=(PANEL_WIDTH, PANEL_HEIGHT * len(bodies) + 0.7), squeeze=False
+    )
+    for ax, body in zip(axes[:, 0], bodies, strict=True):
+        time_series(ax, ds, da.sel(body=body, drop=True).rename(f"{body} margin"), ylabel=f"{body} [N m]")
+        ax.axhline(0.0, color="tab:red", linestyle="--", linewidth=1.0, label="tip-over onset (0)")
+        if limit is not None and limit != 0.0:
+            ax.axhline(limit, color="tab:orange", linestyle="--", linewidth=1.0, label=f"limit {limit:g} N m")
+        ev = events[body]
+        if ev["min"] is not None:
+            t, v = ev["min"]
+            ax.plot([t], [v], "v", color="black", markersize=7, label=f"min {v:,.0f} N m at {t:.2f} s")
+        if ev["overturned"] is not None:
+            ax.axvline(ev["overturned"], color="tab:red", linewidth=2.0, label=f"overturned {ev['overturned']:.2f} s")
+        first = True
+        for hp, times in ev["strikes"].items():
+            for t in times:
+                label = f"strike {hp}" if first else None
+                ax.axvline(t, color="tab:purple", linestyle="-.", linewidth=1.0, label=label)
+                first = False
+        _place_legend(ax)
+    for ax in axes[:-1, 0]:
+        ax.set_xlabel("")
+    fig.suptitle(title)
+    return fig
 
 
 def _paper_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
