@@ -37,8 +37,10 @@ def test_front_rope_slack_before_traction_and_loaded_after(baseline):
     before = front.values[t < ts]
     after = front.values[(t >= ts) & (t <= ts + 2.0)]
     print(f"front rope: max before traction {before.max():.1f} N, max within 2 s after {after.max():.1f} N")
-    assert np.abs(before).max() < 1_000.0  # ship motion only: measured ~300 N
-    assert after.max() > 10_000.0  # measured ~41 kN at 0.1 s after the start
+    # ship motion only: the braked ropes hold the settling aircraft against the deck's motion; measured
+    # 1376 N with the 22 mm rope (EA 2.23e7 N), 351 N with the 16 mm one (1.2e7 N)
+    assert np.abs(before).max() < 2_000.0
+    assert after.max() > 10_000.0  # measured 37.8 kN at 0.08 s after the start
     # the winch is braked before the start: its drum does not turn
     assert np.abs(ds.drum_speed.sel(winch="front").values[t < ts]).max() == 0.0
     assert ds.drum_speed.sel(winch="front").values[t > ts + 1.0].max() > 0.5
@@ -71,3 +73,20 @@ def test_winches_hold_their_set_points(baseline):
             print(f"{w.name}: mean reel-in speed {speed:.4f} m/s, set point {w.control.speed:.4f} m/s")  # 1.3752
             assert speed == pytest.approx(w.control.speed, rel=0.03)
     assert not ds.capstan_slip.values.any()  # 80 kN holding capacity above every tension
+
+
+def test_baseline_is_safe_with_its_rope_sized_for_the_winch(baseline):
+    """Issue 12: the baseline is safe with positive margins. The rope is the one a 60 kN winch carries
+    (22 mm 6x36WS-IWRC 1770: F_min = d^2 R_r K = 22^2 x 1770 x 0.356 N = 305 kN, SWL = F_min / 5 = 61 kN,
+    EA = 0.46 d^2 x 100 GPa = 2.23e7 N); with the 16 mm rope (SWL 32 kN) its 41 kN surge was a violation."""
+    sc = baseline.scenario
+    f_min = 22.0**2 * 1770.0 * 0.356  # [N], EN 12385-4 / ISO 2408 breaking-force formula
+    assert sc.limits.rope_safe_working_load == pytest.approx(f_min / 5.0, rel=1e-3)
+    assert sc.limits.rope_safe_working_load >= max(w.control.max_force for w in sc.winches)
+    for w in sc.winches:
+        assert w.rope.axial_stiffness == pytest.approx(0.46 * 22.0**2 * 1e-6 * 100e9, rel=2e-3)
+    s = baseline.summary
+    assert s["verdict"]["safe"], s["verdict"]
+    assert s["verdict"]["not_evaluated"] == []
+    assert min(s["min_stability_margin"].values()) > 0.0
+    assert 30e3 < s["max_rope_tension_N"]["front"] < sc.limits.rope_safe_working_load
