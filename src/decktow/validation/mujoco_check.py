@@ -683,7 +683,7 @@ _MODELLED = {
     "Limits": {
         *("rope_safe_working_load", "towbar_tension", "towbar_compression", "strut_force", "tire_load"),
         *("tie_down_load", "min_stability_margin", "max_sideslip_time", "lift_off_allowed"),
-        *("max_relative_roll", "max_relative_pitch"),
+        *("max_relative_roll", "max_relative_pitch", "tractor_tire_load", "max_sliding_time"),
     },
     "Ship": {"roll", "pitch", "heave", "speed", "spot", "rao", "particulars"},
     # the sea and the RAOs only make the motion table, which the check reads as decktow does
