@@ -15,7 +15,7 @@ from cli_helpers import flat, invoke
 from decktow.scenario.load import load_scenario
 
 SHORT = ["--set", 'duration="3 s"', "--set", 'traction_start="1 s"']
-OUTPUTS = {"results.nc", "summary.json", "scenario.toml", "figures"}
+OUTPUTS = {"results.nc", "summary.json", "scenario.toml", "figures", ".decktow-manifest.json"}  # the manifest: io.py
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +84,7 @@ def test_run_quiet_no_figures(tmp_path, monkeypatch):
     result = invoke(["run", "--out", "q", "--quiet", "--no-figures", *SHORT], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     assert result.stdout.strip() == ""
-    assert {p.name for p in (tmp_path / "q").iterdir()} == {"results.nc", "summary.json", "scenario.toml"}
+    assert {p.name for p in (tmp_path / "q").iterdir()} == {"results.nc", "summary.json", "scenario.toml", ".decktow-manifest.json"}
 
 
 def test_run_default_out_folder(tmp_path, monkeypatch):

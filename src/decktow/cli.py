@@ -2,12 +2,15 @@
 
 Exit codes: 0 success; 1 the run stopped early (diverged; partial results written, flagged
 ``complete: false``) or its files could not be written; 2 the input was refused (nothing simulated,
-nothing written); 3 the run stopped on a safety event: a body overturned or a hard point went through
-the deck (status ``overturned`` / ``deck_penetration``; results up to then written, ``complete: false``).
+nothing written): the scenario, the run's budget (--max-memory, --max-steps) or --out; 3 the run
+stopped on a safety event: a body overturned or a hard point went through the deck (status
+``overturned`` / ``deck_penetration``; results up to then written, ``complete: false``); 130 Ctrl-C
+(status ``interrupted``; results up to then written, ``complete: false``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import sys
@@ -32,6 +35,8 @@ err_console = Console(stderr=True, highlight=False)
 EXIT_DIVERGED = 1
 EXIT_BAD_INPUT = 2
 EXIT_OVERTURNED = 3  # also a hard point through the deck (deck_penetration)
+EXIT_INTERRUPTED = 130  # Ctrl-C: 128 + SIGINT, as a shell reports it
+PROGRESS_AFTER_S = 1.0  # a run's progress bar appears once its kernel has run this long
 
 
 def _print_version(value: bool) -> None:
@@ -171,38 +176,132 @@ def _declared_rows(table: Table, summary: dict) -> None:
                     table.add_row(escape(label), element, text)
 
 
+def _open_out(out: Path, overwrite: bool, command: str):
+    """--out checked before anything runs (decktow.io.open_out): exit 2 when refused."""
+    from .io import OutFolderError, open_out
+
+    try:
+        return open_out(out, overwrite=overwrite, command=command)
+    except OutFolderError as exc:
+        raise _refuse(exc, "the output folder was refused; nothing was simulated or written") from None
+
+
+def _check_budget(sc, max_memory: str | None, max_steps: str | None) -> None:
+    """The model's numeric checks and the run's work and memory budget, before anything is written."""
+    from .model.compile import compile_model
+    from .scenario.load import ScenarioError
+    from .simulate import check_budget
+
+    try:  # the RK4 stability of the step, then the budget: refused before any step is taken
+        check_budget(compile_model(sc), max_memory, max_steps)
+    except ScenarioError as exc:
+        raise _refuse(exc) from None
+
+
+@contextlib.contextmanager
+def _kernel_progress(sc, quiet: bool):
+    """Yield a ``progress(done, total)`` for simulate: a bar of simulated time on a terminal, shown
+    once the kernel has run PROGRESS_AFTER_S; None with --quiet or when stdout is no terminal."""
+    if quiet or not console.is_terminal:
+        yield None
+        return
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    bar = Progress(
+        TextColumn("simulating"),
+        BarColumn(),
+        TextColumn("{task.completed:,.1f} of {task.total:,g} s"),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+    )
+    state = {"t0": None, "task": None}
+
+    def progress(done: int, total: int) -> None:
+        now = time.perf_counter()
+        state["t0"] = state["t0"] or now
+        if state["task"] is None and now - state["t0"] >= PROGRESS_AFTER_S:
+            bar.start()
+            state["task"] = bar.add_task("run", total=sc.duration)
+        if state["task"] is not None:
+            bar.update(state["task"], completed=sc.duration * done / total)
+
+    try:
+        yield progress
+    finally:
+        if state["task"] is not None:
+            bar.stop()
+
+
+def _interrupted(what: str) -> typer.Exit:
+    err_console.print(f"[bold red]interrupted:[/] {what}")
+    return typer.Exit(EXIT_INTERRUPTED)
+
+
+def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None):
+    """simulate with progress and Ctrl-C: an interrupted run returns its partial Result; Ctrl-C before
+    the first step (numba compiling or loading the kernel) ends with exit 130, nothing written."""
+    from .scenario.load import ScenarioError
+    from .simulate import simulate
+
+    try:
+        with _kernel_progress(sc, quiet) as progress:
+            return simulate(sc, progress=progress, interruptible=True, max_memory=max_memory, max_steps=max_steps)
+    except ScenarioError as exc:
+        raise _refuse(exc) from None
+    except KeyboardInterrupt:
+        raise _interrupted("before the first step; nothing was simulated or written") from None
+
+
+def _write_run(result, folder, figures: bool) -> dict:
+    """Write the run's files into --out, recorded in its manifest (earlier files not written again are
+    removed). Exit 1 when they cannot be written, 130 on Ctrl-C (the files written until then stay)."""
+    from .io import recording
+
+    try:
+        with recording(folder):
+            return result.to_files(folder.path, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
+    except OSError as exc:
+        err_console.print(
+            f"[bold red]error:[/] cannot write the results into {escape(str(folder.path))}: {escape(str(exc))}"
+        )
+        raise typer.Exit(EXIT_DIVERGED) from None
+    except KeyboardInterrupt:
+        raise _interrupted(
+            f"while writing into {escape(str(folder.path))}; the files written until then stay"
+        ) from None
+
+
+def _exit_code(result) -> int:
+    """The exit code of an incomplete run (README "Exit codes")."""
+    if result.status == "interrupted":
+        return EXIT_INTERRUPTED
+    return EXIT_OVERTURNED if result.status in ("overturned", "deck_penetration") else EXIT_DIVERGED
+
+
 @app.command()
 def run(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
     out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-out"),
     set_: Annotated[list[str] | None, typer.Option("--set", help='override: ship.roll.amplitude="9.1 deg"')] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary table")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no summary table")] = False,
+    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    max_memory: Annotated[
+        str | None, typer.Option(help="memory limit: a size (8 GB) or a share of the available memory (80%) [50%]")
+    ] = None,
+    max_steps: Annotated[str | None, typer.Option(help="limit on the RK4 steps of the run [1e8]")] = None,
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
-    from .scenario.load import ScenarioError
-    from .simulate import simulate
-
-    if out.exists() and not out.is_dir():
-        err_console.print(
-            f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder; nothing was "
-            "simulated or written."
-        )
-        raise typer.Exit(EXIT_BAD_INPUT)
-
+    _check_budget(sc, max_memory, max_steps)
+    folder = _open_out(out, overwrite, "run")
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
-    try:  # the model compiler's numeric checks (RK4 stability of the step) refuse before any step is taken
-        result = simulate(sc)
-    except ScenarioError as exc:
-        raise _refuse(exc) from None
-    try:
-        paths = result.to_files(out, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
-    except OSError as exc:
-        err_console.print(f"[bold red]error:[/] cannot write the results into {escape(str(out))}: {escape(str(exc))}")
-        raise typer.Exit(EXIT_DIVERGED) from None
+    result = _simulate(sc, quiet, max_memory, max_steps)
+    paths = _write_run(result, folder, figures)
     wall = time.perf_counter() - t0
     if not quiet:
         console.print(_summary_table(result.summary))
@@ -220,7 +319,7 @@ def run(
             f"[bold red]incomplete:[/] {escape(result.message)}; results up to that time were written "
             "with complete: false"
         )
-        raise typer.Exit(EXIT_OVERTURNED if result.status in ("overturned", "deck_penetration") else EXIT_DIVERGED)
+        raise typer.Exit(_exit_code(result))
 
 
 def _print_listing(kind: str, descriptions: dict[str, str]) -> None:
@@ -270,6 +369,7 @@ def study(
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
@@ -281,13 +381,10 @@ def study(
     except ScenarioError as exc:
         raise _refuse(exc, "the study was refused; no case was run") from None
     out = out or Path(f"decktow-study-{st.name}")
-    if out.exists() and not out.is_dir():
-        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
-        raise typer.Exit(EXIT_BAD_INPUT)
     if workers is not None and workers < 1:
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
-
+    folder = _open_out(out, overwrite, "study")
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -296,6 +393,8 @@ def study(
         TimeElapsedColumn,
         TimeRemainingColumn,
     )
+
+    from .io import recording
 
     bar = (
         None
@@ -325,29 +424,30 @@ def study(
             bar.update(task, completed=done)
         bar.refresh()
 
-    t0 = time.perf_counter()
-    try:
-        if bar is not None:
-            bar.start()
-        outcome = run_study(
-            st, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress, timeseries=timeseries
-        )
-    except StudyError as exc:
-        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    finally:
-        if bar is not None:
-            bar.stop()
-    written = ["cases.parquet", "cases.csv", "results/"]
-    if figures and timeseries:
-        study_figures(st, out)
-        written.append("figures/")
-    elif figures and not quiet:
-        console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
-    rows = []
-    if st.paper or st.trend:
-        rows = write_paper_comparison(st, out)
-        written.append("paper_comparison.csv")
+    with recording(folder):  # the study's files in --out's manifest (a --resume keeps its cases)
+        t0 = time.perf_counter()
+        try:
+            if bar is not None:
+                bar.start()
+            outcome = run_study(
+                st, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress, timeseries=timeseries
+            )
+        except StudyError as exc:
+            err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+        finally:
+            if bar is not None:
+                bar.stop()
+        written = ["cases.parquet", "cases.csv", "results/"]
+        if figures and timeseries:
+            study_figures(st, out)
+            written.append("figures/")
+        elif figures and not quiet:
+            console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
+        rows = []
+        if st.paper or st.trend:
+            rows = write_paper_comparison(st, out)
+            written.append("paper_comparison.csv")
     if not quiet:
         if rows:
             table = Table(title=f"{st.name}: decktow against the paper")
@@ -408,6 +508,7 @@ def validate_mujoco(
     set_: Annotated[list[str] | None, typer.Option("--set", help="override for every scenario, as for run")] = None,
     fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
     figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
+    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
 ):
     """Build each scenario in MuJoCo, run it and decktow, write validation.csv + figures/ into --out.
 
@@ -428,14 +529,14 @@ def validate_mujoco(
         loaded = [
             _load(s, list(set_ or []) + _duration_overrides(sc, duration)) for s, sc in zip(names, loaded, strict=True)
         ]
-    if out.exists() and not out.is_dir():
-        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
-        raise typer.Exit(EXIT_BAD_INPUT)
+    folder = _open_out(out, overwrite, "validate mujoco")
     t0 = time.perf_counter()
+    from .io import recording
     from .scenario.load import ScenarioError
 
     try:
-        rows = validate(loaded, out, duration=None, fine=fine, figures=figures)
+        with recording(folder):
+            rows = validate(loaded, out, duration=None, fine=fine, figures=figures)
     except ScenarioError as exc:
         raise _refuse(exc) from None
     table = Table(title="decktow against MuJoCo (same model, RK4 at the scenario's time step)")

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
+import math
+import signal
+import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +18,9 @@ from .result import Result, build_dataset
 from .scenario.load import load_scenario
 from .scenario.schema import Scenario
 
-__all__ = ["simulate", "run_kernel"]
+__all__ = ["simulate", "run_kernel", "check_budget", "STATUS_INTERRUPTED"]
+
+STATUS_INTERRUPTED = 100  # not a kernel status: the run was stopped between two spans (Ctrl-C, stop())
 
 _STATUS_TEXT = {
     L.STATUS_OK: "complete",
@@ -22,13 +29,17 @@ _STATUS_TEXT = {
     L.STATUS_SINGULAR: "body mass matrix not positive definite",
     L.STATUS_OVERTURNED: "overturned (tipped past the point of no return, docs/criteria.md)",
     L.STATUS_DECK_PENETRATION: "hard point below the deck by more than its max_penetration",
+    STATUS_INTERRUPTED: "interrupted (Ctrl-C)",
 }
 # the run's status string (summary.json "status", README "Output contract")
 _STATUS_NAME = {
     L.STATUS_OK: "complete",
     L.STATUS_OVERTURNED: "overturned",
     L.STATUS_DECK_PENETRATION: "deck_penetration",
+    STATUS_INTERRUPTED: "interrupted",
 }
+SPAN_S = 0.1  # target wall time of one kernel span [s]: the reaction time to Ctrl-C and progress updates
+FIRST_SPAN = 2048  # steps of the first span (a few ms); later spans are sized from the measured speed
 
 
 def allocate(model: Model, layout=L):
@@ -73,19 +84,123 @@ def allocate_for(counts: dict, *, nstate: int, nsamples: int, layout=L):
     return work, out, rec, rec_state
 
 
-def run_kernel(model: Model):
-    """Run the compiled RK4 kernel on a model. Returns (rec, rec_state, nsamples, status, element, t_stop)."""
-    from .physics.integrate import rk4
+def sample_bytes(model: Model) -> int:
+    """Bytes of one output sample: every output buffer's row and the state [bytes]."""
+    counts = {kind: model.count(kind) for kind in model.names}
+    _, _, rec, rec_state = allocate_for(counts, nstate=model.nstate, nsamples=0)
+    return sum(8 * math.prod(a.shape[1:]) for a in rec) + 8 * rec_state.shape[1]
+
+
+def check_budget(model: Model, max_memory: str | None = None, max_steps: int | str | None = None) -> None:
+    """Refuse (ScenarioError) a run whose sample buffers or step count exceed the limits
+    (decktow.budget: --max-memory / DECKTOW_MAX_MEMORY, --max-steps / DECKTOW_MAX_STEPS)."""
+    from .budget import run_problems
+    from .scenario.load import ScenarioError
+
+    try:
+        problems = run_problems(
+            nsteps=model.nsteps,
+            nsamples=model.nsteps // model.stride + 1,
+            sample_bytes=sample_bytes(model),
+            dt=model.dt,
+            max_memory=max_memory,
+            max_steps=max_steps,
+        )
+    except ValueError as exc:  # a limit that is no size or number
+        raise ScenarioError([str(exc)]) from None
+    if problems:
+        raise ScenarioError(problems)
+
+
+def _next_span(steps: int, wall: float) -> int:
+    """Steps of the next span: SPAN_S of wall time at the speed just measured, growing at most 8x."""
+    if wall <= 0.0:
+        return 8 * steps
+    return max(1, min(8 * steps, int(steps * SPAN_S / wall)))
+
+
+def run_kernel(model: Model, *, progress: Callable[[int, int], None] | None = None, stop=None):
+    """Run the compiled RK4 kernel on a model. Returns (rec, rec_state, nsamples, status, element, t_stop).
+
+    The run goes in spans of about SPAN_S wall time (``physics.integrate.rk4_span``; bit-identical to
+    one call). Between spans ``progress(steps done, nsteps)`` is called and, if ``stop()`` is true,
+    the run ends with status STATUS_INTERRUPTED at the state reached (``t_stop`` [s]).
+    """
+    from .physics.integrate import rk4_span
 
     work, out, rec, rec_state = allocate(model)
-    ns, status, element, t_stop = rk4(
-        model.arrays, model.y0, 0.0, model.dt, model.nsteps, model.stride, work, out, rec, rec_state
-    )
+    args = (model.arrays, model.y0, 0.0, model.dt, model.nsteps, model.stride, work, out, rec, rec_state)
+    first, span = 0, FIRST_SPAN
+    while True:
+        last = min(model.nsteps, first + span)
+        t0 = time.perf_counter()
+        ns, status, element, t_stop = rk4_span(*args, first, last)
+        span = _next_span(last - first, time.perf_counter() - t0)
+        if status != L.STATUS_OK or last == model.nsteps:
+            break
+        first = last
+        if progress is not None:
+            progress(first, model.nsteps)
+        if stop is not None and stop():
+            status = STATUS_INTERRUPTED
+            break
     return rec, rec_state, int(ns), int(status), int(element), float(t_stop)
 
 
-def simulate(scenario: Scenario | str | Path = "three-winch", overrides: list[str] | None = None) -> Result:
+@contextlib.contextmanager
+def _sigint_stops():
+    """While the kernel runs, SIGINT (Ctrl-C) sets a flag the spans check (yields ``stop``); before the
+    first span (numba compiling or loading the kernel) it raises KeyboardInterrupt as usual. Only in
+    the main thread; elsewhere ``stop`` is never true."""
+    state = {"hit": False, "running": False}
+
+    def handler(signum, frame):
+        if not state["running"]:
+            raise KeyboardInterrupt
+        state["hit"] = True
+
+    if threading.current_thread() is not threading.main_thread():
+        yield state, lambda: False
+        return
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield state, lambda: state["hit"]
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _warm(model: Model) -> None:
+    """Compile the kernel, or load it from numba's cache (a span of no step)."""
+    from .physics.integrate import rk4_span
+
+    work, out, rec, rec_state = allocate_for(
+        {kind: model.count(kind) for kind in model.names}, nstate=model.nstate, nsamples=1
+    )
+    rk4_span(model.arrays, model.y0, 0.0, model.dt, max(model.nsteps, 1), model.stride, work, out, rec, rec_state, 0, 0)
+
+
+def simulate(
+    scenario: Scenario | str | Path = "three-winch",
+    overrides: list[str] | None = None,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+    interruptible: bool = False,
+    max_memory: str | None = None,
+    max_steps: int | str | None = None,
+) -> Result:
     """Simulate a scenario (a Scenario, a preset name or a TOML path).
+
+    Parameters
+    ----------
+    progress : callable, optional
+        ``progress(steps done, steps in all)``, called about every 0.1 s of kernel time.
+    interruptible : bool
+        Ctrl-C (SIGINT, main thread) stops the run within about 0.1 s: the Result holds the samples up
+        to then, ``complete`` False and status ``interrupted``. Ctrl-C before the first step (while
+        numba compiles) raises KeyboardInterrupt.
+    max_memory, max_steps : optional
+        Limits of the run's budget (:mod:`decktow.budget`); a run over them is refused (ScenarioError)
+        before it allocates or computes anything.
 
     Returns
     -------
@@ -94,18 +209,29 @@ def simulate(scenario: Scenario | str | Path = "three-winch", overrides: list[st
     """
     sc = load_scenario(scenario, overrides)
     model = compile_model(sc)
-    from .physics.integrate import rk4
+    check_budget(model, max_memory, max_steps)
+    from .physics.integrate import rk4_span
 
-    first_call = len(rk4.overloads) == 0  # this call compiles the kernel or loads it from numba's cache
+    first_call = len(rk4_span.overloads) == 0  # this call compiles the kernel or loads it from numba's cache
     t0 = time.perf_counter()
-    rec, rec_state, ns, status, element, t_stop = run_kernel(model)
+    with _sigint_stops() if interruptible else contextlib.nullcontext(({}, None)) as (state, stop):
+        _warm(model)
+        state["running"] = True
+        rec, rec_state, ns, status, element, t_stop = run_kernel(model, progress=progress, stop=stop)
     wall = time.perf_counter() - t0
+    return _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call)
+
+
+def _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call) -> Result:
+    """The Result of a kernel run: the Dataset, its status and message."""
     complete = status == L.STATUS_OK
     message = (
         "complete"
         if complete
         else (f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})")
     )
+    if status == STATUS_INTERRUPTED:
+        message = f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT[status]}"
     ds = build_dataset(model, sc, rec, rec_state, ns, complete=complete, message=message)
     ds.attrs["run_status"] = _STATUS_NAME.get(status, "diverged")
     if status == L.STATUS_OVERTURNED:

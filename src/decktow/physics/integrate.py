@@ -34,7 +34,9 @@ def _copy2(dst, src, i):
 
 @njit(**_JIT)
 def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
-    """Integrate from ``t0`` [s] for ``nsteps`` steps of ``dt`` [s]; sample every ``stride`` steps.
+    """Integrate from ``t0`` [s] for ``nsteps`` steps of ``dt`` [s] in one call; sample every ``stride`` steps.
+
+    The whole run as one span of :func:`rk4_span` (same arguments, ``first = 0``, ``last = nsteps``).
 
     Parameters
     ----------
@@ -54,17 +56,33 @@ def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
         complete); the offending element's code (1000 * kind + index, -1 if none); the time of the last
         good state [s], which is left in ``work.rk4_stages[0]``.
     """
+    return rk4_span(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state, 0, nsteps)
+
+
+@njit(**_JIT)
+def rk4_span(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state, first, last):
+    """Steps ``first`` .. ``last`` of a run of ``nsteps`` steps (arguments and returns as :func:`rk4`).
+
+    ``first = 0`` starts from ``y0``; a later span goes on from the state the span before left in
+    ``work.rk4_stages[0]`` (same ``work``, ``out`` and buffers). A span with ``last < nsteps`` returns
+    at the state of step ``last`` with STATUS_OK, before its evaluation, which the next span does
+    first: spans of any lengths compute exactly the operations of one call, so the results are
+    bit-identical (times are ``t0 + step * dt`` of the run's step count).
+    """
     n = y0.shape[0]
     st = work.rk4_stages
     y, k1, k2, k3, k4, tmp = st[0], st[1], st[2], st[3], st[4], st[5]
-    for i in range(n):
-        y[i] = y0[i]
-    t = t0
-    isample = 0
+    if first == 0:
+        for i in range(n):
+            y[i] = y0[i]
+    t = t0 + first * dt
+    isample = (first + stride - 1) // stride  # samples of the steps before this span
     half = 0.5 * dt
     quiet = nsteps < 0  # a run-time False: one compiled signature of rhs for every call
-    for step in range(nsteps + 1):
+    for step in range(first, last + 1):
         t = t0 + step * dt
+        if step == last and last < nsteps:  # the span ends here; the next one goes on from y
+            return isample, STATUS_OK, -1, t
         t_next = t0 + (step + 1) * dt  # bit-identical to the next step's t: the ship cache hits there
         sample = step % stride == 0
         for stage in range(4):  # one call site: rhs is inlined here once

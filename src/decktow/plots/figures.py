@@ -25,6 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from ..io import claim  # noqa: E402
+
 __all__ = ["time_series", "component_panels", "save_figure", "paper_figures"]
 
 TIME = "time"
@@ -345,6 +347,7 @@ def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     names = [name for name, available, _ in _plan(ds) if available and ds.sizes.get(TIME, 0) > 0]
+    claim([outdir / name for name in names])  # for the forked renderers: the --out manifest is this process's
     if workers > 1 and len(names) > 2:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor

@@ -23,11 +23,21 @@ _PRESET_PACKAGE = "decktow.scenario.presets"
 _SEA_STATE_KEYS = ("roll", "pitch", "heave")  # ship.* set by ``sea_state``
 
 
-class ScenarioError(ValueError):
-    """A scenario is refused before any simulation. ``messages`` holds one line per problem."""
+MAX_PROBLEMS = 20  # problems listed in a refusal; the rest are counted
 
-    def __init__(self, messages: list[str]):
-        self.messages = list(messages)
+
+class ScenarioError(ValueError):
+    """A scenario is refused before any simulation. ``messages`` holds one line per problem, at most
+    :data:`MAX_PROBLEMS` and then one line counting the rest; ``count`` is the number of problems."""
+
+    def __init__(self, messages: list[str], count: int | None = None):
+        messages = list(messages)
+        self.count = len(messages) if count is None else count
+        self.messages = messages[:MAX_PROBLEMS]
+        if self.count > len(self.messages):
+            rest = self.count - len(self.messages)
+            plural = "s" if rest != 1 else ""
+            self.messages.append(f"... and {rest:,} more problem{plural} (the first {MAX_PROBLEMS} shown)")
         super().__init__("invalid scenario:\n  " + "\n  ".join(self.messages))
 
 
@@ -57,21 +67,51 @@ def _read_raw(source: str | Path, seen: tuple = (), what: str = "scenario") -> d
         where = f"preset {source!r}"
     elif path.is_file():
         where = str(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise ScenarioError(
-                [f"{where}: not a UTF-8 text file (byte {exc.start}: {exc.reason}); a scenario is a TOML text file"]
-            ) from None
+        text = read_toml_text(path, where)
     else:
         raise ScenarioError(
             [f"{what} {str(source)!r}: neither a file nor a preset; presets are {', '.join(preset_names())}"]
         )
+    raw = parse_toml(text, where)
+    return _resolve_extends(raw, where, path.parent if path.is_file() else None, seen=seen + (str(source),))
+
+
+def read_toml_text(path: Path, where: str) -> str:
+    """The text of a scenario or study file, refused (ScenarioError) when larger than the limit
+    (``DECKTOW_MAX_SCENARIO_SIZE``, default 10 MB; at most that much is read) or not UTF-8."""
+    from ..budget import ENV_FILE, format_bytes, max_scenario_bytes
+
     try:
-        raw = tomllib.loads(text)
+        limit = max_scenario_bytes()
+    except ValueError as exc:
+        raise ScenarioError([str(exc)]) from None
+    with open(path, "rb") as f:  # read at most limit + 1 bytes: a huge or endless file is not read whole
+        data = f.read(limit + 1)
+    if len(data) > limit:
+        size = max(path.stat().st_size, len(data))
+        raise ScenarioError(
+            [
+                f"{where}: {format_bytes(size)}, more than the limit of {format_bytes(limit)} for a scenario or "
+                f"study file (a scenario has a few kB); the rule is a smaller file, or a higher limit with "
+                f"{ENV_FILE} (e.g. 50 MB)"
+            ]
+        )
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(
+            [f"{where}: not a UTF-8 text file (byte {exc.start}: {exc.reason}); a scenario is a TOML text file"]
+        ) from None
+
+
+def parse_toml(text: str, where: str) -> dict:
+    """tomllib.loads, with its errors (also nesting too deep for the parser) as a ScenarioError."""
+    try:
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
-    return _resolve_extends(raw, where, path.parent if path.is_file() else None, seen=seen + (str(source),))
+    except RecursionError:
+        raise ScenarioError([f"{where}: not valid TOML: arrays or tables nested too deeply"]) from None
 
 
 def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) -> dict:
@@ -104,8 +144,8 @@ def _merge(base: dict, over: dict, where: str = "") -> dict:
         here = f"{where}.{key}" if where else key
         if isinstance(value, dict) and isinstance(out.get(key), dict):
             out[key] = _merge(out[key], value, here)
-        elif _named_tables(value) and _named_tables(out.get(key)):
-            out[key] = _merge_named(out[key], value, here)
+        elif _named_tables(out.get(key)) and isinstance(value, list) and all(isinstance(v, dict) for v in value):
+            out[key] = _merge_named(out[key], value, here)  # refuses a table without a name
         else:
             out[key] = value
     return out
@@ -117,7 +157,17 @@ def _named_tables(value) -> bool:
 
 def _merge_named(base: list, over: list, where: str) -> list:
     """A table with an existing name changes that element key by key, ``remove = true`` drops it, a new
-    name adds one (after the others, in the order given)."""
+    name adds one (after the others, in the order given). A table without a name is refused: it would
+    neither change nor add a known element."""
+    for i, item in enumerate(over):
+        if "name" not in item:
+            raise ScenarioError(
+                [
+                    f"{where}: table {i + 1} of {len(over)} has no name; the rule is that each table of a list "
+                    "of named elements names the element it changes or adds (name = ..., one of "
+                    f"{[b['name'] for b in base]} or a new one)"
+                ]
+            )
     for side in (base, over):
         names = [item["name"] for item in side]
         twice = sorted({n for n in names if names.count(n) > 1})
@@ -219,8 +269,9 @@ def _loc_to_key(raw: dict, loc: tuple) -> str:
 
 
 def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
+    """One line per problem, for the first MAX_PROBLEMS + 1 of them (ScenarioError counts the rest)."""
     lines = []
-    for err in exc.errors():
+    for err in exc.errors(include_url=False)[: MAX_PROBLEMS + 1]:
         loc = tuple(p for p in err["loc"] if p not in ("function-after", "function-before"))
         key = _loc_to_key(raw, loc) or "(top level)"
         msg = err["msg"]
@@ -239,6 +290,15 @@ def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
         shown = "" if err["type"] == "missing" or isinstance(value, dict) else f" = {value!r}"
         lines.append(f"{where}: {key}{shown}: {msg}")
     return lines
+
+
+def _keep_phases_only(ship: dict) -> None:
+    """ship.roll / pitch / heave reduced to their phases [rad]: the sea state gives amplitude and period
+    again (an override may change ``sea_state``), an explicit phase stays."""
+    for dof in _SEA_STATE_KEYS:
+        given = ship.pop(dof, None)
+        if isinstance(given, dict) and given.get("phase", 0.0) != 0.0:
+            ship[dof] = {"phase": given["phase"]}
 
 
 def load_scenario(source: str | Path = "three-winch", overrides: list[str] | None = None) -> Scenario:
@@ -267,8 +327,7 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
         # model_copy(update=...)) is checked again, with the same rules and messages as a file
         raw = source.model_dump()
         if overrides and raw.get("sea_state") is not None:  # motion from the sea state: let an override change it
-            for dof in _SEA_STATE_KEYS:
-                raw["ship"].pop(dof, None)
+            _keep_phases_only(raw["ship"])
     elif not isinstance(source, str | Path):
         raise ScenarioError(
             [
@@ -284,7 +343,7 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
     try:
         return Scenario.model_validate(raw)
     except ValidationError as exc:
-        raise ScenarioError(_format_errors(raw, exc, label)) from None
+        raise ScenarioError(_format_errors(raw, exc, label), count=exc.error_count()) from None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -369,7 +428,11 @@ def _emit(
         h = getattr(model, name)
         amplitude = format_quantity(h.amplitude, _harmonic_unit(h), _harmonic_si(h))
         period = format_quantity(h.period, "s", "s")
-        lines.append(f"# {prefix}{name}: set by sea_state (amplitude {amplitude}, period {period}, phase 0)")
+        if h.phase == 0.0:
+            lines.append(f"# {prefix}{name}: set by sea_state (amplitude {amplitude}, period {period}, phase 0)")
+        else:  # an explicit phase: written, the sea state gives the rest
+            lines.append(f"# {prefix}{name}: amplitude {amplitude} and period {period} set by sea_state")
+            lines.append(f"{name} = {{ phase = {_fmt_value(h.phase, _unit_of(h, 'phase'))} }}")
     for name, value in tables:
         _emit(value, f"{prefix}{name}.", f"{(header + '.') if header else ''}{name}", lines, notes, skip=skip)
     for name, items in arrays:

@@ -18,7 +18,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
-from ..io import atomic_write_text, write_netcdf
+from ..io import atomic_write_text, claim, write_netcdf
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
@@ -175,6 +175,7 @@ def run_study(
             )
     elif have_any and not resume:
         raise StudyError(f"{out} already holds results; the rule is --resume or another --out")
+    claim(p for c in study.cases for p in result_paths(out, c.name))  # --out's manifest: workers write them
     atomic_write_text(manifest_path, json.dumps(manifest, indent=1) + "\n")
 
     names = [c.name for c in study.cases]

@@ -32,7 +32,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..model.compile import compile_model
-from ..scenario.load import ScenarioError, load_scenario, preset_names
+from ..scenario.load import ScenarioError, load_scenario, parse_toml, preset_names, read_toml_text
 from ..scenario.schema import Scenario
 
 __all__ = ["Study", "Case", "load_study", "study_names", "study_descriptions", "toml_value"]
@@ -196,15 +196,12 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         text = (_builtin_dir() / f"{source}.toml").read_text(encoding="utf-8")
         where, folder = f"study {source!r}", None
     elif path.is_file():
-        text, where, folder = path.read_text(encoding="utf-8"), str(path), path.parent
+        text, where, folder = read_toml_text(path, str(path)), str(path), path.parent
     else:
         raise ScenarioError(
             [f"study {str(source)!r}: neither a file nor a built-in study; built-in: {', '.join(study_names())}"]
         )
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
+    raw = parse_toml(text, where)
     try:
         spec = StudyFile.model_validate(raw)
     except ValidationError as exc:
