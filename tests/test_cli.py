@@ -84,7 +84,12 @@ def test_run_quiet_no_figures(tmp_path, monkeypatch):
     result = invoke(["run", "--out", "q", "--quiet", "--no-figures", *SHORT], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
     assert result.stdout.strip() == ""
-    assert {p.name for p in (tmp_path / "q").iterdir()} == {"results.nc", "summary.json", "scenario.toml", ".decktow-manifest.json"}
+    assert {p.name for p in (tmp_path / "q").iterdir()} == {
+        "results.nc",
+        "summary.json",
+        "scenario.toml",
+        ".decktow-manifest.json",
+    }
 
 
 def test_run_default_out_folder(tmp_path, monkeypatch):

@@ -37,7 +37,13 @@ def test_rod_run_exit_0(rod_run):
 
 def test_rod_run_writes_results_and_summary(rod_run):
     _, out = rod_run
-    assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml", "figures", ".decktow-manifest.json"}
+    assert {p.name for p in out.iterdir()} == {
+        "results.nc",
+        "summary.json",
+        "scenario.toml",
+        "figures",
+        ".decktow-manifest.json",
+    }
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["complete"] is True
     assert summary["final_time_s"] == pytest.approx(10.0)

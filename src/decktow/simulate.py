@@ -39,7 +39,9 @@ _STATUS_NAME = {
     STATUS_INTERRUPTED: "interrupted",
 }
 SPAN_S = 0.1  # target wall time of one kernel span [s]: the reaction time to Ctrl-C and progress updates
-FIRST_SPAN = 2048  # steps of the first span (a few ms); later spans are sized from the measured speed
+# steps of the first span (30-100 ms on the development VM: the baselines run in one span); later spans
+# are sized from the measured speed
+FIRST_SPAN = 16384
 
 
 def allocate(model: Model, layout=L):
@@ -151,7 +153,7 @@ def run_kernel(model: Model, *, progress: Callable[[int, int], None] | None = No
 def _sigint_stops():
     """While the kernel runs, SIGINT (Ctrl-C) sets a flag the spans check (yields ``stop``); before the
     first span (numba compiling or loading the kernel) it raises KeyboardInterrupt as usual. Only in
-    the main thread; elsewhere ``stop`` is never true."""
+    the main thread and where SIGINT is not ignored; elsewhere ``stop`` is never true."""
     state = {"hit": False, "running": False}
 
     def handler(signum, frame):
@@ -159,8 +161,8 @@ def _sigint_stops():
             raise KeyboardInterrupt
         state["hit"] = True
 
-    if threading.current_thread() is not threading.main_thread():
-        yield state, lambda: False
+    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        yield state, lambda: False  # not the main thread, or SIGINT ignored (a job started with & by a shell)
         return
     previous = signal.signal(signal.SIGINT, handler)
     try:
@@ -215,7 +217,8 @@ def simulate(
     first_call = len(rk4_span.overloads) == 0  # this call compiles the kernel or loads it from numba's cache
     t0 = time.perf_counter()
     with _sigint_stops() if interruptible else contextlib.nullcontext(({}, None)) as (state, stop):
-        _warm(model)
+        if first_call:
+            _warm(model)  # compile or load: Ctrl-C here raises KeyboardInterrupt
         state["running"] = True
         rec, rec_state, ns, status, element, t_stop = run_kernel(model, progress=progress, stop=stop)
     wall = time.perf_counter() - t0

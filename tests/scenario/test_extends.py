@@ -37,3 +37,16 @@ def test_extends_unknown_base_is_refused(tmp_path):
     f.write_text('extends = "no-such-preset"\n')
     with pytest.raises(ScenarioError, match="extends 'no-such-preset': neither a file nor a preset"):
         load_scenario(f)
+
+
+def test_a_table_without_a_name_in_a_list_of_named_elements_is_refused(tmp_path):
+    # before: the whole winch list was replaced by the one unnamed table
+    f = tmp_path / "x.toml"
+    f.write_text(
+        'extends = "three-winch"\n[[winches]]\nname = "rear_1"\ncontrol = { tension = "8 kN" }\n'
+        '[[winches]]\ncontrol = { tension = "9 kN" }\n'
+    )
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario(f)
+    (line,) = exc.value.messages
+    assert "winches: table 2 of 2 has no name" in line and "'front'" in line

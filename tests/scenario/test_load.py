@@ -458,3 +458,21 @@ def test_extends_removes_a_named_element(tmp_path):
 def test_extends_refuses_a_name_given_twice(tmp_path):
     with pytest.raises(ScenarioError, match=r"the name\(s\) \['rear_1'\] appear twice"):
         _extend(tmp_path, '[[winches]]\nname = "rear_1"\n\n[[winches]]\nname = "rear_1"\n')
+
+
+def test_overrides_on_a_scenario_object_keep_its_explicit_ship_phases():
+    # before: load_scenario(scenario, overrides) dropped ship.*.phase when the scenario had a sea state
+    sc = load_scenario("rod-traction", ['ship.roll.phase="30 deg"', 'ship.heave.phase="10 deg"'])
+    again = load_scenario(sc, ['wind.speed="3 m/s"'])
+    assert again.ship.roll == sc.ship.roll and again.ship.heave == sc.ship.heave
+    assert again.ship.roll.phase == pytest.approx(math.radians(30))
+    other_sea = load_scenario(sc, ["sea_state=3"])  # the sea state gives amplitude and period, the phase stays
+    assert other_sea.ship.roll.phase == pytest.approx(math.radians(30))
+    assert other_sea.ship.roll.amplitude != sc.ship.roll.amplitude
+
+
+def test_an_explicit_phase_with_a_sea_state_survives_toml(tmp_path):
+    sc = load_scenario("rod-traction", ['ship.pitch.phase="45 deg"'])
+    f = tmp_path / "s.toml"
+    f.write_text(to_toml(sc))
+    assert load_scenario(f) == sc

@@ -32,11 +32,12 @@ def _copy2(dst, src, i):
             dst[i, a, b] = src[a, b]
 
 
-@njit(**_JIT)
 def rk4(model, y0, t0, dt, nsteps, stride, work, out, rec, rec_state):
     """Integrate from ``t0`` [s] for ``nsteps`` steps of ``dt`` [s] in one call; sample every ``stride`` steps.
 
     The whole run as one span of :func:`rk4_span` (same arguments, ``first = 0``, ``last = nsteps``).
+    A Python function, not a second compiled one: a jitted caller of rk4_span compiled the kernel a
+    second time (2 min cold on the development VM).
 
     Parameters
     ----------
