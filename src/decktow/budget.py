@@ -33,8 +33,9 @@ ENV_MEMORY, ENV_STEPS, ENV_FILE = "DECKTOW_MAX_MEMORY", "DECKTOW_MAX_STEPS", "DE
 DEFAULT_MEMORY = "50%"  # of the memory available when the run starts
 DEFAULT_MAX_STEPS = 100_000_000  # about 5 min at 3 us a step on the development VM; the baseline has 11,250
 DEFAULT_MAX_SCENARIO_BYTES = 10_000_000  # a scenario file has a few kB
-# peak memory of a run / its sample buffers, measured on a 2 h three-winch run (docs in README "Limits")
-PEAK_FACTOR = 3.0
+# a run's peak memory above the process's own / its sample buffers: 1.36 (three-winch) and 1.43
+# (rod-traction) measured on 1 h runs, simulate and to_files without figures (the Dataset copies the samples)
+PEAK_FACTOR = 1.5
 
 _UNITS = {
     "": 1,
