@@ -32,6 +32,7 @@ err_console = Console(stderr=True, highlight=False)
 EXIT_DIVERGED = 1
 EXIT_BAD_INPUT = 2
 EXIT_OVERTURNED = 3  # also a hard point through the deck (deck_penetration)
+EXIT_INTERRUPTED = 130  # Ctrl-C (128 + SIGINT), as a shell reports it
 
 
 def _print_version(value: bool) -> None:
@@ -259,6 +260,9 @@ def study(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="output folder [./decktow-study-NAME]")] = None,
     workers: Annotated[int | None, typer.Option("--workers", "-j", help="local worker processes [all cores]")] = None,
     scheduler: Annotated[str | None, typer.Option(help="address of a dask.distributed scheduler")] = None,
+    scheduler_timeout: Annotated[
+        float, typer.Option(help="seconds to wait for --scheduler to answer before giving up (exit 2)")
+    ] = 10.0,
     resume: Annotated[bool, typer.Option(help="finish a study: run only the cases without a result")] = False,
     set_: Annotated[list[str] | None, typer.Option("--set", help="override for every case, as for run")] = None,
     figures: Annotated[bool, typer.Option(help="write the comparison figures")] = True,
@@ -273,13 +277,19 @@ def study(
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
-    from .studies import StudyError, load_study, run_study
+    from .studies import StudyError, StudyInterrupted, load_study, run_study
     from .studies.compare import study_figures, write_paper_comparison
+
+    if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
+        err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
+        raise typer.Exit(EXIT_BAD_INPUT)
 
     try:
         st = load_study(name, set_ or [])
     except ScenarioError as exc:
         raise _refuse(exc, "the study was refused; no case was run") from None
+    except KeyboardInterrupt:
+        raise _study_interrupted(name, None) from None
     out = out or Path(f"decktow-study-{st.name}")
     if out.exists() and not out.is_dir():
         err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
@@ -330,11 +340,24 @@ def study(
         if bar is not None:
             bar.start()
         outcome = run_study(
-            st, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress, timeseries=timeseries
+            st,
+            out,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            progress=progress,
+            timeseries=timeseries,
+            connect_timeout=scheduler_timeout,
         )
     except StudyError as exc:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
+    except (StudyInterrupted, KeyboardInterrupt) as stop:
+        if bar is not None:
+            bar.stop()
+            bar = None
+        done = (stop.finished, stop.total) if isinstance(stop, StudyInterrupted) else (0, len(st.cases))
+        raise _study_interrupted(name, out, *done) from None
     finally:
         if bar is not None:
             bar.stop()
@@ -369,6 +392,20 @@ def study(
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
         raise typer.Exit(EXIT_DIVERGED)
+
+
+def _study_interrupted(name: str, out: Path | None, finished: int = 0, total: int | None = None) -> typer.Exit:
+    """Ctrl-C: one line, how many cases finished and the command that finishes the study; exit 130."""
+    if out is None or total is None:  # while the cases were validated: nothing was written
+        err_console.print("interrupted while the cases were checked; nothing was run or written")
+    else:
+        err_console.print(
+            f"interrupted: {finished} of {total} case(s) finished in {escape(str(out))}/; to run the rest: "
+            f"decktow study {escape(name)} --out {escape(str(out))} --resume (with the same --set and "
+            "--timeseries choice)",
+            soft_wrap=True,
+        )
+    return typer.Exit(EXIT_INTERRUPTED)
 
 
 @app.command()

@@ -1,6 +1,15 @@
 """Studies: the papers' parameter studies and users' sweeps, on one machine or a dask cluster."""
 
-from .run import StudyError, run_case, run_study
+from .run import StudyError, StudyInterrupted, run_case, run_study
 from .spec import Study, load_study, study_descriptions, study_names
 
-__all__ = ["Study", "StudyError", "load_study", "run_case", "run_study", "study_descriptions", "study_names"]
+__all__ = [
+    "Study",
+    "StudyError",
+    "StudyInterrupted",
+    "load_study",
+    "run_case",
+    "run_study",
+    "study_descriptions",
+    "study_names",
+]

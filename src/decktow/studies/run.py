@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import json
 import os
+import signal
+import sys
+import threading
 import time
 import traceback
 from collections.abc import Callable
@@ -22,11 +25,31 @@ from ..io import atomic_write_text, write_netcdf
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
-__all__ = ["run_case", "run_study", "StudyOutcome", "StudyError", "code_fingerprint"]
+__all__ = ["run_case", "run_study", "StudyOutcome", "StudyError", "StudyInterrupted", "code_fingerprint"]
 
 
 class StudyError(ValueError):
     """The study cannot start (for example an --out with other results and no --resume)."""
+
+
+class StudyInterrupted(Exception):
+    """Ctrl-C stopped the study: ``finished`` of ``total`` cases have a result in ``out``, nothing
+    half-done is left, and ``--resume`` runs the rest."""
+
+    def __init__(self, out: Path, finished: int, total: int):
+        self.out, self.finished, self.total = Path(out), finished, total
+        super().__init__(f"interrupted: {finished} of {total} case(s) finished in {out}")
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Ctrl-C inside the kernel surfaces as ``SystemError: CPUDispatcher(...) returned a result with an
+    exception set`` whose cause is the KeyboardInterrupt: an interruption, not a failed case."""
+    seen = 0
+    while exc is not None and seen < 10:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        exc, seen = exc.__cause__ or exc.__context__, seen + 1
+    return False
 
 
 def run_case(case: str, scenario_dump: dict, out: str, timeseries: bool = True) -> dict[str, Any]:
@@ -41,6 +64,8 @@ def run_case(case: str, scenario_dump: dict, out: str, timeseries: bool = True) 
     try:
         sc = Scenario.model_validate(scenario_dump)
         result = simulate(sc)
+        if getattr(result, "status", None) == "interrupted":  # a run stopped by Ctrl-C is no result
+            raise KeyboardInterrupt
         if timeseries:
             write_netcdf(result.data, nc)
         simulated = float(result.data["time"].values[-1]) if result.data.sizes["time"] else 0.0
@@ -56,6 +81,8 @@ def run_case(case: str, scenario_dump: dict, out: str, timeseries: bool = True) 
         err.unlink(missing_ok=True)
         return {"case": case, "ok": result.complete, "message": result.message}
     except Exception as exc:  # recorded, the study goes on
+        if _interrupted(exc):
+            raise KeyboardInterrupt from None
         record = {"case": case, "error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
         atomic_write_text(err, json.dumps(record, indent=1) + "\n")
         return {"case": case, "ok": False, "message": record["error"]}
@@ -98,9 +125,31 @@ def _warm_kernel(study: Study) -> None:
     run_kernel(dataclasses.replace(model, nsteps=1, stride=1))  # same types, so the same machine code
 
 
+def _worker_start(parent: int) -> None:
+    """In each local worker, first: ignore Ctrl-C (the main process stops the study and its workers),
+    and die with the main process, also when it is killed (kill -9) and cannot stop them itself."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    if sys.platform.startswith("linux"):  # the kernel sends SIGKILL when the parent dies: also mid-case
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
+    else:  # elsewhere a watcher thread (it runs between the kernel's calls, not during one)
+        threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
+
+
+def _watch_parent(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(0.5)
+    os._exit(1)
+
+
 def _local_executor(workers: int, study: Study):
     """A process pool. Where fork exists (Linux, macOS) the kernel is compiled once here first and the
-    workers are forked with it: no worker imports or compiles anything. Elsewhere: spawn."""
+    workers are forked with it: no worker imports or compiles anything. Elsewhere: spawn. The workers
+    ignore Ctrl-C and die with this process (:func:`_worker_start`)."""
     import multiprocessing as mp
 
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle OpenBLAS threads spin on small machines
@@ -110,7 +159,7 @@ def _local_executor(workers: int, study: Study):
         ctx = mp.get_context("spawn")
     if ctx.get_start_method() == "fork":
         _warm_kernel(study)
-    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_start, initargs=(os.getpid(),))
 
 
 def run_study(
@@ -123,6 +172,7 @@ def run_study(
     resume: bool = False,
     progress: Callable[[int, int, str], None] | None = None,
     timeseries: bool = True,
+    connect_timeout: float = 10.0,
 ) -> StudyOutcome:
     """Run every case of ``study`` that has no finished result in ``out``.
 
@@ -142,25 +192,48 @@ def run_study(
         Write each case's Dataset (``results/<case>.nc``). False keeps only the summaries
         (``results/<case>.json``, ``cases.parquet``/``.csv``): for large sweeps, where the NetCDF
         write is most of a case's time. Part of the study's identity: --resume keeps the choice.
+    connect_timeout : float
+        Seconds to wait for ``scheduler`` to answer.
+
+    Raises
+    ------
+    StudyError
+        Before anything is written: ``out`` holds other results, or ``scheduler`` cannot be reached.
+    StudyInterrupted
+        Ctrl-C (KeyboardInterrupt): the workers are stopped, the running cases' partial files removed;
+        the finished cases stay and ``resume=True`` runs the rest.
     """
     out = Path(out)
-    (out / "results").mkdir(parents=True, exist_ok=True)
-    for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
-        stale.unlink(missing_ok=True)
-    manifest_path = out / "study.json"
-    identity = {**study.manifest(), "timeseries": timeseries}
-    manifest = {**identity, "decktow": code_fingerprint()}
+    manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
+    have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
+    own_client = client is None and scheduler is not None
+    if own_client:
+        client = _connect(scheduler, connect_timeout)  # before anything is written
+    try:
+        (out / "results").mkdir(parents=True, exist_ok=True)
+        for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
+            stale.unlink(missing_ok=True)
+        atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
+        return _run_cases(study, out, have, workers, client, progress, timeseries)
+    finally:
+        if own_client:
+            client.close()
+
+
+def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tuple[set, set]:
+    """The finished cases in ``out`` (any, and those --resume keeps), after the refusals of an ``out``
+    that holds another study's results. Writes nothing."""
     have_any = finished_cases(out, timeseries=False)  # any finished case (.json): refused without --resume
     # finished in this layout (with its .nc when the study keeps time series): skipped by --resume
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
+    manifest_path = out / "study.json"
     if manifest_path.is_file():
         old = json.loads(manifest_path.read_text(encoding="utf-8"))
-        old_identity = {"timeseries": True, **{k: v for k, v in old.items() if k != "decktow"}}
-        if resume and old_identity != identity:
+        differs = _differences(old, manifest)
+        if resume and differs:
             raise StudyError(
-                f"--resume: {out} holds a different study ({old.get('name')!r} with cases "
-                f"{sorted(old.get('cases', {}))}, timeseries {old_identity['timeseries']}); the rule is "
-                "the same study file, --set and --timeseries/--no-timeseries"
+                f"--resume: {out} holds another study's cases: " + "; ".join(differs) + ". The rule is the same "
+                "study file, --set and --timeseries/--no-timeseries as the run that wrote it, or another --out"
             )
         if resume and have_any and old.get("decktow") != manifest["decktow"]:
             raise StudyError(
@@ -175,8 +248,59 @@ def run_study(
             )
     elif have_any and not resume:
         raise StudyError(f"{out} already holds results; the rule is --resume or another --out")
-    atomic_write_text(manifest_path, json.dumps(manifest, indent=1) + "\n")
+    return have_any, have
 
+
+def _differences(old: dict, new: dict, shown: int = 3) -> list[str]:
+    """What differs between an earlier study.json and this study: the study file (name, base, cases and
+    their overrides), --set, the time-series choice; a few case names, not all of them."""
+    out = []
+    old_set, new_set = old.get("set"), new.get("set", [])
+
+    def own(cases: dict, extra) -> dict:  # each case's overrides without the --set ones at their end
+        n = len(extra or [])
+        return {c: list(o[: len(o) - n]) for c, o in cases.items()} if extra is not None else cases
+
+    old_cases, new_cases = own(old.get("cases", {}), old_set), own(new.get("cases", {}), new_set)
+    file_diff = []
+    for key in ("name", "base"):
+        if old.get(key) != new.get(key):
+            file_diff.append(f"{key} {old.get(key)!r}, now {new.get(key)!r}")
+    for label, names in (
+        ("only in the earlier run", sorted(set(old_cases) - set(new_cases))),
+        ("new", sorted(set(new_cases) - set(old_cases))),
+        ("with other values", sorted(c for c in set(old_cases) & set(new_cases) if old_cases[c] != new_cases[c])),
+    ):
+        if names:
+            more = f" and {len(names) - shown} more" if len(names) > shown else ""
+            file_diff.append(f"{len(names)} case(s) {label} ({', '.join(names[:shown])}{more})")
+    if file_diff:
+        what = "the study file" if old_set is not None else "the study file or --set"
+        out.append(f"{what} differs: " + ", ".join(file_diff))
+    if old_set is not None and list(old_set) != list(new_set):
+        out.append(f"--set differs: {old_set or 'none'} then, {new_set or 'none'} now")
+    old_ts = old.get("timeseries", True)
+    if old_ts != new.get("timeseries", True):
+        flag = "--timeseries" if old_ts else "--no-timeseries"
+        out.append(f"the time-series choice differs: it was written with {flag}")
+    return out
+
+
+def _connect(scheduler: str, timeout: float):
+    """A dask client of the scheduler at ``scheduler``, or a StudyError saying why not (in ``timeout`` s)."""
+    from dask.distributed import Client
+
+    try:
+        return Client(scheduler, timeout=timeout)
+    except Exception as exc:  # a bad address (ValueError), no answer (OSError), anything else dask raises
+        raise StudyError(
+            f"--scheduler {scheduler}: cannot connect ({type(exc).__name__}: {exc}); the rule is the address "
+            f"of a running dask scheduler, e.g. tcp://host:8786, answering within --scheduler-timeout "
+            f"({timeout:g} s); nothing was written"
+        ) from None
+
+
+def _run_cases(study, out, have, workers, client, progress, timeseries) -> StudyOutcome:
     names = [c.name for c in study.cases]
     skipped = [n for n in names if n in have]
     todo = [c for c in study.cases if c.name not in have]
@@ -197,23 +321,23 @@ def run_study(
         if progress:
             progress(done_count, total, res["case"])
 
-    if todo:
-        if client is not None or scheduler is not None:
-            _run_dask(todo, out, client, scheduler, finished, timeseries)
-        else:
+    try:
+        if todo and client is not None:
+            _run_dask(todo, out, client, finished, timeseries)
+        elif todo:
             n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
             if n == 1:
                 for c in todo:
                     finished(run_case(c.name, c.scenario.model_dump(), str(out), timeseries))
             else:
-                with _local_executor(n, study) as pool:
-                    pending = {
-                        pool.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries) for c in todo
-                    }
-                    while pending:
-                        complete, pending = wait(pending, return_when=FIRST_COMPLETED)
-                        for f in complete:
-                            finished(f.result())
+                _run_pool(todo, out, n, study, finished, timeseries)
+    except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the clean-up short
+        try:
+            _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
+        finally:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        raise StudyInterrupted(out, len(finished_cases(out, timeseries=timeseries) & set(names)), total) from None
     for n in skipped:  # a finished case of an earlier run that was incomplete still counts as failed
         rec = json.loads(result_paths(out, n)[1].read_text(encoding="utf-8"))
         if not rec.get("complete", True):
@@ -222,27 +346,75 @@ def run_study(
     return StudyOutcome(done=done, skipped=skipped, failed=failed, wall_s=time.perf_counter() - t0)
 
 
-def _run_dask(todo, out, client, scheduler, finished, timeseries=True):
-    from dask.distributed import Client, as_completed
+def _remove_unfinished(out: Path, cases: list[str]) -> None:
+    """After Ctrl-C, with the workers stopped: the partial files of the cases that were running (a
+    temporary file, a .nc without its .json) go; finished results stay."""
+    for stale in (out / "results").glob(".*.tmp"):
+        stale.unlink(missing_ok=True)
+    for case in cases:
+        nc, js, _ = result_paths(out, case)
+        if not js.is_file():
+            nc.unlink(missing_ok=True)
 
-    own = client is None
-    if own:
-        client = Client(scheduler)
+
+def _run_pool(todo, out, n, study, finished, timeseries) -> None:
+    """The cases on ``n`` local worker processes, at most 2 n submitted at a time. Ctrl-C reaches only
+    this process (the workers ignore it): it stops the workers and raises KeyboardInterrupt."""
+    queue = iter(todo)
+
+    def submit(pool):
+        c = next(queue, None)
+        return None if c is None else pool.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries)
+
+    pool = _local_executor(n, study)
     try:
-        futures = [
-            client.submit(
-                run_case,
-                c.name,
-                c.scenario.model_dump(),
-                str(out),
-                timeseries,
-                key=f"decktow-{c.name}-{id(c)}",
-                pure=False,
-            )
-            for c in todo
-        ]
+        # the workers are forked at the first submit: with Ctrl-C blocked, so that none starts with it pending
+        old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            pending = {f for f in (submit(pool) for _ in range(2 * n)) if f is not None}
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
+        while pending:
+            complete, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for f in complete:
+                finished(f.result())
+                nxt = submit(pool)
+                if nxt is not None:
+                    pending.add(nxt)
+    except BaseException:
+        _stop_workers(pool)
+        raise
+    pool.shutdown()
+
+
+def _stop_workers(pool) -> None:
+    """Kill a pool's workers now (their running cases are abandoned) and shut it down."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())  # no public way before Python 3.14
+    for p in procs:
+        p.kill()
+    for p in procs:
+        p.join(5)
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _run_dask(todo, out, client, finished, timeseries=True):
+    from dask.distributed import as_completed
+
+    futures = [
+        client.submit(
+            run_case,
+            c.name,
+            c.scenario.model_dump(),
+            str(out),
+            timeseries,
+            key=f"decktow-{c.name}-{id(c)}",
+            pure=False,
+        )
+        for c in todo
+    ]
+    try:
         for f in as_completed(futures):
             finished(f.result())
-    finally:
-        if own:
-            client.close()
+    except KeyboardInterrupt:
+        client.cancel(futures)
+        raise

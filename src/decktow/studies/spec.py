@@ -128,10 +128,12 @@ class Study(BaseModel):
     trend: list[Trend]
     figure: list[FigureSpec]
     builtin: bool = False
+    extra: list[str] = Field(default_factory=list)  # the --set overrides, last in every case's overrides
 
     def manifest(self) -> dict:
         """What identifies the study's cases (written to ``study.json``; checked on --resume)."""
-        return {"name": self.name, "base": self.base, "cases": {c.name: c.overrides for c in self.cases}}
+        cases = {c.name: c.overrides for c in self.cases}
+        return {"name": self.name, "base": self.base, "set": list(self.extra), "cases": cases}
 
 
 def toml_value(value: Any) -> str:
@@ -272,4 +274,5 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         trend=spec.trend,
         figure=spec.figure,
         builtin=builtin,
+        extra=list(extra or []),
     )
