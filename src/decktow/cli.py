@@ -274,10 +274,11 @@ def study(
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+    max_cases: Annotated[int, typer.Option(help="refuse a study with more cases than this")] = 100_000,
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
-    from .studies import StudyError, StudyInterrupted, load_study, run_study
+    from .studies import StudyError, StudyInterrupted, run_study
     from .studies.compare import study_figures, write_paper_comparison
 
     if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
@@ -285,7 +286,7 @@ def study(
         raise typer.Exit(EXIT_BAD_INPUT)
 
     try:
-        st = load_study(name, set_ or [])
+        st = _load_study(name, set_ or [], max_cases, quiet, workers)
     except ScenarioError as exc:
         raise _refuse(exc, "the study was refused; no case was run") from None
     except KeyboardInterrupt:
@@ -392,6 +393,32 @@ def study(
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
         raise typer.Exit(EXIT_DIVERGED)
+
+
+def _load_study(name: str, overrides: list[str], max_cases: int, quiet: bool, workers: int | None):
+    """load_study with its case count first and, on a terminal, a progress bar while the cases are checked."""
+    from .studies import load_study
+
+    bar, task = None, None
+
+    def progress(checked: int, total: int) -> None:
+        nonlocal bar, task
+        if bar is None and checked == 0 and total >= 100 and not quiet:
+            console.print(f"checking {total:,} cases ...")
+            if console.is_terminal:
+                from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+                bar = Progress(TextColumn("checking"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+                bar.start()
+                task = bar.add_task("check", total=total)
+        elif bar is not None:
+            bar.update(task, completed=checked)
+
+    try:
+        return load_study(name, overrides, max_cases=max_cases, progress=progress, workers=workers)
+    finally:
+        if bar is not None:
+            bar.stop()
 
 
 def _study_interrupted(name: str, out: Path | None, finished: int = 0, total: int | None = None) -> typer.Exit:

@@ -16,6 +16,7 @@ import pytest
 from typer.testing import CliRunner
 
 from decktow.cli import app
+from decktow.scenario.load import ScenarioError
 from decktow.studies import StudyError, load_study, run_study
 from decktow.studies.store import finished_cases
 
@@ -293,3 +294,122 @@ def test_resume_refusal_shows_a_few_cases_not_all(tmp_path):
     msg = str(info.value)
     assert "name 'other', now 'g'" in msg and "40 case(s) new" in msg and "and 37 more" in msg
     assert "speed=40-m-s" not in msg and len(msg) < 600
+
+
+# --- item 10: the number of cases first, a maximum ------------------------------------------------
+
+BIG = """
+name = "big"
+base = "three-winch"
+[grid]
+"ship.roll.amplitude" = [{}]
+"wind.speed" = [{}]
+"""
+
+
+def _big(tmp_path, n_roll, n_wind):
+    rolls = ", ".join(f'"{1 + 0.001 * i:.3f} deg"' for i in range(n_roll))
+    winds = ", ".join(f'"{1 + 0.001 * i:.3f} m/s"' for i in range(n_wind))
+    return _write(tmp_path, "big.toml", BIG.format(rolls, winds))
+
+
+def test_study_over_the_maximum_refused_with_its_count_at_once(tmp_path, monkeypatch):
+    sweep = _big(tmp_path, 1000, 1000)  # a million cases: refused before one is expanded
+    t0 = time.monotonic()
+    with pytest.raises(ScenarioError) as info:
+        load_study(sweep)
+    assert time.monotonic() - t0 < 2
+    msg = " ".join(info.value.messages)
+    assert "1,000,000 cases (1000 (ship.roll.amplitude) x 1000 (wind.speed))" in msg and "100,000" in msg
+    res = _cli(["study", str(sweep), "--max-cases", "10"], tmp_path, monkeypatch)
+    assert res.exit_code == 2 and "at most 10 cases" in _flat(res.output) and "--max-cases" in _flat(res.output)
+    assert not list(tmp_path.glob("decktow-study-*"))
+
+
+def test_progress_gets_the_count_first_and_a_refusal_shows_20_problems(tmp_path):
+    sweep = _write(
+        tmp_path,
+        "bad.toml",
+        'name = "bad"\nbase = "three-winch"\n[grid]\n"aircraft.mass" = ['
+        + ", ".join(f'"{-i - 1} kg"' for i in range(30))
+        + ']\n"wind.speed" = ["1 m/s", "2 m/s"]\n',
+    )
+    calls = []
+    with pytest.raises(ScenarioError) as info:
+        load_study(sweep, progress=lambda done, total: calls.append((done, total)))
+    assert calls[0] == (0, 60) and calls[-1] == (60, 60)
+    assert (
+        len(info.value.messages) == 21 and "... and 40 more problem(s) (0 of 60 cases valid)" in info.value.messages[-1]
+    )
+
+
+def test_a_large_study_keeps_overrides_not_scenarios(tmp_path, monkeypatch):
+    from decktow.studies import spec
+
+    monkeypatch.setattr(spec, "KEEP_SCENARIOS", 3)
+    st = load_study(_big(tmp_path, 2, 3), workers=1)
+    assert len(st.cases) == 6 and all(c._kept is None for c in st.cases)
+    c = st.cases[4]
+    assert c.scenario.name == c.name and c.scenario.wind.speed == pytest.approx(1.001)
+    assert load_study(_big(tmp_path, 1, 3)).cases[0]._kept is not None
+
+
+def test_parallel_check_gives_the_same_cases_and_problems(tmp_path, monkeypatch):
+    from decktow.studies import spec
+
+    monkeypatch.setattr(spec, "KEEP_SCENARIOS", 3)
+    monkeypatch.setattr(spec, "_CHUNK", 2)
+    sweep = _write(
+        tmp_path,
+        "mixed.toml",
+        'name = "m"\nbase = "three-winch"\n[grid]\n"aircraft.mass" = ["13000 kg", "-1 kg", "14000 kg"]\n'
+        '"wind.speed" = ["1 m/s", "2 m/s"]\n',
+    )
+    with pytest.raises(ScenarioError) as serial:
+        load_study(sweep, workers=1)
+    with pytest.raises(ScenarioError) as parallel:
+        load_study(sweep, workers=2)
+    assert serial.value.messages == parallel.value.messages and len(serial.value.messages) == 2
+
+
+# --- item 11: messages ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("grid", ["[grid]\n", "grid = {}\n"])
+def test_empty_grid_says_it_is_empty(tmp_path, grid):
+    sweep = _write(tmp_path, "e.toml", f'name = "e"\nbase = "three-winch"\n{grid}')
+    with pytest.raises(ScenarioError) as info:
+        load_study(sweep)
+    assert "[grid] is empty" in " ".join(info.value.messages)
+
+
+@pytest.mark.parametrize(
+    "assignment, wanted",
+    [
+        ("ship.roll=5", "ship.roll = 5: the rule is a table"),
+        ("wind=7", "wind = 7: the rule is a table"),
+        ("path=5", "path = 5: the rule is a table or a list of tables"),
+        ("path.control_points=5", "path.control_points = 5: the rule is a list"),
+        ("path=[1, 2]", "path.0 = 1: the rule is a table"),
+        ('initial_state="flying"', "initial_state = 'flying': the rule is one of 'static' or 'touching'"),
+        ("limits.lift_off_allowed=3", "limits.lift_off_allowed = 3: the rule is true or false"),
+        ('winches.front.control.kp="x"', "cannot read 'x' as a quantity (an unknown unit)"),
+    ],
+)
+def test_typical_mistakes_are_told_without_pydantic_internals(assignment, wanted):
+    from decktow.scenario.load import load_scenario
+
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", [assignment])
+    text = "\n".join(info.value.messages)
+    assert wanted in text, text
+    for internal in ("instance of", "valid dictionary", "list[", "Path.", "Input should", "Error)", "[["):
+        assert internal not in text, text
+
+
+def test_study_file_mistakes_without_pydantic_internals(tmp_path):
+    sweep = _write(tmp_path, "s.toml", 'name = "s"\nbase = "three-winch"\ncases = 5\n')
+    with pytest.raises(ScenarioError) as info:
+        load_study(sweep)
+    text = " ".join(info.value.messages)
+    assert "cases: the rule is a list" in text and "Input should" not in text

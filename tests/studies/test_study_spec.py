@@ -78,6 +78,7 @@ name = "base"
     assert st.manifest() == {
         "name": "my-sweep",
         "base": "three-winch",
+        "set": [],
         "cases": {c.name: c.overrides for c in st.cases},
     }
 

@@ -17,7 +17,17 @@ from pydantic import BaseModel, ValidationError
 from .schema import Scenario, Unit
 from .units import format_quantity
 
-__all__ = ["ScenarioError", "load_scenario", "preset_names", "preset_descriptions", "to_toml", "apply_override"]
+__all__ = [
+    "ScenarioError",
+    "load_scenario",
+    "preset_names",
+    "preset_descriptions",
+    "to_toml",
+    "apply_override",
+    "read_raw",
+    "scenario_from_raw",
+    "plain_message",
+]
 
 _PRESET_PACKAGE = "decktow.scenario.presets"
 _SEA_STATE_KEYS = ("roll", "pitch", "heave")  # ship.* set by ``sea_state``
@@ -218,14 +228,100 @@ def _loc_to_key(raw: dict, loc: tuple) -> str:
     return ".".join(out)
 
 
+# pydantic's wrappers in an error's location (never a key of the file) and union members ("Path",
+# "list[Path]": a model's name or a type, never a key of the file either)
+_WRAPPER = re.compile(r"^(function-(after|before|wrap|plain)|lax-or-strict|json-or-python|tagged-union|chain)(\[.*)?$")
+_MEMBER = re.compile(r"^[A-Z]\w*$|\[")
+_KINDS = {"float": "a number", "int": "a whole number", "str": "a text string", "bool": "true or false"}
+
+
+def _member(part) -> bool:
+    return isinstance(part, str) and bool(_MEMBER.search(part))
+
+
+def _describe(member: str) -> str:
+    """A union member as a user reads it: "Path" -> "a table", "list[Path]" -> "a list of tables"."""
+    if member.startswith("list[") and member.endswith("]"):
+        inner = _describe(member[5:-1]).removeprefix("a ").removeprefix("an ")
+        return f"a list of {inner}s" if not inner.endswith("s") else f"a list of {inner}"
+    return _KINDS.get(member, "a table" if re.fullmatch(r"[A-Z]\w*", member) else member)
+
+
+def _value_at(raw, loc: tuple):
+    node = raw
+    for part in loc:
+        try:
+            node = node[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return node
+
+
+def _without_internals(raw: dict, errors: list[dict]) -> list[tuple[tuple, dict]]:
+    """(location, error) pairs with pydantic's wrappers and union members taken out of the locations. Of a
+    union (``path``: one table or a list of tables) only the member that fits the value's kind speaks
+    (a table for a table, a list for a list); a value that fits none gets one line naming the members."""
+    cleaned, members = [], {}
+    for err in errors:
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and _WRAPPER.match(p)))
+        cleaned.append((loc, err))
+        at = next((i for i, p in enumerate(loc) if _member(p)), None)
+        if at is not None:
+            members.setdefault(loc[:at], []).append(loc[at])
+    out, said = [], set()
+    for loc, err in cleaned:
+        at = next((i for i, p in enumerate(loc) if _member(p)), None)
+        if at is None:
+            out.append((loc, err))
+            continue
+        head, member = loc[:at], loc[at]
+        value = _value_at(raw, head)
+        fits = [m for m in members[head] if isinstance(value, list) == m.startswith("list[")]
+        if isinstance(value, dict | list) and member in fits:
+            out.append((head + tuple(p for p in loc[at + 1 :] if not _member(p)), err))
+        elif not (isinstance(value, dict | list) and fits) and head not in said:
+            said.add(head)
+            rule = " or ".join(dict.fromkeys(_describe(m) for m in members[head]))
+            out.append((head, {**err, "type": "union", "msg": f"the rule is {rule}", "input": value}))
+    return out
+
+
+def plain_message(err: dict) -> str:
+    """A pydantic error's message in decktow's words: the rule, not pydantic's types and class names."""
+    kind, msg, ctx = err["type"], err["msg"], err.get("ctx") or {}
+    if kind in ("value_error", "assertion_error", "union"):
+        return msg.removeprefix("Value error, ").removeprefix("Assertion failed, ")
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return "the rule is a table { key = value, ... } (`decktow show three-winch` shows every table)"
+    if kind in ("list_type", "tuple_type"):
+        return "the rule is a list [ ... ]"
+    if kind == "literal_error":
+        return f"the rule is one of {ctx.get('expected', '')}"
+    if kind in ("bool_parsing", "bool_type"):
+        return "the rule is true or false"
+    if kind in ("int_parsing", "int_type", "int_from_float"):
+        return "the rule is a whole number"
+    if kind in ("float_parsing", "float_type"):
+        return "the rule is a number"
+    if kind == "string_type":
+        return 'the rule is a text string in quotes ("...")'
+    if kind in ("too_short", "too_long"):
+        n = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
+        return f"the rule is {'at least' if kind == 'too_short' else 'at most'} {n} item(s)"
+    msg = re.sub(r" or instance of \w+", "", msg).replace("a valid dictionary", "a table")
+    return msg.replace("Input should be", "the rule is")
+
+
+def _shown(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
 def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
     lines = []
-    for err in exc.errors():
-        loc = tuple(p for p in err["loc"] if p not in ("function-after", "function-before"))
+    for loc, err in _without_internals(raw, exc.errors()):
         key = _loc_to_key(raw, loc) or "(top level)"
-        msg = err["msg"]
-        if msg.startswith("Value error, "):
-            msg = msg[len("Value error, ") :]
+        msg = plain_message(err)
         if key == "(top level)":  # a cross-field rule: its message starts with the key it is about
             m = re.match(r"([a-z_][\w]*(?:\.[\w]+)*)( = |: | )", msg)
             if m and (m.group(1).split(".")[0] in Scenario.model_fields):
@@ -236,7 +332,7 @@ def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
         if err["type"] == "missing":
             msg = "required key is missing"
         value = err.get("input")
-        shown = "" if err["type"] == "missing" or isinstance(value, dict) else f" = {value!r}"
+        shown = "" if err["type"] == "missing" or isinstance(value, dict) else f" = {_shown(value)}"
         lines.append(f"{where}: {key}{shown}: {msg}")
     return lines
 
@@ -278,13 +374,35 @@ def load_scenario(source: str | Path = "three-winch", overrides: list[str] | Non
         )
     else:
         raw = _read_raw(source)
-    for assignment in overrides or []:
-        apply_override(raw, assignment)
     label = f"scenario {source.name!r}" if isinstance(source, Scenario) else str(source)
+    return scenario_from_raw(raw, overrides or [], label)
+
+
+def read_raw(source: str | Path) -> dict:
+    """The raw TOML dict of a preset or a scenario file, ``extends`` resolved (for
+    :func:`scenario_from_raw`: a study reads its base once for all its cases)."""
+    return _read_raw(source)
+
+
+def scenario_from_raw(raw: dict, overrides: list[str], label: str) -> Scenario:
+    """``overrides`` applied to a copy of ``raw`` (``raw`` is not changed), validated; errors as
+    :func:`load_scenario`'s, each line starting with ``label``."""
+    raw = _copy_tree(raw)
+    for assignment in overrides:
+        apply_override(raw, assignment)
     try:
         return Scenario.model_validate(raw)
     except ValidationError as exc:
         raise ScenarioError(_format_errors(raw, exc, label)) from None
+
+
+def _copy_tree(value):
+    """A copy of TOML data (tables, arrays, values), several times faster than copy.deepcopy."""
+    if isinstance(value, dict):
+        return {k: _copy_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy_tree(v) for v in value]
+    return value
 
 
 # ---------------------------------------------------------------------------------------------

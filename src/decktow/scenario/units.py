@@ -82,7 +82,10 @@ def _parse_pint(text: str, si_unit: str) -> float:
     try:
         quantity = ureg.Quantity(text)
     except Exception as exc:  # pint raises several error types for garbage text
-        raise UnitError(f"cannot read {text!r} as a quantity ({exc.__class__.__name__})") from None
+        what = "an unknown unit" if "Undefined" in type(exc).__name__ else "not a number with a unit"
+        raise UnitError(
+            f"cannot read {text!r} as a quantity ({what}); the rule is a number and a unit, e.g. '5 m/s'"
+        ) from None
     target = ureg.Unit(si_unit) if si_unit not in ("", "1") else ureg.dimensionless
     if not isinstance(quantity, ureg.Quantity) or quantity.unitless:  # a plain number written as a string
         return float(quantity.magnitude if isinstance(quantity, ureg.Quantity) else quantity)
@@ -90,7 +93,7 @@ def _parse_pint(text: str, si_unit: str) -> float:
         value = quantity.to(target).magnitude
     except Exception:
         raise UnitError(
-            f"{text!r} has units of [{quantity.dimensionality}] but this value needs units "
+            f"{text!r} has units of {quantity.dimensionality} but this value needs units "
             f"convertible to {si_unit or 'dimensionless'}"
         ) from None
     return float(value)

@@ -12,8 +12,6 @@ from __future__ import annotations
 import json
 import os
 import signal
-import sys
-import threading
 import time
 import traceback
 from collections.abc import Callable
@@ -22,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from ..io import atomic_write_text, write_netcdf
+from .procs import worker_start
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
@@ -125,31 +124,10 @@ def _warm_kernel(study: Study) -> None:
     run_kernel(dataclasses.replace(model, nsteps=1, stride=1))  # same types, so the same machine code
 
 
-def _worker_start(parent: int) -> None:
-    """In each local worker, first: ignore Ctrl-C (the main process stops the study and its workers),
-    and die with the main process, also when it is killed (kill -9) and cannot stop them itself."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    if sys.platform.startswith("linux"):  # the kernel sends SIGKILL when the parent dies: also mid-case
-        import ctypes
-
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
-    else:  # elsewhere a watcher thread (it runs between the kernel's calls, not during one)
-        threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
-    if os.getppid() != parent:  # the parent died before the line above
-        os._exit(1)
-
-
-def _watch_parent(parent: int) -> None:
-    while os.getppid() == parent:
-        time.sleep(0.5)
-    os._exit(1)
-
-
 def _local_executor(workers: int, study: Study):
     """A process pool. Where fork exists (Linux, macOS) the kernel is compiled once here first and the
     workers are forked with it: no worker imports or compiles anything. Elsewhere: spawn. The workers
-    ignore Ctrl-C and die with this process (:func:`_worker_start`)."""
+    ignore Ctrl-C and die with this process (:func:`.procs.worker_start`)."""
     import multiprocessing as mp
 
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle OpenBLAS threads spin on small machines
@@ -159,7 +137,7 @@ def _local_executor(workers: int, study: Study):
         ctx = mp.get_context("spawn")
     if ctx.get_start_method() == "fork":
         _warm_kernel(study)
-    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_start, initargs=(os.getpid(),))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=worker_start, initargs=(os.getpid(),))
 
 
 def run_study(
@@ -232,7 +210,7 @@ def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tup
         differs = _differences(old, manifest)
         if resume and differs:
             raise StudyError(
-                f"--resume: {out} holds another study's cases: " + "; ".join(differs) + ". The rule is the same "
+                f"--resume: {out} holds a different study: " + "; ".join(differs) + ". The rule is the same "
                 "study file, --set and --timeseries/--no-timeseries as the run that wrote it, or another --out"
             )
         if resume and have_any and old.get("decktow") != manifest["decktow"]:

@@ -23,16 +23,19 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import re
 import tomllib
+from collections import Counter
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
 from ..model.compile import compile_model
-from ..scenario.load import ScenarioError, load_scenario, preset_names
+from ..scenario.load import ScenarioError, plain_message, preset_names, read_raw, scenario_from_raw
 from ..scenario.schema import Scenario
 
 __all__ = ["Study", "Case", "load_study", "study_names", "study_descriptions", "toml_value"]
@@ -101,6 +104,10 @@ class StudyFile(_Model):
 
     @model_validator(mode="after")
     def _cases_or_grid(self):
+        if "grid" in self.model_fields_set and not self.grid and not self.cases:
+            raise ValueError("[grid] is empty; the rule is at least one key with a list of values")
+        if "cases" in self.model_fields_set and not self.cases and not self.grid:
+            raise ValueError("cases is empty; the rule is at least one [[cases]] table")
         if bool(self.cases) == bool(self.grid):
             raise ValueError("a study has either [[cases]] or a [grid], exactly one of them")
         for key, values in self.grid.items():
@@ -109,13 +116,44 @@ class StudyFile(_Model):
         return self
 
 
+def _study_errors(exc: ValidationError, where: str) -> list[str]:
+    """A study file's validation errors as decktow's lines (key, value, rule), no pydantic wording."""
+    lines = []
+    for err in exc.errors():
+        key = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        elif err["type"] == "missing":
+            msg = "required key is missing"
+        else:
+            msg = plain_message(err)
+        lines.append(f"{where}: {key}: {msg}" if key != "(top level)" else f"{where}: {msg}")
+    return lines
+
+
 class Case(BaseModel):
-    """One expanded case: its name, its overrides (``key=value`` text) and its validated scenario."""
+    """One expanded case: its name, its overrides (``key=value`` text) and its validated scenario.
+
+    A small study keeps each case's scenario; a large one (more than ``KEEP_SCENARIOS`` cases) builds
+    it again from the base and the overrides when asked for (about 1 ms, before the case is submitted):
+    100,000 scenarios would take about 5 GB of memory, their overrides a few MB."""
 
     model_config = ConfigDict(arbitrary_types_allowed=True)
     name: str
     overrides: list[str]
-    scenario: Scenario
+    _source: tuple = PrivateAttr(default=())  # (base raw dict, label), shared by all cases of a study
+    _kept: Scenario | None = PrivateAttr(default=None)
+
+    @property
+    def scenario(self) -> Scenario:
+        if self._kept is not None:
+            return self._kept
+        base_raw, label = self._source
+        return scenario_from_raw(base_raw, self.overrides, label).model_copy(update={"name": self.name})
+
+
+KEEP_SCENARIOS = 1000
 
 
 class Study(BaseModel):
@@ -176,7 +214,78 @@ def _slug(value: Any) -> str:
     return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", str(value)).rstrip("-") or "x"
 
 
-def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
+def _check_case(source: tuple, name: str, overrides: list[str], keep: bool) -> tuple[Scenario | None, list[str]]:
+    """One case validated and compiled (the model compiler's numeric checks: RK4 stability of the step,
+    placement): its scenario (``keep``) and its problems."""
+    try:
+        sc = scenario_from_raw(source[0], overrides, source[1]).model_copy(update={"name": name})
+        compile_model(sc)
+    except ScenarioError as exc:
+        return None, exc.messages
+    return (sc if keep else None), []
+
+
+_CHUNK = 250
+_TO_CHECK: tuple = ()  # (source, named) of the study being checked, inherited by the forked checkers
+
+
+def _check_chunk(start: int) -> list[tuple[None, list[str]]]:
+    source, named = _TO_CHECK
+    return [_check_case(source, n, o, keep=False) for n, o in named[start : start + _CHUNK]]
+
+
+def _check_cases(source: tuple, named: list, workers: int | None, progress) -> list:
+    """Every case checked, in order: ``(scenario or None, problems)``; on several cores (fork) for a
+    large study, with ``progress(checked, total)`` about every 1 %."""
+    global _TO_CHECK
+    import multiprocessing as mp
+    import os
+
+    total, keep = len(named), len(named) <= KEEP_SCENARIOS
+    n = max(1, min(workers or os.cpu_count() or 1, total // _CHUNK))
+    if keep or n == 1 or "fork" not in mp.get_all_start_methods():
+        out, step = [], max(1, total // 100)
+        for i, (name, overrides) in enumerate(named):
+            out.append(_check_case(source, name, overrides, keep))
+            if progress and ((i + 1) % step == 0 or i + 1 == total):
+                progress(i + 1, total)
+        return out
+    from .procs import worker_start
+
+    _TO_CHECK, out = (source, named), []
+    pool = mp.get_context("fork").Pool(n, initializer=worker_start, initargs=(os.getpid(),))
+    try:
+        for chunk in pool.imap(_check_chunk, range(0, total, _CHUNK)):
+            out.extend(chunk)
+            if progress:
+                progress(len(out), total)
+        pool.close()
+    except BaseException:  # Ctrl-C (the checkers ignore it) or an error: stop them now
+        pool.terminate()
+        raise
+    finally:
+        _TO_CHECK = ()
+    pool.join()
+    return out
+
+
+MAX_CASES = 100_000  # default ceiling of a study's number of cases (load_study's max_cases, --max-cases)
+_SHOWN_PROBLEMS = 20  # a refusal prints at most these, then the count of the rest
+
+
+def case_count(spec: StudyFile) -> int:
+    """The number of cases a study file expands to (a grid: the product of its lists' lengths)."""
+    return len(spec.cases) if spec.cases else math.prod(len(v) for v in spec.grid.values())
+
+
+def load_study(
+    source: str | Path,
+    extra: list[str] | None = None,
+    *,
+    max_cases: int = MAX_CASES,
+    progress: Callable[[int, int], None] | None = None,
+    workers: int | None = None,
+) -> Study:
     """Read a study (a built-in name or a TOML file), expand its cases and validate every one.
 
     Parameters
@@ -185,12 +294,19 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
         A built-in study name (:func:`study_names`) or a study TOML file.
     extra : list of str, optional
         ``key=value`` overrides applied to every case after the study's own (``decktow study --set``).
+    max_cases : int
+        A study with more cases is refused, with its count, before any case is expanded.
+    progress : callable, optional
+        Called as ``progress(checked, total)`` while the cases are validated (first with 0: the count).
+    workers : int, optional
+        Processes that check a large study's cases (default: all cores; fewer than 1000 cases: this one).
 
     Raises
     ------
     ScenarioError
-        When the study file is not valid, or any case is refused (the message names the case, the key
-        and the rule). Nothing runs before every case is valid.
+        When the study file is not valid, has more than ``max_cases`` cases, or any case is refused (the
+        message names the case, the key and the rule; the first 20 problems and the count of the rest).
+        Nothing runs before every case is valid.
     """
     path = Path(source)
     builtin = isinstance(source, str) and source in study_names()
@@ -210,60 +326,72 @@ def load_study(source: str | Path, extra: list[str] | None = None) -> Study:
     try:
         spec = StudyFile.model_validate(raw)
     except ValidationError as exc:
-        lines = []
-        for err in exc.errors():
-            key = ".".join(str(p) for p in err["loc"]) or "(top level)"
-            msg = err["msg"].removeprefix("Value error, ")
-            if err["type"] == "extra_forbidden":
-                msg = "unknown key"
-            lines.append(f"{where}: {key}: {msg}")
-        raise ScenarioError(lines) from None
+        raise ScenarioError(_study_errors(exc, where)) from None
+    total = case_count(spec)
+    if total > max_cases:
+        sizes = " x ".join(f"{len(v)} ({k})" for k, v in spec.grid.items()) if spec.grid else "named cases"
+        raise ScenarioError(
+            [
+                f"{where}: {total:,} cases ({sizes}); the rule is at most {max_cases:,} cases in one study "
+                "(--max-cases, or load_study(..., max_cases=N)); split the study or give fewer values"
+            ]
+        )
+    if progress:
+        progress(0, total)
 
     base: str | Path = spec.base
     if folder is not None and spec.base not in preset_names() and (folder / spec.base).is_file():
         base = folder / spec.base
     common = [f"{k}={toml_value(v)}" for k, v in spec.set.items()]
+    extra = list(extra or [])
     if spec.cases:
         named = [(c.name, [f"{k}={toml_value(v)}" for k, v in c.set.items()]) for c in spec.cases]
     else:
         keys = list(spec.grid)
-        named = []
-        for values in itertools.product(*(spec.grid[k] for k in keys)):
+        texts = [[(_slug(v), f"{k}={toml_value(v)}") for v in spec.grid[k]] for k in keys]
+        short = [".".join(k.split(".")[-2:]) for k in keys]
+        named = [
             # "ship.roll.amplitude" = "5 deg" -> roll.amplitude=5-deg; several keys joined by "__"
-            pairs = list(zip(keys, values, strict=True))
-            name = "__".join(f"{'.'.join(k.split('.')[-2:])}={_slug(v)}" for k, v in pairs)
-            named.append((name, [f"{k}={toml_value(v)}" for k, v in zip(keys, values, strict=True)]))
+            ("__".join(f"{s}={slug}" for s, (slug, _) in zip(short, combo, strict=True)), [t for _, t in combo])
+            for combo in itertools.product(*texts)
+        ]
     names = [n for n, _ in named]
     problems = []
-    dup = sorted({n for n in names if names.count(n) > 1})
+    dup = sorted(n for n, k in Counter(names).items() if k > 1)
     if dup:
-        problems.append(f"{where}: case names must be unique, repeated: {dup}")
+        problems.append(f"{where}: case names must be unique, repeated: {dup[:_SHOWN_PROBLEMS]}")
     for n in names:
         if not CASE_NAME.match(n):
             problems.append(f"{where}: case {n!r}: the rule is letters, digits and _ . = + - (a file name)")
+    try:
+        base_raw = read_raw(base)
+    except ScenarioError as exc:
+        raise ScenarioError([f"{where}: base: {m}" for m in exc.messages]) from None
+    source = (base_raw, str(base))
+    named = [(name, common + overrides + extra) for name, overrides in named]
+    checked = _check_cases(source, named, workers, progress)
     cases = []
-    for name, overrides in named:
-        try:
-            sc = load_scenario(base, common + overrides + list(extra or []))
-        except ScenarioError as exc:
-            problems.extend(f"case {name}: {m}" for m in exc.messages)
+    for (name, overrides), (sc, messages) in zip(named, checked, strict=True):
+        if messages:
+            problems.extend(f"case {name}: {m}" for m in messages)
             continue
-        sc = sc.model_copy(update={"name": name})
-        try:  # the model compiler's numeric checks (RK4 stability of the step, placement) as well
-            compile_model(sc)
-        except ScenarioError as exc:
-            problems.extend(f"case {name}: {m}" for m in exc.messages)
-            continue
-        cases.append(Case(name=name, overrides=common + overrides + list(extra or []), scenario=sc))
+        case = Case(name=name, overrides=overrides)
+        case._source, case._kept = source, sc if total <= KEEP_SCENARIOS else None
+        cases.append(case)
+    known = set(names)
     for p in spec.paper:
         for c in (p.case, p.relative_to):
-            if c is not None and c not in names:
-                problems.append(f"{where}: paper {p.quantity!r}: case {c!r} is not one of {names}")
+            if c is not None and c not in known:
+                problems.append(f"{where}: paper {p.quantity!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
     for t in spec.trend:
         for c in t.cases:
-            if c not in names:
-                problems.append(f"{where}: trend {t.statement!r}: case {c!r} is not one of {names}")
+            if c not in known:
+                problems.append(f"{where}: trend {t.statement!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
     if problems:
+        if len(problems) > _SHOWN_PROBLEMS:
+            rest = len(problems) - _SHOWN_PROBLEMS
+            tail = f"... and {rest:,} more problem(s) ({len(cases):,} of {total:,} cases valid)"
+            problems = problems[:_SHOWN_PROBLEMS] + [tail]
         raise ScenarioError(problems)
     return Study(
         name=spec.name,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -86,20 +87,28 @@ def coords(model) -> dict:
     return {"path": ("path", list(model.path_names))}
 
 
+@functools.lru_cache(maxsize=32)
+def _bernstein(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The 2001 sample parameters and the degree-``n`` Bernstein basis at them (Eq. 26), read-only: the
+    same for every path of that degree, so computed once (a study checks thousands of cases)."""
+    us = np.linspace(0.0, 1.0, 2001)
+    basis = np.array([math.comb(n, i) * us**i * (1.0 - us) ** (n - i) for i in range(n + 1)])
+    us.setflags(write=False)
+    basis.setflags(write=False)
+    return us, basis
+
+
 def min_rate(points: np.ndarray) -> float:
     """Smallest |dP/du| [m] of the Bezier curve over 2001 parameters (Eq. 25): with a factor 0.5 the drive
     stage's lower bound of the arc length left, so that it skips the quadrature far from the end."""
     n = len(points) - 1
-    us = np.linspace(0.0, 1.0, 2001)
+    us, basis = _bernstein(n - 1)
     diffs = n * np.diff(points, axis=0)
-    basis = np.array([math.comb(n - 1, i) * us**i * (1.0 - us) ** (n - 1 - i) for i in range(n)])
     return float(np.min(np.hypot(*(basis.T @ diffs).T)))
 
 
 def nearest_u(points: np.ndarray, p) -> float:
     """Bezier parameter of the curve point nearest ``p`` (sampled at 2001 parameters, Eq. 25)."""
-    n = len(points) - 1
-    us = np.linspace(0.0, 1.0, 2001)
-    basis = np.array([math.comb(n, i) * us**i * (1.0 - us) ** (n - i) for i in range(n + 1)])  # Eq. 26
+    us, basis = _bernstein(len(points) - 1)
     curve = basis.T @ points
     return float(us[int(np.argmin(np.sum((curve - np.asarray(p)) ** 2, axis=1)))])

@@ -1,0 +1,83 @@
+"""Benchmark of a study's up-front validation: prints JSON.
+
+    python benchmarks/bench_validate.py [--cases 10000] [--base three-winch]
+
+Writes a study of the winch baseline over a square grid of roll amplitude x wind speed with about
+--cases cases and times ``load_study`` on it: every case expanded, validated (pydantic schema) and
+compiled for the model compiler's checks (RK4 step, placement), as `decktow study` does before any
+case runs. Reports the wall time, the time per case, the number of progress calls and the seconds to
+the first progress call (the case count, known before any case is expanded), and the refusal time of
+the same grid over --max-cases.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import tempfile
+import time
+from pathlib import Path
+
+
+def _grid_file(folder: Path, ncases: int, base: str) -> tuple[Path, int]:
+    side = max(1, round(math.sqrt(ncases)))
+    other = max(1, round(ncases / side))
+    amps = ", ".join(f'"{1.0 + 9.0 * i / max(side - 1, 1):.6f} deg"' for i in range(side))
+    winds = ", ".join(f'"{0.5 + 14.5 * i / max(other - 1, 1):.6f} m/s"' for i in range(other))
+    text = f'name = "bench-validate"\nbase = "{base}"\n\n[grid]\n'
+    text += f'"ship.roll.amplitude" = [{amps}]\n"wind.speed" = [{winds}]\n'
+    path = folder / "grid.toml"
+    path.write_text(text, encoding="utf-8")
+    return path, side * other
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", type=int, default=10_000)
+    ap.add_argument("--base", default="three-winch")
+    args = ap.parse_args()
+
+    from decktow.scenario.load import ScenarioError
+    from decktow.studies import load_study
+
+    load_study("rear-winch-position")  # imports and first-use caches outside the timing
+    with tempfile.TemporaryDirectory() as tmp:
+        path, n = _grid_file(Path(tmp), args.cases, args.base)
+        calls, first = [], []
+        t0 = time.perf_counter()
+
+        def progress(done, total):
+            if not calls:
+                first.append(time.perf_counter() - t0)
+            calls.append(done)
+
+        st = load_study(path, progress=progress)
+        wall = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        try:
+            load_study(path, max_cases=n - 1)
+            refused = False
+        except ScenarioError:
+            refused = True
+        refusal_s = time.perf_counter() - t1
+    print(
+        json.dumps(
+            {
+                "base": args.base,
+                "cases": len(st.cases),
+                "validate_s": round(wall, 3),
+                "per_case_ms": round(1e3 * wall / n, 3),
+                "cases_per_s": round(n / wall, 1),
+                "progress_calls": len(calls),
+                "first_progress_s": round(first[0], 4) if first else None,
+                "over_max_refused": refused,
+                "refusal_s": round(refusal_s, 4),
+            },
+            indent=1,
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
