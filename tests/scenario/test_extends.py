@@ -15,7 +15,9 @@ def test_file_extends_preset_and_overrides(tmp_path):
     assert sc.name == "mine"
     assert sc.wind.speed == 6.0
     assert sc.wind.direction == base.wind.direction  # tables merge key by key
-    assert sc.tow_bars == base.tow_bars and sc.notes == base.notes
+    assert sc.tow_bars == base.tow_bars
+    # the parent's notes, but the value this file changes is noted as from this file (issue 13 item 15)
+    assert sc.notes == {**base.notes, "wind.speed": f"set in {f}"}
 
 
 def test_file_extends_file_next_to_it(tmp_path):

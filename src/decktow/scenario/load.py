@@ -99,10 +99,13 @@ def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) ->
     if base_name in seen or str(source) in seen:
         raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is no cycle ({' -> '.join(seen)})"])
     base = _read_raw(source, seen, what="extends")
-    notes = {**base.get("notes", {}), **raw.get("notes", {})}
     merged = _merge(base, raw)
+    notes = _file_notes(base.get("notes", {}), raw, where)
+    merged.pop("notes", None)
     if notes:
         merged["notes"] = notes
+    if "description" not in raw and base.get("description"):  # the parent's would describe this file
+        merged["description"] = f"{where}, extending {base_name!r}: {base['description']}"
     return merged
 
 
@@ -390,10 +393,84 @@ def scenario_from_raw(raw: dict, overrides: list[str], label: str) -> Scenario:
     raw = _copy_tree(raw)
     for assignment in overrides:
         apply_override(raw, assignment)
+        _note_override(raw, assignment)
     try:
         return Scenario.model_validate(raw)
     except ValidationError as exc:
         raise ScenarioError(_format_errors(raw, exc, label)) from None
+
+
+def _canonical_key(raw: dict, key: str) -> str:
+    """``winches.0.control.speed`` -> ``winches.front.control.speed``: list items by name, as in [notes]."""
+    out, node = [], raw
+    for part in (p for p in key.split(".") if p):
+        if isinstance(node, list):
+            i = _list_index(node, part, key)
+            name = node[i].get("name") if isinstance(node[i], dict) else None
+            out.append(str(name) if name else part)
+            node = node[i]
+        else:
+            out.append(part)
+            node = node.get(part) if isinstance(node, dict) else None
+    return ".".join(out)
+
+
+def _leaves(value, prefix: str):
+    """``(note key, removed)`` of the values in ``value`` at ``prefix``: tables key by key, named tables
+    by name (an element with ``remove = true``: its key, removed)."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _leaves(v, f"{prefix}.{k}")
+    elif _named_tables(value):
+        for item in value:
+            if item.get("remove") is True:
+                yield f"{prefix}.{item['name']}", True
+            else:
+                yield from _leaves(
+                    {k: v for k, v in item.items() if k not in ("name", "remove")}, f"{prefix}.{item['name']}"
+                )
+    else:
+        yield prefix, False
+
+
+def _renote(notes: dict, prefix: str, value, note: str, whole: bool = True) -> dict:
+    """``notes`` with the values at ``prefix`` (``value``'s leaves) noted as ``note``: an older note of a
+    value there (from a preset, a paper) no longer says where the value comes from. ``whole``: the value
+    replaced all of ``prefix`` (--set), so every older note under it goes; else (a file merged key by key
+    over its parent) only those of the leaves it gives."""
+
+    def under(k: str, key: str) -> bool:
+        return k == key or k.startswith(key + ".")
+
+    out = {k: v for k, v in notes.items() if not under(k, prefix)} if whole else dict(notes)
+    for leaf, removed in _leaves(value, prefix):
+        out = {k: v for k, v in out.items() if not under(k, leaf)}
+        if not removed:
+            out[leaf] = note
+    return out
+
+
+def _file_notes(parent: dict, raw: dict, where: str) -> dict:
+    """The notes of a file that extends another: the parent's, those of the values this file gives
+    replaced by "set in <file>", then the file's own [notes]."""
+    notes = dict(parent)
+    for key, value in raw.items():
+        if key not in ("notes", "name", "description"):
+            notes = _renote(notes, key, value, f"set in {where}", whole=not isinstance(value, dict | list))
+    return {**notes, **raw.get("notes", {})}
+
+
+def _note_override(raw: dict, assignment: str) -> None:
+    """After ``apply_override``: the value it set is noted as set by --set (the scenario.toml a run writes
+    says so instead of the preset's source for the old value)."""
+    key, text = assignment.split("=", 1)
+    if key.strip().split(".")[0] == "notes":
+        return
+    where = _canonical_key(raw, key.strip())
+    value = _value_at(raw, tuple(where.split(".")))
+    if value is None:  # in a list, under a name: take the value from the assignment
+        value = _parse_override_value(text)
+    raw["notes"] = _renote(raw.get("notes") or {}, where, value, f"set by --set {key.strip()}={text.strip()}")
 
 
 def _copy_tree(value):
