@@ -284,6 +284,9 @@ def study(
     if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
         err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
         raise typer.Exit(EXIT_BAD_INPUT)
+    if max_cases < 1:
+        err_console.print(f"[bold red]error:[/] --max-cases = {max_cases}: the rule is >= 1.")
+        raise typer.Exit(EXIT_BAD_INPUT)
 
     try:
         st = _load_study(name, set_ or [], max_cases, quiet, workers)
