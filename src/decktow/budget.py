@@ -138,7 +138,7 @@ _HOW = "a shorter duration, a longer time_step or output_step, or a higher limit
 
 
 def run_problems(
-    *, nsteps: int, nsamples: int, sample_bytes: int, dt: float, max_memory=None, max_steps=None
+    *, nsteps: int, nsamples: int, sample_bytes: int, dt: float, max_memory=None, max_steps=None, fixed_bytes: int = 0
 ) -> list[str]:
     """The budget's refusals of a run (empty: within budget).
 
@@ -148,6 +148,9 @@ def run_problems(
         RK4 steps and output samples of the run.
     sample_bytes : int
         Bytes of one sample of every output buffer and the state [bytes].
+    fixed_bytes : int
+        Memory the run holds whatever its samples: the model's arrays, e.g. an irregular sea's motion
+        table (12 floats per RK4 half step) [bytes].
     dt : float
         Time step [s], for the message.
     max_memory, max_steps : str or None
@@ -156,11 +159,12 @@ def run_problems(
     problems = []
     mem, mem_source = memory_limit(max_memory)
     steps, steps_source = steps_limit(max_steps)
-    need = PEAK_FACTOR * nsamples * sample_bytes
+    need = PEAK_FACTOR * nsamples * sample_bytes + fixed_bytes
     if need > mem:
+        fixed = f" + {format_bytes(fixed_bytes)} of model arrays" if fixed_bytes >= 10**6 else ""
         problems.append(
             f"memory: the run needs about {format_bytes(need)} ({nsamples:,} output samples x "
-            f"{format_bytes(sample_bytes)}, x {PEAK_FACTOR:g} for the results built from them), more than "
+            f"{format_bytes(sample_bytes)}, x {PEAK_FACTOR:g} for the results built from them{fixed}), more than "
             f"the limit {format_bytes(mem)} ({mem_source}); the rule is {_HOW} "
             f"(--max-memory SIZE or {ENV_MEMORY}, e.g. 8 GB or 80%)"
         )

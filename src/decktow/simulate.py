@@ -104,6 +104,7 @@ def check_budget(model: Model, max_memory: str | None = None, max_steps: int | s
             nsteps=model.nsteps,
             nsamples=model.nsteps // model.stride + 1,
             sample_bytes=sample_bytes(model),
+            fixed_bytes=sum(a.nbytes for a in model.arrays),
             dt=model.dt,
             max_memory=max_memory,
             max_steps=max_steps,

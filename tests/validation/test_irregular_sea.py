@@ -201,3 +201,10 @@ def test_mujoco_reads_the_same_table_and_agrees():
     assert rows and all(r["pass"] for r in rows), [r for r in rows if not r["pass"]]
     worst = max(float(r["relative_difference"]) for r in rows)
     assert worst < 1e-8
+
+
+def test_a_motion_table_over_the_memory_limit_is_refused_before_it_is_built(monkeypatch):
+    monkeypatch.setenv("DECKTOW_MAX_MEMORY", "100 MB")
+    sc = decktow.load_scenario("rod-traction-irregular", ["duration=2000 s"])
+    with pytest.raises(ScenarioError, match="motion table needs about 288 MB"):
+        decktow.model.compile_model(sc)

@@ -189,6 +189,38 @@ def _ramp(table: np.ndarray, dt: float, ramp: float) -> None:
     table[on, : S.TAB_RATE] *= r[:, None]
 
 
+TABLE_PEAK_FACTOR = 3  # the table and the synthesis' intermediates at their largest (measured 2.6 at 300,001 rows)
+
+
+def _table_budget(sc, n: int) -> None:
+    """Refuse, before it is built, a motion table larger than the memory limit (decktow.budget:
+    DECKTOW_MAX_MEMORY, default half the available memory) or of a run over the step limit."""
+    from ...budget import ENV_MEMORY, ENV_STEPS, format_bytes, memory_limit, steps_limit
+    from ...scenario.load import ScenarioError
+
+    try:
+        mem, mem_source = memory_limit(None)
+        steps, steps_source = steps_limit(None)
+    except ValueError as exc:
+        raise ScenarioError([str(exc)]) from None
+    need = TABLE_PEAK_FACTOR * n * S.TAB_N * 8
+    problems = []
+    if (n - 1) // 2 > steps:
+        problems.append(
+            f"work: the run needs {(n - 1) // 2:.4g} RK4 steps, more than the limit {steps:.4g} ({steps_source}); "
+            f"the rule is a shorter duration or a larger time_step, or a higher limit ({ENV_STEPS})"
+        )
+    elif need > mem:
+        problems.append(
+            f"memory: the sea's motion table needs about {format_bytes(need)} ({n:,} rows at the RK4 stage times "
+            f"x {S.TAB_N} columns, x {TABLE_PEAK_FACTOR} while it is built), more than the limit "
+            f"{format_bytes(mem)} ({mem_source}); the rule is a shorter duration or a larger time_step, or a "
+            f"higher limit ({ENV_MEMORY}, e.g. 8 GB or 80%)"
+        )
+    if problems:
+        raise ScenarioError(problems)
+
+
 def sea_motion_table(sc, dt: float, n: int):
     """The ship's six-DOF motion table at ``j dt``, j = 0..n-1, and the sea's description (results.nc
     attributes). An irregular sea: random-phase synthesis through the RAO (decktow.sea.synthesis); a
@@ -198,6 +230,7 @@ def sea_motion_table(sc, dt: float, n: int):
     from ...sea.synthesis import sea_components, table_from_components
 
     sea = sc.sea
+    _table_budget(sc, n)
     try:
         if sea.motion is not None:
             table = measured_table(sea.motion, 0.0, dt, n)
