@@ -411,11 +411,14 @@ def _load_study(name: str, overrides: list[str], max_cases: int, quiet: bool, wo
             if console.is_terminal:
                 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-                bar = Progress(TextColumn("checking"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+                bar = Progress(
+                    TextColumn("checking"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), auto_refresh=False
+                )  # no refresh thread: the checkers of a large study are forked
                 bar.start()
                 task = bar.add_task("check", total=total)
         elif bar is not None:
             bar.update(task, completed=checked)
+            bar.refresh()
 
     try:
         return load_study(name, overrides, max_cases=max_cases, progress=progress, workers=workers)

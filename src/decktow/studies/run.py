@@ -310,11 +310,15 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
             else:
                 _run_pool(todo, out, n, study, finished, timeseries)
     except KeyboardInterrupt:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the clean-up short
+        try:  # a second Ctrl-C must not cut the clean-up short
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except ValueError:  # not the main thread: no handler to change
+            previous = None
         try:
             _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
         finally:
-            signal.signal(signal.SIGINT, signal.default_int_handler)
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
         raise StudyInterrupted(out, len(finished_cases(out, timeseries=timeseries) & set(names)), total) from None
     for n in skipped:  # a finished case of an earlier run that was incomplete still counts as failed
         rec = json.loads(result_paths(out, n)[1].read_text(encoding="utf-8"))
