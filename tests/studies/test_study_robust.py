@@ -413,3 +413,26 @@ def test_study_file_mistakes_without_pydantic_internals(tmp_path):
         load_study(sweep)
     text = " ".join(info.value.messages)
     assert "cases: the rule is a list" in text and "Input should" not in text
+
+
+def test_dask_submits_a_bounded_number_of_cases_at_a_time(tmp_path, monkeypatch):
+    from dask.distributed import Client, LocalCluster
+
+    import decktow.studies.run as run
+
+    monkeypatch.setattr(run, "_DASK_IN_FLIGHT", 2)
+    grid = '\n[grid]\n"wind.speed" = ["1 m/s", "2 m/s", "3 m/s", "4 m/s", "5 m/s"]\n'
+    st = load_study(_write(tmp_path, "g.toml", SHORT.split("[[cases]]")[0] + grid))
+    submitted = []
+    with LocalCluster(n_workers=1, processes=False, threads_per_worker=1, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            real = client.submit
+
+            def counting(*a, **k):
+                submitted.append(len([f for f in client.futures.values() if f.status == "pending"]))
+                return real(*a, **k)
+
+            monkeypatch.setattr(client, "submit", counting)
+            outcome = run_study(st, tmp_path / "B", client=client)
+    assert sorted(outcome["done"]) == sorted(c.name for c in st.cases) and not outcome["failed"]
+    assert len(submitted) == 5 and 1 <= max(submitted) <= 2  # pending futures when one more is submitted

@@ -379,24 +379,31 @@ def _stop_workers(pool) -> None:
     pool.shutdown(wait=True, cancel_futures=True)
 
 
+_DASK_IN_FLIGHT = 1000  # cases submitted to a cluster at a time: a study's 100,000 scenarios are not all sent at once
+
+
 def _run_dask(todo, out, client, finished, timeseries=True):
+    """The cases on a dask cluster, at most ``_DASK_IN_FLIGHT`` submitted at a time; Ctrl-C cancels them."""
     from dask.distributed import as_completed
 
-    futures = [
-        client.submit(
-            run_case,
-            c.name,
-            c.scenario.model_dump(),
-            str(out),
-            timeseries,
-            key=f"decktow-{c.name}-{id(c)}",
-            pure=False,
-        )
-        for c in todo
-    ]
+    queue = iter(todo)
+
+    def submit():
+        c = next(queue, None)
+        if c is None:
+            return None
+        key = f"decktow-{c.name}-{id(c)}"
+        return client.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries, key=key, pure=False)
+
+    futures = [f for f in (submit() for _ in range(_DASK_IN_FLIGHT)) if f is not None]
+    running = as_completed(futures)
     try:
-        for f in as_completed(futures):
+        for f in running:
             finished(f.result())
+            nxt = submit()
+            if nxt is not None:
+                futures.append(nxt)
+                running.add(nxt)
     except KeyboardInterrupt:
         client.cancel(futures)
         raise
