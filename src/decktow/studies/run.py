@@ -311,11 +311,15 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
             else:
                 _run_pool(todo, out, n, study, finished, timeseries)
     except KeyboardInterrupt:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the clean-up short
+        try:  # a second Ctrl-C must not cut the clean-up short
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except ValueError:  # not the main thread: no handler to change
+            previous = None
         try:
             _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
         finally:
-            signal.signal(signal.SIGINT, signal.default_int_handler)
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
         raise StudyInterrupted(out, len(finished_cases(out, timeseries=timeseries) & set(names)), total) from None
     for n in skipped:  # a finished case of an earlier run that was incomplete still counts as failed
         rec = json.loads(result_paths(out, n)[1].read_text(encoding="utf-8"))
@@ -376,24 +380,31 @@ def _stop_workers(pool) -> None:
     pool.shutdown(wait=True, cancel_futures=True)
 
 
+_DASK_IN_FLIGHT = 1000  # cases submitted to a cluster at a time: a study's 100,000 scenarios are not all sent at once
+
+
 def _run_dask(todo, out, client, finished, timeseries=True):
+    """The cases on a dask cluster, at most ``_DASK_IN_FLIGHT`` submitted at a time; Ctrl-C cancels them."""
     from dask.distributed import as_completed
 
-    futures = [
-        client.submit(
-            run_case,
-            c.name,
-            c.scenario.model_dump(),
-            str(out),
-            timeseries,
-            key=f"decktow-{c.name}-{id(c)}",
-            pure=False,
-        )
-        for c in todo
-    ]
+    queue = iter(todo)
+
+    def submit():
+        c = next(queue, None)
+        if c is None:
+            return None
+        key = f"decktow-{c.name}-{id(c)}"
+        return client.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries, key=key, pure=False)
+
+    futures = [f for f in (submit() for _ in range(_DASK_IN_FLIGHT)) if f is not None]
+    running = as_completed(futures)
     try:
-        for f in as_completed(futures):
+        for f in running:
             finished(f.result())
+            nxt = submit()
+            if nxt is not None:
+                futures.append(nxt)
+                running.add(nxt)
     except KeyboardInterrupt:
         client.cancel(futures)
         raise
