@@ -155,4 +155,4 @@ def test_ctrl_c_while_numba_compiles_exits_130_at_once(tmp_path):
     assert p.returncode == 130, (stdout, stderr)
     assert time.perf_counter() - t_kill < 5.0
     assert "before the first step; nothing was simulated or written" in " ".join(stderr.split())
-    assert not (tmp_path / "out/results.nc").exists()
+    assert not (tmp_path / "out").exists()  # the folder made for the run is removed again

@@ -157,3 +157,15 @@ def test_cli_validate_refuses_foreign_files_before_running(tmp_path, monkeypatch
     result = invoke(["validate", "mujoco", "three-winch", "--out", "out", "--duration", "12"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
     assert "mine.txt" in flat(result.stderr)
+
+
+def test_a_refusal_after_opening_a_new_folder_leaves_no_trace(tmp_path):
+    out = tmp_path / "new"
+    with pytest.raises(ValueError), recording(open_out(out)) as folder:
+        (folder.path / "results").mkdir()
+        raise ValueError("refused")
+    assert not out.exists()
+    out.mkdir()  # a folder that was there stays
+    with pytest.raises(ValueError), recording(open_out(out)):
+        raise ValueError("refused")
+    assert out.is_dir()

@@ -239,9 +239,10 @@ def _interrupted(what: str) -> typer.Exit:
     return typer.Exit(EXIT_INTERRUPTED)
 
 
-def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None):
+def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, folder):
     """simulate with progress and Ctrl-C: an interrupted run returns its partial Result; Ctrl-C before
-    the first step (numba compiling or loading the kernel) ends with exit 130, nothing written."""
+    the first step (numba compiling or loading the kernel) ends with exit 130, nothing written (an
+    --out folder made for the run removed again)."""
     from .scenario.load import ScenarioError
     from .simulate import simulate
 
@@ -249,8 +250,10 @@ def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None):
         with _kernel_progress(sc, quiet) as progress:
             return simulate(sc, progress=progress, interruptible=True, max_memory=max_memory, max_steps=max_steps)
     except ScenarioError as exc:
+        folder.discard_if_empty()
         raise _refuse(exc) from None
     except KeyboardInterrupt:
+        folder.discard_if_empty()
         raise _interrupted("before the first step; nothing was simulated or written") from None
 
 
@@ -300,7 +303,7 @@ def run(
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
-    result = _simulate(sc, quiet, max_memory, max_steps)
+    result = _simulate(sc, quiet, max_memory, max_steps, folder)
     paths = _write_run(result, folder, figures)
     wall = time.perf_counter() - t0
     if not quiet:

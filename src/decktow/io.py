@@ -119,6 +119,17 @@ class OutFolder:
     claimed: set = field(default_factory=set)
     command: str = "run"
     pid: int = field(default_factory=os.getpid)
+    created: bool = False  # open_out created the folder
+
+    def discard_if_empty(self) -> None:
+        """A folder open_out created and nothing was written into: removed again (manifest, empty
+        subfolders and the folder), so a refusal after opening leaves no trace."""
+        if not self.created or any(f != MANIFEST_NAME for f in _files(self.path)):
+            return
+        (self.path / MANIFEST_NAME).unlink(missing_ok=True)
+        for root, _, _ in sorted(os.walk(self.path), key=lambda w: -len(w[0])):
+            with contextlib.suppress(OSError):
+                os.rmdir(root)
 
     def relative(self, path: str | os.PathLike) -> str | None:
         """``path`` relative to the folder (POSIX), or None when it is outside or is the manifest."""
@@ -174,6 +185,9 @@ def recording(folder: OutFolder):
         folder.write_manifest(folder.old | folder.claimed)
         yield folder
         folder.finish()
+    except BaseException:
+        folder.discard_if_empty()  # refused or failed before writing anything
+        raise
     finally:
         _ACTIVE.remove(folder)
 
@@ -233,6 +247,7 @@ def open_out(path: str | os.PathLike, *, overwrite: bool = False, command: str =
     (``.<name>.<8 hex digits>.tmp``) are deleted.
     """
     path = Path(path)
+    created = not path.exists()
     if path.exists() and not path.is_dir():
         raise OutFolderError([f"--out {path}: exists and is not a folder; the rule is a folder (new or decktow's)"])
     old = _read_manifest(path) if path.is_dir() else set()
@@ -259,4 +274,9 @@ def open_out(path: str | os.PathLike, *, overwrite: bool = False, command: str =
         ) from None
     for f in temporaries:
         (path / f).unlink(missing_ok=True)
-    return OutFolder(path=path, old={f for f in old if (path / f).exists() or (path / f).is_symlink()}, command=command)
+    return OutFolder(
+        path=path,
+        old={f for f in old if (path / f).exists() or (path / f).is_symlink()},
+        command=command,
+        created=created,
+    )
