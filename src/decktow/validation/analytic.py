@@ -827,11 +827,17 @@ def free_body_rows(fast=False):
 
 
 def capstan_rows(fast=False):
-    """Group 4: the three baseline winches made to slip; rope tension at slip over the tail tension."""
+    """Group 4: the three baseline winches made to slip; rope tension at slip over the tail tension.
+
+    The braked aircraft is kicked aft (the front rope reaches its capstan's capacity) and, in a second
+    run, forward (the rear ropes do); each winch is judged in the run where it slips longer. One aft kick
+    made all three slip with the 16 mm rope (the rear ropes on the rebound); the stiffer 22 mm rope
+    (docs/assumptions.md, "Rope sizing") rebounds to 70 kN of their 80 kN capacity, so each side gets its
+    own kick.
+    """
     from ..model.compile import compile_model
 
     duration, hold = (2.0, 1.98) if fast else (3.0, 2.98)
-    kick = -3.0  # [m/s] aircraft pushed aft: the front rope, then (rebounding) the rear ropes reach capacity
     sc = _winch_aircraft_calm(
         "traction_start=" + repr(hold),
         initial_state="static",
@@ -841,14 +847,16 @@ def capstan_rows(fast=False):
         keep_winches=True,
     )
     model = compile_model(sc)
-    y0 = model.y0.copy()
-    y0[model.state_names.index("aircraft.vx")] = kick
-    _, ds = _run(sc, y0)
-    braked = ds.time < hold  # drums braked before traction_start: the capstan must hold or slip
-    tension = ds.rope_tension.where(braked, drop=True)
-    slip = ds.capstan_slip.where(braked, drop=True)
+    runs = []
+    for kick in (-3.0, 3.0):  # [m/s] aft: the front rope to capacity; forward: the rear ropes
+        y0 = model.y0.copy()
+        y0[model.state_names.index("aircraft.vx")] = kick
+        _, ds = _run(sc, y0)
+        braked = ds.time < hold  # drums braked before traction_start: the capstan must hold or slip
+        runs.append((kick, ds.rope_tension.where(braked, drop=True), ds.capstan_slip.where(braked, drop=True)))
     rows = []
     for w in sc.winches:
+        kick, tension, slip = max(runs, key=lambda r: int(r[2].sel(winch=w.name).sum()))
         T = tension.sel(winch=w.name).values
         s = slip.sel(winch=w.name).values.astype(bool)
         T2 = w.capstan.tail_tension
