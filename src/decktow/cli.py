@@ -241,8 +241,8 @@ def _interrupted(what: str) -> typer.Exit:
 
 def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, folder):
     """simulate with progress and Ctrl-C: an interrupted run returns its partial Result; Ctrl-C before
-    the first step (numba compiling or loading the kernel) ends with exit 130, nothing written (an
-    --out folder made for the run removed again)."""
+    the first step (numba compiling or loading the kernel) or after the kernel, while the Dataset is
+    built, ends with exit 130, nothing written (an --out folder made for the run removed again)."""
     from .scenario.load import ScenarioError
     from .simulate import simulate
 
@@ -254,7 +254,9 @@ def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, fo
         raise _refuse(exc) from None
     except KeyboardInterrupt:
         folder.discard_if_empty()
-        raise _interrupted("before the first step; nothing was simulated or written") from None
+        raise _interrupted(
+            "before any result was written (before the first step, or while building them); nothing was written"
+        ) from None
 
 
 def _write_run(result, folder, figures: bool) -> dict:
