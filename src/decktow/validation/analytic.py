@@ -952,8 +952,9 @@ _GROUP_TEXT = {
     GROUP_CAPSTAN: (
         "The three baseline winches of the `three-winch` preset (mu = 0.5, two turns, alpha = 720 deg, "
         "tail tension T2 = 150 N) with their drums braked, the aircraft on a calm deck kicked aft at 3 m/s "
-        "so that the front rope and then, on the rebound, the rear ropes reach the capstan's capacity and "
-        "slip (flag `capstan_slip`). Euler-Eytelwein: the tight side holds at most T1 = T2 exp(mu alpha), "
+        "(the front rope reaches the capstan's capacity and slips, flag `capstan_slip`) and, in a second "
+        "run, forward at 3 m/s (the rear ropes do); each winch is judged in the run where it slips longer. "
+        "Euler-Eytelwein: the tight side holds at most T1 = T2 exp(mu alpha), "
         "T1/T2 = exp(2 pi) = 535.49 (winch paper Eqs. 5-6; Meriam & Kraige, Statics, flexible belts). "
         "decktow clamps the rope tension at that capacity while slipping, so the T1/T2 rows check the "
         "capacity and the clamp; the bound rows check that no gripping sample exceeds it."
