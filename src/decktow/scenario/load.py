@@ -571,12 +571,15 @@ def _renote(notes: dict, prefix: str, value, note: str, whole: bool = True) -> d
     replaced all of ``prefix`` (--set), so every older note under it goes; else (a file merged key by key
     over its parent) only those of the leaves it gives."""
 
-    def under(k: str, key: str) -> bool:
-        return k == key or k.startswith(key + ".")
+    def under(k: str, keys: set) -> bool:  # k is one of keys or below one (a dotted prefix of k is in keys)
+        parts = k.split(".")
+        return any(".".join(parts[:n]) in keys for n in range(1, len(parts) + 1))
 
-    out = {k: v for k, v in notes.items() if not under(k, prefix)} if whole else dict(notes)
-    for leaf, removed in _leaves(value, prefix):
-        out = {k: v for k, v in out.items() if not under(k, leaf)}
+    leaves = list(_leaves(value, prefix))
+    gone = {prefix} if whole else set()
+    gone.update(leaf for leaf, _ in leaves)
+    out = {k: v for k, v in notes.items() if not under(k, gone)}  # one pass: linear in notes and leaves
+    for leaf, removed in leaves:
         if not removed:
             out[leaf] = note
     return out
