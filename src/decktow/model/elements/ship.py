@@ -106,12 +106,16 @@ def compile(build) -> None:
     ship[S.SHIP_MODE] = S.SHIP_MODE_HARMONIC
     table = np.zeros((1, S.TAB_N))  # read only in table mode
     if sc.sea is not None:
-        half = 0.5 * sc.time_step  # the RK4 stage times: a half-step grid from t = 0
-        n = 2 * int(round(sc.duration / sc.time_step)) + 1
+        half, n = stage_grid(sc)
         table, build.info["sea"] = sea_motion_table(sc, half, n)
         ship[S.SHIP_MODE], ship[S.SHIP_TABLE_T0], ship[S.SHIP_TABLE_RATE] = S.SHIP_MODE_TABLE, 0.0, 1.0 / half
     build.arrays["glob"], build.arrays["ship"], build.arrays["ship_table"] = glob, ship, table
     build.names[KIND] = ["ship"]
+
+
+def stage_grid(sc) -> tuple[float, int]:
+    """The motion table's grid: the RK4 stage times, a half-step grid from t = 0 (spacing [s], points)."""
+    return 0.5 * sc.time_step, 2 * int(round(sc.duration / sc.time_step)) + 1
 
 
 def _spectrum(sea):
@@ -186,10 +190,14 @@ def _ramp(table: np.ndarray, dt: float, ramp: float) -> None:
     table[on, : S.TAB_RATE] *= r[:, None]
 
 
-def sea_motion_table(sc, dt: float, n: int):
+def sea_motion_table(sc, dt: float, n: int, rao=None):
     """The ship's six-DOF motion table at ``j dt``, j = 0..n-1, and the sea's description (results.nc
     attributes). An irregular sea: random-phase synthesis through the RAO (decktow.sea.synthesis); a
-    measured motion: its file resampled (decktow.sea.measured). Errors become ScenarioErrors."""
+    measured motion: its file resampled (decktow.sea.measured). Errors become ScenarioErrors.
+
+    ``rao``: the ``(RAO, source)`` pair :func:`ship_rao` gives for ``sc``, when the caller has it already
+    (an operability study re-seeds one scenario many times: reading the RAO file is most of a table's time).
+    """
     from ...scenario.load import ScenarioError
     from ...sea.measured import measured_table
     from ...sea.synthesis import sea_components, table_from_components
@@ -201,7 +209,7 @@ def sea_motion_table(sc, dt: float, n: int):
             meta = {"sea_kind": "measured", "sea_motion_file": str(sea.motion)}
         else:
             spectrum, meta = _spectrum(sea)
-            rao, source = ship_rao(sc)
+            rao, source = ship_rao(sc) if rao is None else rao
             meta.update(_speed_rule(rao, sc.ship.speed))
             comp = sea_components(
                 spectrum,

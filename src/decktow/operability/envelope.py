@@ -1,0 +1,179 @@
+"""Per-condition probabilities and decisions, extremes, and the percentage of time operable.
+
+Definitions (docs/operability.md):
+
+- ``realisations``: the realisations of a condition that were judged: complete runs, and runs stopped
+  on a safety event (overturned, a hard point through the deck: a violation of ``overturning``);
+  ``diverged``: those that stopped on a numerical failure (non-finite state, singular mass matrix) or
+  raised: neither safe nor unsafe, left out of the probability and counted;
+- ``probability`` = violations / realisations, with the 95 % Wilson interval ``ci_low``, ``ci_high``;
+- ``decision`` (per criterion, the envelope uses ``any``): go when ``ci_high`` < acceptance, no-go
+  when ``ci_low`` > acceptance, undecided otherwise.
+
+Percentage of time operable: a scatter table gives the probability of each (Hs, Tp) cell, a heading
+distribution that of each heading; each (cell, heading) takes the decision of the grid condition with
+the nearest Tp and heading and the smallest Hs at or above the cell's (a cell above the grid's
+largest Hs is no-go: not shown to be safe). The weights of go, undecided and no-go sum to 1 for each
+combination of the other condition keys (wind, speed).
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .realisation import ANY, LOAD_METRICS
+from .statistics import decide, fit_extremes, wilson_interval
+
+__all__ = ["condition_rows", "extreme_rows", "read_scatter", "heading_weights", "operability"]
+
+
+def condition_rows(study, records) -> list[dict]:
+    """One row per condition and criterion (conditions in study order, criteria as judged)."""
+    from .realisation import criteria_of
+
+    rows = []
+    for c in study.conditions:
+        rs = [records[c.key][i] for i in sorted(records[c.key])]
+        judged = [r for r in rs if r["judged"]]
+        diverged = len(rs) - len(judged)
+        for criterion in criteria_of(c.scenario):
+            k = sum(1 for r in judged if r["violated"].get(criterion))
+            n = len(judged)
+            lo, hi = wilson_interval(k, n)
+            rows.append(
+                {
+                    "condition": c.name,
+                    **values_of(study, c),
+                    "criterion": criterion,
+                    "violations": k,
+                    "realisations": n,
+                    "diverged": diverged,
+                    "probability": k / n if n else math.nan,
+                    "ci_low": lo,
+                    "ci_high": hi,
+                    "decision": decide(lo, hi, study.acceptance),
+                }
+            )
+    return rows
+
+
+def values_of(study, c) -> dict:
+    """The condition's values in SI, one column per key (a list value as JSON text)."""
+    from .spec import short_key
+
+    return {short_key(k): (json.dumps(v) if isinstance(v, list) else v) for k, v in c.si.items()}
+
+
+def extreme_rows(study, records, method: str = "mle") -> list[dict]:
+    """Per condition and load metric (and element): the Gumbel fit of the per-realisation extremes."""
+    rows = []
+    for c in study.conditions:
+        rs = [records[c.key][i] for i in sorted(records[c.key])]
+        rs = [r for r in rs if r["judged"]]
+        names = sorted({m for r in rs for m in r["metrics"]})
+        for name in names:
+            metric, _, element = name.partition(".")
+            if metric not in LOAD_METRICS:
+                continue
+            minima, unit = LOAD_METRICS[metric]
+            x = np.array([r["metrics"].get(name, math.nan) for r in rs], dtype=float)
+            fit = fit_extremes(x, minima=minima, method=method)
+            rows.append(
+                {
+                    "condition": c.name,
+                    **values_of(study, c),
+                    "metric": metric,
+                    "element": element,
+                    "unit": unit,
+                    "kind": "min" if minima else "max",
+                    **fit,
+                }
+            )
+    return rows
+
+
+def read_scatter(path: str | Path):
+    """A wave scatter table (CSV): the first row ``hs_m\\tp_s, Tp_1, Tp_2, ...`` [s], then one row per Hs:
+    ``Hs_i, p_i1, p_i2, ...`` (probabilities or occurrence counts; normalised to sum 1). Hs in m is the
+    upper edge of the row's class (docs/operability.md). Returns (hs, tp, P)."""
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    if len(rows) < 2 or len(rows[0]) < 2:
+        raise ValueError(f"{path}: the rule is a header row of Tp values and one row per Hs")
+    tp = np.array([float(v) for v in rows[0][1:]])
+    hs = np.array([float(r[0]) for r in rows[1:]])
+    p = np.array([[float(v) if v.strip() else 0.0 for v in r[1:]] for r in rows[1:]])
+    if p.shape != (hs.size, tp.size):
+        raise ValueError(f"{path}: every row must have {tp.size} probabilities")
+    if (p < 0).any() or p.sum() <= 0:
+        raise ValueError(f"{path}: probabilities must be >= 0 with a positive sum")
+    return hs, tp, p / p.sum()
+
+
+def heading_weights(spec, grid: list[float]) -> dict[float, float]:
+    """The heading distribution on the grid's headings [rad]: ``"uniform"``, or {"90 deg": w, ...}
+    (normalised; each heading mapped to the nearest grid heading)."""
+    from ..scenario.units import to_si
+
+    if spec == "uniform":
+        return {h: 1.0 / len(grid) for h in grid}
+    out = dict.fromkeys(grid, 0.0)
+    total = sum(spec.values())
+    for text, w in spec.items():
+        h = to_si(text, "rad")
+        nearest = min(grid, key=lambda g: abs(math.remainder(g - h, 2 * math.pi)))
+        out[nearest] += w / total
+    return out
+
+
+def operability(study, rows) -> list[dict]:
+    """Percentage of time operable per combination of the condition keys other than sea.hs, sea.tp,
+    sea.heading: the scatter-weighted share of go, undecided and no-go."""
+    if study.scatter is None:
+        return []
+    table = Path(study.scatter.table)
+    if not table.is_absolute() and study.folder is not None:
+        table = Path(study.folder) / table
+    hs_cells, tp_cells, p = read_scatter(table)
+    decision = {r["condition"]: r["decision"] for r in rows if r["criterion"] == ANY}
+    sea_keys = {"sea.hs", "sea.tp", "sea.heading"}
+    others = [k for k in study.keys if k not in sea_keys]
+    grid = {k: sorted({c.si[k] for c in study.conditions}) for k in study.keys if k in sea_keys}
+    headings = grid.get("sea.heading")
+    hw = heading_weights(study.scatter.headings, headings) if headings else {None: 1.0}
+    by = {tuple(json.dumps(c.si[k]) for k in study.keys): c.name for c in study.conditions}
+    out = []
+    combos = itertools.product(*(sorted({json.dumps(c.si[k]) for c in study.conditions}) for k in others))
+    for combo in combos:
+        fixed = {k: json.loads(v) for k, v in zip(others, combo, strict=True)}
+        share = {"go": 0.0, "undecided": 0.0, "no-go": 0.0}
+        for i, j in itertools.product(range(hs_cells.size), range(tp_cells.size)):
+            if p[i, j] == 0.0:
+                continue
+            above = [h for h in grid["sea.hs"] if h >= hs_cells[i] - 1e-9]
+            for heading, w in hw.items():
+                if not above:
+                    share["no-go"] += p[i, j] * w
+                    continue
+                values = {"sea.hs": above[0], **fixed}
+                if "sea.tp" in grid:
+                    values["sea.tp"] = min(grid["sea.tp"], key=lambda t: abs(t - tp_cells[j]))
+                if heading is not None:
+                    values["sea.heading"] = heading
+                name = by[tuple(json.dumps(values[k]) for k in study.keys)]
+                share[decision[name]] += p[i, j] * w
+        out.append(
+            {
+                **{k: fixed[k] for k in others},
+                "operable_percent": 100.0 * share["go"],
+                "undecided_percent": 100.0 * share["undecided"],
+                "not_operable_percent": 100.0 * share["no-go"],
+            }
+        )
+    return out

@@ -1,0 +1,116 @@
+"""report.md: one page on what decides an operability study's envelope."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from .realisation import ANY, OVERTURNING
+
+__all__ = ["report_text", "binding_criterion"]
+
+
+def binding_criterion(rows_of_condition: list[dict]) -> str:
+    """The criterion (other than ``any``) with the most violations in a condition; ties by the name
+    order of the verdict; "none" when nothing was violated."""
+    best = None
+    for r in rows_of_condition:
+        if r["criterion"] == ANY or r["violations"] == 0:
+            continue
+        if best is None or r["violations"] > best["violations"]:
+            best = r
+    return "none" if best is None else best["criterion"]
+
+
+def _p(r) -> str:
+    if not r["realisations"]:
+        return "n/a"
+    return f"{100 * r['probability']:.1f} % [{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}]"
+
+
+def report_text(study, rows, extremes, oper, figures) -> str:
+    by: dict[str, list[dict]] = {}
+    for r in rows:
+        by.setdefault(r["condition"], []).append(r)
+    anyrows = {name: next(r for r in rs if r["criterion"] == ANY) for name, rs in by.items()}
+    decisions = [r["decision"] for r in anyrows.values()]
+    total_runs = sum(r["realisations"] + r["diverged"] for r in anyrows.values())
+    diverged = sum(r["diverged"] for r in anyrows.values())
+    exposure = study.conditions[0].scenario.duration
+    lines = [
+        f"# Operability study {study.name}",
+        "",
+        f"Base `{study.base}`, exposure {exposure:g} s (the scenario's duration), master seed {study.seed}, "
+        f"acceptance {study.acceptance:g}: a condition is **go** when the upper 95 % Wilson bound of P(any "
+        "violation) is below it, **no-go** when the lower bound is above it, **undecided** otherwise.",
+        "",
+        f"{len(anyrows)} conditions, {total_runs} realisations ({diverged} diverged: neither safe nor unsafe, "
+        f"left out of the probabilities): {decisions.count('go')} go, {decisions.count('undecided')} undecided, "
+        f"{decisions.count('no-go')} no-go.",
+        "",
+    ]
+    binding: dict[str, int] = {}
+    for name, rs in by.items():
+        b = binding_criterion(rs)
+        if anyrows[name]["decision"] != "go":
+            binding[b] = binding.get(b, 0) + 1
+    if binding:
+        text = ", ".join(f"`{k}` in {v}" for k, v in sorted(binding.items(), key=lambda kv: -kv[1]))
+        lines += [f"What keeps conditions from go (the criterion violated most often): {text}.", ""]
+    lines += ["| condition | decision | P(any) [95 % CI] | binding criterion | realisations | diverged |"]
+    lines += ["|---|---|---|---|---|---|"]
+    for name, r in anyrows.items():
+        lines.append(
+            f"| {name} | {r['decision']} | {_p(r)} | {binding_criterion(by[name])} | {r['realisations']} "
+            f"| {r['diverged']} |"
+        )
+    lines.append("")
+    over = [r for r in rows if r["criterion"] == OVERTURNING and r["violations"]]
+    if over:
+        lines += [f"Overturning or deck strikes occurred in {len(over)} condition(s): see conditions.csv.", ""]
+    if oper:
+        lines += ["## Percentage of time operable (scatter table and heading distribution)", ""]
+        keys = [k for k in oper[0] if not k.endswith("_percent")]
+        head = keys + ["operable %", "undecided %", "not operable %"]
+        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for o in oper:
+            cells = [str(o[k]) for k in keys] + [
+                f"{o['operable_percent']:.1f}",
+                f"{o['undecided_percent']:.1f}",
+                f"{o['not_operable_percent']:.1f}",
+            ]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    if extremes:
+        lines += [
+            "## Extremes (Gumbel, maximum likelihood, on the per-realisation extremes)",
+            "",
+            "Largest most probable extreme of each load over the conditions (extremes.csv has all):",
+            "",
+            "| metric | element | condition | most probable | exceeded w.p. 1e-2 | 1e-3 | PPCC | n |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        seen: dict[tuple, dict] = {}
+        for e in extremes:
+            k = (e["metric"], e["element"])
+            if not math.isfinite(e["most_probable"]):
+                continue
+            worse = e["most_probable"] < seen[k]["most_probable"] if e["kind"] == "min" and k in seen else None
+            if k not in seen or (worse if worse is not None else e["most_probable"] > seen[k]["most_probable"]):
+                seen[k] = e
+        for (metric, element), e in seen.items():
+            lines.append(
+                f"| {metric} | {element} | {e['condition']} | {e['most_probable']:.4g} | {e['p1e-2']:.4g} | "
+                f"{e['p1e-3']:.4g} | {e['ppcc']:.3f} | {e['n']} |"
+            )
+        lines.append("")
+    if figures:
+        lines += ["## Figures", ""] + [f"- `figures/{Path(f).name}`" for f in figures[:40]] + [""]
+    lines += [
+        "What these numbers are: the frequency with which the model, in random seas of the given spectrum, "
+        "violates the scenario's limits within the exposure, with its sampling uncertainty. They are not the "
+        "uncertainty of the model itself (tire, rope and RAO parameters, the sea spectrum's form): see "
+        "docs/operability.md.",
+        "",
+    ]
+    return "\n".join(lines)

@@ -1,0 +1,390 @@
+"""Run an operability study: realisations in batches on local processes or a dask cluster, resumable.
+
+A task is a batch of realisations of one condition. The worker validates the condition's scenario
+and compiles its model once (cached per worker process), then per realisation re-seeds the sea
+(:mod:`decktow.operability.realisation`) and runs the kernel; the kernel itself is compiled (or loaded
+from numba's cache) once per worker. After every realisation the worker rewrites its batch file
+``realisations/<condition hash>/<first index>.json`` atomically with all the batch's records so far,
+so a study killed at any moment loses at most the realisations in flight; ``resume=True`` reads every
+batch file and runs only the missing (condition, index) pairs. The tables are rebuilt from the batch
+files in a fixed order (conditions in study order, realisations by index), so an interrupted and
+resumed study gives the same tables bit for bit as an uninterrupted one.
+
+Adaptive: after the first ``realisations`` of every condition, each undecided condition gets
+``adaptive.batch`` more, round after round, until decided or ``adaptive.max_realisations``. Every
+round's decisions are computed from exactly the realisations below its target, so a resumed study
+takes the same rounds.
+
+Ctrl-C (KeyboardInterrupt) in the parent: the local workers ignore SIGINT and are terminated by the
+parent, pending batches are cancelled, finished realisations are on disk; ``--resume`` continues.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import time
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from pathlib import Path
+from typing import Any
+
+from ..io import atomic_write_text
+from .seeds import condition_hash, realisation_seed
+from .spec import OperabilityStudy
+
+__all__ = ["run_operability", "run_batch", "OperabilityError", "read_records", "condition_folder"]
+
+FORMAT = 1  # of the batch files and operability.json
+
+
+class OperabilityError(ValueError):
+    """The study cannot start (an --out holding another study's results, and so on)."""
+
+
+def condition_folder(out: Path, key: str) -> Path:
+    return Path(out) / "realisations" / f"{condition_hash(key):016x}"
+
+
+# per worker process: validated scenario and compiled model per condition, RAO per source
+_WORKER: dict[str, Any] = {"conditions": {}, "rao": {}}
+
+
+def _condition(task: dict):
+    cache = _WORKER["conditions"]
+    key = task["key"]
+    if key not in cache:
+        from ..model.compile import compile_model
+        from ..model.elements.ship import ship_rao
+        from ..scenario.schema import Scenario
+        from .realisation import criteria_of
+
+        sc = Scenario.model_validate(task["scenario"])
+        source = str(sc.ship.rao) if sc.ship.rao is not None else json.dumps(sc.ship.model_dump(), default=str)
+        if source not in _WORKER["rao"]:
+            _WORKER["rao"][source] = ship_rao(sc)
+        if len(cache) >= 4:  # bounded memory: a worker holds a few conditions' models
+            cache.pop(next(iter(cache)))
+        cache[key] = (sc, compile_model(sc), criteria_of(sc), _WORKER["rao"][source])
+    return cache[key]
+
+
+def run_batch(task: dict) -> dict:
+    """Run one batch of realisations (in a worker) and write its batch file; returns its records."""
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from ..io import write_netcdf
+    from .realisation import run_realisation
+
+    sc, model, criteria, rao = _condition(task)
+    path = Path(task["path"])
+    records: list[dict] = []
+    for index, seed in zip(task["indices"], task["seeds"], strict=True):
+        t0 = time.perf_counter()
+        try:
+            rec, ds = run_realisation(model, sc, seed, criteria, rao)
+        except Exception as exc:  # recorded as not judged, like a diverged run; the study goes on
+            rec, ds = (
+                {
+                    "seed": int(seed),
+                    "status": "error",
+                    "judged": False,
+                    "violated": dict.fromkeys(criteria),
+                    "metrics": {},
+                    "message": f"{type(exc).__name__}: {exc}",
+                },
+                None,
+            )
+        if ds is not None and index < task["keep_timeseries"]:
+            write_netcdf(ds, Path(task["timeseries"]) / f"r{index:06d}.nc")
+        records.append({"index": int(index), **rec, "wall_time_s": time.perf_counter() - t0})
+        doc = {"format": FORMAT, "condition": task["name"], "key": task["key"], "records": records}
+        atomic_write_text(path, json.dumps(doc, separators=(",", ":")) + "\n")
+    return {"key": task["key"], "records": records}
+
+
+def read_records(out: Path, key: str) -> dict[int, dict]:
+    """Every finished realisation of a condition in ``out``: {index: record}."""
+    folder = condition_folder(out, key)
+    found: dict[int, dict] = {}
+    if not folder.is_dir():
+        return found
+    for f in sorted(folder.glob("*.json")):
+        doc = json.loads(f.read_text(encoding="utf-8"))
+        if doc.get("key") != key:
+            continue
+        for r in doc["records"]:
+            found.setdefault(int(r["index"]), r)
+    return found
+
+
+def _worker_init() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops the workers
+
+
+def _warm_kernel(study: OperabilityStudy) -> None:
+    """Compile (or load) the kernel in this process before forking: forked workers inherit it."""
+    import dataclasses
+
+    from ..model.compile import compile_model
+    from ..simulate import run_kernel
+
+    model = compile_model(study.conditions[0].scenario)
+    run_kernel(dataclasses.replace(model, nsteps=1, stride=1))
+
+
+class _Local:
+    """A process pool whose workers ignore SIGINT; ``stop()`` terminates them (Ctrl-C)."""
+
+    def __init__(self, workers: int, study: OperabilityStudy):
+        import multiprocessing as mp
+
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+        try:
+            ctx = mp.get_context("fork")
+        except ValueError:
+            ctx = mp.get_context("spawn")
+        if ctx.get_start_method() == "fork":
+            _warm_kernel(study)
+        self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
+
+    def run(self, tasks, finished):
+        pending = {self.pool.submit(run_batch, t) for t in tasks}
+        while pending:
+            complete, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for f in complete:
+                finished(f.result())
+
+    def stop(self):
+        procs = list(getattr(self.pool, "_processes", {}).values())  # the pool's own worker processes
+        self.pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        for p in procs:
+            p.join(timeout=5)
+
+    def close(self):
+        self.pool.shutdown(wait=True)
+
+
+class _Serial:
+    def run(self, tasks, finished):
+        for t in tasks:
+            finished(run_batch(t))
+
+    def stop(self):
+        pass
+
+    def close(self):
+        pass
+
+
+class _Dask:
+    def __init__(self, client, scheduler):
+        from dask.distributed import Client
+
+        self.own = client is None
+        self.client = Client(scheduler) if client is None else client
+        self.futures = []
+
+    def run(self, tasks, finished):
+        from dask.distributed import as_completed
+
+        self.futures = [self.client.submit(run_batch, t, pure=False) for t in tasks]
+        for f in as_completed(self.futures):
+            finished(f.result())
+
+    def stop(self):
+        if self.futures:
+            self.client.cancel(self.futures)
+
+    def close(self):
+        if self.own:
+            self.client.close()
+
+
+def _check_out(out: Path, study: OperabilityStudy, resume: bool, keep_timeseries: int) -> None:
+    from ..studies.run import code_fingerprint  # the same rule as decktow study: same code for all
+
+    manifest_path = out / "operability.json"
+    identity = study.identity()
+    fingerprint = code_fingerprint()
+    have_any = any((out / "realisations").rglob("*.json")) if (out / "realisations").is_dir() else False
+    if manifest_path.is_file():
+        old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        if not resume and have_any:
+            raise OperabilityError(
+                f"{out} already holds realisations of a study; the rule is --resume to finish it or another --out"
+            )
+        if resume and old.get("identity") != identity:
+            raise OperabilityError(
+                f"--resume: {out} holds another study (base, set, master seed or condition keys differ: "
+                f"{old.get('identity')} against {identity}); the rule is the same base, set, seed and keys"
+            )
+        if resume and have_any and old.get("decktow") != fingerprint:
+            raise OperabilityError(
+                f"--resume: the realisations in {out} were computed by other decktow code (fingerprint "
+                f"{old.get('decktow')}, this is {fingerprint}); the rule is one decktow for a study: another --out"
+            )
+    elif have_any and not resume:
+        raise OperabilityError(f"{out} already holds realisations; the rule is --resume or another --out")
+    manifest = {
+        "format": FORMAT,
+        "name": study.name,
+        "identity": identity,
+        "decktow": fingerprint,
+        "keep_timeseries": keep_timeseries,
+        "conditions": {c.name: {"key": c.key, "hash": f"{condition_hash(c.key):016x}"} for c in study.conditions},
+    }
+    atomic_write_text(manifest_path, json.dumps(manifest, indent=1) + "\n")
+
+
+def _targets_round(study, targets, records):
+    """Raise the target of every undecided condition by one adaptive batch; True if any rose."""
+    from .statistics import decide, wilson_interval
+
+    if study.adaptive is None:
+        return False
+    raised = False
+    for c in study.conditions:
+        n_target = targets[c.key]
+        if n_target >= study.adaptive.max_realisations:
+            continue
+        rs = [records[c.key][i] for i in range(n_target) if i in records[c.key]]
+        judged = [r for r in rs if r["judged"]]
+        k = sum(1 for r in judged if r["violated"].get("any"))
+        lo, hi = wilson_interval(k, len(judged))
+        if decide(lo, hi, study.acceptance) == "undecided":
+            targets[c.key] = min(study.adaptive.max_realisations, n_target + study.adaptive.batch)
+            raised = True
+    return raised
+
+
+def run_operability(
+    study: OperabilityStudy,
+    out: Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client=None,
+    resume: bool = False,
+    keep_timeseries: int = 0,
+    batch: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    write: bool = True,
+    figures: bool = True,
+) -> dict:
+    """Run every realisation of ``study`` that ``out`` does not hold yet, then write the outputs.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Local worker processes (default: all cores; 1 runs in this process). Ignored with a scheduler.
+    scheduler, client :
+        A dask.distributed scheduler address, or a Client.
+    resume : bool
+        Keep the finished realisations in ``out`` and run the rest.
+    keep_timeseries : int
+        Write the Dataset of the first N realisations of each condition (``timeseries/<condition>/``).
+    batch : int, optional
+        Realisations per task (default: about a quarter of a condition's share per worker, 1..8).
+    progress : callable, optional
+        ``progress(done, total)`` after each batch (realisations).
+
+    Returns
+    -------
+    dict
+        ``records`` {condition key: {index: record}} (those the tables use), ``targets``, ``ran``
+        (realisations run now), ``wall_s``, and ``paths`` of the files written.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    for stale in out.rglob(".*.tmp"):  # a write cut short by a kill: never a finished result
+        stale.unlink(missing_ok=True)
+    _check_out(out, study, resume, keep_timeseries)
+    t0 = time.perf_counter()
+    records = {c.key: read_records(out, c.key) for c in study.conditions}
+    targets = {c.key: study.realisations for c in study.conditions}
+    n_workers = max(1, workers or os.cpu_count() or 1)
+    executor = None
+    ran = 0
+    try:
+        while True:
+            todo = []
+            for c in study.conditions:
+                missing = [i for i in range(targets[c.key]) if i not in records[c.key]]
+                if missing:
+                    todo.append((c, missing))
+            total = sum(targets.values())
+            done = total - sum(len(m) for _, m in todo)
+            if progress:
+                progress(done, total)
+            if todo:
+                slots = n_workers if client is None and scheduler is None else 64
+                tasks = _tasks(study, out, todo, slots, batch, keep_timeseries)
+                if executor is None:
+                    if client is not None or scheduler is not None:
+                        executor = _Dask(client, scheduler)
+                    elif n_workers == 1:
+                        executor = _Serial()
+                    else:
+                        executor = _Local(n_workers, study)
+
+                def finished(res, _total=total):
+                    nonlocal done, ran
+                    for r in res["records"]:
+                        records[res["key"]].setdefault(int(r["index"]), r)
+                    done += len(res["records"])
+                    ran += len(res["records"])
+                    if progress:
+                        progress(done, _total)
+
+                executor.run(tasks, finished)
+            if not _targets_round(study, targets, records):
+                break
+    except BaseException:
+        if executor is not None:
+            executor.stop()
+        raise
+    else:
+        if executor is not None:
+            executor.close()
+    used = {
+        c.key: {i: records[c.key][i] for i in range(targets[c.key]) if i in records[c.key]} for c in study.conditions
+    }
+    result = {"records": used, "targets": targets, "ran": ran, "wall_s": time.perf_counter() - t0}
+    if write:
+        from .outputs import write_outputs
+
+        result["paths"] = write_outputs(study, out, used, figures=figures)
+    return result
+
+
+def _tasks(study, out, todo, slots, batch, keep_timeseries):
+    n = sum(len(m) for _, m in todo)
+    size = batch or max(1, min(8, math.ceil(n / (4 * slots))))
+    tasks = []
+    for c, missing in todo:
+        dump = c.scenario.model_dump()
+        folder = condition_folder(out, c.key)
+        folder.mkdir(parents=True, exist_ok=True)
+        ts = out / "timeseries" / c.name
+        if keep_timeseries:
+            ts.mkdir(parents=True, exist_ok=True)
+        for j in range(0, len(missing), size):
+            idx = missing[j : j + size]
+            tasks.append(
+                {
+                    "key": c.key,
+                    "name": c.name,
+                    "scenario": dump,
+                    "indices": idx,
+                    "seeds": [realisation_seed(study.seed, c.key, i) for i in idx],
+                    "path": str(folder / f"{idx[0]:06d}.json"),
+                    "keep_timeseries": int(keep_timeseries),
+                    "timeseries": str(ts),
+                }
+            )
+    return tasks
