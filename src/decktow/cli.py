@@ -1,4 +1,4 @@
-"""Command line: ``decktow run | presets | show | study | studies | validate mujoco``.
+"""Command line: ``decktow run | presets | show | study | studies | operability | validate mujoco``.
 
 Exit codes: 0 success; 1 the run stopped early (diverged; partial results written, flagged
 ``complete: false``) or its files could not be written; 2 the input was refused (nothing simulated,
@@ -369,6 +369,122 @@ def study(
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
         raise typer.Exit(EXIT_DIVERGED)
+
+
+@app.command()
+def operability(
+    file: Annotated[Path, typer.Argument(help="operability study TOML file (docs/operability.md)")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="output folder [./decktow-operability-NAME]")] = None,
+    workers: Annotated[int | None, typer.Option("--workers", "-j", help="local worker processes [all cores]")] = None,
+    scheduler: Annotated[str | None, typer.Option(help="address of a dask.distributed scheduler")] = None,
+    resume: Annotated[bool, typer.Option(help="continue: run only the realisations without a result")] = False,
+    keep_timeseries: Annotated[
+        int, typer.Option("--keep-timeseries", help="write the Dataset of the first N realisations per condition")
+    ] = 0,
+    set_: Annotated[list[str] | None, typer.Option("--set", help="override for every realisation, as for run")] = None,
+    figures: Annotated[bool, typer.Option(help="write the figures")] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+):
+    """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
+    from .operability import OperabilityError, load_operability, run_operability
+    from .scenario.load import ScenarioError
+
+    try:
+        st = load_operability(file, set_ or [])
+    except ScenarioError as exc:
+        raise _refuse(exc, "the operability study was refused; nothing was run") from None
+    out = out or Path(f"decktow-operability-{st.name}")
+    if out.exists() and not out.is_dir():
+        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
+        raise typer.Exit(EXIT_BAD_INPUT)
+    for opt, v in (("--workers", workers), ("--keep-timeseries", keep_timeseries)):
+        if v is not None and v < (1 if opt == "--workers" else 0):
+            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {1 if opt == '--workers' else 0}.")
+            raise typer.Exit(EXIT_BAD_INPUT)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn, TimeRemainingColumn
+    from rich.text import Text
+
+    class _Rate(ProgressColumn):
+        def render(self, task):
+            return Text("" if task.speed is None else f"{task.speed:.2f} real./s")
+
+    bar = (
+        None
+        if quiet
+        else Progress(
+            TextColumn(f"operability {st.name}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("realisations"),
+            _Rate(),
+            TextColumn("eta"),
+            TimeRemainingColumn(),
+            console=console,
+            auto_refresh=False,
+            speed_estimate_period=120.0,
+        )
+    )  # no refresh thread: workers are forked
+    task = None
+
+    def progress(done, total):
+        nonlocal task
+        if bar is None:
+            return
+        if task is None:
+            task = bar.add_task("realisations", total=total, completed=done)
+        else:
+            bar.update(task, completed=done, total=total)
+        bar.refresh()
+
+    t0 = time.perf_counter()
+    try:
+        if bar is not None:
+            bar.start()
+        result = run_operability(
+            st,
+            out,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            keep_timeseries=keep_timeseries,
+            progress=progress,
+            figures=figures,
+        )
+    except OperabilityError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.stop()
+        err_console.print(f"interrupted: the finished realisations are in {escape(str(out))}/; --resume continues.")
+        raise typer.Exit(130) from None
+    finally:
+        if bar is not None:
+            bar.stop()
+    if not quiet:
+        from .operability.envelope import condition_rows
+
+        rows = [r for r in condition_rows(st, result["records"]) if r["criterion"] == "any"]
+        table = Table(title=f"{st.name}: P(any violation) in {st.conditions[0].scenario.duration:g} s")
+        for col in ("condition", "realisations", "diverged", "P(any)", "95 % interval", "decision"):
+            table.add_column(col)
+        colour = {"go": "green", "undecided": "yellow", "no-go": "red"}
+        for r in rows:
+            p = "n/a" if not r["realisations"] else f"{100 * r['probability']:.1f} %"
+            table.add_row(
+                r["condition"],
+                str(r["realisations"]),
+                str(r["diverged"]),
+                p,
+                f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %",
+                f"[{colour[r['decision']]}]{r['decision']}[/]",
+            )
+        console.print(table)
+        console.print(
+            f"{result['ran']} realisation(s) run; {time.perf_counter() - t0:.1f} s; wrote {out}/: conditions.parquet, "
+            "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md"
+            + (", figures/" if figures else "")
+        )
 
 
 @app.command()

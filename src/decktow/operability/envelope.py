@@ -171,9 +171,9 @@ def operability(study, rows) -> list[dict]:
         out.append(
             {
                 **{k: fixed[k] for k in others},
-                "operable_percent": 100.0 * share["go"],
-                "undecided_percent": 100.0 * share["undecided"],
-                "not_operable_percent": 100.0 * share["no-go"],
+                "operable_percent": float(100.0 * share["go"]),
+                "undecided_percent": float(100.0 * share["undecided"]),
+                "not_operable_percent": float(100.0 * share["no-go"]),
             }
         )
     return out

@@ -89,7 +89,7 @@ def _arrow_table(rows: list[dict]):
 
 def _csv_value(v):
     if isinstance(v, float):
-        return repr(v) if math.isfinite(v) else ""
+        return repr(float(v)) if math.isfinite(v) else ""
     return v
 
 

@@ -1,0 +1,49 @@
+"""The re-seeded fast path gives the numbers of a full compile and of decktow.simulate, bit for bit."""
+
+import numpy as np
+
+import decktow
+from decktow.model.compile import compile_model
+from decktow.model.elements.ship import ship_rao
+from decktow.operability.realisation import criteria_of, realisation_model, realisation_scenario, run_realisation
+
+
+def _scenario():
+    return decktow.load_scenario(
+        "three-winch-irregular",
+        ['duration="6 s"', 'traction_start="4 s"', 'sea.ramp="4 s"', 'sea.hs="6 m"', 'sea.heading="90 deg"'],
+    )
+
+
+def test_reseeded_model_equals_full_compile():
+    sc = _scenario()
+    model = compile_model(sc)
+    sc7 = realisation_scenario(sc, 7)
+    full = compile_model(sc7)
+    fast = realisation_model(model, sc7, ship_rao(sc7))
+    assert fast is not None
+    for name in full.arrays._fields:
+        a, b = getattr(full.arrays, name), getattr(fast.arrays, name)
+        assert np.array_equal(a, b), name
+        assert a.flags.writeable == b.flags.writeable  # the same numba type: no second compilation
+    assert np.array_equal(full.y0, fast.y0) and full.sea == fast.sea
+    assert not np.array_equal(model.arrays.ship_table, fast.arrays.ship_table)
+
+
+def test_realisation_verdict_and_extremes_match_simulate():
+    sc = _scenario()
+    model = compile_model(sc)
+    crit = criteria_of(sc)
+    assert crit[-2:] == ["overturning", "any"] and "rope_safe_working_load" in crit
+    rec, ds = run_realisation(model, sc, 12345, crit, ship_rao(sc))
+    ref = decktow.simulate(realisation_scenario(sc, 12345))
+    v = ref.summary["verdict"]
+    assert rec["violated"]["any"] == (not v["safe"])
+    assert {c for c, hit in rec["violated"].items() if hit} - {"any", "overturning"} == {
+        x["criterion"] for x in v["violations"]
+    }
+    s = ref.summary
+    for winch, peak in s["max_rope_tension_N"].items():
+        assert rec["metrics"][f"max_rope_tension_N.{winch}"] == peak
+    assert rec["metrics"]["min_stability_margin.aircraft"] == s["min_stability_margin"]["aircraft"]
+    assert rec["seed"] == 12345 and rec["status"] == "complete" and rec["judged"]

@@ -1,0 +1,98 @@
+"""Operability studies end to end: reproducible, extendable, resumable; outputs and refusals."""
+
+import json
+
+import pyarrow.parquet as pq
+import pytest
+import xarray as xr
+
+from decktow.operability import OperabilityError, load_operability, run_operability
+from decktow.operability.runner import condition_folder
+from decktow.scenario.load import ScenarioError
+
+TABLES = ("conditions.csv", "conditions.parquet", "realisations.parquet", "extremes.csv", "extremes.parquet")
+
+
+def _bytes(out):
+    return {t: (out / t).read_bytes() for t in TABLES}
+
+
+def test_reproducible_extendable_resumable(study_file, tmp_path):
+    path = study_file(realisations=3)
+    st = load_operability(path)
+    a = run_operability(st, tmp_path / "a", workers=1, figures=False)
+    b = run_operability(st, tmp_path / "b", workers=1, figures=False)
+    assert _bytes(tmp_path / "a") == _bytes(tmp_path / "b")  # same master seed: same tables bit for bit
+    assert a["ran"] == 6
+
+    # more realisations: --resume runs only the new ones, the first three are unchanged
+    more = load_operability(study_file(realisations=5, file="more.toml"))
+    c = run_operability(more, tmp_path / "a", workers=1, resume=True, figures=False)
+    assert c["ran"] == 4
+    for cond in st.conditions:
+        assert {i: r for i, r in c["records"][cond.key].items() if i < 3} == a["records"][cond.key]
+    rows = pq.read_table(tmp_path / "a" / "realisations.parquet").to_pylist()
+    first = [r for r in rows if r["realisation"] < 3]
+    assert first == pq.read_table(tmp_path / "b" / "realisations.parquet").to_pylist()
+
+    # a lost batch file (a kill in the middle): --resume recomputes it, the tables are identical
+    folder = condition_folder(tmp_path / "b", st.conditions[1].key)
+    for f in folder.glob("*.json"):
+        f.unlink()
+    (tmp_path / "b" / "conditions.csv").unlink()
+    d = run_operability(st, tmp_path / "b", workers=1, resume=True, figures=False)
+    assert d["ran"] == 3
+    assert _bytes(tmp_path / "a") != _bytes(tmp_path / "b")  # a has 5 realisations, b 3
+    e = run_operability(st, tmp_path / "e", workers=1, figures=False)
+    assert e["ran"] == 6 and _bytes(tmp_path / "e") == _bytes(tmp_path / "b")
+
+    # without --resume an --out with realisations is refused; --resume with another master seed too
+    with pytest.raises(OperabilityError, match="--resume"):
+        run_operability(st, tmp_path / "b", workers=1, figures=False)
+    other = load_operability(study_file(seed=2, file="other.toml"))
+    with pytest.raises(OperabilityError, match="another study"):
+        run_operability(other, tmp_path / "b", workers=1, resume=True, figures=False)
+
+
+def test_outputs(study_file, tmp_path):
+    scatter = tmp_path / "scatter.csv"
+    scatter.write_text("hs_m\\tp_s,8,10\n2,0.3,0.2\n4,0.2,0.1\n7,0.1,0.1\n")
+    extra = '[scatter]\ntable = "scatter.csv"\n'
+    st = load_operability(study_file(realisations=2, extra=extra))
+    res = run_operability(st, tmp_path / "o", workers=1, keep_timeseries=1)
+    out = tmp_path / "o"
+    rows = pq.read_table(out / "conditions.parquet").to_pylist()
+    crit = [r["criterion"] for r in rows if r["condition"] == st.conditions[0].name]
+    assert crit[-1] == "any" and "overturning" in crit
+    cols = set(rows[0])
+    need = "condition sea_hs criterion violations realisations diverged probability ci_low ci_high decision"
+    assert set(need.split()) <= cols
+    assert rows[0]["sea_hs"] == 3.0 and rows[0]["realisations"] + rows[0]["diverged"] == 2
+    real = pq.read_table(out / "realisations.parquet").to_pylist()
+    assert len(real) == 4 and {"seed", "status", "violated_any", "max_rope_tension_N.front"} <= set(real[0])
+    env = xr.open_dataset(out / "envelope.nc")
+    assert env["decision"].dims == ("criterion", "sea_hs") and env.sizes["sea_hs"] == 2
+    assert "extreme_p1e_3" in env
+    env.close()
+    assert (out / "figures" / "envelope.png").is_file()
+    assert any((out / "figures").glob("gumbel_max_rope_tension_N.front.png"))
+    assert sorted(p.name for p in (out / "timeseries" / st.conditions[0].name).iterdir()) == ["r000000.nc"]
+    oper = (out / "operability.csv").read_text().splitlines()
+    assert oper[0] == "operable_percent,undecided_percent,not_operable_percent"
+    assert sum(float(v) for v in oper[1].split(",")) == pytest.approx(100.0)
+    assert "# Operability study t" in (out / "report.md").read_text()
+    assert json.loads((out / "operability.json").read_text())["identity"]["seed"] == 1
+    assert res["ran"] == 4
+
+
+def test_refusals(study_file, tmp_path):
+    with pytest.raises(ScenarioError, match="sea.hs"):
+        load_operability(study_file(hs='["-1 m"]'))
+    with pytest.raises(ScenarioError, match="unknown key"):
+        load_operability(study_file(extra="bogus = 1"))
+    p = tmp_path / "harm.toml"
+    p.write_text('name = "h"\nbase = "three-winch"\nrealisations = 2\nseed = 1\n[conditions]\n"wind.speed" = [1, 2]\n')
+    with pytest.raises(ScenarioError, match="irregular"):
+        load_operability(p)
+    with pytest.raises(ScenarioError, match="same condition"):
+        load_operability(study_file(hs='["3 m", "300 cm"]'))
