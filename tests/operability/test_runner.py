@@ -21,7 +21,7 @@ def test_reproducible_extendable_resumable(study_file, tmp_path):
     path = study_file(realisations=3)
     st = load_operability(path)
     a = run_operability(st, tmp_path / "a", workers=1, figures=False)
-    b = run_operability(st, tmp_path / "b", workers=1, figures=False)
+    run_operability(st, tmp_path / "b", workers=1, figures=False)
     assert _bytes(tmp_path / "a") == _bytes(tmp_path / "b")  # same master seed: same tables bit for bit
     assert a["ran"] == 6
 
