@@ -96,9 +96,11 @@ def polar_envelope(study, rows, folder: Path) -> list[Path]:
                 ax.text(c.si[angle], 0.5 * (edges[i] + edges[i + 1]), _pct(r), ha="center", va="center", fontsize=8)
             ax.set_rlim(0.0, edges[-1])
             ax.set_rticks(radii)
-            ax.set_rlabel_position(90.0)
-            ax.set_xticks(angles)
-            ax.set_xticklabels([f"{math.degrees(a):g}°" for a in angles])
+            ax.set_yticklabels([f"{_fmt(radial, r)} {_unit(radial)}" for r in radii], fontsize=8)
+            ax.set_rlabel_position(270.0)  # on the port side: the grid's headings are usually 0-180 deg
+            ticks = sorted({*range(0, 360, 45), *(round(math.degrees(a)) % 360 for a in angles)})
+            ax.set_xticks([math.radians(t) for t in ticks])
+            ax.set_xticklabels([f"{t}°" for t in ticks], fontsize=8)
             ax.set_title(f"{study.name}: {angle} around, {radial} radially" + (f"\n{label}" if label else ""))
         else:
             fig, ax = plt.subplots(figsize=(6.4, 4.0))
@@ -124,6 +126,10 @@ def _fmt(key, v):
     if isinstance(v, float) and key.endswith(("heading", "direction")):
         return f"{math.degrees(v):g} deg"
     return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def _unit(key: str) -> str:
+    return {"sea.hs": "m", "wind.speed": "m/s", "sea.tp": "s"}.get(key, "")
 
 
 def _pct(r) -> str:

@@ -73,7 +73,9 @@ def _condition(task: dict):
 
 def run_batch(task: dict) -> dict:
     """Run one batch of realisations (in a worker) and write its batch file; returns its records."""
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    if task.get("remote") and not _WORKER.get("blas"):  # a dask worker: one BLAS thread per worker process
+        set_blas_threads(1)
+        _WORKER["blas"] = True
     from ..io import write_netcdf
     from .realisation import run_realisation
 
@@ -119,8 +121,54 @@ def read_records(out: Path, key: str) -> dict[int, dict]:
     return found
 
 
+_BLAS_SETTERS = (
+    "scipy_openblas_set_num_threads64_",
+    "scipy_openblas_set_num_threads",
+    "openblas_set_num_threads",
+    "openblas_set_num_threads64_",
+)
+_BLAS_GETTERS = tuple(n.replace("set_", "get_") for n in _BLAS_SETTERS)
+
+
+def _blas_libraries():
+    """The OpenBLAS libraries loaded in this process (Linux: from /proc/self/maps; elsewhere none)."""
+    import ctypes
+
+    try:
+        with open("/proc/self/maps", encoding="utf-8") as f:
+            paths = {line.split()[-1] for line in f if "openblas" in line.lower() and line.rstrip().endswith(".so")}
+    except OSError:
+        return []
+    libs = []
+    for p in sorted(paths):
+        try:
+            libs.append(ctypes.CDLL(p))
+        except OSError:
+            continue
+    return libs
+
+
+def set_blas_threads(n: int) -> list[int]:
+    """Set the OpenBLAS thread count of this process to ``n``; return the previous counts.
+
+    OPENBLAS_NUM_THREADS is read when numpy loads OpenBLAS, so setting it in a forked worker does
+    nothing: its pool keeps the parent's threads, which spin and compete with the other workers (the
+    motion table's complex matrix product used 2 threads per worker on the 2-core VM: a realisation
+    took 0.46 s instead of 0.32 s, and 1.15 s instead of 0.71 s on 2 workers). As threadpoolctl does,
+    call OpenBLAS's own setter."""
+    old = []
+    for lib in _blas_libraries():
+        for setter, getter in zip(_BLAS_SETTERS, _BLAS_GETTERS, strict=True):
+            if hasattr(lib, setter):
+                old.append(int(getattr(lib, getter)()) if hasattr(lib, getter) else n)
+                getattr(lib, setter)(int(n))
+                break
+    return old
+
+
 def _worker_init() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops the workers
+    set_blas_threads(1)
 
 
 def _warm_kernel(study: OperabilityStudy) -> None:
@@ -171,8 +219,13 @@ class _Local:
 
 class _Serial:
     def run(self, tasks, finished):
-        for t in tasks:
-            finished(run_batch(t))
+        old = set_blas_threads(1)  # this process's: restored after
+        try:
+            for t in tasks:
+                finished(run_batch(t))
+        finally:
+            if old:
+                set_blas_threads(old[0])
 
     def stop(self):
         pass
@@ -192,7 +245,7 @@ class _Dask:
     def run(self, tasks, finished):
         from dask.distributed import as_completed
 
-        self.futures = [self.client.submit(run_batch, t, pure=False) for t in tasks]
+        self.futures = [self.client.submit(run_batch, {**t, "remote": True}, pure=False) for t in tasks]
         for f in as_completed(self.futures):
             finished(f.result())
 
