@@ -19,11 +19,14 @@ from .io import atomic_write_text, write_netcdf
 __all__ = ["Result", "build_dataset"]
 
 
-def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: bool, message: str) -> xr.Dataset:
+def build_dataset(
+    model, scenario, rec, rec_state, nsamples: int, *, complete: bool, message: str, only=None
+) -> xr.Dataset:
     """Assemble the Dataset from the kernel's sample buffers (first ``nsamples`` samples).
 
     Every element block declares its outputs (``model/elements``); a kind the scenario lacks (no
-    winch, no tow bar) has no variables and no dimension.
+    winch, no tow bar) has no variables and no dimension. ``only``: a set of output names, the
+    variables to build (an operability realisation needs only those its verdict reads); None: all.
     """
     from .model.elements import BLOCKS
 
@@ -34,6 +37,8 @@ def build_dataset(model, scenario, rec, rec_state, nsamples: int, *, complete: b
             continue
         record = getattr(rec, blk.RECORD)[:nsamples]
         for o in blk.OUTPUTS:
+            if only is not None and o.name not in only:
+                continue
             got = o.data(model, record)
             if got is not None:
                 data_vars[o.name] = (*got, {"units": o.units, "long_name": o.long_name, **o.attrs})

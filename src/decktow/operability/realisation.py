@@ -89,9 +89,16 @@ def _nanmax(x) -> float:
 
 
 def _columns(ds, var, dim, select=None):
-    da = ds[var] if select is None else ds[var].sel(select, drop=True)
-    da = da.transpose("time", dim)
+    """(label, samples) per element of ``ds[var]`` along ``dim`` (after picking ``select`` {dim: label});
+    plain numpy indexing: xarray's sel and transpose cost more than the reductions here."""
+    da = ds[var]
     values = np.asarray(da.values, dtype=float)
+    dims = list(da.dims)
+    for d, label in (select or {}).items():
+        k = dims.index(d)
+        values = np.take(values, list(da[d].values).index(label), axis=k)
+        dims.pop(k)
+    values = np.moveaxis(values, [dims.index("time"), dims.index(dim)], [0, 1])
     for j, label in enumerate(da[dim].values):
         yield str(label), values[:, j]
 
@@ -131,8 +138,26 @@ def metrics(ds) -> dict[str, float]:
     return out
 
 
-def evaluate(model, scenario, kernel_out, criteria: list[str]) -> tuple[dict[str, Any], Any]:
-    """The realisation's record (status, judged, the violated criteria, the metrics) and its Dataset."""
+#: the outputs the verdict (analysis/criteria.py) and :func:`metrics` read: a realisation builds only these
+VERDICT_OUTPUTS = frozenset(
+    {
+        "rope_tension",
+        "towbar_force",
+        "tie_down_tension",
+        "gear_force",
+        "tire_force",
+        "stability_margin",
+        "sideslip",
+        "off_ground",
+        "euler_angles",
+        "tractor_euler_angles",
+    }
+)
+
+
+def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = False) -> tuple[dict[str, Any], Any]:
+    """The realisation's record (status, judged, the violated criteria, the metrics) and its Dataset
+    (with ``full``: every output, as ``decktow run`` writes it; else only :data:`VERDICT_OUTPUTS`)."""
     from ..analysis.criteria import verdict
     from ..physics import layout as L
     from ..result import build_dataset
@@ -145,7 +170,8 @@ def evaluate(model, scenario, kernel_out, criteria: list[str]) -> tuple[dict[str
         if complete
         else f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})"
     )
-    ds = build_dataset(model, scenario, rec, rec_state, ns, complete=complete, message=message)
+    only = None if full else VERDICT_OUTPUTS
+    ds = build_dataset(model, scenario, rec, rec_state, ns, complete=complete, message=message, only=only)
     run_status = _STATUS_NAME.get(status, "diverged")
     ds.attrs["run_status"] = run_status
     if status == L.STATUS_OVERTURNED:
@@ -176,9 +202,9 @@ def evaluate(model, scenario, kernel_out, criteria: list[str]) -> tuple[dict[str
     return record, ds
 
 
-def run_realisation(model, scenario, seed: int, criteria: list[str], rao=None):
+def run_realisation(model, scenario, seed: int, criteria: list[str], rao=None, full: bool = False):
     """Simulate realisation ``seed`` of a condition whose compiled ``model`` and validated ``scenario``
-    (any seed) are given. Returns (record, Dataset)."""
+    (any seed) are given. Returns (record, Dataset); ``full``: the Dataset with every output."""
     from ..model.compile import compile_model
     from ..simulate import run_kernel
 
@@ -186,5 +212,5 @@ def run_realisation(model, scenario, seed: int, criteria: list[str], rao=None):
     m = realisation_model(model, sc, rao)
     if m is None:
         m = compile_model(sc)
-    record, ds = evaluate(m, sc, run_kernel(m), criteria)
+    record, ds = evaluate(m, sc, run_kernel(m), criteria, full)
     return {"seed": int(seed), **record}, ds

@@ -85,7 +85,7 @@ def run_batch(task: dict) -> dict:
     for index, seed in zip(task["indices"], task["seeds"], strict=True):
         t0 = time.perf_counter()
         try:
-            rec, ds = run_realisation(model, sc, seed, criteria, rao)
+            rec, ds = run_realisation(model, sc, seed, criteria, rao, full=index < task["keep_timeseries"])
         except Exception as exc:  # recorded as not judged, like a diverged run; the study goes on
             rec, ds = (
                 {
