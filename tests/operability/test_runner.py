@@ -96,3 +96,32 @@ def test_refusals(study_file, tmp_path):
         load_operability(p)
     with pytest.raises(ScenarioError, match="same condition"):
         load_operability(study_file(hs='["3 m", "300 cm"]'))
+
+
+def test_adaptive_rounds_and_resume(study_file, tmp_path):
+    # Hs 3 m: no violation; 0 of 2 leaves the upper bound at 66 %: undecided, +2, +2 up to the budget of 6
+    extra = "[adaptive]\nbatch = 2\nmax_realisations = 6\n"
+    st = load_operability(study_file(realisations=2, hs='["3 m"]', extra=extra))
+    res = run_operability(st, tmp_path / "a", workers=1, figures=False)
+    assert res["targets"] == {st.conditions[0].key: 6} and res["ran"] == 6
+    rows = pq.read_table(tmp_path / "a" / "conditions.parquet").to_pylist()
+    anyrow = next(r for r in rows if r["criterion"] == "any")
+    assert anyrow["realisations"] + anyrow["diverged"] == 6 and anyrow["decision"] == "undecided"
+    # interrupted after the first round: the resumed study takes the same rounds, same tables
+    plain = load_operability(study_file(realisations=2, hs='["3 m"]', file="plain.toml"))
+    run_operability(plain, tmp_path / "b", workers=1, figures=False)
+    again = run_operability(st, tmp_path / "b", workers=1, resume=True, figures=False)
+    assert again["ran"] == 4
+    assert _bytes(tmp_path / "a") == _bytes(tmp_path / "b")
+
+
+def test_dask_client_gives_the_same_tables(study_file, tmp_path):
+    from dask.distributed import Client, LocalCluster
+
+    st = load_operability(study_file(realisations=2))
+    run_operability(st, tmp_path / "serial", workers=1, figures=False)
+    with LocalCluster(n_workers=2, processes=False, threads_per_worker=1, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            res = run_operability(st, tmp_path / "dask", client=client, figures=False)
+    assert res["ran"] == 4
+    assert _bytes(tmp_path / "serial") == _bytes(tmp_path / "dask")

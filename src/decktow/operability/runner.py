@@ -73,8 +73,11 @@ def _condition(task: dict):
 
 def run_batch(task: dict) -> dict:
     """Run one batch of realisations (in a worker) and write its batch file; returns its records."""
-    if task.get("remote") and not _WORKER.get("blas"):  # a dask worker: one BLAS thread per worker process
-        set_blas_threads(1)
+    if task.get("remote") and not _WORKER.get("blas"):  # a dask worker process: one BLAS thread
+        import multiprocessing
+
+        if multiprocessing.parent_process() is not None:  # not a user's own process (an in-process cluster)
+            set_blas_threads(1)
         _WORKER["blas"] = True
     from ..io import write_netcdf
     from .realisation import run_realisation
