@@ -98,6 +98,7 @@ def test_refusals(study_file, tmp_path):
         load_operability(study_file(hs='["3 m", "300 cm"]'))
 
 
+@pytest.mark.slow
 def test_adaptive_rounds_and_resume(study_file, tmp_path):
     # Hs 3 m: no violation; 0 of 2 leaves the upper bound at 66 %: undecided, +2, +2 up to the budget of 6
     extra = "[adaptive]\nbatch = 2\nmax_realisations = 6\n"
@@ -115,6 +116,7 @@ def test_adaptive_rounds_and_resume(study_file, tmp_path):
     assert _bytes(tmp_path / "a") == _bytes(tmp_path / "b")
 
 
+@pytest.mark.slow
 def test_dask_client_gives_the_same_tables(study_file, tmp_path):
     from dask.distributed import Client, LocalCluster
 
@@ -125,3 +127,16 @@ def test_dask_client_gives_the_same_tables(study_file, tmp_path):
             res = run_operability(st, tmp_path / "dask", client=client, figures=False)
     assert res["ran"] == 4
     assert _bytes(tmp_path / "serial") == _bytes(tmp_path / "dask")
+
+
+def test_cli_refusals_exit_2(study_file, tmp_path):
+    from typer.testing import CliRunner
+
+    from decktow.cli import app
+
+    bad = study_file(hs='["-1 m"]')
+    r = CliRunner().invoke(app, ["operability", str(bad), "--out", str(tmp_path / "o")], catch_exceptions=False)
+    assert r.exit_code == 2 and "sea.hs" in " ".join(r.output.split())
+    good = study_file(file="good.toml")
+    r = CliRunner().invoke(app, ["operability", str(good), "--workers", "0"], catch_exceptions=False)
+    assert r.exit_code == 2 and "--workers" in r.output
