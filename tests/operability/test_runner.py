@@ -140,3 +140,14 @@ def test_cli_refusals_exit_2(study_file, tmp_path):
     good = study_file(file="good.toml")
     r = CliRunner().invoke(app, ["operability", str(good), "--workers", "0"], catch_exceptions=False)
     assert r.exit_code == 2 and "--workers" in r.output
+
+
+def test_worker_cache_is_per_scenario(study_file, tmp_path):
+    # two studies whose conditions share a key but not a scenario, in one process: no stale model
+    a = load_operability(study_file(realisations=1, hs='["3 m"]', duration="6 s", file="a.toml"))
+    b = load_operability(study_file(realisations=1, hs='["3 m"]', duration="8 s", file="b.toml"))
+    assert a.conditions[0].key == b.conditions[0].key
+    ra = run_operability(a, tmp_path / "a", workers=1, write=False)
+    rb = run_operability(b, tmp_path / "b", workers=1, write=False)
+    assert next(iter(ra["records"][a.conditions[0].key].values()))["final_time_s"] == 6.0
+    assert next(iter(rb["records"][b.conditions[0].key].values()))["final_time_s"] == 8.0

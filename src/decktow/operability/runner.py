@@ -21,6 +21,7 @@ parent, pending batches are cancelled, finished realisations are on disk; ``--re
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -54,7 +55,7 @@ _WORKER: dict[str, Any] = {"conditions": {}, "rao": {}}
 
 def _condition(task: dict):
     cache = _WORKER["conditions"]
-    key = task["key"]
+    key = task["scenario_id"]  # the scenario itself, not the condition key: another study may share that
     if key not in cache:
         from ..model.compile import compile_model
         from ..model.elements.ship import ship_rao
@@ -424,6 +425,7 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
     tasks = []
     for c, missing in todo:
         dump = c.scenario.model_dump()
+        scenario_id = hashlib.sha256(json.dumps(dump, sort_keys=True, default=str).encode()).hexdigest()
         folder = condition_folder(out, c.key)
         folder.mkdir(parents=True, exist_ok=True)
         ts = out / "timeseries" / c.name
@@ -436,6 +438,7 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
                     "key": c.key,
                     "name": c.name,
                     "scenario": dump,
+                    "scenario_id": scenario_id,
                     "indices": idx,
                     "seeds": [realisation_seed(study.seed, c.key, i) for i in idx],
                     "path": str(folder / f"{idx[0]:06d}.json"),
