@@ -10,8 +10,11 @@ Measures, in one process, on this machine:
   condition, its own duration: 45 s for three-winch-irregular) on --workers local workers, no figures
   (the tables, envelope.nc and report.md are written): wall time including worker start-up and the
   tables, realisations per second; ``ratio`` = study wall / reference_wall_s (target <= 1.5);
-- serial: --serial realisations on 1 worker in this process: the fast path's cost per realisation
-  (``serial_over_simulate``: against one warm simulate; below 1 is faster), free of parallel scaling;
+- alternating: --serial pairs, in this process, of one fast-path realisation
+  (``decktow.operability.realisation.run_realisation``) and one ``decktow.simulate``, alternated so that
+  drift hits both: ``realisation_over_simulate`` (below 1: the fast path is cheaper), free of scaling;
+- naive_parallel: --naive plain ``decktow.simulate`` calls (+ summary) on --workers forked workers,
+  extrapolated to --realisations: what the machine really gives 2 workers now; ``study_over_naive``;
 - memory: peak resident set of the largest worker process (``ru_maxrss`` of the children) and of this
   process, to check that it does not grow with the number of realisations (compare two --realisations).
 - ``loadavg_start`` / ``loadavg_end``: the 1-minute load average; on a shared machine numbers drift.
@@ -32,13 +35,22 @@ import time
 from pathlib import Path
 
 
+def _naive(scenario: str, i: int) -> bool:
+    import decktow
+
+    sc = decktow.load_scenario(scenario)
+    r = decktow.simulate(sc.model_copy(update={"sea": sc.sea.model_copy(update={"seed": 9000 + i})}))
+    return bool(r.summary["verdict"]["safe"])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--realisations", type=int, default=1000)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--scenario", default="three-winch-irregular")
     ap.add_argument("--reference-runs", type=int, default=5)
-    ap.add_argument("--serial", type=int, default=20, help="realisations of the in-process (1 worker) comparison")
+    ap.add_argument("--serial", type=int, default=10, help="alternating in-process runs of each (fast path, simulate)")
+    ap.add_argument("--naive", type=int, default=100, help="plain simulate calls on --workers workers (0: skip)")
     args = ap.parse_args()
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     import decktow
@@ -69,15 +81,40 @@ def main():
         wall = time.perf_counter() - t0
         records = next(iter(res["records"].values()))
         per = [r["wall_time_s"] for r in records.values()]
-        # the fast path's cost per realisation in this process, against simulate's (no parallel scaling in it)
-        serial = tmp / "serial.toml"
-        serial.write_text(
-            study.read_text().replace(f"realisations = {args.realisations}", f"realisations = {args.serial}")
-        )
+    # in this process, alternating (the VM drifts): the fast path's realisation against one simulate
+    from decktow.model.compile import compile_model
+    from decktow.model.elements.ship import ship_rao
+    from decktow.operability.realisation import criteria_of, realisation_scenario, run_realisation
+
+    model, rao, crit = compile_model(sc), ship_rao(sc), criteria_of(sc)
+    fast, slow = [], []
+    for i in range(args.serial):
         t0 = time.perf_counter()
-        run_operability(load_operability(serial), tmp / "serial", workers=1, figures=False)
-        out["serial_per_realisation_s"] = (time.perf_counter() - t0) / args.serial
-        out["serial_over_simulate"] = out["serial_per_realisation_s"] / ref
+        run_realisation(model, sc, 5000 + i, crit, rao)
+        fast.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        decktow.simulate(realisation_scenario(sc, 5000 + i))
+        slow.append(time.perf_counter() - t0)
+    out["alternating"] = {
+        "runs": args.serial,
+        "realisation_s": statistics.median(fast),
+        "simulate_s": statistics.median(slow),
+        "realisation_over_simulate": statistics.median(fast) / statistics.median(slow),
+    }
+    if args.naive:  # plain simulate calls on the same number of forked workers: the machine's real scaling
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        t0 = time.perf_counter()
+        with ProcessPoolExecutor(args.workers, mp_context=mp.get_context("fork")) as pool:
+            list(pool.map(_naive, [args.scenario] * args.naive, range(args.naive)))
+        naive = time.perf_counter() - t0
+        out["naive_parallel"] = {
+            "runs": args.naive,
+            "wall_s": naive,
+            "extrapolated_wall_s": naive * args.realisations / args.naive,
+            "study_over_naive": wall / (naive * args.realisations / args.naive),
+        }
     out["study"] = {
         "realisations": args.realisations,
         "workers": args.workers,
