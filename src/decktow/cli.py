@@ -20,6 +20,8 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from .tables import _declared_rows, _fmt_intervals, _fmt_limit_value, _summary_table, _verdict_rows  # noqa: F401
+
 app = typer.Typer(
     add_completion=False,
     pretty_exceptions_show_locals=False,
@@ -68,109 +70,6 @@ def _load(scenario: str, overrides: list[str] | None):
         raise _refuse(exc) from None
 
 
-def _fmt_intervals(iv: list) -> str:
-    if not iv:
-        return "none"
-    text = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in iv[:4])
-    return text + (f" (+{len(iv) - 4} more)" if len(iv) > 4 else "")
-
-
-def _summary_table(summary: dict) -> Table:
-    table = Table(title="decktow summary", show_lines=False)
-    table.add_column("quantity")
-    table.add_column("element")
-    table.add_column("value", justify="right")
-    _verdict_rows(table, summary.get("verdict"))
-    for winch, value in summary.get("max_rope_tension_N", {}).items():
-        at = summary.get("time_of_max_rope_tension_s", {}).get(winch)
-        table.add_row("max rope tension", winch, f"{value:,.1f} N at {at:.2f} s")
-    for winch, slip in summary.get("capstan_slip", {}).items():
-        if slip:
-            table.add_row("capstan slip", winch, "[red]yes[/]")
-
-    for key, label in (
-        ("max_abs_towbar_force_N", "max |tow-bar force|"),
-        ("towbar_force_amplitude_N", "tow-bar force amplitude (steady)"),
-    ):
-        for bar, components in summary.get(key, {}).items():  # {tow_bar: {component: value}}
-            for comp, value in components.items():
-                if value is not None:
-                    table.add_row(label, f"{bar} {comp}", f"{value:,.1f} N")
-    for drive, (lo, hi) in summary.get("tractor_speed_steady_range_m_s", {}).items():
-        if lo is not None and hi is not None:
-            table.add_row("tractor speed (steady)", f"{drive} min .. max", f"{lo:.3f} .. {hi:.3f} m/s")
-    for tire, value in summary.get("max_abs_lateral_tire_force_N", {}).items():
-        table.add_row("max |lateral tire force|", tire, f"{value:,.1f} N")
-    for gear, (lo, hi) in summary.get("gear_force_range_N", {}).items():
-        table.add_row("gear force range (traction)", gear, f"{lo:,.0f} .. {hi:,.0f} N")
-    for key, label in (("sideslip_intervals_s", "sideslip"), ("off_ground_intervals_s", "off ground")):
-        for tire, iv in summary.get(key, {}).items():
-            table.add_row(escape(f"{label} [s]"), tire, _fmt_intervals(iv))  # escape: rich reads [s] as markup
-    if "cg_displacement_m" in summary:
-        dx, dy, dz = summary["cg_displacement_m"]
-        table.add_row("CG displacement", "x, y, z", f"{dx:.2f}, {dy:.2f}, {dz:.3f} m")
-    _declared_rows(table, summary)
-    return table
-
-
-def _fmt_limit_value(value, unit: str) -> str:
-    if value is None:
-        return "n/a"
-    if unit == "N":
-        return f"{value / 1e3:,.1f} kN"
-    if unit in ("s", "deg"):
-        return f"{value:.2f} {unit}"
-    return f"{value:.3g}" if unit in ("", "1") else f"{value:.3g} {unit}"
-
-
-def _verdict_rows(table: Table, verdict: dict | None) -> None:
-    """The verdict first: SAFE / NOT SAFE, then one row per violation (time, worst value, limit)."""
-    if not verdict:
-        return
-    n = len(verdict.get("violations", []))
-    if verdict.get("safe"):
-        table.add_row("[bold green]verdict[/]", "", "[bold green]SAFE[/]")
-    else:
-        table.add_row("[bold red]verdict[/]", "", f"[bold red]NOT SAFE[/] ({n} violation{'s' if n != 1 else ''})")
-    for v in verdict.get("violations", []):
-        at = "" if v.get("time_s") is None else f" from {v['time_s']:.2f} s"
-        if v["criterion"] == "run_incomplete":
-            table.add_row("  run incomplete", escape(str(v["element"])), f"[red]stopped{at}[/]")
-            continue
-        unit = v.get("unit", "")
-        text = f"{_fmt_limit_value(v['value'], unit)} > limit {_fmt_limit_value(v['limit'], unit)}{at}"
-        if v["criterion"] == "min_stability_margin":
-            text = text.replace(" > ", " < ")
-        table.add_row(f"  {v['criterion']}", escape(str(v["element"])), f"[red]{escape(text)}[/]")
-    for item in verdict.get("not_evaluated", []):
-        table.add_row(f"  not evaluated: {item['criterion']}", "", escape(item["reason"]))
-
-
-def _declared_rows(table: Table, summary: dict) -> None:
-    """Rows of the summary entries that element blocks declare with their outputs (Output.summaries)."""
-    from .model.elements import BLOCKS
-
-    for blk in BLOCKS:
-        for o in blk.OUTPUTS:
-            for reduction, key, label in o.summaries:
-                for element, value in summary.get(key, {}).items():
-                    if reduction == "flag_intervals":
-                        text = _fmt_intervals(value)
-                    elif reduction == "strikes":  # times [s] of each touch; none: no row
-                        if not value:
-                            continue
-                        text = ", ".join(f"{t:.2f}" for t in value[:4]) + (" ..." if len(value) > 4 else "")
-                    elif value is None:
-                        text = "not reached" if reduction == "first_flag_time" else "n/a"
-                    elif reduction in ("flag_time", "first_flag_time", "time_of_min"):
-                        text = f"{value:.2f} s"
-                    elif o.units == "1":
-                        text = f"{value:.3f}"
-                    else:
-                        text = f"{value:,.1f} {o.units}"
-                    table.add_row(escape(label), element, text)
-
-
 @app.command()
 def run(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
@@ -178,6 +77,7 @@ def run(
     set_: Annotated[list[str] | None, typer.Option("--set", help='override: ship.roll.amplitude="9.1 deg"')] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary table")] = False,
+    report: Annotated[bool, typer.Option("--report", help="also write report.html (one offline page)")] = False,
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
@@ -215,6 +115,8 @@ def run(
             f"wrote {paths['results']}, {paths['summary'].name}, {paths['scenario'].name}"
             + (", figures/" if figures else "")
         )
+    if report:
+        _write_report(out, quiet)
     if not result.complete:
         err_console.print(
             f"[bold red]incomplete:[/] {escape(result.message)}; results up to that time were written "
@@ -270,6 +172,9 @@ def study(
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+    report: Annotated[
+        bool, typer.Option("--report", help="also write report.html and reports/<case>.html (offline pages)")
+    ] = False,
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
@@ -365,10 +270,40 @@ def study(
             f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
             f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: " + ", ".join(written)
         )
+    if report:
+        _write_report(out, quiet)
     if outcome["failed"]:
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
         raise typer.Exit(EXIT_DIVERGED)
+
+
+def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
+    """Write folder/report.html; exit 1 when it cannot be written, 2 when the folder is no output."""
+    from .report import ReportError, write_report
+
+    try:
+        path = write_report(folder, case_reports=case_reports)
+    except ReportError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as exc:
+        err_console.print(f"[bold red]error:[/] cannot write the report into {escape(str(folder))}: {escape(str(exc))}")
+        raise typer.Exit(EXIT_DIVERGED) from None
+    if not quiet:
+        console.print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, one file, opens offline)")
+    return path
+
+
+@app.command("report")
+def report_cmd(
+    folder: Annotated[Path, typer.Argument(help="a run's --out folder or a study's folder")] = Path("decktow-out"),
+    cases: Annotated[bool, typer.Option(help="for a study: also write reports/<case>.html per kept case")] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print nothing")] = False,
+):
+    """Write FOLDER/report.html: one self-contained page (verdict, scenario, summary, top-view animation,
+    figures) that opens offline; for a study, the cases with their verdicts and the overlays."""
+    _write_report(folder, quiet, case_reports=cases)
 
 
 @app.command()

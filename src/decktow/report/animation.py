@@ -1,0 +1,310 @@
+"""The data of a report's top-view animation: body geometry, decimated poses, forces and flags.
+
+Everything the page's script draws comes from here as one JSON object (inlined in the page). Body
+geometry is in body axes relative to the CG (z from the CG, so a gear's wheel centre is at
+``-cg_height`` plus its radius); the script turns it into deck axes with each frame's pose (CG
+position and Cardan x-y-z angles relative to the deck, ``euler_angles``), the same rotation as
+:func:`decktow.physics.frames.cardan_matrix`. Without a scenario (a folder without scenario.toml)
+the animation shows what the results alone give: the CG tracks and the deck.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+__all__ = ["animation_data", "MAX_FRAMES", "MAX_PLOT_POINTS"]
+
+MAX_FRAMES = 600  # frames of the animation: 45 s at 0.1 s; decimated from the output samples
+MAX_PLOT_POINTS = 600
+DECK_MARGIN_M = 3.0
+
+
+def _r(values, digits: int = 3) -> list:
+    """A float array as a rounded list (NaN -> None), for compact JSON."""
+    a = np.round(np.asarray(values, dtype=float), digits)
+    return [None if not math.isfinite(v) else float(v) for v in a.ravel()]
+
+
+def _frames(n: int, max_frames: int = MAX_FRAMES) -> np.ndarray:
+    """Sample indices of the frames: every k-th sample and always the last one (the stop of a run)."""
+    if n == 0:
+        return np.zeros(0, dtype=int)
+    step = max(1, math.ceil(n / max_frames))
+    idx = np.arange(0, n, step)
+    if idx[-1] != n - 1:
+        idx = np.append(idx, n - 1)
+    return idx
+
+
+def _flags(values: np.ndarray, idx: np.ndarray) -> str:
+    """A 0/1 flag per frame as a string of '0'/'1': a frame is flagged when any sample since the
+    previous frame was (a short sideslip between two frames is not lost)."""
+    v = np.nan_to_num(np.asarray(values, dtype=float)) > 0.5
+    starts = np.concatenate([[0], idx[:-1] + 1]) if len(idx) else idx
+    out = [bool(v[s : e + 1].any()) for s, e in zip(starts, idx, strict=True)]
+    return "".join("1" if f else "0" for f in out)
+
+
+def _hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """Convex hull (Andrew's monotone chain), counter-clockwise."""
+    pts = sorted(set(points))
+    if len(pts) <= 2:
+        return pts
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def _outline(body) -> list[list[float]]:
+    """The body's footprint in body axes [m]: the hull of its wheels (with their radius fore and aft)
+    and its hard points. The scenarios give no fuselage shape; this is the outline they imply."""
+    pts = []
+    for g in body.gears:
+        x, y = g.position
+        r = g.tire.radius
+        pts += [(x - r, y), (x + r, y)]
+    for h in body.resolved_hard_points():
+        pts.append((h.position[0], h.position[1]))
+    hull = _hull(pts)
+    return [[round(x, 3), round(y, 3), round(-body.cg_height, 3)] for x, y in hull]
+
+
+def _pose(ds: xr.Dataset, b: int, name: str, idx: np.ndarray):
+    """Per frame [x, y, z, roll, pitch, yaw] (m, rad) of body ``b`` (0: the aircraft)."""
+    if b == 0:
+        pos, ang = ds.get("cg_position"), ds.get("euler_angles")
+    else:
+        pos = ds["tractor_position"].sel(tractor=name) if "tractor_position" in ds else None
+        ang = ds["tractor_euler_angles"].sel(tractor=name) if "tractor_euler_angles" in ds else None
+    if pos is None:
+        return None
+    p = np.asarray(pos.transpose("time", "axis").values, dtype=float)[idx]
+    a = np.zeros_like(p) if ang is None else np.radians(np.asarray(ang.transpose("time", "axis").values))[idx]
+    return np.column_stack([p, a])
+
+
+def _bezier(points: list[list[float]], n: int = 120) -> list[list[float]]:
+    """Points on the Bezier curve of ``points`` (any degree, de Casteljau)."""
+    p = np.asarray(points, dtype=float)
+    out = []
+    for s in np.linspace(0.0, 1.0, n):
+        q = p.copy()
+        while len(q) > 1:
+            q = (1 - s) * q[:-1] + s * q[1:]
+        out.append([round(float(q[0, 0]), 3), round(float(q[0, 1]), 3)])
+    return out
+
+
+def _series(ds: xr.Dataset, idx: np.ndarray) -> list[dict]:
+    """The small time-series plots beside the animation (each with a cursor): the traction force, the
+    aircraft tires' lateral force, the stability margin and the deck's roll and pitch."""
+    plots = []
+
+    def add(title, unit, lines, limit=None):
+        lines = [(lab, v) for lab, v in lines if v is not None]
+        if lines:
+            plots.append(
+                {
+                    "title": title,
+                    "unit": unit,
+                    "lines": [{"label": lab, "y": _r(v[idx], 2)} for lab, v in lines],
+                    "limit": limit,
+                }
+            )
+
+    limits = {}
+    try:
+        import json
+
+        limits = json.loads(ds.attrs.get("limits", "{}"))
+    except (TypeError, ValueError):
+        limits = {}
+    k = 1e-3
+    if "rope_tension" in ds:
+        rt = ds["rope_tension"]
+        lim = limits.get("rope_safe_working_load")
+        add(
+            "rope tension",
+            "kN",
+            [(str(w), k * rt.sel(winch=w).values) for w in rt["winch"].values],
+            None if lim is None else k * lim,
+        )
+    if "towbar_force" in ds:
+        tb = ds["towbar_force"]
+        lim = limits.get("towbar_tension")
+        add(
+            "tow-bar axial force (tension +)",
+            "kN",
+            [(str(b), k * tb.sel(tow_bar=b, component="axial").values) for b in tb["tow_bar"].values],
+            None if lim is None else k * lim,
+        )
+    if "tie_down_tension" in ds:
+        td = ds["tie_down_tension"]
+        add("tie-down tension", "kN", [(str(c), k * td.sel(tie_down=c).values) for c in td["tie_down"].values])
+    if "tire_force" in ds:
+        tf = ds["tire_force"].sel(direction="lateral")
+        bodies = [str(b) for b in ds["tire_body"].values] if "tire_body" in ds.coords else None
+        tires = [str(t) for t in tf["tire"].values]
+        if bodies:
+            tires = [t for t, b in zip(tires, bodies, strict=True) if b == bodies[0]]
+        add("aircraft tire lateral force", "kN", [(t, k * tf.sel(tire=t).values) for t in tires])
+    if "stability_margin" in ds:
+        sm = ds["stability_margin"]
+        b0 = sm["body"].values[0]
+        add(
+            "stability margin (0: tip-over onset)",
+            "kN m",
+            [(str(b), k * sm.sel(body=b).values) for b in sm["body"].values if b == b0 or len(sm["body"]) < 3],
+            None if limits.get("min_stability_margin") is None else k * limits["min_stability_margin"],
+        )
+    if "deck_motion" in ds:
+        dm = ds["deck_motion"]
+        add("deck roll and pitch", "deg", [(d, dm.sel(dof=d).values) for d in ("roll", "pitch") if d in dm["dof"]])
+    return plots
+
+
+def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -> dict:
+    """The JSON-able data of the top-view animation of one run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run's results (``results.nc``).
+    scenario : decktow.scenario.schema.Scenario, optional
+        The resolved scenario (``scenario.toml``): body geometry, winch deck points, tow-bar and
+        tie-down fittings, paths. Without it only the CG tracks are drawn.
+    summary : dict, optional
+        ``summary.json``: the status and final time of a run that stopped.
+    """
+    n = ds.sizes.get("time", 0)
+    idx = _frames(n)
+    t = np.asarray(ds["time"].values, dtype=float)
+    summary = summary or {}
+    status = str(summary.get("status", ds.attrs.get("run_status", ds.attrs.get("status", "complete"))))
+    complete = bool(summary.get("complete", int(ds.attrs.get("complete", 1))))
+    data: dict = {
+        "t": _r(t[idx], 3),
+        "final_time": float(t[-1]) if n else 0.0,
+        "complete": complete,
+        "status": status if not complete else "complete",
+        "message": "" if complete else str(ds.attrs.get("status", status)),
+        "bodies": [],
+        "winches": [],
+        "tow_bars": [],
+        "tie_downs": [],
+        "tires": [],
+        "paths": [],
+        "plots": _series(ds, idx),
+        "output_step": float(t[1] - t[0]) if n > 1 else 0.0,
+        "frame_step": float(t[idx[1]] - t[idx[0]]) if len(idx) > 1 else 0.0,
+    }
+    bodies = [scenario.aircraft, *scenario.tractors] if scenario is not None else None
+    names = [b.name for b in bodies] if bodies else ["aircraft"] + [str(x) for x in ds.get("tractor", [])]
+    body_index = {nm: i for i, nm in enumerate(names)}
+    xs, ys = [], []
+    for b, name in enumerate(names):
+        pose = _pose(ds, b, name, idx)
+        if pose is None:
+            continue
+        entry = {"name": name, "kind": "aircraft" if b == 0 else "tractor", "pose": [_r(p, 4) for p in pose.T]}
+        radius = 1.0
+        if bodies is not None:
+            body = bodies[b]
+            entry["outline"] = _outline(body)
+            entry["gears"] = [
+                [g.name, round(g.position[0], 3), round(g.position[1], 3), round(-body.cg_height + g.tire.radius, 3)]
+                for g in body.gears
+            ]
+            radius = max(math.hypot(p[0], p[1]) for p in entry["outline"])
+        xs += [float(np.nanmin(pose[:, 0])) - radius, float(np.nanmax(pose[:, 0])) + radius]
+        ys += [float(np.nanmin(pose[:, 1])) - radius, float(np.nanmax(pose[:, 1])) + radius]
+        data["bodies"].append(entry)
+
+    force_max = 0.0
+    if scenario is not None:
+        for w in scenario.winches:
+            b = body_index[w.body]
+            tension = ds["rope_tension"].sel(winch=w.name).values if "rope_tension" in ds else np.zeros(n)
+            force_max = max(force_max, float(np.nanmax(tension)) if n else 0.0)
+            att = [w.attachment[0], w.attachment[1], w.attachment[2] - bodies[b].cg_height]
+            data["winches"].append(
+                {"name": w.name, "deck": _r(w.deck_point[:2]), "body": b, "att": _r(att), "f": _r(tension[idx], 0)}
+            )
+            xs.append(w.deck_point[0])
+            ys.append(w.deck_point[1])
+        for c in scenario.tie_downs:
+            b = body_index[c.body]
+            tension = ds["tie_down_tension"].sel(tie_down=c.name).values if "tie_down_tension" in ds else np.zeros(n)
+            force_max = max(force_max, float(np.nanmax(tension)) if n else 0.0)
+            att = [c.attachment[0], c.attachment[1], c.attachment[2] - bodies[b].cg_height]
+            data["tie_downs"].append(
+                {"name": c.name, "deck": _r(c.deck_point[:2]), "body": b, "att": _r(att), "f": _r(tension[idx], 0)}
+            )
+            xs.append(c.deck_point[0])
+            ys.append(c.deck_point[1])
+        for bar in scenario.tow_bars:
+            tr, b = body_index[bar.tractor], body_index[bar.body]
+            axial = (
+                ds["towbar_force"].sel(tow_bar=bar.name, component="axial").values
+                if "towbar_force" in ds
+                else np.zeros(n)
+            )
+            force_max = max(force_max, float(np.nanmax(np.abs(axial))) if n else 0.0)
+            data["tow_bars"].append(
+                {
+                    "name": bar.name,
+                    "tractor": tr,
+                    "hitch": _r([bar.hitch[0], bar.hitch[1], bar.hitch[2] - bodies[tr].cg_height]),
+                    "body": b,
+                    "att": _r([bar.attachment[0], bar.attachment[1], bar.attachment[2] - bodies[b].cg_height]),
+                    "f": _r(axial[idx], 0),
+                }
+            )
+        for p in scenario.paths:
+            curve = _bezier(p.control_points)
+            data["paths"].append({"body": p.body, "points": curve})  # drawn; the deck shown is where bodies went
+        if "tire" in ds.coords:
+            tires = [str(x) for x in ds["tire"].values]
+            gears = [(b, g.name) for b, body in enumerate(bodies) for g in body.gears]
+            for k, tire in enumerate(tires):
+                if k >= len(gears):
+                    break
+                b, gear = gears[k]
+                entry = {"name": tire, "body": b, "gear": gear}
+                for var in ("sideslip", "off_ground"):
+                    if var in ds:
+                        entry[var] = _flags(ds[var].sel(tire=tire).values, idx)
+                data["tires"].append(entry)
+    data["force_max"] = force_max
+    limits = {}
+    try:
+        import json
+
+        limits = json.loads(ds.attrs.get("limits", "{}"))
+    except (TypeError, ValueError):
+        pass
+    data["force_limit"] = limits.get("rope_safe_working_load") or limits.get("towbar_tension")
+    if not xs:
+        xs, ys = [-10.0, 10.0], [-10.0, 10.0]
+    m = DECK_MARGIN_M
+    data["deck"] = {
+        "xmin": math.floor(min(xs) - m),
+        "xmax": math.ceil(max(xs) + m),
+        "ymin": math.floor(min(ys) - m),
+        "ymax": math.ceil(max(ys) + m),
+    }
+    return data

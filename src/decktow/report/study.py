@@ -1,0 +1,156 @@
+"""A study's report: the cases with their verdicts, the comparison with the papers, the overlays, and
+links to each case's own report (``reports/<case>.html``, for cases whose time series were kept)."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from ..io import atomic_write_text
+from .page import Section, esc, figure_html, render_page, table_html
+
+__all__ = ["study_sections", "study_report_html", "write_case_reports"]
+
+
+def _manifest(folder: Path) -> dict:
+    p = folder / "study.json"
+    return json.loads(p.read_text(encoding="utf-8")) if p.is_file() else {}
+
+
+def _case_scenario(manifest: dict, case: str):
+    """The case's scenario rebuilt from study.json (base + overrides); None when it cannot be."""
+    from ..scenario.load import ScenarioError, load_scenario
+
+    overrides = manifest.get("cases", {}).get(case)
+    base = manifest.get("base")
+    if overrides is None or not base:
+        return None
+    try:
+        sc = load_scenario(base, list(overrides))
+    except (ScenarioError, OSError):
+        return None
+    return sc.model_copy(update={"name": case})
+
+
+def write_case_reports(folder: Path, cases: list[str] | None = None) -> dict[str, Path]:
+    """Write ``reports/<case>.html`` for every case with a results/<case>.nc; return {case: path}."""
+    import xarray as xr
+
+    from .run import run_report_html
+
+    folder = Path(folder)
+    manifest = _manifest(folder)
+    names = cases if cases is not None else list(manifest.get("cases", {}))
+    written = {}
+    for case in names:
+        nc, js = folder / "results" / f"{case}.nc", folder / "results" / f"{case}.json"
+        if not (nc.is_file() and js.is_file()):
+            continue
+        rec = json.loads(js.read_text(encoding="utf-8"))
+        with xr.open_dataset(nc, engine="h5netcdf") as ds:
+            ds = ds.load()
+        html = run_report_html(ds, rec["summary"], _case_scenario(manifest, case), None)
+        path = folder / "reports" / f"{case}.html"
+        atomic_write_text(path, html)
+        written[case] = path
+    return written
+
+
+def _case_rows(folder: Path, names: list[str], links: dict[str, Path]) -> list[list[str]]:
+    rows = []
+    manifest = _manifest(folder)
+    for case in names:
+        js, err = folder / "results" / f"{case}.json", folder / "results" / f"{case}.error.json"
+        overrides = ", ".join(manifest.get("cases", {}).get(case, []))
+        link = (
+            f'<a href="{esc(links[case].relative_to(folder).as_posix())}">report</a>' if case in links else "none kept"
+        )
+        if js.is_file():
+            rec = json.loads(js.read_text(encoding="utf-8"))
+            s = rec.get("summary", {})
+            v = s.get("verdict", {})
+            viol = v.get("violations", [])
+            crit = ", ".join(sorted({x["criterion"] for x in viol}))
+            verdict = (
+                '<span class="safe-cell">SAFE</span>' if v.get("safe") else '<span class="unsafe-cell">NOT SAFE</span>'
+            )
+            rows.append([esc(case), esc(overrides), esc(s.get("status", "")), verdict, str(len(viol)), esc(crit), link])
+        elif err.is_file():
+            rec = json.loads(err.read_text(encoding="utf-8"))
+            msg = str(rec.get("error", "error")).splitlines()[0]
+            failed = '<span class="unsafe-cell">failed</span>'
+            rows.append([esc(case), esc(overrides), "error", failed, "", esc(msg), ""])
+        else:
+            rows.append([esc(case), esc(overrides), "not run", "", "", "", ""])
+    return rows
+
+
+def _comparison(folder: Path) -> str:
+    p = folder / "paper_comparison.csv"
+    if not p.is_file():
+        return ""
+    with p.open(encoding="utf-8", newline="") as f:
+        rows = list(csv.DictReader(f))
+    out = []
+    for r in rows:
+        if r["kind"] == "value":
+            rel = r.get("relative_difference") or ""
+            rel = f"{100 * float(rel):+.1f} %" if rel else "n/a"
+            dv = r.get("decktow") or ""
+            dv = f"{float(dv):.5g}" if dv else "n/a"
+            out.append([r["quantity"], f"{float(r['paper']):.5g}", dv, rel, r.get("source", "")])
+        else:
+            out.append(
+                [r["quantity"], r["paper"], r["decktow"], f"reproduced: {r.get('reproduced') or 'n/a'}", r["source"]]
+            )
+    return table_html(["quantity", "paper", "decktow", "difference", "source"], out, {1, 2, 3})
+
+
+STUDY_CAPTION = "One line per case (legend at the right, outside the data)."
+
+
+def study_sections(folder: Path, case_reports: dict[str, Path] | None = None) -> list[Section]:
+    """The sections of a study's report."""
+    folder = Path(folder)
+    manifest = _manifest(folder)
+    names = list(manifest.get("cases", {}))
+    if not names:  # no study.json: the cases whose results are there
+        names = sorted(p.name[:-5] for p in (folder / "results").glob("*.json") if not p.name.endswith(".error.json"))
+    links = case_reports or {}
+    rows = _case_rows(folder, names, links)
+    n_safe = sum(1 for r in rows if "safe-cell" in r[3])
+    sections = [
+        Section(
+            "cases",
+            "Cases and verdicts",
+            f'<p id="verdict">{n_safe} of {len(rows)} cases SAFE; base scenario {esc(manifest.get("base", "?"))}.</p>'
+            + table_html(
+                ["case", "overrides", "status", "verdict", "violations", "criteria broken", "case report"],
+                rows,
+                {4},
+                raw=True,
+            ),
+        )
+    ]
+    comparison = _comparison(folder)
+    if comparison:
+        sections.append(Section("papers", "Against the papers", comparison))
+    figs = sorted((folder / "figures").glob("*.png")) if (folder / "figures").is_dir() else []
+    if figs:
+        body = "".join(figure_html(p, f"{p.stem.replace('_', ' ')}: {STUDY_CAPTION}", alt=p.name) for p in figs)
+    else:
+        body = "<p>No overlay figures (a study run with --no-timeseries or --no-figures has none).</p>"
+    sections.append(Section("figures", "Overlays of the main metrics", body))
+    return sections
+
+
+def study_report_html(folder: Path, case_reports: dict[str, Path] | None = None) -> str:
+    folder = Path(folder)
+    manifest = _manifest(folder)
+    name = manifest.get("name", folder.name)
+    return render_page(
+        f"decktow study: {name}",
+        study_sections(folder, case_reports),
+        subtitle=f"{len(manifest.get('cases', {}))} cases in {folder.name}/",
+    )
