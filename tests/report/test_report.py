@@ -1,0 +1,139 @@
+"""The HTML report without a browser: one self-contained file, what it holds, the CLI commands."""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from cli_helpers import flat, invoke  # noqa: E402
+from decktow.report import Section, register_report, render_page, report_kind, write_report  # noqa: E402
+from decktow.report.animation import _flags, _frames, _hull  # noqa: E402
+
+EXTERNAL = re.compile(r"""(?:src|href|action|poster|data)\s*=\s*["']?\s*(?:https?:|//|ftp:)""", re.I)
+
+
+def assert_self_contained(html: str) -> None:
+    """No attribute that would load something from outside: every src is a data: URI, no <link>,
+    no script or style from a URL, no CSS url() or @import."""
+    assert not EXTERNAL.search(html)
+    assert "<link" not in html.lower()
+    assert not re.search(r"<script[^>]*\bsrc=", html, re.I)
+    assert not re.search(r"url\(\s*['\"]?(?!data:)", html, re.I)
+    assert "@import" not in html
+    for src in re.findall(r"""\bsrc="([^"]*)\"""", html):
+        assert src.startswith("data:image/png;base64,"), src[:40]
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory):
+    """A 14 s winch run (4 s of traction), with its report from --report."""
+    root = tmp_path_factory.mktemp("short")
+    mp = pytest.MonkeyPatch()
+    try:
+        res = invoke(["run", "--out", "out", "--set", 'duration="14 s"', "--report"], root, mp)
+    finally:
+        mp.undo()
+    assert res.exit_code == 0, res.output
+    return root / "out", res
+
+
+def test_run_report_flag_writes_one_file(short_run):
+    out, res = short_run
+    path = out / "report.html"
+    assert path.is_file()
+    assert "report.html" in flat(res.output)
+    html = path.read_text(encoding="utf-8")
+    assert_self_contained(html)
+    assert html.count("<img ") == len(list((out / "figures").glob("*.png")))  # every figure, inlined
+
+
+def test_run_report_content(short_run):
+    out, _ = short_run
+    html = (out / "report.html").read_text(encoding="utf-8")
+    summary = json.loads((out / "summary.json").read_text())
+    # the verdict comes first, before the scenario and the figures
+    assert html.index('id="verdict"') < html.index('id="scenario"') < html.index('id="figures"')
+    expected = "SAFE" if summary["verdict"]["safe"] else "NOT SAFE"
+    assert f'id="verdict">{expected}' in html
+    for v in summary["verdict"]["violations"]:
+        assert v["criterion"] in html
+    assert "Where the key values come from" in html  # the notes' provenance
+    assert "fig12_front_rope_force.png" in html and "Rope tension of each winch" in html  # caption
+    data = json.loads(re.search(r'<script id="anim-data" type="application/json">(.*?)</script>', html, re.S)[1])
+    assert data["t"][-1] == pytest.approx(summary["final_time_s"])
+    assert [w["name"] for w in data["winches"]] == ["front", "rear_1", "rear_2"]
+    assert len(data["bodies"][0]["gears"]) == 3 and len(data["tires"]) == 3
+    assert len(data["t"]) <= 600 and all(len(p["lines"][0]["y"]) == len(data["t"]) for p in data["plots"])
+
+
+def test_report_command_rewrites_and_refuses(short_run, tmp_path, monkeypatch):
+    out, _ = short_run
+    res = invoke(["report", str(out)], tmp_path, monkeypatch)
+    assert res.exit_code == 0, res.output
+    res = invoke(["report", str(tmp_path)], tmp_path, monkeypatch)
+    assert res.exit_code == 2
+    assert "neither a run's output" in flat(res.output)
+    res = invoke(["report", str(tmp_path / "missing")], tmp_path, monkeypatch)
+    assert res.exit_code == 2
+
+
+@pytest.mark.slow  # renders the eleven figures
+def test_report_without_scenario_or_figures(short_run, tmp_path):
+    """A folder with only results.nc and summary.json: the report draws the figures itself and
+    says the scenario is not there."""
+    out, _ = short_run
+    for name in ("results.nc", "summary.json"):
+        (tmp_path / name).write_bytes((out / name).read_bytes())
+    html = write_report(tmp_path).read_text(encoding="utf-8")
+    assert "No scenario.toml beside the results" in html
+    assert html.count("<img ") >= 10
+    assert_self_contained(html)
+
+
+def test_extension_point_new_kind(tmp_path):
+    """Another kind (the operability study's) registers a detector and a builder; render_page draws it."""
+    (tmp_path / "operability.json").write_text("{}")
+
+    def build(folder):
+        return "decktow operability: t", "sub", [Section("envelope", "Envelopes", "<p>polar</p>")]
+
+    register_report("test-kind", lambda f: (f / "operability.json").is_file(), build)
+    try:
+        assert report_kind(tmp_path) == "test-kind"
+        html = write_report(tmp_path).read_text()
+        assert '<section id="envelope"><h2>Envelopes</h2><p>polar</p></section>' in html
+        assert "<script" not in html  # no animation: no script
+    finally:
+        from decktow import report
+
+        report._KINDS[:] = [k for k in report._KINDS if k[0] != "test-kind"]
+
+
+def test_render_page_escapes_and_keeps_scripts_closed():
+    html = render_page("a <b>", [Section("x", "<i>", "<p>ok</p>", data={"s": "</script><script>alert(1)"})])
+    assert "<title>a &lt;b&gt;</title>" in html and "<h2>&lt;i&gt;</h2>" in html
+    assert "</script><script>alert" not in html
+
+
+def test_frames_keep_the_last_sample():
+    idx = _frames(2251, 600)
+    assert idx[0] == 0 and idx[-1] == 2250 and len(idx) <= 601
+    assert list(_frames(5, 600)) == [0, 1, 2, 3, 4]
+
+
+def test_flags_not_lost_between_frames():
+    import numpy as np
+
+    v = np.zeros(10)
+    v[3] = 1  # between frames 0 and 4
+    assert _flags(v, np.array([0, 4, 8, 9])) == "0100"
+
+
+def test_hull_of_a_square_with_inner_point():
+    assert sorted(_hull([(0, 0), (1, 0), (1, 1), (0, 1), (0.5, 0.5)])) == [(0, 0), (0, 1), (1, 0), (1, 1)]
