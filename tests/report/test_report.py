@@ -60,7 +60,7 @@ def test_run_report_content(short_run):
     # the verdict comes first, before the scenario and the figures
     assert html.index('id="verdict"') < html.index('id="scenario"') < html.index('id="figures"')
     expected = "SAFE" if summary["verdict"]["safe"] else "NOT SAFE"
-    assert f'id="verdict">{expected}' in html
+    assert f'id="verdict-text">{expected}' in html
     for v in summary["verdict"]["violations"]:
         assert v["criterion"] in html
     assert "Where the key values come from" in html  # the notes' provenance

@@ -103,7 +103,7 @@ def test_run_report_in_browser(browser, runs, case):
     summary = json.loads((out / "summary.json").read_text())
     assert path.stat().st_size < 5e6  # mailable: the 45 s baseline is about 1.5 MB
     open_report(browser, path)
-    verdict = browser.find_element("id", "verdict").text
+    verdict = browser.find_element("id", "verdict-text").text
     assert verdict.startswith("SAFE" if summary["verdict"]["safe"] else "NOT SAFE")
     body = browser.find_element("tag name", "body").text
     for v in summary["verdict"]["violations"]:
@@ -118,7 +118,7 @@ def test_overturn_report_shows_the_stop(browser, runs):
     assert summary["status"] == "overturned"
     open_report(browser, out / "report.html")
     assert "overturned" in browser.find_element("id", "run-status").text
-    assert "run_incomplete" in browser.find_element("id", "verdict").find_element("xpath", "..").text
+    assert "run_incomplete" in browser.find_element("id", "verdict-text").find_element("xpath", "..").text
     slider = browser.find_element("id", "slider")
     frames = int(slider.get_attribute("max")) + 1
     data = json.loads(browser.find_element("id", "anim-data").get_attribute("textContent"))
@@ -136,7 +136,7 @@ def test_study_report_in_browser(browser, tmp_path, monkeypatch):
     out = tmp_path / "st"
     path = out / "report.html"
     open_report(browser, path)
-    assert "cases SAFE" in browser.find_element("id", "verdict").text
+    assert "cases SAFE" in browser.find_element("id", "verdict-text").text
     rows = browser.find_elements("css selector", "#cases tbody tr")
     assert len(rows) == 3
     links = browser.find_elements("css selector", "#cases a")
@@ -146,6 +146,6 @@ def test_study_report_in_browser(browser, tmp_path, monkeypatch):
     case = out / "reports" / f"{json.loads((out / 'study.json').read_text())['cases'].popitem()[0]}.html"
     assert case.is_file()
     open_report(browser, case)
-    assert browser.find_element("id", "verdict").text
+    assert browser.find_element("id", "verdict-text").text
     assert browser.find_elements("css selector", "#deck")
     check_offline(browser, case)

@@ -37,6 +37,15 @@ PANEL_HEIGHT = 1.8
 #: cannot describe a mixed deg/deg/m variable).
 DECK_TITLE = "Deck motion at the deck origin: surge, sway, heave, roll, pitch, yaw"
 DECK_UNITS = {"surge": "m", "sway": "m", "heave": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
+#: The legend of each deck-motion panel names its degree of freedom.
+DECK_NAMES = {
+    "surge": "surge (deck x, forward)",
+    "sway": "sway (deck y, to port)",
+    "heave": "heave (up)",
+    "roll": "roll (about deck x)",
+    "pitch": "pitch (about deck y)",
+    "yaw": "yaw (about deck z)",
+}
 
 
 def _units_label(da: xr.DataArray, units: str | None = None) -> str:
@@ -129,14 +138,22 @@ def time_series(
     return lines
 
 
+LEGEND_OUTSIDE = dict(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize="small")
+
+
 def _place_legend(ax, handles=None, labels=None) -> None:
-    """A legend inside the axes for up to four entries, beside them (right) for more, off the data."""
+    """The legend outside the axes, at their right (by rule: never over the data; the PNGs are saved
+    with a tight bounding box, so the figure grows to hold it)."""
     if handles is None:
         handles, labels = ax.get_legend_handles_labels()
-    if len(labels) > 4:
-        ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small", borderaxespad=0.0)
-    else:
-        ax.legend(handles, labels, loc="upper right", fontsize="small")
+    ax.legend(handles, labels, **LEGEND_OUTSIDE)
+
+
+def flag_offsets(n: int) -> list[float]:
+    """Vertical offsets of ``n`` overlapping 0/1 step lines so that each stays visible: line k is drawn
+    at its flag + k * step (step at most 0.06, all of them within 0.3)."""
+    step = min(0.06, 0.3 / max(n - 1, 1))
+    return [k * step for k in range(n)]
 
 
 def component_panels(
@@ -145,6 +162,7 @@ def component_panels(
     dim: str,
     *,
     units: Mapping[str, str] | None = None,
+    names: Mapping[str, str] | None = None,
     **plot_kwargs,
 ):
     """One stacked panel per element of `dim`, sharing the time axis.
@@ -159,13 +177,15 @@ def component_panels(
         Dimension split into panels (e.g. ``"axis"``, ``"dof"``).
     units : mapping, optional
         Units per coordinate value, overriding the variable's ``units`` attribute.
+    names : mapping, optional
+        Legend label per coordinate value (default: the value itself, e.g. ``"surge"``).
     **plot_kwargs
         Passed to :func:`time_series`.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The figure; only the bottom panel keeps its x label.
+        The figure; only the bottom panel keeps its x label; each panel has its legend outside at the right.
     """
     da = ds[var] if isinstance(var, str) else var
     labels = [str(v) for v in da[dim].values]
@@ -176,11 +196,11 @@ def component_panels(
     for ax, value, label in zip(axes[:, 0], da[dim].values, labels, strict=True):
         unit = (units or {}).get(label, da.attrs.get("units"))
         ylabel = f"{label} [{unit}]" if unit else label
-        time_series(ax, ds, da.sel({dim: value}, drop=True).rename(f"{name} {label}"), ylabel=ylabel, **plot_kwargs)
-        ax.get_legend().remove()
+        one = da.sel({dim: value}, drop=True).rename(f"{name} {label}")
+        one = one.assign_attrs({**one.attrs, "long_name": (names or {}).get(label, label)})
+        time_series(ax, ds, one, ylabel=ylabel, **plot_kwargs)  # each panel's legend names its component
     for ax in axes[:-1, 0]:
         ax.set_xlabel("")
-    axes[0, 0].legend(loc="upper right", fontsize="small")
     return fig
 
 
@@ -276,9 +296,15 @@ def _other_dim(da: xr.DataArray) -> str:
     return dim
 
 
-def _panels_figure(ds: xr.Dataset, var: str, title: str, units: Mapping[str, str] | None = None):
+def _panels_figure(
+    ds: xr.Dataset,
+    var: str,
+    title: str,
+    units: Mapping[str, str] | None = None,
+    names: Mapping[str, str] | None = None,
+):
     """Figure with one panel per component of a (time, component) variable."""
-    fig = component_panels(ds, var, _other_dim(ds[var]), units=units)
+    fig = component_panels(ds, var, _other_dim(ds[var]), units=units, names=names)
     fig.suptitle(title)
     return fig
 
@@ -295,16 +321,17 @@ def _flags_figure(ds: xr.Dataset):
     )
     for ax, (var, title) in zip(axes[:, 0], present, strict=True):
         lines = time_series(ax, ds, var, ylabel=f"{title.lower()} [0/1]", drawstyle="steps-post")
-        # overlapping 0/1 steps: draw earlier tires wider so every tire stays visible
-        for k, line in enumerate(lines):
-            line.set_linewidth(max(3.0 - 0.8 * k, 0.8))
-        _place_legend(ax)  # rebuilt so the handles show the widths
-        ax.set_ylim(-0.1, 1.15)
+        # overlapping 0/1 steps: each tire's line offset a little upwards, so every tire stays visible
+        offsets = flag_offsets(len(lines))
+        for line, off in zip(lines, offsets, strict=True):
+            line.set_ydata(np.asarray(line.get_ydata(), dtype=float) + off)
+            line.set_linewidth(1.4)
+        ax.set_ylim(-0.1, 1.15 + offsets[-1] if offsets else 1.15)
         ax.set_yticks([0, 1])
         ax.set_title(title, fontsize="medium")
     for ax in axes[:-1, 0]:
         ax.set_xlabel("")
-    fig.suptitle("Sideslip and off-ground situation of the tires (cf. paper Figs. 22, 23)")
+    fig.suptitle("Sideslip and off-ground situation of the tires (cf. paper Figs. 22, 23; lines offset per tire)")
     return fig
 
 
@@ -505,6 +532,7 @@ def _rod_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
                 "deck_motion",
                 DECK_TITLE,
                 units=DECK_UNITS,
+                names=DECK_NAMES,
             ),
         ),
     ]
@@ -583,6 +611,7 @@ def _paper_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
                 "deck_motion",
                 DECK_TITLE,
                 units=DECK_UNITS,
+                names=DECK_NAMES,
             ),
         ),
     ]

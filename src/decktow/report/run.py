@@ -67,13 +67,13 @@ def verdict_section(summary: dict) -> Section:
     if not v:
         body = '<p class="verdict unsafe">no verdict in summary.json</p>'
     elif v.get("safe"):
-        body = '<p class="verdict safe" id="verdict">SAFE</p><p>No limit of the scenario\'s [limits] was broken.</p>'
+        body = '<p class="verdict safe" id="verdict-text">SAFE</p><p>No limit of the scenario\'s [limits] was broken.</p>'
     else:
         n = len(violations)
         body = (
-            f'<p class="verdict unsafe" id="verdict">NOT SAFE: {n} violation{"s" if n != 1 else ""}</p>'
+            f'<p class="verdict unsafe" id="verdict-text">NOT SAFE: {n} violation{"s" if n != 1 else ""}</p>'
             if n
-            else '<p class="verdict unsafe" id="verdict">NOT SAFE</p>'
+            else '<p class="verdict unsafe" id="verdict-text">NOT SAFE</p>'
         )
     status = summary.get("status")
     if status and status != "complete":

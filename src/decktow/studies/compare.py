@@ -166,7 +166,7 @@ def study_figures(study: Study, out: Path) -> list[Path]:
     import matplotlib.pyplot as plt
     import xarray as xr
 
-    from ..plots.figures import PANEL_HEIGHT, PANEL_WIDTH, save_figure
+    from ..plots.figures import LEGEND_OUTSIDE, PANEL_HEIGHT, PANEL_WIDTH, flag_offsets, save_figure
 
     data = {}
     for c in study.cases:
@@ -201,6 +201,9 @@ def study_figures(study: Study, out: Path) -> list[Path]:
             figsize=(PANEL_WIDTH, max(PANEL_HEIGHT * len(panels) + 0.6, 3.2)),
         )
         for ax, (var, extra) in zip(axes[:, 0], panels, strict=True):
+            # 0/1 flags (sideslip, off_ground, ...): each case's step line offset so overlaps stay visible
+            is_flag = first[var].dtype.kind in "iub" and first[var].attrs.get("units") == "1"
+            offsets = iter(flag_offsets(len(data) * 8)) if is_flag else None
             for case, ds in data.items():
                 if var not in ds.data_vars:
                     continue
@@ -218,14 +221,17 @@ def study_figures(study: Study, out: Path) -> list[Path]:
                 elements = [", ".join(str(v) for v in combo) for combo in combos]
                 for j, element in enumerate(elements):
                     label = case if len(elements) == 1 else f"{case} {element}"
-                    ax.plot(ds["time"].values, y[:, j], label=label, linewidth=1.2)
+                    if offsets is not None:
+                        ax.plot(ds["time"].values, y[:, j] + next(offsets), label=label, lw=1.2, drawstyle="steps-post")
+                    else:
+                        ax.plot(ds["time"].values, y[:, j], label=label, linewidth=1.2)
             units = first[var].attrs.get("units", "")
             label = spec.ylabel or " ".join(str(v) for v in extra.values()) or var
             ax.set_ylabel(f"{label} [{units}]" if units else label)
             ax.grid(True, alpha=0.4)
             if len(spec.variables) > 1:
                 ax.set_title(first[var].attrs.get("long_name", var), fontsize="small")
-        axes[0, 0].legend(loc="upper right", fontsize="small")
+        axes[0, 0].legend(**LEGEND_OUTSIDE)  # outside the data, by rule: with nine cases it is tall
         axes[-1, 0].set_xlabel("time [s]")
         fig.suptitle(spec.title)
         written.append(save_figure(fig, folder / spec.file))
