@@ -19,6 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import report_browser  # noqa: E402
+
 from cli_helpers import invoke  # noqa: E402
 
 pytestmark = [

@@ -67,7 +67,8 @@ def verdict_section(summary: dict) -> Section:
     if not v:
         body = '<p class="verdict unsafe">no verdict in summary.json</p>'
     elif v.get("safe"):
-        body = '<p class="verdict safe" id="verdict-text">SAFE</p><p>No limit of the scenario\'s [limits] was broken.</p>'
+        body = '<p class="verdict safe" id="verdict-text">SAFE</p>'
+        body += "<p>No limit of the scenario's [limits] was broken.</p>"
     else:
         n = len(violations)
         body = (

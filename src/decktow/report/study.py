@@ -124,7 +124,8 @@ def study_sections(folder: Path, case_reports: dict[str, Path] | None = None) ->
         Section(
             "cases",
             "Cases and verdicts",
-            f'<p id="verdict-text">{n_safe} of {len(rows)} cases SAFE; base scenario {esc(manifest.get("base", "?"))}.</p>'
+            f'<p id="verdict-text">{n_safe} of {len(rows)} cases SAFE; base scenario {esc(manifest.get("base", "?"))}.'
+            + "</p>"
             + table_html(
                 ["case", "overrides", "status", "verdict", "violations", "criteria broken", "case report"],
                 rows,
