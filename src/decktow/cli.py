@@ -20,7 +20,15 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from .tables import _declared_rows, _fmt_intervals, _fmt_limit_value, _summary_table, _verdict_rows  # noqa: F401
+from .tables import (  # noqa: F401 (the summary helpers' old home: importable from here)
+    _declared_rows,
+    _fmt_intervals,
+    _fmt_limit_value,
+    _summary_table,
+    _verdict_rows,
+    comparison_table,
+    validation_tables,
+)
 
 app = typer.Typer(
     add_completion=False,
@@ -128,8 +136,8 @@ def run(
 def _print_listing(kind: str, descriptions: dict[str, str]) -> None:
     """A two-column table: built-in name and its description."""
     table = Table(show_header=True)
-    table.add_column(kind)
-    table.add_column("description")
+    table.add_column(kind, no_wrap=True)
+    table.add_column("description")  # prose: wraps between words
     for name, desc in descriptions.items():
         table.add_row(name, desc)
     console.print(table)
@@ -255,17 +263,7 @@ def study(
         written.append("paper_comparison.csv")
     if not quiet:
         if rows:
-            table = Table(title=f"{st.name}: decktow against the paper")
-            for col in ("quantity", "paper", "decktow", "difference"):
-                table.add_column(col)
-            for r in rows:
-                if r["kind"] == "value":
-                    rel = "n/a" if r["relative_difference"] is None else f"{100 * r['relative_difference']:+.1f} %"
-                    dv = "n/a" if r["decktow"] is None else f"{r['decktow']:.5g}"
-                    table.add_row(r["quantity"], f"{r['paper']:.5g}", dv, rel)
-                else:
-                    table.add_row(r["quantity"], r["paper"], r["decktow"], f"reproduced: {r.get('reproduced')}")
-            console.print(table)
+            console.print(comparison_table(f"{st.name}: decktow against the paper", rows))
         console.print(
             f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
             f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: " + ", ".join(written)
@@ -373,21 +371,8 @@ def validate_mujoco(
         rows = validate(loaded, out, duration=None, fine=fine, figures=figures)
     except ScenarioError as exc:
         raise _refuse(exc) from None
-    table = Table(title="decktow against MuJoCo (same model, RK4 at the scenario's time step)")
-    for col in ("scenario", "quantity", "element", "decktow", "MuJoCo", "difference", "target", "pass"):
-        table.add_column(col, justify="right" if col in ("decktow", "MuJoCo", "difference", "target") else "left")
-    for r in rows:
-        table.add_row(
-            r["scenario"],
-            r["quantity"],
-            r["element"],
-            f"{r['decktow']:.6g}",
-            f"{r['mujoco']:.6g}",
-            f"{100 * r['relative_difference']:.2g} %",
-            f"{100 * r['target']:g} %",
-            "yes" if r["pass"] else "[bold red]no[/]",
-        )
-    console.print(table)
+    for table in validation_tables(rows):
+        console.print(table)
     failed = [r for r in rows if not r["pass"]]
     console.print(
         f"{len(rows) - len(failed)} of {len(rows)} rows within target; {time.perf_counter() - t0:.1f} s; "

@@ -9,20 +9,32 @@ from __future__ import annotations
 from rich.markup import escape
 from rich.table import Table
 
+INTERVALS_WIDTH = 26  # characters of a cell of intervals; the rest is "(+N more)": one line at 80 columns
+
 
 def _fmt_intervals(iv: list) -> str:
     if not iv:
         return "none"
-    text = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in iv[:4])
-    return text + (f" (+{len(iv) - 4} more)" if len(iv) > 4 else "")
+    items = [f"{a:.2f}-{b:.2f}" for a, b in iv]
+    n = 1
+    while n < len(items):
+        rest = len(items) - n - 1
+        text = ", ".join(items[: n + 1]) + (f" (+{rest} more)" if rest else "")
+        if len(text) > INTERVALS_WIDTH:
+            break
+        n += 1
+    rest = len(items) - n
+    return ", ".join(items[:n]) + (f" (+{rest} more)" if rest else "")
 
 
 def _summary_table(summary: dict) -> Table:
+    """Three columns that fit an 80-column terminal: the element and value cells never wrap (values
+    are kept short), the quantity labels wrap between words when they must."""
     table = Table(title="decktow summary", show_lines=False)
-    table.add_column("quantity")
-    table.add_column("element")
-    table.add_column("value", justify="right")
-    _verdict_rows(table, summary.get("verdict"))
+    table.add_column("quantity", min_width=20)
+    table.add_column("element", no_wrap=True)
+    table.add_column("value", justify="right", no_wrap=True)
+    _verdict_rows(table, summary.get("verdict"), summary.get("status"))
     for winch, value in summary.get("max_rope_tension_N", {}).items():
         at = summary.get("time_of_max_rope_tension_s", {}).get(winch)
         table.add_row("max rope tension", winch, f"{value:,.1f} N at {at:.2f} s")
@@ -65,7 +77,7 @@ def _fmt_limit_value(value, unit: str) -> str:
     return f"{value:.3g}" if unit in ("", "1") else f"{value:.3g} {unit}"
 
 
-def _verdict_rows(table: Table, verdict: dict | None) -> None:
+def _verdict_rows(table: Table, verdict: dict | None, status: str | None = None) -> None:
     """The verdict first: SAFE / NOT SAFE, then one row per violation (time, worst value, limit)."""
     if not verdict:
         return
@@ -76,16 +88,29 @@ def _verdict_rows(table: Table, verdict: dict | None) -> None:
         table.add_row("[bold red]verdict[/]", "", f"[bold red]NOT SAFE[/] ({n} violation{'s' if n != 1 else ''})")
     for v in verdict.get("violations", []):
         at = "" if v.get("time_s") is None else f" from {v['time_s']:.2f} s"
-        if v["criterion"] == "run_incomplete":
-            table.add_row("  run incomplete", escape(str(v["element"])), f"[red]stopped{at}[/]")
+        if v["criterion"] == "run_incomplete":  # the whole message is printed after the table
+            what = status if status and status != "complete" else "stopped"
+            table.add_row("  run incomplete", escape(what), f"[red]stopped{at.replace('from', 'at')}[/]")
             continue
         unit = v.get("unit", "")
-        text = f"{_fmt_limit_value(v['value'], unit)} > limit {_fmt_limit_value(v['limit'], unit)}{at}"
-        if v["criterion"] == "min_stability_margin":
-            text = text.replace(" > ", " < ")
-        table.add_row(f"  {v['criterion']}", escape(str(v["element"])), f"[red]{escape(text)}[/]")
-    for item in verdict.get("not_evaluated", []):
-        table.add_row(f"  not evaluated: {item['criterion']}", "", escape(item["reason"]))
+        value, limit = _fmt_limit_value(v["value"], unit), _fmt_limit_value(v["limit"], unit)
+        if unit and value.endswith(" " + unit.replace("N", "kN")) and limit.endswith(value.rsplit(" ", 1)[1]):
+            value = value.rsplit(" ", 1)[0]  # "41.3 > limit 32.0 kN": the unit once
+        sign = " < " if v["criterion"] == "min_stability_margin" else " > "
+        text = f"{value}{sign}limit {limit}"
+        table.add_row(f"  {v['criterion']}", escape(f"{v['element']}{at}"), f"[red]{escape(text)}[/]")
+    for item in verdict.get("not_evaluated", []):  # the reason is prose: in the column that wraps
+        table.add_row(escape(f"  not evaluated: {item['criterion']} ({item['reason']})"), "", "n/a")
+
+
+def _unit_of(units: str, values: dict, element: str) -> str:
+    """The unit of one element of an output with mixed units ("m, m, m, deg, deg, deg" for the six
+    deck motions, in the order of its elements), else ``units``."""
+    parts = [u.strip() for u in units.split(",")]
+    keys = list(values)
+    if len(parts) > 1 and len(parts) == len(keys) and element in keys:
+        return parts[keys.index(element)]
+    return units
 
 
 def _declared_rows(table: Table, summary: dict) -> None:
@@ -109,5 +134,47 @@ def _declared_rows(table: Table, summary: dict) -> None:
                     elif o.units == "1":
                         text = f"{value:.3f}"
                     else:
-                        text = f"{value:,.1f} {o.units}"
+                        text = f"{value:,.1f} {_unit_of(o.units, summary.get(key, {}), element)}"
                     table.add_row(escape(label), element, text)
+
+
+def comparison_table(title: str, rows: list[dict]) -> Table:
+    """A study's comparison with the papers at 80 columns: the numbers never wrap; a trend's statement
+    and its values go in the quantity column, which wraps between words."""
+    table = Table(title=title)
+    table.add_column("quantity", min_width=24)
+    for col in ("paper", "decktow", "diff."):
+        table.add_column(col, justify="right", no_wrap=True)
+    for r in rows:
+        if r["kind"] == "value":
+            rel = "n/a" if r["relative_difference"] is None else f"{100 * r['relative_difference']:+.1f} %"
+            dv = "n/a" if r["decktow"] is None else f"{r['decktow']:.5g}"
+            table.add_row(escape(str(r["quantity"])), f"{r['paper']:.5g}", dv, rel)
+        else:
+            ok = {"yes": "reproduced", "no": "[red]not reproduced[/]"}.get(r.get("reproduced"), "n/a")
+            direction = {"increasing": "rises", "decreasing": "falls"}.get(r["paper"], str(r["paper"]))
+            table.add_row(escape(f"{r['quantity']} ({r['decktow']})"), direction, ok, "")
+    return table
+
+
+def validation_tables(rows: list[dict]) -> list[Table]:
+    """decktow against MuJoCo at 80 columns: one table per scenario (its name the title), the element
+    with the quantity (which wraps between words), the numbers on one line each."""
+    tables: dict[str, Table] = {}
+    for r in rows:
+        table = tables.get(r["scenario"])
+        if table is None:
+            table = Table(title=f"{r['scenario']}: decktow against MuJoCo (same model, RK4, same step)")
+            table.add_column("quantity (element)", min_width=22)
+            for col in ("decktow", "MuJoCo", "diff.", "target", "ok"):
+                table.add_column(col, justify="right" if col != "ok" else "left", no_wrap=True)
+            tables[r["scenario"]] = table
+        table.add_row(
+            escape(f"{str(r['quantity']).replace('_', ' ')} ({r['element']})"),
+            f"{r['decktow']:.5g}",
+            f"{r['mujoco']:.5g}",
+            f"{100 * r['relative_difference']:.2g} %",
+            f"{100 * r['target']:g} %",
+            "yes" if r["pass"] else "[bold red]no[/]",
+        )
+    return list(tables.values())

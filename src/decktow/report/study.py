@@ -119,7 +119,7 @@ def study_sections(folder: Path, case_reports: dict[str, Path] | None = None) ->
         names = sorted(p.name[:-5] for p in (folder / "results").glob("*.json") if not p.name.endswith(".error.json"))
     links = case_reports or {}
     rows = _case_rows(folder, names, links)
-    n_safe = sum(1 for r in rows if "safe-cell" in r[3])
+    n_safe = sum(1 for r in rows if 'class="safe-cell"' in r[3])
     sections = [
         Section(
             "cases",
