@@ -7,7 +7,7 @@ services that phone home (they would be requests the report did not make).
 
 Also a script, for the README's screenshot::
 
-    python tests/report/report_browser.py screenshot decktow-out/report.html docs/report-screenshot.png
+    python tests/report/report_browser.py screenshot decktow-out/report.html docs/report-screenshot.png 0.45 animation
 """
 
 from __future__ import annotations
@@ -87,8 +87,11 @@ def requested_urls(drv) -> list[str]:
     return urls
 
 
-def screenshot(html: str | Path, png: str | Path, frame: float = 0.45, width: int = 1280, height: int = 1100) -> None:
-    """A PNG of the report's top of page with the animation at ``frame`` (fraction of the run)."""
+def screenshot(
+    html: str | Path, png: str | Path, frame: float = 0.45, at: str | None = None, width: int = 1280, height: int = 900
+) -> None:
+    """A PNG of the report with the animation at ``frame`` (fraction of the run), scrolled to the
+    element with id ``at`` (default: the top of the page)."""
     drv = start(width, height)
     try:
         drv.get(Path(html).resolve().as_uri())
@@ -97,6 +100,8 @@ def screenshot(html: str | Path, png: str | Path, frame: float = 0.45, width: in
             " s.dispatchEvent(new Event('input')); }",
             frame,
         )
+        if at:
+            drv.execute_script("document.getElementById(arguments[0]).scrollIntoView()", at)
         drv.save_screenshot(str(png))
     finally:
         drv.quit()
@@ -104,7 +109,7 @@ def screenshot(html: str | Path, png: str | Path, frame: float = 0.45, width: in
 
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "screenshot":
-        screenshot(sys.argv[2], sys.argv[3], *(float(a) for a in sys.argv[4:5]))
+        screenshot(sys.argv[2], sys.argv[3], *(float(a) for a in sys.argv[4:5]), *sys.argv[5:6])
     else:
         print(__doc__)
         raise SystemExit(2)

@@ -63,7 +63,7 @@ def test_run_report_content(short_run):
     assert f'id="verdict-text">{expected}' in html
     for v in summary["verdict"]["violations"]:
         assert v["criterion"] in html
-    assert "Where the key values come from" in html  # the notes' provenance
+    assert "where it comes from" in html and "winch paper section 3" in html  # provenance
     assert "fig12_front_rope_force.png" in html and "Rope tension of each winch" in html  # caption
     data = json.loads(re.search(r'<script id="anim-data" type="application/json">(.*?)</script>', html, re.S)[1])
     assert data["t"][-1] == pytest.approx(summary["final_time_s"])
@@ -137,3 +137,11 @@ def test_flags_not_lost_between_frames():
 
 def test_hull_of_a_square_with_inner_point():
     assert sorted(_hull([(0, 0), (1, 0), (1, 1), (0, 1), (0.5, 0.5)])) == [(0, 0), (0, 1), (1, 0), (1, 1)]
+
+
+def test_plot_decimation_keeps_the_peaks():
+    import numpy as np
+
+    from decktow.report.animation import _peaks
+
+    assert list(_peaks([0, 5, -7, 1, 2, 3], np.array([0, 3, 5]))) == [0, -7, 3]

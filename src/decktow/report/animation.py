@@ -48,6 +48,19 @@ def _flags(values: np.ndarray, idx: np.ndarray) -> str:
     return "".join("1" if f else "0" for f in out)
 
 
+def _peaks(values, idx: np.ndarray) -> np.ndarray:
+    """One value per frame: the sample of largest magnitude since the previous frame, so that a short
+    peak (a rope's snatch at the start) is not lost by the decimation."""
+    v = np.asarray(values, dtype=float)
+    starts = np.concatenate([[0], idx[:-1] + 1]) if len(idx) else idx
+    out = np.empty(len(idx))
+    for k, (s, e) in enumerate(zip(starts, idx, strict=True)):
+        w = v[s : e + 1]
+        finite = np.isfinite(w)
+        out[k] = w[finite][np.argmax(np.abs(w[finite]))] if finite.any() else np.nan
+    return out
+
+
 def _hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
     """Convex hull (Andrew's monotone chain), counter-clockwise."""
     pts = sorted(set(points))
@@ -121,7 +134,7 @@ def _series(ds: xr.Dataset, idx: np.ndarray) -> list[dict]:
                 {
                     "title": title,
                     "unit": unit,
-                    "lines": [{"label": lab, "y": _r(v[idx], 2)} for lab, v in lines],
+                    "lines": [{"label": lab, "y": _r(_peaks(v, idx), 2)} for lab, v in lines],
                     "limit": limit,
                 }
             )
@@ -242,7 +255,13 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
             force_max = max(force_max, float(np.nanmax(tension)) if n else 0.0)
             att = [w.attachment[0], w.attachment[1], w.attachment[2] - bodies[b].cg_height]
             data["winches"].append(
-                {"name": w.name, "deck": _r(w.deck_point[:2]), "body": b, "att": _r(att), "f": _r(tension[idx], 0)}
+                {
+                    "name": w.name,
+                    "deck": _r(w.deck_point[:2]),
+                    "body": b,
+                    "att": _r(att),
+                    "f": _r(_peaks(tension, idx), 0),
+                }
             )
             xs.append(w.deck_point[0])
             ys.append(w.deck_point[1])

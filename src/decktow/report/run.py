@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import tempfile
 from pathlib import Path
 
@@ -167,19 +168,65 @@ def _speeds(sc) -> str:
     out = []
     for w in sc.winches:
         c = w.control
-        what = f"{c.speed:g} m/s reel-in" if c.mode == "speed" else f"{c.tension / 1e3:g} kN pull"
+        what = f"{c.speed:.3g} m/s reel-in" if c.mode == "speed" else f"{c.tension / 1e3:g} kN pull"
         out.append(f"{w.name}: {what}")
     for t in sc.tractors:
         if t.drive is not None:
-            out.append(f"{t.name}: {t.drive.speed:g} m/s")
+            out.append(f"{t.name}: {t.drive.speed:.3g} m/s")
     return ", ".join(out) or "none"
 
 
-KEY_NOTES = ("sea_state", "ship.", "sea.", "wind.", "aircraft.mass", "limits.", "speed", "control", "duration")
+#: Which notes tell where each row's values came from (note keys starting with, or containing, these).
+ROW_NOTES = {
+    "aircraft": ("aircraft.mass", "aircraft.cg_height"),
+    "sea": ("sea_state", "ship.roll", "ship.pitch", "ship.heave", "sea.", "ship.rao", "ship.spot"),
+    "ship RAOs": ("ship.rao", "ship.particulars"),
+    "wind": ("wind.speed", "wind.direction", "wind.law"),
+    "ship speed": ("ship.speed",),
+    "traction speed": (".control.speed", ".control.tension", ".drive.speed"),
+    "timing": ("duration", "time_step", "traction_start"),
+    "limits": ("limits.",),
+}
+
+
+def _sources(sc, item: str) -> str:
+    keys = ROW_NOTES.get(item, ())
+    found = [
+        (k, v) for k, v in sc.notes.items() if any(k.startswith(p) or (p.startswith(".") and p in k) for p in keys)
+    ]
+    return "<br>".join(f"<b>{esc(k)}</b>: {esc(v)}" for k, v in found)
+
+
+def _limits_text(sc) -> str:
+    from ..analysis.criteria import limits_from_scenario
+
+    lim = limits_from_scenario(sc)
+    parts = []
+    for k, v in lim.items():
+        if k in ("source", "aircraft") or v is None:
+            continue
+        if isinstance(v, bool):
+            parts.append(f"{k} {str(v).lower()}")
+        elif isinstance(v, int | float):
+            unit = (
+                "kN"
+                if k
+                in (
+                    "rope_safe_working_load",
+                    "towbar_tension",
+                    "towbar_compression",
+                    "strut_force",
+                    "tire_load",
+                    "tie_down_load",
+                )
+                else ""
+            )
+            parts.append(f"{k} {v / 1e3:g} kN" if unit else f"{k} {v:g}")
+    return ", ".join(parts) or "none: nothing is checked but the run's completion"
 
 
 def scenario_section(ds: xr.Dataset, sc, summary: dict) -> Section:
-    """System, sea, wind, speeds, timing and where the key values came from (the scenario's notes)."""
+    """System, sea, wind, speeds, timing, limits, each with where its values came from (the notes)."""
     if sc is None:
         body = "<p>No scenario.toml beside the results: the scenario is not shown.</p>" + table_html(
             ["item", "value"], _sea_rows(ds, None)
@@ -190,10 +237,7 @@ def scenario_section(ds: xr.Dataset, sc, summary: dict) -> Section:
         ["name", sc.name],
         ["description", sc.description or ""],
         ["system", _system(sc)],
-        [
-            "aircraft",
-            f"{ac.mass / 1e3:g} t on {len(ac.gears)} gears, CG {ac.cg_height:g} m up",
-        ],
+        ["aircraft", f"{ac.mass / 1e3:g} t on {len(ac.gears)} gears, CG {ac.cg_height:g} m up"],
         *_sea_rows(ds, sc),
         ["wind", f"{sc.wind.speed:g} m/s toward {_deg(sc.wind.direction)} ({sc.wind.law} law)"],
         ["ship speed", f"{sc.ship.speed:g} m/s"],
@@ -203,14 +247,13 @@ def scenario_section(ds: xr.Dataset, sc, summary: dict) -> Section:
             f"{sc.duration:g} s, RK4 step {sc.time_step * 1e3:g} ms, output every {sc.output_step * 1e3:g} ms, "
             f"traction from {sc.traction_start:g} s",
         ],
+        ["limits", _limits_text(sc)],
     ]
-    body = table_html(["item", "value"], rows)
-    key = [[k, v] for k, v in sc.notes.items() if any(k.startswith(p) or p in k for p in KEY_NOTES)]
-    if key:
-        body += "<p>Where the key values come from (the scenario's notes):</p>" + table_html(["key", "source"], key)
+    table = [[esc(item), esc(value), _sources(sc, item)] for item, value in rows]
+    body = table_html(["item", "value", "where it comes from (the scenario's notes)"], table, raw=True)
     if sc.notes:
         body += (
-            f"<details><summary>All {len(sc.notes)} notes</summary>"
+            f"<details><summary>All {len(sc.notes)} notes of the scenario</summary>"
             + table_html(["key", "source"], [[k, v] for k, v in sc.notes.items()])
             + "</details>"
         )
@@ -288,7 +331,7 @@ def figures_section(ds: xr.Dataset, figures_dir: Path | None) -> Section:
             from ..plots import paper_figures
 
             folder = Path(tmp)
-            paper_figures(ds, folder)
+            paper_figures(ds, folder, workers=min(2, os.cpu_count() or 1))
         parts = []
         for name in order:
             path = folder / name
@@ -319,8 +362,8 @@ def run_sections(ds: xr.Dataset, summary: dict, scenario=None, figures_dir: Path
     return [
         verdict_section(summary),
         scenario_section(ds, scenario, summary),
-        summary_section(summary),
         animation_section(ds, scenario, summary),
+        summary_section(summary),
         figures_section(ds, figures_dir),
     ]
 
