@@ -145,3 +145,49 @@ def test_plot_decimation_keeps_the_peaks():
     from decktow.report.animation import _peaks
 
     assert list(_peaks([0, 5, -7, 1, 2, 3], np.array([0, 3, 5]))) == [0, -7, 3]
+
+
+def test_irregular_sea_from_the_results_attributes():
+    """An irregular sea is described from results.nc's sea_* attributes (and the ship's RAOs)."""
+    import xarray as xr
+
+    from decktow.report.run import _sea_rows
+
+    ds = xr.Dataset(
+        attrs={
+            "sea_kind": "irregular",
+            "sea_spectrum": "jonswap",
+            "sea_hs_m": 3.25,
+            "sea_tp_s": 9.7,
+            "sea_heading_deg": 150.0,
+            "sea_seed": 1,
+            "ship_rao": "supply",
+        }
+    )
+    rows = dict((a, b) for a, b in _sea_rows(ds, None))
+    assert rows["sea"] == "irregular: jonswap spectrum, Hs 3.25 m, Tp 9.7 s, heading 150 deg, seed 1"
+    assert rows["ship RAOs"] == "supply"
+
+
+def test_study_report_lists_cases_with_verdicts(short_run, tmp_path):
+    """A study folder (study.json, results/<case>.json and .nc, figures/): the cases table with each
+    verdict, the overlays inlined; without case reports the link column says none was kept."""
+    out, _ = short_run
+    summary = json.loads((out / "summary.json").read_text())
+    (tmp_path / "results").mkdir()
+    (tmp_path / "figures").mkdir()
+    manifest = {"name": "mini", "base": "three-winch", "cases": {"a": ['duration="14 s"'], "b": ["x=1"]}}
+    (tmp_path / "study.json").write_text(json.dumps(manifest))
+    (tmp_path / "cases.csv").write_text("case,metric,element,value,unit\n")
+    (tmp_path / "results" / "a.json").write_text(json.dumps({"case": "a", "summary": summary}))
+    (tmp_path / "results" / "b.error.json").write_text(json.dumps({"case": "b", "error": "ValueError: boom"}))
+    (tmp_path / "figures" / "rope_tension.png").write_bytes(
+        (out / "figures" / "fig12_front_rope_force.png").read_bytes()
+    )
+    assert report_kind(tmp_path) == "study"
+    html = write_report(tmp_path, case_reports=False).read_text()
+    assert_self_contained(html)
+    safe = "SAFE" if summary["verdict"]["safe"] else "NOT SAFE"
+    assert f'id="verdict-text">{int(summary["verdict"]["safe"])} of 2 cases SAFE' in html
+    assert f">{safe}</span>" in html and "ValueError: boom" in html and "none kept" in html
+    assert html.count("<img ") == 1

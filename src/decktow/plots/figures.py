@@ -37,6 +37,8 @@ PANEL_HEIGHT = 1.8
 #: cannot describe a mixed deg/deg/m variable).
 DECK_TITLE = "Deck motion at the deck origin: surge, sway, heave, roll, pitch, yaw"
 DECK_UNITS = {"surge": "m", "sway": "m", "heave": "m", "roll": "deg", "pitch": "deg", "yaw": "deg"}
+#: The legend of each Euler-angle panel names its angle.
+EULER_NAMES = {"x": "roll (about x)", "y": "pitch (about y)", "z": "yaw (about z)"}
 #: The legend of each deck-motion panel names its degree of freedom.
 DECK_NAMES = {
     "surge": "surge (deck x, forward)",
@@ -596,7 +598,9 @@ def _paper_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
         (
             "fig14c_euler_angles.png",
             _has(ds, "euler_angles"),
-            lambda: _panels_figure(ds, "euler_angles", "Euler angles of the aircraft (cf. paper Fig. 14c)"),
+            lambda: _panels_figure(
+                ds, "euler_angles", "Euler angles of the aircraft (cf. paper Fig. 14c)", names=EULER_NAMES
+            ),
         ),
         (
             "sideslip_offground.png",

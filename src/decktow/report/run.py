@@ -283,6 +283,7 @@ ANIMATION_HTML = """
       <span id="clock">t = 0.00 s</span>
       <label>speed <select id="speed"><option value="1">1x</option><option value="2" selected>2x</option>
       <option value="5">5x</option><option value="10">10x</option></select></label>
+      <label><input id="zoom" type="checkbox"> follow the aircraft (30 m)</label>
     </div>
     <div class="legend">
       <span><i class="swatch" style="background:#212529"></i>tire rolling</span>

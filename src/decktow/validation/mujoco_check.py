@@ -1804,19 +1804,20 @@ def _figures(sc, runs, rows, fig_dir: Path) -> list[Path]:
                 )
             diff.set_ylabel(f"difference [{unit}]", fontsize=7)
             diff.tick_params(labelsize=7)
-            if ax is axes[0, 0]:
-                diff.legend(fontsize=7, loc="lower right")
+            if ax is axes[0, 0]:  # one legend for both scales, outside the axes (never over the data)
+                h1, l1 = ax.get_legend_handles_labels()
+                h2, l2 = diff.get_legend_handles_labels()
+                ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="upper left", bbox_to_anchor=(1.12, 1.0), borderaxespad=0)
             ax.set_ylabel(f"{e} [{unit}]", fontsize=8)
             ax.set_title(f"{e}: NRMS {100 * nrms[(quantity, e)]:.3g} % of range", fontsize=8)
             ax.grid(alpha=0.3)
-        axes[0, 0].legend(fontsize=7, loc="best")
         axes[-1, 0].set_xlabel("time [s]")
         fig.suptitle(f"{sc.name}: {quantity.replace('_', ' ')}, decktow vs MuJoCo", fontsize=10)
         fig.tight_layout()
         path = fig_dir / f"{sc.name}_{quantity}.png"
         try:
             with atomic_path(path) as tmp:
-                fig.savefig(tmp, dpi=90, format="png")
+                fig.savefig(tmp, dpi=90, format="png", bbox_inches="tight")  # the legend outside
         finally:
             plt.close(fig)
         written.append(path)

@@ -31,8 +31,19 @@
   if (H > 560) { H = 560; scale = (H - 2 * pad) / (dk.ymax - dk.ymin); }
   if (H < 260) H = 260;
   deck.height = H;
+  var zoomBox = document.getElementById("zoom"), ZOOM_M = 30;
+  var view = { x0: dk.xmin, yc: (dk.ymin + dk.ymax) / 2, s: scale };
+  function setView(k) {
+    var body = D.bodies[0];
+    if (zoomBox && zoomBox.checked && body) {  // a 30 m wide window that follows the aircraft
+      var s = (W - pad - right) / ZOOM_M;
+      view = { x0: body.pose[0][k] - ZOOM_M / 2, yc: body.pose[1][k], s: s };
+    } else {
+      view = { x0: dk.xmin, yc: (dk.ymin + dk.ymax) / 2, s: scale };
+    }
+  }
   function px(X, Y) {
-    return [pad + (X - dk.xmin) * scale, H / 2 - (Y - (dk.ymin + dk.ymax) / 2) * scale];
+    return [pad + (X - view.x0) * view.s, H / 2 - (Y - view.yc) * view.s];
   }
   function forceColor(f) {
     var fm = Math.max(D.force_max, 1), s = Math.min(Math.abs(f) / fm, 1);
@@ -55,8 +66,14 @@
 
   function drawDeck(k) {
     var ctx = deck.getContext("2d");
+    setView(k);
     ctx.clearRect(0, 0, W, H);
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(0, 24, W - right + 6, H - 24);
+    ctx.clip();
     var a = px(dk.xmin, dk.ymax), b = px(dk.xmax, dk.ymin);
+    deck.dataset.viewX0 = view.x0.toFixed(2);
     ctx.fillStyle = "#e9ecef";
     ctx.fillRect(a[0], a[1], b[0] - a[0], b[1] - a[1]);
     ctx.strokeStyle = "#868e96";
@@ -65,21 +82,21 @@
     ctx.strokeStyle = "#d0d5da";
     ctx.fillStyle = "#868e96";
     ctx.font = "10px sans-serif";
-    var step = (dk.xmax - dk.xmin) > 60 ? 10 : 5;
+    var span = (W - pad - right) / view.s, step = span > 60 ? 10 : span > 12 ? 5 : 1;
     for (var gx = Math.ceil(dk.xmin / step) * step; gx <= dk.xmax; gx += step) {
       line(ctx, px(gx, dk.ymin), px(gx, dk.ymax), "#d0d5da", 1);
       var q = px(gx, dk.ymin);
       ctx.fillStyle = "#868e96";
-      ctx.fillText(gx + " m", q[0] - 8, q[1] + 12);
+      ctx.fillText(gx + " m", q[0] - 8, Math.min(q[1], H - 18) + 12);
     }
     for (var gy = Math.ceil(dk.ymin / step) * step; gy <= dk.ymax; gy += step) {
       line(ctx, px(dk.xmin, gy), px(dk.xmax, gy), "#d0d5da", 1);
       var r = px(dk.xmin, gy);
       ctx.fillStyle = "#868e96";
-      ctx.fillText(gy + "", r[0] - 22, r[1] + 3);
+      ctx.fillText(gy + "", Math.max(r[0], pad) - 22, r[1] + 3);
     }
-    ctx.fillText("deck x [m] \u2192", px(dk.xmax, dk.ymin)[0] - 70, px(dk.xmax, dk.ymin)[1] + 24);
-    ctx.fillText("y [m] \u2191", 2, px(dk.xmin, dk.ymax)[1] - 6);
+    ctx.fillText("deck x [m] \u2192", W - right - 70, Math.min(px(dk.xmax, dk.ymin)[1] + 24, H - 3));
+    ctx.fillText("y [m] \u2191", 2, Math.max(px(dk.xmin, dk.ymax)[1], 36) - 6);
     // paths, clipped to the deck area shown
     ctx.save();
     ctx.beginPath();
@@ -175,6 +192,7 @@
         ctx.fill();
       }
     });
+    ctx.restore();
     drawScale(ctx);
     // clock
     ctx.fillStyle = "#000";
@@ -291,6 +309,7 @@
       requestAnimationFrame(tick);
     }
   }
+  if (zoomBox) zoomBox.addEventListener("change", function () { show(frame); });
   slider.max = String(nf - 1);
   slider.addEventListener("input", function () { show(parseInt(slider.value, 10)); simTime = D.t[frame]; });
   play.addEventListener("click", function () { setPlaying(!playing); });
