@@ -226,7 +226,8 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
         "frame_step": float(t[idx[1]] - t[idx[0]]) if len(idx) > 1 else 0.0,
     }
     bodies = [scenario.aircraft, *scenario.tractors] if scenario is not None else None
-    names = [b.name for b in bodies] if bodies else ["aircraft"] + [str(x) for x in ds.get("tractor", [])]
+    tractors = [str(x) for x in ds["tractor"].values] if "tractor" in ds.coords else []
+    names = [b.name for b in bodies] if bodies else ["aircraft", *tractors]
     body_index = {nm: i for i, nm in enumerate(names)}
     xs, ys = [], []
     for b, name in enumerate(names):
