@@ -62,7 +62,7 @@ def check_no_legend_over_data(fig, name: str) -> int:
     return seen
 
 
-@pytest.mark.parametrize("kind", ["winch", "rod"])
+@pytest.mark.parametrize("kind", ["winch", pytest.param("rod", marks=pytest.mark.slow)])  # rod: a real 8 s run
 def test_no_legend_over_data_and_units_in_labels(kind, request):
     ds = make_dataset(traction_start_s=1.0) if kind == "winch" else request.getfixturevalue("rod_dataset")
     count = 0
@@ -102,6 +102,7 @@ def test_flag_lines_offset_so_overlaps_stay_visible():
         plt.close("all")
 
 
+@pytest.mark.slow  # nine NetCDF files written and read back
 def test_study_overlay_legend_outside(tmp_path, monkeypatch):
     """A study overlay with nine cases: the legend beside the panels, not over the top panel's peak."""
     from decktow.studies import compare
