@@ -140,10 +140,34 @@ def study_sections(folder: Path, case_reports: dict[str, Path] | None = None) ->
     figs = sorted((folder / "figures").glob("*.png")) if (folder / "figures").is_dir() else []
     if figs:
         body = "".join(figure_html(p, f"{p.stem.replace('_', ' ')}: {STUDY_CAPTION}", alt=p.name) for p in figs)
-    else:
-        body = "<p>No overlay figures (a study run with --no-timeseries or --no-figures has none).</p>"
-    sections.append(Section("figures", "Overlays of the main metrics", body))
+        sections.append(Section("study-figures", "The study's figures", body))
+    sections.append(Section("figures", "Overlays of the main metrics", _main_overlays(folder, names, figs)))
     return sections
+
+
+def _main_overlays(folder: Path, names: list[str], have: list[Path]) -> str:
+    """The main metrics (rope or tow-bar force, lateral tire force, strut force, CG velocity), one line
+    per case, drawn from the cases' NetCDF files; not again when figures/ holds them already."""
+    import tempfile
+    from types import SimpleNamespace
+
+    from ..studies.compare import study_figures
+
+    kept = [n for n in names if (folder / "results" / f"{n}.nc").is_file()]
+    if not kept:
+        return "<p>No overlays: the cases' time series were not kept (--no-timeseries).</p>"
+    have_names = {p.name for p in have}
+    with tempfile.TemporaryDirectory() as tmp:
+        study = SimpleNamespace(cases=[SimpleNamespace(name=n) for n in kept], figure=[])
+        paths = study_figures(study, folder, specs="default", folder=Path(tmp))
+        return (
+            "".join(
+                figure_html(p, f"{p.stem.replace('_', ' ')}: {STUDY_CAPTION}", alt=p.name)
+                for p in paths
+                if p.name not in have_names
+            )
+            or "<p>The overlays are the study's figures above.</p>"
+        )
 
 
 def study_report_html(folder: Path, case_reports: dict[str, Path] | None = None) -> str:

@@ -158,8 +158,12 @@ def default_figures(ds) -> list[FigureSpec]:
     return figs
 
 
-def study_figures(study: Study, out: Path) -> list[Path]:
-    """Draw the study's overlay figures (its [[figure]] rows, or :func:`default_figures`) into out/figures."""
+def study_figures(study: Study, out: Path, *, specs: list | None = None, folder: Path | None = None) -> list[Path]:
+    """Draw the study's overlay figures (its [[figure]] rows, or :func:`default_figures`) into out/figures.
+
+    ``specs`` replaces the figures drawn (e.g. ``"default"``: the main metrics' overlays, whatever the
+    study's own rows); ``folder`` the folder they go to.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -176,8 +180,10 @@ def study_figures(study: Study, out: Path) -> list[Path]:
                 data[c.name] = ds.load()
     if not data:
         return []
-    specs = study.figure or default_figures(next(iter(data.values())))
-    folder = Path(out) / "figures"
+    if specs == "default" or not (specs or study.figure):
+        specs = default_figures(next(iter(data.values())))
+    specs = specs or study.figure
+    folder = Path(folder) if folder is not None else Path(out) / "figures"
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     for spec in specs:
