@@ -65,7 +65,9 @@ def check_offline(drv, path: Path) -> None:
     """Nothing but the report file itself (and its inline data: images) was requested."""
     urls = report_browser.requested_urls(drv)
     own = path.resolve().as_uri()
-    assert [u for u in urls if u != own and not u.startswith("data:")] == []
+    # chrome:// pages are the browser's own (its start page), never the network
+    assert [u for u in urls if u != own and not u.startswith(("data:", "chrome://"))] == []
+    assert own in urls
     assert report_browser.console_errors(drv) == []
 
 
