@@ -23,6 +23,16 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from .tables import (  # noqa: F401 (the summary helpers' old home: importable from here)
+    _declared_rows,
+    _fmt_intervals,
+    _fmt_limit_value,
+    _summary_table,
+    _verdict_rows,
+    comparison_table,
+    validation_tables,
+)
+
 app = typer.Typer(
     add_completion=False,
     pretty_exceptions_show_locals=False,
@@ -71,122 +81,6 @@ def _load(scenario: str, overrides: list[str] | None):
         return load_scenario(scenario, overrides or [])
     except ScenarioError as exc:
         raise _refuse(exc) from None
-
-
-def _fmt_intervals(iv: list) -> str:
-    if not iv:
-        return "none"
-    text = ", ".join(f"{a:.2f}-{b:.2f}" for a, b in iv[:4])
-    return text + (f" (+{len(iv) - 4} more)" if len(iv) > 4 else "")
-
-
-def _summary_table(summary: dict) -> Table:
-    table = Table(title="decktow summary", show_lines=False)
-    table.add_column("quantity")
-    table.add_column("element")
-    table.add_column("value", justify="right")
-    _verdict_rows(table, summary.get("verdict"))
-    for winch, value in summary.get("max_rope_tension_N", {}).items():
-        at = summary.get("time_of_max_rope_tension_s", {}).get(winch)
-        table.add_row("max rope tension", winch, f"{value:,.1f} N at {at:.2f} s")
-    for winch, slip in summary.get("capstan_slip", {}).items():
-        if slip:
-            table.add_row("capstan slip", winch, "[red]yes[/]")
-
-    for key, label in (
-        ("max_abs_towbar_force_N", "max |tow-bar force|"),
-        ("towbar_force_amplitude_N", "tow-bar force amplitude (steady)"),
-    ):
-        for bar, components in summary.get(key, {}).items():  # {tow_bar: {component: value}}
-            for comp, value in components.items():
-                if value is not None:
-                    table.add_row(label, f"{bar} {comp}", f"{value:,.1f} N")
-    for drive, (lo, hi) in summary.get("tractor_speed_steady_range_m_s", {}).items():
-        if lo is not None and hi is not None:
-            table.add_row("tractor speed (steady)", f"{drive} min .. max", f"{lo:.3f} .. {hi:.3f} m/s")
-    for tire, value in summary.get("max_abs_lateral_tire_force_N", {}).items():
-        table.add_row("max |lateral tire force|", tire, f"{value:,.1f} N")
-    for gear, (lo, hi) in summary.get("gear_force_range_N", {}).items():
-        table.add_row("gear force range (traction)", gear, f"{lo:,.0f} .. {hi:,.0f} N")
-    flags = (
-        ("sideslip_intervals_s", "sideslip"),
-        ("sliding_intervals_s", "sliding"),
-        ("off_ground_intervals_s", "off ground"),
-    )
-    for key, label in flags:
-        for tire, iv in summary.get(key, {}).items():
-            table.add_row(escape(f"{label} [s]"), tire, _fmt_intervals(iv))  # escape: rich reads [s] as markup
-    if "cg_displacement_m" in summary:
-        dx, dy, dz = summary["cg_displacement_m"]
-        table.add_row("CG displacement", "x, y, z", f"{dx:.2f}, {dy:.2f}, {dz:.3f} m")
-    _declared_rows(table, summary)
-    return table
-
-
-def _fmt_limit_value(value, unit: str) -> str:
-    if value is None:
-        return "n/a"
-    if unit == "N":
-        return f"{value / 1e3:,.1f} kN"
-    if unit in ("s", "deg"):
-        return f"{value:.2f} {unit}"
-    return f"{value:.3g}" if unit in ("", "1") else f"{value:.3g} {unit}"
-
-
-def _verdict_rows(table: Table, verdict: dict | None) -> None:
-    """The verdict first: SAFE / NOT SAFE, then one row per violation (time, worst value, limit)."""
-    if not verdict:
-        return
-    n = len(verdict.get("violations", []))
-    if verdict.get("safe") is None and not n:
-        table.add_row("[bold yellow]verdict[/]", "", "[bold yellow]NOT JUDGED[/] (no limits)")
-    elif verdict.get("safe"):
-        table.add_row("[bold green]verdict[/]", "", "[bold green]SAFE[/]")
-    else:
-        table.add_row("[bold red]verdict[/]", "", f"[bold red]NOT SAFE[/] ({n} violation{'s' if n != 1 else ''})")
-    for v in verdict.get("violations", []):
-        at = "" if v.get("time_s") is None else f" from {v['time_s']:.2f} s"
-        if v["criterion"] == "run_incomplete":
-            table.add_row("  run incomplete", escape(str(v["element"])), f"[red]stopped{at}[/]")
-            continue
-        unit = v.get("unit", "")
-        text = f"{_fmt_limit_value(v['value'], unit)} > limit {_fmt_limit_value(v['limit'], unit)}{at}"
-        if v["criterion"] == "min_stability_margin":
-            text = text.replace(" > ", " < ")
-        table.add_row(f"  {v['criterion']}", escape(str(v["element"])), f"[red]{escape(text)}[/]")
-    for item in verdict.get("not_evaluated", []):
-        table.add_row(f"  not evaluated: {item['criterion']}", "", escape(item["reason"]))
-
-
-def _declared_rows(table: Table, summary: dict) -> None:
-    """Rows of the summary entries that element blocks declare with their outputs (Output.summaries)."""
-    from .model.elements import BLOCKS
-
-    for blk in BLOCKS:
-        for o in blk.OUTPUTS:
-            units = [u.strip() for u in o.units.split(",")]  # one per component (deck_motion: m, m, m, deg, ...)
-            for reduction, key, label in o.summaries:
-                for k, (element, value) in enumerate(summary.get(key, {}).items()):
-                    unit = units[k] if len(units) > 1 and k < len(units) else o.units
-                    if reduction == "significant_amplitude" and value == 0.0:
-                        continue  # a motion the run does not have (the papers' surge, sway, yaw)
-                    if reduction == "flag_intervals":
-                        text = _fmt_intervals(value)
-                    elif reduction == "strikes":  # times [s] of each touch; none: no row
-                        if not value:
-                            continue
-                        text = ", ".join(f"{t:.2f}" for t in value[:4]) + (" ..." if len(value) > 4 else "")
-                    elif value is None:
-                        text = "not reached" if reduction == "first_flag_time" else "n/a"
-                    elif reduction in ("flag_time", "first_flag_time", "time_of_min"):
-                        text = f"{value:.2f} s"
-                    elif unit == "1":
-                        text = f"{value:.3f}"
-                    elif reduction == "significant_amplitude":
-                        text = f"{value:,.2f} {unit}"
-                    else:
-                        text = f"{value:,.1f} {unit}"
-                    table.add_row(escape(label), element, text)
 
 
 def _open_out(out: Path, overwrite: bool, command: str):
@@ -310,6 +204,7 @@ def run(
         str | None, typer.Option(help="memory limit: a size (8 GB) or a share of the available memory (80%) [50%]")
     ] = None,
     max_steps: Annotated[str | None, typer.Option(help="limit on the RK4 steps of the run [1e8]")] = None,
+    report: Annotated[bool, typer.Option("--report", help="also write report.html (one offline page)")] = False,
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
@@ -332,6 +227,8 @@ def run(
             f"wrote {paths['results']}, {paths['summary'].name}, {paths['scenario'].name}"
             + (", figures/" if figures else "")
         )
+    if report:
+        _write_report(out, quiet)
     if not result.complete:
         err_console.print(
             f"[bold red]incomplete:[/] {escape(result.message)}; results up to that time were written "
@@ -343,8 +240,8 @@ def run(
 def _print_listing(kind: str, descriptions: dict[str, str]) -> None:
     """A two-column table: built-in name and its description."""
     table = Table(show_header=True)
-    table.add_column(kind)
-    table.add_column("description")
+    table.add_column(kind, no_wrap=True)
+    table.add_column("description")  # prose: wraps between words
     for name, desc in descriptions.items():
         table.add_row(name, desc)
     console.print(table)
@@ -392,6 +289,9 @@ def study(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
     overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
     max_cases: Annotated[int, typer.Option(help="refuse a study with more cases than this")] = 100_000,
+    report: Annotated[
+        bool, typer.Option("--report", help="also write report.html and reports/<case>.html (offline pages)")
+    ] = False,
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
@@ -494,21 +394,13 @@ def study(
             written.append("paper_comparison.csv")
     if not quiet:
         if rows:
-            table = Table(title=f"{st.name}: decktow against the paper")
-            for col in ("quantity", "paper", "decktow", "difference"):
-                table.add_column(col)
-            for r in rows:
-                if r["kind"] == "value":
-                    rel = "n/a" if r["relative_difference"] is None else f"{100 * r['relative_difference']:+.1f} %"
-                    dv = "n/a" if r["decktow"] is None else f"{r['decktow']:.5g}"
-                    table.add_row(r["quantity"], f"{r['paper']:.5g}", dv, rel)
-                else:
-                    table.add_row(r["quantity"], r["paper"], r["decktow"], f"reproduced: {r.get('reproduced')}")
-            console.print(table)
+            console.print(comparison_table(f"{st.name}: decktow against the paper", rows))
         console.print(
             f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
             f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: " + ", ".join(written)
         )
+    if report:
+        _write_report(out, quiet)
     if outcome["failed"]:
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
@@ -674,6 +566,36 @@ def operability(
         )
 
 
+def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
+    """Write folder/report.html; exit 1 when it cannot be written, 2 when the folder is no output."""
+    from .io import add_to_manifest
+    from .report import ReportError, write_report
+
+    try:
+        path = write_report(folder, case_reports=case_reports)
+        add_to_manifest(folder, [path, *Path(folder).glob("reports/*.html")])  # decktow's, for the next run
+    except ReportError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as exc:
+        err_console.print(f"[bold red]error:[/] cannot write the report into {escape(str(folder))}: {escape(str(exc))}")
+        raise typer.Exit(EXIT_DIVERGED) from None
+    if not quiet:
+        console.print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, one file, opens offline)")
+    return path
+
+
+@app.command("report")
+def report_cmd(
+    folder: Annotated[Path, typer.Argument(help="a run's --out folder or a study's folder")] = Path("decktow-out"),
+    cases: Annotated[bool, typer.Option(help="for a study: also write reports/<case>.html per kept case")] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print nothing")] = False,
+):
+    """Write FOLDER/report.html: one self-contained page (verdict, scenario, summary, top-view animation,
+    figures) that opens offline; for a study, the cases with their verdicts and the overlays."""
+    _write_report(folder, quiet, case_reports=cases)
+
+
 @app.command()
 def studies():
     """List the built-in studies."""
@@ -742,21 +664,8 @@ def validate_mujoco(
             rows = validate(loaded, out, duration=None, fine=fine, figures=figures)
     except ScenarioError as exc:
         raise _refuse(exc) from None
-    table = Table(title="decktow against MuJoCo (same model, RK4 at the scenario's time step)")
-    for col in ("scenario", "quantity", "element", "decktow", "MuJoCo", "difference", "target", "pass"):
-        table.add_column(col, justify="right" if col in ("decktow", "MuJoCo", "difference", "target") else "left")
-    for r in rows:
-        table.add_row(
-            r["scenario"],
-            r["quantity"],
-            r["element"],
-            f"{r['decktow']:.6g}",
-            f"{r['mujoco']:.6g}",
-            f"{100 * r['relative_difference']:.2g} %",
-            f"{100 * r['target']:g} %",
-            "yes" if r["pass"] else "[bold red]no[/]",
-        )
-    console.print(table)
+    for table in validation_tables(rows):
+        console.print(table)
     failed = [r for r in rows if not r["pass"]]
     console.print(
         f"{len(rows) - len(failed)} of {len(rows)} rows within target; {time.perf_counter() - t0:.1f} s; "

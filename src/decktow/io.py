@@ -192,6 +192,22 @@ def recording(folder: OutFolder):
         _ACTIVE.remove(folder)
 
 
+def add_to_manifest(folder: str | os.PathLike, paths) -> None:
+    """Add files written after a run (``decktow report``'s pages) to ``folder``'s manifest, so that the
+    next run into the folder knows them as decktow's. Nothing is removed; a folder with no manifest is
+    left without one (decktow did not write it)."""
+    folder = Path(folder)
+    if not (folder / MANIFEST_NAME).is_file():
+        return
+    try:
+        doc = json.loads((folder / MANIFEST_NAME).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return
+    out = OutFolder(folder, command=str(doc.get("command", "run")) if isinstance(doc, dict) else "run")
+    extra = {rel for rel in map(out.relative, paths) if rel is not None}
+    out.write_manifest(_read_manifest(folder) | extra)
+
+
 def _remove_empty_parents(folder: Path, top: Path) -> None:
     """rmdir ``folder`` and its parents below ``top`` while they are empty (never a non-empty one)."""
     while os.path.abspath(folder) != os.path.abspath(top):
