@@ -18,22 +18,13 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.criteria import CRITERIA
+
 __all__ = ["criteria_of", "realisation_scenario", "realisation_model", "evaluate", "run_realisation", "LOAD_METRICS"]
 
-#: verdict criterion -> the [limits] key that switches it on (limits_from_scenario's keys)
-_LIMIT_CRITERIA = {
-    "rope_safe_working_load": "rope_safe_working_load",
-    "towbar_tension": "towbar_tension",
-    "towbar_compression": "towbar_compression",
-    "strut_force": "strut_force",
-    "tire_load": "tire_load",
-    "tie_down_load": "tie_down_load",
-    "min_stability_margin": "min_stability_margin",
-    "max_sideslip_time": "max_sideslip_time",
-    "lift_off": "lift_off_allowed",
-    "max_relative_roll": "max_relative_roll",
-    "max_relative_pitch": "max_relative_pitch",
-}
+#: verdict criterion -> the [limits] key that switches it on (the verdict's own table, so that a new
+#: limit of analysis.criteria is judged here too)
+_LIMIT_CRITERIA = {criterion: key for criterion, (key, _unit) in CRITERIA.items()}
 OVERTURNING = "overturning"  # the run stopped on a safety event: overturned or a hard point through the deck
 ANY = "any"
 
@@ -148,6 +139,7 @@ VERDICT_OUTPUTS = frozenset(
         "tire_force",
         "stability_margin",
         "sideslip",
+        "sliding",
         "off_ground",
         "euler_angles",
         "tractor_euler_angles",
