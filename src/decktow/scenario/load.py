@@ -570,28 +570,39 @@ def _renote(notes: dict, prefix: str, value, note: str, whole: bool = True) -> d
     value there (from a preset, a paper) no longer says where the value comes from. ``whole``: the value
     replaced all of ``prefix`` (--set), so every older note under it goes; else (a file merged key by key
     over its parent) only those of the leaves it gives."""
+    return _renote_all(notes, [(prefix, value, whole)], note)
+
+
+def _renote_all(notes: dict, items, note: str) -> dict:
+    """:func:`_renote` for several ``(prefix, value, whole)`` at once, in one pass over ``notes`` (a file
+    with tens of thousands of keys stays linear)."""
 
     def under(k: str, keys: set) -> bool:  # k is one of keys or below one (a dotted prefix of k is in keys)
         parts = k.split(".")
         return any(".".join(parts[:n]) in keys for n in range(1, len(parts) + 1))
 
-    leaves = list(_leaves(value, prefix))
-    gone = {prefix} if whole else set()
-    gone.update(leaf for leaf, _ in leaves)
-    out = {k: v for k, v in notes.items() if not under(k, gone)}  # one pass: linear in notes and leaves
-    for leaf, removed in leaves:
-        if not removed:
-            out[leaf] = note
+    gone, added = set(), []
+    for prefix, value, whole in items:
+        leaves = list(_leaves(value, prefix))
+        if whole:
+            gone.add(prefix)
+        gone.update(leaf for leaf, _ in leaves)
+        added.extend(leaf for leaf, removed in leaves if not removed)
+    out = {k: v for k, v in notes.items() if not under(k, gone)}
+    for leaf in added:
+        out[leaf] = note
     return out
 
 
 def _file_notes(parent: dict, raw: dict, where: str) -> dict:
     """The notes of a file that extends another: the parent's, those of the values this file gives
     replaced by "set in <file>", then the file's own [notes]."""
-    notes = dict(parent)
-    for key, value in raw.items():
-        if key not in ("notes", "name", "description"):
-            notes = _renote(notes, key, value, f"set in {where}", whole=not isinstance(value, dict | list))
+    items = [
+        (key, value, not isinstance(value, dict | list))
+        for key, value in raw.items()
+        if key not in ("notes", "name", "description")
+    ]
+    notes = _renote_all(dict(parent), items, f"set in {where}")
     return {**notes, **raw.get("notes", {})}
 
 
