@@ -393,11 +393,9 @@ def load_study(
             if c not in known:
                 problems.append(f"{where}: trend {t.statement!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
     if problems:
-        if len(problems) > _SHOWN_PROBLEMS:
-            rest = len(problems) - _SHOWN_PROBLEMS
-            tail = f"... and {rest:,} more problem(s) ({len(cases):,} of {total:,} cases valid)"
-            problems = problems[:_SHOWN_PROBLEMS] + [tail]
-        raise ScenarioError(problems)
+        rest = len(problems) - _SHOWN_PROBLEMS
+        tail = f"... and {rest:,} more problem(s) ({len(cases):,} of {total:,} cases valid)"
+        raise ScenarioError(problems[:_SHOWN_PROBLEMS], count=len(problems), summary=tail)
     return Study(
         name=spec.name,
         description=spec.description,
