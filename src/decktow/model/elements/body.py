@@ -162,32 +162,11 @@ def initial(build, y0) -> None:
     for k, b in enumerate(sc.bodies):
         idx, tire_comp, strut_comp, _ = build.info["static"][k]
         if sc.initial_state == "static":  # parked: each gear at its static load (level, CG at cg_height)
-            place_body(
-                y0,
-                a["body_i"][k, L.BI_STATE],
-                b,
-                idx,
-                a["gear_f"],
-                a["gear_i"],
-                a["ship"],
-                strut_comp,
-                tire_comp,
-                a["ship_table"],
-            )
+            strut, tire = strut_comp, tire_comp
         else:  # struts extended, tires just touching: the body then settles on its gears
-            zeros = np.zeros(len(idx))
-            place_body(
-                y0,
-                a["body_i"][k, L.BI_STATE],
-                b,
-                idx,
-                a["gear_f"],
-                a["gear_i"],
-                a["ship"],
-                zeros,
-                zeros,
-                a["ship_table"],
-            )
+            strut = tire = np.zeros(len(idx))
+        s_k = a["body_i"][k, L.BI_STATE]
+        place_body(y0, s_k, b, idx, a["gear_f"], a["gear_i"], a["ship"], strut, tire, a["ship_table"])
 
 
 def support_polygons(bodies):
