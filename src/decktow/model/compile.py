@@ -21,7 +21,14 @@ from ..scenario.schema import Scenario
 from .elements import BLOCKS, Build, block
 from .elements.stability import RK4_STABILITY
 
-__all__ = ["Model", "ElementView", "compile_model", "bare_arrays", "check_time_step"]
+__all__ = ["Model", "ElementView", "compile_model", "bare_arrays", "check_time_step", "CHECK_FREE_FIELDS", "check_key"]
+
+# Scenario fields that no check of compile_model reads (the RK4 step against the stiff modes, the
+# bodies' placement, the ship-motion table's budget and files): two scenarios that differ only in these
+# are refused with the same messages or both accepted. name, description, notes, limits, steady_start:
+# the compiler does not read them; wind: only the bodies' constant wind force (body_f B_WIND_FX/FY),
+# which neither the placement nor any block's modes read (tests/model/test_check_key.py).
+CHECK_FREE_FIELDS = frozenset({"name", "description", "notes", "limits", "steady_start", "wind"})
 
 _FIXED = {"glob": (L.G_NPARAM,), "ship": (S.SHIP_NPARAM,), "ship_table": (1, S.TAB_N)}  # arrays of no element block
 # kernel element codes (1000 kind + index)
@@ -164,6 +171,13 @@ def compile_model(sc: Scenario) -> Model:
         state_prefix={kind: tuple(v) for kind, v in build.state_prefix.items()},
         sea=build.info.get("sea", {}),
     )
+
+
+def check_key(sc: Scenario) -> str:
+    """What compile_model's checks of ``sc`` depend on, as text: the scenario without
+    :data:`CHECK_FREE_FIELDS` (JSON; a validated scenario holds finite floats only, so null is None).
+    Equal keys: equal outcomes of the checks (a study compiles once per distinct key)."""
+    return sc.model_dump_json(exclude=CHECK_FREE_FIELDS)
 
 
 def check_time_step(dt: float, modes: list) -> None:

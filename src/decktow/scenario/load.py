@@ -274,11 +274,14 @@ def _parse_override_value(text: str):
         return text.strip()
 
 
-def apply_override(raw: dict, assignment: str) -> None:
+def apply_override(raw: dict, assignment: str, *, copy_path: bool = False) -> None:
     """Apply one ``key.path=value`` to the raw scenario dict, in place.
 
     List items of named tables (``winches``, ``aircraft.gears``) are addressed by their ``name``
-    (``winches.front.control.speed``) or by index (``winches.0.control.speed``).
+    (``winches.front.control.speed``) or by index (``winches.0.control.speed``). ``copy_path``: each
+    table and list on the way to the key is replaced by a shallow copy before it is changed, so that a
+    shallow copy of a shared raw dict can be changed without changing the shared one (a study's cases:
+    only the few tables on the way to their overridden keys are copied, not the whole scenario).
     """
     if "=" not in assignment:
         raise ScenarioError([f'--set {assignment!r}: expected key=value, e.g. ship.roll.amplitude="9.1 deg"'])
@@ -292,9 +295,15 @@ def apply_override(raw: dict, assignment: str) -> None:
     for part in parts[:-1]:
         walked.append(part)
         if isinstance(node, list):
-            node = _list_item(node, part, ".".join(walked))
+            i = _list_index(node, part, ".".join(walked))
+            if copy_path and isinstance(node[i], dict | list):
+                node[i] = _shallow(node[i])
+            node = node[i]
         elif isinstance(node, dict):
-            node = node.setdefault(part, {})
+            child = node.setdefault(part, {})
+            if copy_path and isinstance(child, dict | list):
+                child = node[part] = _shallow(child)
+            node = child
         else:
             raise ScenarioError([f"--set {key}: {'.'.join(walked[:-1])} is a value, not a table"])
     last = parts[-1]
@@ -318,8 +327,8 @@ def _list_index(items: list, part: str, where: str) -> int:
     raise ScenarioError([f"--set {where}: no item {part!r}; items are {names or list(range(len(items)))}"])
 
 
-def _list_item(items: list, part: str, where: str):
-    return items[_list_index(items, part, where)]
+def _shallow(node):
+    return dict(node) if isinstance(node, dict) else list(node)
 
 
 def _loc_to_key(raw: dict, loc: tuple) -> str:
@@ -523,10 +532,12 @@ def read_raw(source: str | Path) -> dict:
 def scenario_from_raw(raw: dict, overrides: list[str], label: str) -> Scenario:
     """``overrides`` applied to a copy of ``raw`` (``raw`` is not changed), validated; errors as
     :func:`load_scenario`'s, each line starting with ``label``."""
-    raw = _copy_tree(raw)
+    # a shallow copy: the motion-kind switch changes only top-level keys, apply_override copies the
+    # tables on the way to its key, the notes are a new dict and pydantic does not change its input
+    raw = dict(raw)
     _override_motion_kind(raw, overrides)
     for assignment in overrides:
-        apply_override(raw, assignment)
+        apply_override(raw, assignment, copy_path=True)
         _note_override(raw, assignment)
     try:
         return Scenario.model_validate(raw)
@@ -590,7 +601,11 @@ def _renote_all(notes: dict, items, note: str) -> dict:
             gone.add(prefix)
         gone.update(leaf for leaf, _ in leaves)
         added.extend(leaf for leaf, removed in leaves if not removed)
-    out = {k: v for k, v in notes.items() if not under(k, gone)}
+    if len(gone) <= 8:  # an override: a few keys, compared as prefixes (one C call per note; a study's cases)
+        dotted = tuple(g + "." for g in gone)
+        out = {k: v for k, v in notes.items() if not (k in gone or k.startswith(dotted))}
+    else:
+        out = {k: v for k, v in notes.items() if not under(k, gone)}
     for leaf in added:
         out[leaf] = note
     return out

@@ -26,7 +26,7 @@ import json
 import math
 import re
 import tomllib
-from collections import Counter
+from collections import Counter, OrderedDict
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
@@ -34,7 +34,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
-from ..model.compile import compile_model
+from ..model.compile import check_key, compile_model
 from ..scenario.load import (
     ScenarioError,
     parse_toml,
@@ -222,9 +222,45 @@ def _slug(value: Any) -> str:
     return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", str(value)).rstrip("-") or "x"
 
 
+_COMPILED: OrderedDict[str, list[str]] = OrderedDict()  # check_key -> compile_model's refusal ([]: accepted)
+_COMPILED_MAX = 256
+
+
+def _compile_problems(sc: Scenario) -> list[str]:
+    """compile_model's refusal messages of ``sc`` ([] when accepted), compiled once per distinct
+    :func:`~decktow.model.compile.check_key`: a grid over wind speeds (not read by any check) compiles
+    once per value of its other keys."""
+    key = check_key(sc)
+    hit = _COMPILED.get(key)
+    if hit is not None:
+        _COMPILED.move_to_end(key)
+        return hit
+    try:
+        compile_model(sc)
+        problems = []
+    except ScenarioError as exc:
+        problems = exc.messages
+    _COMPILED[key] = problems
+    if len(_COMPILED) > _COMPILED_MAX:
+        _COMPILED.popitem(last=False)
+    return problems
+
+
 def _check_case(source: tuple, name: str, overrides: list[str], keep: bool) -> tuple[Scenario | None, list[str]]:
     """One case validated and compiled (the model compiler's numeric checks: RK4 stability of the step,
     placement): its scenario (``keep``) and its problems."""
+    try:
+        sc = scenario_from_raw(source[0], overrides, source[1]).model_copy(update={"name": name})
+    except ScenarioError as exc:
+        return None, exc.messages
+    problems = _compile_problems(sc)
+    if problems:
+        return None, problems
+    return (sc if keep else None), []
+
+
+def _check_case_full(source: tuple, name: str, overrides: list[str], keep: bool) -> tuple[Scenario | None, list]:
+    """:func:`_check_case` without the compile cache (every case compiled): the reference of the tests."""
     try:
         sc = scenario_from_raw(source[0], overrides, source[1]).model_copy(update={"name": name})
         compile_model(sc)
@@ -374,6 +410,7 @@ def load_study(
         raise ScenarioError([f"{where}: base: {m}" for m in exc.messages]) from None
     source = (base_raw, str(base))
     named = [(name, common + overrides + extra) for name, overrides in named]
+    _COMPILED.clear()  # a data file (RAO, motion) may have changed since the last study
     checked = _check_cases(source, named, workers, progress)
     cases = []
     for (name, overrides), (sc, messages) in zip(named, checked, strict=True):

@@ -1,0 +1,156 @@
+"""The fast up-front check of a study's cases (issue 13 item 10) against the per-case full path.
+
+The fast path: a shallow copy of the base per case (apply_override copies only the tables on the way
+to its key), notes renoted by prefix, to_si's results of texts kept, and compile_model run once per
+distinct check_key (a grid over wind speeds compiles once per value of its other keys). The reference
+here is the code as it was: a deep copy of the base, every override applied in place, the full
+validation and compile_model for every case.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+
+import pytest
+from pydantic import ValidationError
+
+from decktow.model.compile import compile_model
+from decktow.scenario import load as LOAD
+from decktow.scenario.load import ScenarioError, load_scenario, read_raw
+from decktow.scenario.schema import Scenario
+from decktow.studies import load_study, spec
+
+GRID = {
+    # a field refusal (50 deg > 45 deg), per value
+    "ship.roll.amplitude": ["5 deg", "50 deg", "9 deg"],
+    # 10 ms: unstable RK4 (compile_model's check); 30 ms: output_step 20 ms < time_step (a cross-field rule)
+    "time_step": ["4 ms", "10 ms", "30 ms"],
+    # a list item by name: a stiffer rope makes the step unstable (compile) in some combinations
+    "winches.front.rope.axial_stiffness": ["2.23e7 N", "2.23e9 N"],
+    # not read by any compile check (check_key leaves it out); 200 m/s is refused (<= 100 m/s)
+    "wind.speed": ["0 m/s", "12 m/s", "200 m/s"],
+}
+
+
+def _named():
+    keys = list(GRID)
+    return [
+        ("__".join(f"{i}" for i in idx), [f"{k}={spec.toml_value(GRID[k][i])}" for k, i in zip(keys, idx, strict=True)])
+        for idx in itertools.product(*(range(len(v)) for v in GRID.values()))
+    ]
+
+
+def _reference(base_raw: dict, overrides: list[str], label: str, name: str):
+    """The former per-case path: deep copy, overrides in place, validation, compile_model."""
+    raw = copy.deepcopy(base_raw)
+    LOAD._override_motion_kind(raw, overrides)
+    for a in overrides:
+        LOAD.apply_override(raw, a)
+        LOAD._note_override(raw, a)
+    try:
+        try:
+            sc = Scenario.model_validate(raw)
+        except ValidationError as exc:
+            raise ScenarioError(LOAD._format_errors(raw, exc, label), count=exc.error_count()) from None
+        sc = sc.model_copy(update={"name": name})
+        compile_model(sc)
+    except ScenarioError as exc:
+        return None, exc.messages
+    return sc, []
+
+
+def _kinds(messages: list[str]) -> set:
+    text = "\n".join(messages)
+    marks = (("field", "<= 45 deg"), ("cross", "output_step"), ("rk4", "RK4"), ("wind", "wind.speed = "))
+    return {k for k, m in marks if m in text}
+
+
+def test_fast_check_refuses_and_accepts_as_the_full_path():
+    base_raw = read_raw("three-winch")
+    pristine = copy.deepcopy(base_raw)
+    source, named = (base_raw, "three-winch"), _named()
+    fast = spec._check_cases(source, named, workers=1, progress=None)  # 54 cases: kept, in this process
+    kinds = set()
+    for (name, overrides), (sc, messages) in zip(named, fast, strict=True):
+        ref_sc, ref_messages = _reference(pristine, overrides, "three-winch", name)
+        assert messages == ref_messages, (name, overrides)
+        if ref_sc is None:
+            assert sc is None
+        else:
+            assert sc.model_dump() == ref_sc.model_dump(), (name, overrides)
+        kinds |= _kinds(messages)
+        # load_scenario, the public per-case path, agrees too
+        try:
+            ls = load_scenario("three-winch", overrides)
+            compile_model(ls)
+            assert ref_sc is not None
+            assert ls.model_dump() == ref_sc.model_copy(update={"name": "three-winch"}).model_dump()
+        except ScenarioError as exc:
+            assert ref_sc is None and [m.replace("three-winch", "") for m in exc.messages] == [
+                m.replace("three-winch", "") for m in ref_messages
+            ]
+    # every kind of refusal is in the grid, and some cases pass
+    assert kinds == {"field", "cross", "rk4", "wind"}
+    assert 0 < sum(1 for sc, _ in fast if sc is not None) < len(named)
+    assert base_raw == pristine  # the shared base is not changed by the cases' shallow copies
+
+
+def test_fast_check_on_forked_checkers_gives_the_same_messages(monkeypatch):
+    """The large-study path (chunks on forked checkers, scenarios not kept) in the same order."""
+    monkeypatch.setattr(spec, "KEEP_SCENARIOS", 5)
+    monkeypatch.setattr(spec, "_CHUNK", 7)
+    base_raw = read_raw("three-winch")
+    source, named = (base_raw, "three-winch"), _named()
+    calls = []
+    fast = spec._check_cases(source, named, workers=2, progress=lambda d, t: calls.append((d, t)))
+    full = [spec._check_case_full(source, n, o, keep=False) for n, o in named]
+    assert [m for _, m in fast] == [m for _, m in full]
+    assert calls and calls[-1] == (len(named), len(named))
+
+
+def test_load_study_refusal_is_the_same_with_and_without_the_compile_cache(tmp_path, monkeypatch):
+    lines = "\n".join(f'"{k}" = [{", ".join(spec.toml_value(v) for v in vals)}]' for k, vals in GRID.items())
+    f = tmp_path / "grid.toml"
+    f.write_text(f'name = "g"\nbase = "three-winch"\n\n[grid]\n{lines}\n', encoding="utf-8")
+    with pytest.raises(ScenarioError) as fast:
+        load_study(f, workers=1)
+    monkeypatch.setattr(spec, "_check_case", spec._check_case_full)
+    with pytest.raises(ScenarioError) as full:
+        load_study(f, workers=1)
+    assert fast.value.messages == full.value.messages
+    assert fast.value.count == full.value.count
+
+
+def test_accepted_grid_scenarios_equal_the_full_path(tmp_path):
+    f = tmp_path / "ok.toml"
+    f.write_text(
+        'name = "ok"\nbase = "three-winch"\nset = { duration = "30 s" }\n\n[grid]\n'
+        '"ship.roll.amplitude" = ["2 deg", "6 deg"]\n"wind.speed" = ["0 m/s", "7 m/s", "14 m/s"]\n'
+        '"winches.rear_1.control.speed" = ["4 km/h", "5 km/h"]\n',
+        encoding="utf-8",
+    )
+    st = load_study(f)
+    assert len(st.cases) == 12
+    for case in st.cases:
+        ref = load_scenario("three-winch", case.overrides).model_copy(update={"name": case.name})
+        assert case.scenario.model_dump() == ref.model_dump()
+        assert case.scenario.notes["wind.speed"].startswith("set by --set wind.speed=")
+
+
+@pytest.mark.parametrize("n_gone", [1, 3, 8, 9, 40])
+def test_renote_by_prefix_equals_the_general_rule(n_gone):
+    """_renote_all's prefix comparison (a few keys) and its dotted-prefix lookup (many) agree."""
+    notes = {f"a.b{i}.c{j}": f"n{i}{j}" for i in range(12) for j in range(3)}
+    notes.update({"a.b1": "x", "a.b10x": "y", "a": "z", "ab.b1": "w"})
+    items = [(f"a.b{i}", 1.0, True) for i in range(n_gone)]
+    got = LOAD._renote_all(dict(notes), items, "new")
+
+    def under(k, keys):
+        parts = k.split(".")
+        return any(".".join(parts[:n]) in keys for n in range(1, len(parts) + 1))
+
+    gone = {p for p, _, _ in items}
+    want = {k: v for k, v in notes.items() if not under(k, gone)}
+    want.update({p: "new" for p in gone})
+    assert got == want
