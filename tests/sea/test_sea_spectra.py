@@ -105,3 +105,18 @@ def test_spreading_zero_is_long_crested():
     assert np.all(S.spreading_quantile(np.linspace(0, 1, 5), 0) == 0.0)
     with pytest.raises(ValueError, match="long-crested"):
         S.cos2s(0.0, 0)
+
+
+@pytest.mark.parametrize(
+    "hs, tp, bad", [(0.0, 8.0, "hs"), (float("nan"), 8.0, "hs"), (2.0, -1.0, "tp"), (2.0, float("inf"), "tp")]
+)
+def test_pierson_moskowitz_and_jonswap_refuse_alike(hs, tp, bad):
+    """One argument check for both: the same message for the same bad hs or tp."""
+    from decktow.sea.spectra import jonswap, pierson_moskowitz
+
+    messages = []
+    for f in (pierson_moskowitz, jonswap):
+        with pytest.raises(ValueError, match=rf"^{bad} = ") as exc:
+            f([0.5, 1.0], hs, tp)
+        messages.append(str(exc.value))
+    assert messages[0] == messages[1]

@@ -41,6 +41,26 @@ def _check_positive(name: str, value: float) -> float:
     return value
 
 
+def _parametric_args(hs, tp, gamma=None) -> tuple[float, float, float | None]:
+    """The arguments of the Pierson-Moskowitz and JONSWAP spectra as floats, checked: ``gamma`` (when
+    given) within 1..10, then ``hs`` and ``tp`` finite and > 0 (ValueError naming the first bad one)."""
+    if gamma is not None:
+        gamma = float(gamma)
+        if not math.isfinite(gamma) or not 1.0 <= gamma <= 10.0:
+            raise ValueError(f"gamma = {gamma!r}: must be within 1..10 (DNV-RP-C205 gives 1..7)")
+    return _check_positive("hs", hs), _check_positive("tp", tp), gamma
+
+
+def _pm(w: np.ndarray, hs: float, tp: float) -> np.ndarray:
+    """The Pierson-Moskowitz spectrum at ``w`` of checked arguments (:func:`pierson_moskowitz`)."""
+    wp = 2.0 * math.pi / tp
+    out = np.zeros_like(w)
+    pos = w > 0.0
+    wr = w[pos]
+    out[pos] = 5.0 / 16.0 * hs**2 * wp**4 * wr**-5 * np.exp(-1.25 * (wr / wp) ** -4)
+    return out
+
+
 def pierson_moskowitz(omega, hs, tp):
     """Pierson-Moskowitz (Bretschneider, ISSC) spectrum.
 
@@ -66,15 +86,8 @@ def pierson_moskowitz(omega, hs, tp):
     DNV-RP-C205, section 3.5.5.1, Eq. 3.5.5.1 (the two-parameter Pierson-Moskowitz form, also
     called Bretschneider or ISSC spectrum).
     """
-    hs = _check_positive("hs", hs)
-    tp = _check_positive("tp", tp)
-    w = np.asarray(omega, dtype=float)
-    wp = 2.0 * math.pi / tp
-    out = np.zeros_like(w)
-    pos = w > 0.0
-    wr = w[pos]
-    out[pos] = 5.0 / 16.0 * hs**2 * wp**4 * wr**-5 * np.exp(-1.25 * (wr / wp) ** -4)
-    return out
+    hs, tp, _ = _parametric_args(hs, tp)
+    return _pm(np.asarray(omega, dtype=float), hs, tp)
 
 
 bretschneider = pierson_moskowitz
@@ -89,7 +102,7 @@ def jonswap(omega, hs, tp, gamma=3.3):
     ``A_gamma = 1 - 0.287 ln(gamma)`` and the spectral width ``sigma = 0.07`` for
     ``omega <= omega_p``, ``0.09`` for ``omega > omega_p``. ``A_gamma`` is DNV's approximate
     normalisation: m0 / (Hs^2 / 16) = 1.000, 0.998, 1.002, 1.000 and 0.982 for gamma = 1, 2, 3.3, 5
-    and 7 (measured, tests/sea/test_spectra.py); gamma = 1 is Pierson-Moskowitz.
+    and 7 (measured, tests/sea/test_sea_spectra.py); gamma = 1 is Pierson-Moskowitz.
 
     Parameters
     ----------
@@ -112,14 +125,12 @@ def jonswap(omega, hs, tp, gamma=3.3):
     ----------
     DNV-RP-C205, section 3.5.5.2, Eqs. 3.5.5.2-3.5.5.3.
     """
-    gamma = float(gamma)
-    if not math.isfinite(gamma) or not 1.0 <= gamma <= 10.0:
-        raise ValueError(f"gamma = {gamma!r}: must be within 1..10 (DNV-RP-C205 gives 1..7)")
+    hs, tp, gamma = _parametric_args(hs, tp, gamma)
     w = np.asarray(omega, dtype=float)
-    wp = 2.0 * math.pi / _check_positive("tp", tp)
+    wp = 2.0 * math.pi / tp
     sigma = np.where(w <= wp, 0.07, 0.09)
     peak = gamma ** np.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
-    return (1.0 - 0.287 * math.log(gamma)) * pierson_moskowitz(w, hs, tp) * peak
+    return (1.0 - 0.287 * math.log(gamma)) * _pm(w, hs, tp) * peak
 
 
 def ittc(omega, hs, t1):
