@@ -4,8 +4,9 @@
 
 numba code has no line profiler, so this measures by removing parts: it copies the package to a
 temporary folder once per step, switches off one more section of ``physics/system.py`` in each
-copy (path followers, winches, drives, tow bars, gears, strut accelerations, body solves, ship,
-body loops, in that order, each on top of the previous), and times ``rhs`` alone in a numba loop (200,000
+copy (the stage calls of ``rhs``: path followers, winches, drives, tow bars, tie-downs, hard points,
+tip-over margins, gears, strut accelerations, body solves, ship, bodies, in that order, each on top of
+the previous), and times ``rhs`` alone in a numba loop (200,000
 calls at a state from the run, best of 15) in a fresh process pinned to one CPU (``--cpu``, Linux
 ``taskset``). The cost of a section is the drop when it is removed. The ablated copies compute
 nonsense: only their timing means something.
@@ -35,39 +36,33 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
-# (step name, exact text in physics/system.py, replacement): cumulative
+
+# (step name, exact text in physics/system.py, replacement): cumulative. rhs calls one stage function
+# per element kind (physics/<kind>.py); a step skips one call behind a constant ``if False:`` (numba
+# prunes it) and gives its result the value of "nothing found".
+def _skip(call: str, result: str | None = None) -> tuple[str, str]:
+    if result is None:
+        return f"    {call}(", f"    if False: {call}("
+    return f"    {result} = {call}(", f"    {result} = -1\n    if False: {call}("
+
+
 STEPS = [
-    ("path followers", "    for p in range(npath):", "    for p in range(0):"),
-    ("winches (rope, capstan, drum, PID)", "    for k in range(nw):", "    for k in range(0):"),
-    ("drives (PID)", "    for d_ in range(ndrive):\n        b = di", "    for d_ in range(0):\n        b = di"),
-    ("tow bars", "    for k in range(ntow):", "    for k in range(0):"),
-    (
-        "gears (strut, tire, wheel)",
-        "    for j in range(ng):\n        b = gi[j, GI_BODY]\n        p = pose[b]",
-        "    for j in range(0):\n        b = gi[j, GI_BODY]\n        p = pose[b]",
-    ),
-    (
-        "strut accelerations",
-        "    for j in range(ng):\n        b = gi[j, GI_BODY]\n        s = gi[j, GI_STATE]",
-        "    for j in range(0):\n        b = gi[j, GI_BODY]\n        s = gi[j, GI_STATE]",
-    ),
-    ("body solves (6x6 LDL^T)", "        if not solve_spd6(bM[b], brhs[b]):", "        if False:"),
+    ("path followers", *_skip("path_stage")),
+    ("winches (rope, capstan, drum, PID)", *_skip("winch_stage")),
+    ("drives (PID)", *_skip("drive_stage")),
+    ("tow bars", *_skip("towbar_stage")),
+    ("tie-downs", *_skip("tiedown_stage")),
+    ("hard points", *_skip("hardpoint_stage", "struck")),
+    ("tip-over margins", *_skip("tipover_stage", "tipped")),
+    ("gears (strut, tire, wheel)", *_skip("gear_stage", "tire")),
+    ("strut accelerations", *_skip("strut_stage")),
+    ("body solves (6x6 LDL^T)", *_skip("solve_stage", "body")),
     (
         "ship kinematics (no cache hit)",
-        "    Rs, Os, Vs, ws, angles = ship_state_cached(ship, t, ship_cache)",
-        "    Rs, Os, Vs, ws, angles = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0), "
-        "(0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)",
+        "ship_state_cached(m.ship, m.ship_table, t, work.ship_cache)",
+        "ship_state_cached(m.ship, m.ship_table, 0.0, work.ship_cache)",  # always served from its cache
     ),
-    (
-        "body loop (pose, weight, wind, system init)",
-        "    for b in range(nb):\n        s = bi[b, BI_STATE]\n        R, r, v, w = _body_pose(y, s)",
-        "    for b in range(0):\n        s = bi[b, BI_STATE]\n        R, r, v, w = _body_pose(y, s)",
-    ),
-    (
-        "body derivatives (quaternion, accelerations)",
-        "    for b in range(nb):\n        s = bi[b, BI_STATE]\n        R, r, v, w = _pose(pose, b)",
-        "    for b in range(0):\n        s = bi[b, BI_STATE]\n        R, r, v, w = _pose(pose, b)",
-    ),
+    ("body stage (pose, weight, wind, system init)", *_skip("body_stage")),
 ]
 
 HARNESS = r"""
