@@ -2,7 +2,8 @@
 
     python benchmarks/bench_validate.py [--cases 10000] [--base three-winch]
 
-Writes a study of the winch baseline over a square grid of roll amplitude x wind speed with about
+Writes a study of the winch baseline over a square grid of roll amplitude x wind speed (or, with
+``--second period``, x roll period: every case then differs in a key the compile checks read) with about
 --cases cases and times ``load_study`` on it: every case expanded, validated (pydantic schema) and
 compiled for the model compiler's checks (RK4 step, placement), as `decktow study` does before any
 case runs. Reports the wall time, the time per case, the number of progress calls and the seconds to
@@ -19,14 +20,22 @@ import tempfile
 import time
 from pathlib import Path
 
+#: the grid's second key: wind speed (read by no compile check: a study compiles once per roll
+#: amplitude) or the roll period (read by the checks: every case compiled)
+SECOND = {
+    "wind": ("wind.speed", lambda f: f'"{0.5 + 14.5 * f:.6f} m/s"'),
+    "period": ("ship.roll.period", lambda f: f'"{6.0 + 10.0 * f:.6f} s"'),
+}
 
-def _grid_file(folder: Path, ncases: int, base: str) -> tuple[Path, int]:
+
+def _grid_file(folder: Path, ncases: int, base: str, second: str = "wind") -> tuple[Path, int]:
     side = max(1, round(math.sqrt(ncases)))
     other = max(1, round(ncases / side))
     amps = ", ".join(f'"{1.0 + 9.0 * i / max(side - 1, 1):.6f} deg"' for i in range(side))
-    winds = ", ".join(f'"{0.5 + 14.5 * i / max(other - 1, 1):.6f} m/s"' for i in range(other))
+    key, fmt = SECOND[second]
+    values = ", ".join(fmt(i / max(other - 1, 1)) for i in range(other))
     text = f'name = "bench-validate"\nbase = "{base}"\n\n[grid]\n'
-    text += f'"ship.roll.amplitude" = [{amps}]\n"wind.speed" = [{winds}]\n'
+    text += f'"ship.roll.amplitude" = [{amps}]\n"{key}" = [{values}]\n'
     path = folder / "grid.toml"
     path.write_text(text, encoding="utf-8")
     return path, side * other
@@ -36,6 +45,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, default=10_000)
     ap.add_argument("--base", default="three-winch")
+    ap.add_argument("--second", choices=sorted(SECOND), default="wind", help="the grid's second key")
     args = ap.parse_args()
 
     from decktow.scenario.load import ScenarioError
@@ -43,7 +53,7 @@ def main() -> None:
 
     load_study("rear-winch-position")  # imports and first-use caches outside the timing
     with tempfile.TemporaryDirectory() as tmp:
-        path, n = _grid_file(Path(tmp), args.cases, args.base)
+        path, n = _grid_file(Path(tmp), args.cases, args.base, args.second)
         calls, first = [], []
         t0 = time.perf_counter()
 
@@ -65,6 +75,7 @@ def main() -> None:
         json.dumps(
             {
                 "base": args.base,
+                "grid": ["ship.roll.amplitude", SECOND[args.second][0]],
                 "cases": len(st.cases),
                 "validate_s": round(wall, 3),
                 "per_case_ms": round(1e3 * wall / n, 3),
