@@ -462,6 +462,9 @@ def operability(
     ] = 0,
     set_: Annotated[list[str] | None, typer.Option("--set", help="override for every realisation, as for run")] = None,
     figures: Annotated[bool, typer.Option(help="write the figures")] = True,
+    report: Annotated[
+        bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
+    ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
 ):
     """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
@@ -564,6 +567,8 @@ def operability(
             "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md"
             + (", figures/" if figures else "")
         )
+    if report:
+        _write_report(out, quiet)
 
 
 def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
@@ -573,7 +578,7 @@ def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
 
     try:
         path = write_report(folder, case_reports=case_reports)
-        add_to_manifest(folder, [path, *Path(folder).glob("reports/*.html")])  # decktow's, for the next run
+        add_to_manifest(folder, [path, *Path(folder).glob("reports/**/*.html")])  # decktow's, for the next run
     except ReportError as exc:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
@@ -587,12 +592,21 @@ def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
 
 @app.command("report")
 def report_cmd(
-    folder: Annotated[Path, typer.Argument(help="a run's --out folder or a study's folder")] = Path("decktow-out"),
-    cases: Annotated[bool, typer.Option(help="for a study: also write reports/<case>.html per kept case")] = True,
+    folder: Annotated[Path, typer.Argument(help="a run's --out folder, a study's or an operability study's")] = Path(
+        "decktow-out"
+    ),
+    cases: Annotated[
+        bool,
+        typer.Option(
+            help="for a study: also write reports/<case>.html per kept case; for an operability study, "
+            "reports/<condition>/r<i>.html per kept realisation"
+        ),
+    ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print nothing")] = False,
 ):
     """Write FOLDER/report.html: one self-contained page (verdict, scenario, summary, top-view animation,
-    figures) that opens offline; for a study, the cases with their verdicts and the overlays."""
+    figures) that opens offline; for a study, the cases with their verdicts and the overlays; for an
+    operability study, the envelope, the probability table with intervals and the binding criteria."""
     _write_report(folder, quiet, case_reports=cases)
 
 

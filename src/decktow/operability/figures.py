@@ -36,6 +36,12 @@ def _plt():
     return plt, save_figure
 
 
+def _place_legend(ax) -> None:
+    from ..plots.figures import _place_legend as place
+
+    place(ax)
+
+
 def _slug(text: str) -> str:
     import re
 
@@ -189,12 +195,12 @@ def extreme_figures(study, records, extremes, folder: Path) -> list[Path]:
         ax_e.set_ylabel(f"P({word} {'<' if minima else '>'} x) in the exposure")
         ax_e.set_ylim(1e-3, 1.0)
         ax_e.grid(True, which="both", alpha=0.3)
-        ax_e.legend(fontsize=6)
+        _place_legend(ax_e)  # outside the axes, by rule (never over the data)
         ax_e.set_title(f"{study.name}: exceedance of the per-realisation {word} (points) and Gumbel fit (lines)")
         ax_g.set_xlabel("Gumbel reduced variate -log(-log F)" + (" of -x" if minima else ""))
         ax_g.set_ylabel(f"{metric} {element} [{unit}]")
         ax_g.grid(True, alpha=0.3)
-        ax_g.legend(fontsize=6)
+        _place_legend(ax_g)  # outside the axes, by rule (never over the data)
         ax_g.set_title(f"{study.name}: Gumbel probability plot")
         paths.append(save(fig_e, folder / f"exceedance_{metric}.{element}.png"))
         paths.append(save(fig_g, folder / f"gumbel_{metric}.{element}.png"))

@@ -1,4 +1,5 @@
-"""Reports: one self-contained offline HTML page (``report.html``) per run folder and per study folder.
+"""Reports: one self-contained offline HTML page (``report.html``) per run folder, per study folder and
+per operability study folder.
 
 ``decktow report DIR`` (and ``decktow run/study ... --report``) call :func:`write_report`. The page
 inlines its styles, script, figures (PNG as base64) and data: it fetches nothing when opened.
@@ -6,15 +7,15 @@ inlines its styles, script, figures (PNG as base64) and data: it fetches nothing
 Extension point: a report kind is a pair (``detect(folder) -> bool``, ``build(folder) -> (title,
 subtitle, sections)``) registered with :func:`register_report`; the page is drawn by
 :func:`decktow.report.page.render_page` from the :class:`~decktow.report.page.Section` list, whatever
-the kind. The run and study kinds are registered here; another kind (e.g. operability) registers its
-own, first in the list so that it is tried before these::
+the kind. The operability, study and run kinds are registered here; another kind registers its own,
+first in the list so that it is tried before these::
 
     from decktow.report import Section, register_report
 
     def build(folder):
-        return "decktow operability: x", "subtitle", [Section("envelope", "Envelopes", "<p>...</p>")]
+        return "decktow fatigue: x", "subtitle", [Section("damage", "Damage", "<p>...</p>")]
 
-    register_report("operability", lambda folder: (folder / "operability.json").is_file(), build)
+    register_report("fatigue", lambda folder: (folder / "fatigue.json").is_file(), build)
 """
 
 from __future__ import annotations
@@ -83,6 +84,19 @@ def _build_study(folder: Path, case_reports: bool = True):
     )
 
 
+def _is_operability(folder: Path) -> bool:
+    from .operability import is_operability
+
+    return is_operability(folder)
+
+
+def _build_operability(folder: Path, case_reports: bool = True):
+    from .operability import build_operability
+
+    return build_operability(folder, case_reports)
+
+
+register_report("operability", _is_operability, _build_operability, first=False)
 register_report("study", _is_study, _build_study, first=False)
 register_report("run", _is_run, _build_run, first=False)
 
@@ -97,10 +111,12 @@ def report_kind(folder: str | Path) -> str | None:
 
 
 def write_report(folder: str | Path, *, case_reports: bool = True) -> Path:
-    """Write ``folder/report.html`` for a run's or a study's output folder (or a registered kind's).
+    """Write ``folder/report.html`` for a run's, a study's or an operability study's output folder (or
+    a registered kind's).
 
     ``case_reports``: for a study, also write ``reports/<case>.html`` for each case whose time series
-    were kept, linked from the study's page.
+    were kept, linked from the study's page; for an operability study, ``reports/<condition>/r<i>.html``
+    for each realisation kept with ``--keep-timeseries``.
     """
     folder = Path(folder)
     if not folder.is_dir():
@@ -109,12 +125,15 @@ def write_report(folder: str | Path, *, case_reports: bool = True) -> Path:
         if detect(folder):
             if kind == "study":
                 title, subtitle, sections = _build_study(folder, case_reports)
+            elif kind == "operability":
+                title, subtitle, sections = _build_operability(folder, case_reports)
             else:
                 title, subtitle, sections = build(folder)
             path = folder / REPORT_NAME
             atomic_write_text(path, render_page(title, sections, subtitle=subtitle))
             return path
     raise ReportError(
-        f"{folder}: neither a run's output (results.nc + summary.json) nor a study's (study.json); "
-        f"the rule is a folder written by decktow run or decktow study"
+        f"{folder}: neither a run's output (results.nc + summary.json), a study's (study.json) nor an "
+        f"operability study's (operability.json + conditions.csv); the rule is a folder written by decktow "
+        f"run, decktow study or decktow operability"
     )

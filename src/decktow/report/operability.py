@@ -1,0 +1,373 @@
+"""An operability study's report: the envelope's decisions, the polar figures, the per-condition
+probability table with its 95 % Wilson intervals, which criterion binds where, the scatter-weighted
+operability, the extremes with their Gumbel and exceedance figures, and links to the reports of the
+realisations whose time series were kept (``--keep-timeseries``).
+
+Everything is read from the study's output folder (``operability.json``, ``conditions.csv``,
+``extremes.csv``, ``operability.csv``, ``envelope.nc``, ``figures/``, ``timeseries/``), so
+``decktow report DIR`` rebuilds the page from the files alone. Registered with
+:func:`decktow.report.register_report` as the kind ``operability``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+from ..io import atomic_write_text
+from .page import Section, esc, figure_html, table_html
+
+__all__ = ["is_operability", "operability_sections", "build_operability", "write_realisation_reports"]
+
+INTS = ("violations", "realisations", "diverged", "n")
+FLOATS = ("probability", "ci_low", "ci_high", "mean", "std", "extreme", "mu", "beta", "most_probable")
+FLOATS += ("p1e-2", "p1e-3", "ppcc", "operable_percent", "undecided_percent", "not_operable_percent")
+DECISION_CLASS = {"go": "safe-cell", "no-go": "unsafe-cell", "undecided": "undecided-cell"}
+
+CAPTIONS = {
+    "envelope": "The envelope: each condition a cell coloured go (green), undecided (amber) or no-go (red), "
+    "labelled with P(any violation) in the exposure; heading around (180 deg, head seas, at the bottom), "
+    "the radial key outwards.",
+    "exceedance": "Probability that the per-realisation extreme of {what} passes x in the exposure, one colour "
+    "per condition: points empirical (Gringorten positions), lines the Gumbel fit. Read off the load "
+    "exceeded with a given probability.",
+    "gumbel": "Gumbel probability plot of {what}: the sorted extremes against the reduced variate; points on "
+    "their line (PPCC near 1, in the legend) mean the Gumbel fit holds and its tail can be trusted.",
+}
+
+
+def is_operability(folder: Path) -> bool:
+    return (Path(folder) / "operability.json").is_file() and (Path(folder) / "conditions.csv").is_file()
+
+
+def _read_csv(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    with path.open(encoding="utf-8", newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for k in INTS:
+            if k in r:
+                r[k] = int(r[k]) if r[k] != "" else 0
+        for k in FLOATS:
+            if k in r:
+                r[k] = float(r[k]) if r[k] != "" else math.nan
+    return rows
+
+
+def _pct(x: float) -> str:
+    return "n/a" if not math.isfinite(x) else f"{100 * x:.1f}"
+
+
+def _p_ci(r: dict) -> str:
+    if not r["realisations"]:
+        return "n/a"
+    return f"{_pct(r['probability'])} % [{_pct(r['ci_low'])}, {_pct(r['ci_high'])}]"
+
+
+def _decision(d: str) -> str:
+    return f'<span class="{DECISION_CLASS.get(d, "")}">{esc(d)}</span>'
+
+
+def _envelope_attrs(folder: Path) -> dict:
+    path = folder / "envelope.nc"
+    if not path.is_file():
+        return {}
+    import xarray as xr
+
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        return dict(ds.attrs)
+
+
+def _by_condition(rows: list[dict]) -> dict[str, list[dict]]:
+    by: dict[str, list[dict]] = {}
+    for r in rows:
+        by.setdefault(r["condition"], []).append(r)
+    return by
+
+
+def _key_columns(rows: list[dict]) -> list[str]:
+    """The condition-key columns of conditions.csv (between ``condition`` and ``criterion``)."""
+    if not rows:
+        return []
+    cols = list(rows[0])
+    return cols[cols.index("condition") + 1 : cols.index("criterion")]
+
+
+def _scenario_of(manifest: dict, condition: str, seed):
+    """A kept realisation's scenario rebuilt from operability.json (base, set, the condition's SI values,
+    the realisation's sea seed); None when the base cannot be found from here (a study file's relative
+    base): the realisation's report then draws what the results alone give."""
+    from ..operability.realisation import realisation_scenario
+    from ..scenario.load import ScenarioError, load_scenario
+    from ..studies.spec import toml_value
+
+    ident = manifest.get("identity", {})
+    cond = manifest.get("conditions", {}).get(condition)
+    if not ident.get("base") or cond is None:
+        return None
+    overrides = [f"{k}={toml_value(v)}" for k, v in ident.get("set", {}).items()] + list(ident.get("extra", []))
+    overrides += [f"{k}={toml_value(v)}" for k, v in json.loads(cond["key"])]
+    try:
+        sc = load_scenario(ident["base"], overrides).model_copy(update={"name": condition})
+    except (ScenarioError, OSError, ValueError):
+        return None
+    if seed is None or sc.sea is None:
+        return sc
+    return realisation_scenario(sc, int(seed))
+
+
+def write_realisation_reports(folder: Path) -> dict[str, list[tuple[str, Path]]]:
+    """Write ``reports/<condition>/r<i>.html`` for every kept ``timeseries/<condition>/r<i>.nc``;
+    return {condition: [(realisation, path), ...]}."""
+    import xarray as xr
+
+    from ..analysis import summary as run_summary
+    from .run import run_report_html
+
+    folder = Path(folder)
+    ts = folder / "timeseries"
+    manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
+    out: dict[str, list[tuple[str, Path]]] = {}
+    if not ts.is_dir():
+        return out
+    for cdir in sorted(p for p in ts.iterdir() if p.is_dir()):
+        for nc in sorted(cdir.glob("r*.nc")):
+            with xr.open_dataset(nc, engine="h5netcdf") as ds:
+                ds = ds.load()
+            summ = run_summary(ds)
+            summ.setdefault("status", str(ds.attrs.get("run_status", "complete")))
+            sc = _scenario_of(manifest, cdir.name, ds.attrs.get("sea_seed"))
+            path = folder / "reports" / cdir.name / f"{nc.stem}.html"
+            atomic_write_text(path, run_report_html(ds, summ, sc, None))
+            out.setdefault(cdir.name, []).append((nc.stem, path))
+    return out
+
+
+def _links(folder: Path, kept: list[tuple[str, Path]]) -> str:
+    return " ".join(f'<a href="{esc(p.relative_to(folder).as_posix())}">{esc(i)}</a>' for i, p in kept)
+
+
+def _figure_what(stem: str) -> str:
+    metric, _, element = stem.split("_", 1)[1].partition(".")
+    return f"{metric.replace('_N', ' [N]').replace('_', ' ')} of {element}"
+
+
+def operability_sections(folder: Path, realisation_reports: dict | None = None) -> list[Section]:
+    """The sections of an operability study's report."""
+    from ..operability.realisation import ANY, OVERTURNING
+    from ..operability.report import binding_criterion
+
+    folder = Path(folder)
+    manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
+    attrs = _envelope_attrs(folder)
+    rows = _read_csv(folder / "conditions.csv")
+    by = _by_condition(rows)
+    anyrows = {name: next(r for r in rs if r["criterion"] == ANY) for name, rs in by.items()}
+    keys = _key_columns(rows)
+    decisions = [r["decision"] for r in anyrows.values()]
+    judged = sum(r["realisations"] for r in anyrows.values())
+    diverged = sum(r["diverged"] for r in anyrows.values())
+    acceptance = attrs.get("acceptance")
+    exposure = attrs.get("exposure_s")
+    ident = manifest.get("identity", {})
+    figs = folder / "figures"
+    links = realisation_reports or {}
+
+    # the envelope: the decisions first, then the polar figures
+    text = (
+        f"{len(anyrows)} conditions: {decisions.count('go')} go, {decisions.count('undecided')} undecided, "
+        f"{decisions.count('no-go')} no-go"
+    )
+    body = f'<p class="verdict" id="verdict-text">{esc(text)}</p>'
+    rule = (
+        f"a condition is <b>go</b> when the upper bound of the 95 % Wilson interval of P(any violation in the "
+        f"exposure) is below the acceptance {esc(f'{acceptance:g}' if acceptance is not None else '?')}, "
+        "<b>no-go</b> when its lower bound is above it, <b>undecided</b> otherwise (more realisations decide it)."
+    )
+    body += (
+        f"<p>Base {esc(ident.get('base', '?'))}, exposure "
+        f"{esc(f'{exposure:g} s' if exposure is not None else '?')} (the scenario's duration), master seed "
+        f"{esc(ident.get('seed', '?'))}; {rule}</p>"
+        f'<p id="diverged-text">{judged + diverged} realisations, {diverged} diverged (neither safe nor unsafe: '
+        "left out of the probabilities and counted per condition below).</p>"
+    )
+    binding: dict[str, int] = {}
+    for name, rs in by.items():
+        if anyrows[name]["decision"] != "go":
+            b = binding_criterion(rs)
+            binding[b] = binding.get(b, 0) + 1
+    if binding:
+        items = ", ".join(
+            f"{esc(k) if k != 'none' else 'no violation (too few realisations to decide)'} in {v}"
+            for k, v in sorted(binding.items(), key=lambda kv: -kv[1])
+        )
+        body += f"<p>What keeps conditions from go (the criterion violated most often): {items}.</p>"
+    envelopes = sorted(figs.glob("envelope*.png")) if figs.is_dir() else []
+    body += "".join(figure_html(p, CAPTIONS["envelope"], alt=p.name) for p in envelopes) or (
+        "<p>No envelope figure (the study ran with --no-figures).</p>"
+    )
+    sections = [Section("envelope", "Envelope", body)]
+
+    # the probability table, one row per condition
+    header = ["condition", *keys, "decision", "P(any) [95 % CI]", "binding criterion", "judged", "diverged"]
+    header.append("kept realisations")
+    table = []
+    for name, r in anyrows.items():
+        kept = links.get(name, [])
+        link = _links(folder, kept) or "none kept"
+        table.append(
+            [
+                esc(name),
+                *(esc(r[k]) for k in keys),
+                _decision(r["decision"]),
+                esc(_p_ci(r)),
+                esc(binding_criterion(by[name])),
+                str(r["realisations"]),
+                str(r["diverged"]),
+                link,
+            ]
+        )
+    n = len(keys)
+    sections.append(
+        Section(
+            "conditions",
+            "Probability of a violation per condition",
+            "<p>P(any violation in the exposure) with its 95 % Wilson interval; judged realisations (safe or "
+            "not) and diverged ones (left out). The same numbers as conditions.csv.</p>"
+            + table_html(header, table, {n + 2, n + 4, n + 5}, raw=True),
+        )
+    )
+
+    # which criterion binds where: violations per criterion and condition
+    criteria = [c for c in dict.fromkeys(r["criterion"] for r in rows) if c != ANY]
+    cells = []
+    for name, rs in by.items():
+        at = {r["criterion"]: r for r in rs}
+        b = binding_criterion(rs)
+        row = [esc(name)]
+        for c in criteria:
+            r = at.get(c)
+            if r is None:
+                row.append("")
+                continue
+            cell = f"{r['violations']}/{r['realisations']}"
+            if r["realisations"]:
+                cell += f" ({_pct(r['probability'])} %)"
+            row.append(f"<b>{esc(cell)}</b>" if c == b else esc(cell))
+        cells.append(row)
+    over = [n for n, rs in by.items() if any(r["criterion"] == OVERTURNING and r["violations"] for r in rs)]
+    note = f"<p>Overturning or a deck strike in {len(over)} condition(s): {esc(', '.join(over))}.</p>" if over else ""
+    sections.append(
+        Section(
+            "criteria",
+            "Which criterion binds where",
+            "<p>Realisations violating each criterion of the verdict (violations / judged, P in per cent); the "
+            "binding criterion of a condition, the one violated most often, in bold.</p>"
+            + table_html(["condition", *criteria], cells, set(range(1, len(criteria) + 1)), raw=True)
+            + note,
+        )
+    )
+
+    # the scatter-weighted operability
+    oper = _read_csv(folder / "operability.csv")
+    if oper:
+        okeys = [k for k in oper[0] if not k.endswith("_percent")]
+        orows = [
+            [
+                *(o[k] for k in okeys),
+                f"{o['operable_percent']:.1f}",
+                f"{o['undecided_percent']:.1f}",
+                f"{o['not_operable_percent']:.1f}",
+            ]
+            for o in oper
+        ]
+        n = len(okeys)
+        sections.append(
+            Section(
+                "operability",
+                "Percentage of time operable",
+                "<p>The scatter table's sea states (and the heading distribution) weighted by the decision of the "
+                "condition that covers them: the share of time go, undecided and no-go.</p>"
+                + table_html([*okeys, "operable %", "undecided %", "not operable %"], orows, {n, n + 1, n + 2}),
+            )
+        )
+
+    # the extremes
+    extremes = _read_csv(folder / "extremes.csv")
+    body = ""
+    if extremes:
+        seen: dict[tuple, dict] = {}
+        for e in extremes:
+            k = (e["metric"], e["element"])
+            if not math.isfinite(e["most_probable"]):
+                continue
+            if k not in seen:
+                seen[k] = e
+            elif (e["kind"] == "min") == (e["most_probable"] < seen[k]["most_probable"]):
+                seen[k] = e
+        erows = [
+            [
+                m,
+                el,
+                e["condition"],
+                f"{e['most_probable']:.4g}",
+                f"{e['p1e-2']:.4g}",
+                f"{e['p1e-3']:.4g}",
+                f"{e['ppcc']:.3f}",
+                str(e["n"]),
+            ]
+            for (m, el), e in seen.items()
+        ]
+        body += (
+            "<p>Gumbel fits (maximum likelihood) of the per-realisation extremes; the worst most probable extreme "
+            "of each load over the conditions (extremes.csv has every condition).</p>"
+            + table_html(
+                ["metric", "element", "condition", "most probable", "exceeded w.p. 1e-2", "1e-3", "PPCC", "n"],
+                erows,
+                {3, 4, 5, 6, 7},
+            )
+        )
+    for kind in ("exceedance", "gumbel"):
+        for p in sorted(figs.glob(f"{kind}_*.png")) if figs.is_dir() else []:
+            body += figure_html(p, CAPTIONS[kind].format(what=_figure_what(p.stem)), alt=p.name)
+    if body:
+        sections.append(Section("extremes", "Extremes", body))
+
+    if links:
+        items = "".join(f"<li>{esc(name)}: {_links(folder, kept)}</li>" for name, kept in links.items())
+        sections.append(
+            Section(
+                "timeseries",
+                "Kept realisations",
+                "<p>The first realisations of each condition kept with --keep-timeseries, each with its own report "
+                f"(verdict, top-view animation, figures):</p><ul>{items}</ul>",
+            )
+        )
+    sections.append(
+        Section(
+            "meaning",
+            "What these numbers are",
+            "<p>The frequency with which the model, in random seas of the given spectrum, violates the scenario's "
+            "limits within the exposure, with its sampling uncertainty. They are not the uncertainty of the model "
+            "itself (tire, rope and RAO parameters, the sea spectrum's form): see docs/operability.md.</p>",
+        )
+    )
+    return sections
+
+
+def build_operability(folder: Path, case_reports: bool = True):
+    """(title, subtitle, sections) of an operability study's folder; ``case_reports``: also write the
+    kept realisations' reports."""
+    folder = Path(folder)
+    manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
+    links = write_realisation_reports(folder) if case_reports else {}
+    name = manifest.get("name", folder.name)
+    n = len(manifest.get("conditions", {}))
+    return (
+        f"decktow operability: {name}",
+        f"{n} conditions in {folder.name}/",
+        operability_sections(folder, links),
+    )
