@@ -191,3 +191,29 @@ def test_study_report_lists_cases_with_verdicts(short_run, tmp_path):
     assert f'id="verdict-text">{int(summary["verdict"]["safe"])} of 2 cases SAFE' in html
     assert f">{safe}</span>" in html and "ValueError: boom" in html and "none kept" in html
     assert html.count("<img ") == 1
+
+
+def _anim_data(html: str) -> dict:
+    return json.loads(re.search(r'<script id="anim-data" type="application/json">(.*?)</script>', html, re.S)[1])
+
+
+def test_deck_outline_in_the_animation(short_run):
+    """ship.deck_outline goes into the page's animation data, the view holds it, the legend and the
+    note name it; without it the page says the scenario gives no deck edges."""
+    from decktow.report.run import animation_section, load_run
+
+    out, _ = short_run
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert _anim_data(html)["deck_outline"] is None and "gives no deck edges" in html
+    assert 'id="outline-legend"' not in html
+    ds, summary, sc = load_run(out)
+    outline = [[-30.0, -20.0], [100.0, -20.0], [100.0, 20.0], [-30.0, 20.0]]
+    sc = sc.model_copy(update={"ship": sc.ship.model_copy(update={"deck_outline": outline})})
+    section = animation_section(ds, sc, summary)
+    assert section.data["deck_outline"] == outline
+    deck = section.data["deck"]
+    assert deck["xmin"] <= -30 and deck["xmax"] >= 100 and deck["ymin"] <= -20 and deck["ymax"] >= 20
+    assert 'id="outline-legend"' in section.body and "ship.deck_outline" in section.body
+    page = render_page("t", [section])
+    assert _anim_data(page)["deck_outline"] == outline
+    assert "D.deck_outline" in page  # the script draws it

@@ -152,3 +152,22 @@ def test_study_report_in_browser(browser, tmp_path, monkeypatch):
     assert browser.find_element("id", "verdict-text").text
     assert browser.find_elements("css selector", "#deck")
     check_offline(browser, case)
+
+
+def test_deck_outline_drawn(browser, runs, tmp_path):
+    """A scenario with ship.deck_outline: the canvas draws its polygon (and nothing fails)."""
+    from decktow.report.run import load_run, run_report_html
+
+    out = runs["winch"]
+    ds, summary, sc = load_run(out)
+    outline = [[-30.0, -20.0], [100.0, -20.0], [100.0, 20.0], [-30.0, 20.0]]
+    sc = sc.model_copy(update={"ship": sc.ship.model_copy(update={"deck_outline": outline})})
+    path = tmp_path / "outline.html"
+    path.write_text(run_report_html(ds, summary, sc, out / "figures"), encoding="utf-8")
+    open_report(browser, path)
+    deck = browser.find_element("id", "deck")
+    assert deck.get_attribute("data-outline-points") == "4"
+    assert browser.find_element("id", "outline-legend").text == "deck edge"
+    check_offline(browser, path)
+    open_report(browser, out / "report.html")  # the preset has none: nothing drawn
+    assert browser.find_element("id", "deck").get_attribute("data-outline-points") is None

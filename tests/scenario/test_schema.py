@@ -144,3 +144,46 @@ def test_defaults_filled(raw):
     assert sc.wind.speed == 0.0
     assert sc.wind.law == "winch-paper"
     assert sc.ship.roll.phase == 0.0
+
+
+def test_deck_outline_optional_in_si_and_round_trips(raw):
+    assert Scenario.model_validate(raw).ship.deck_outline is None  # no preset gives one (docs/assumptions.md)
+    raw["ship"]["deck_outline"] = [["-25 m", "-18 m"], ["95 m", "-18 m"], ["95 m", "18 m"], ["-82 ft", 18]]
+    sc = Scenario.model_validate(raw)
+    assert sc.ship.deck_outline == [[-25.0, -18.0], [95.0, -18.0], [95.0, 18.0], [pytest.approx(-24.9936), 18.0]]
+    from decktow.scenario.load import load_scenario, to_toml
+
+    text = to_toml(sc)
+    assert "deck_outline = [[-25.0, -18.0]" in text
+    again = load_scenario("three-winch", [f"ship.deck_outline={sc.ship.deck_outline!r}"])
+    assert again.ship.deck_outline == sc.ship.deck_outline
+
+
+@pytest.mark.parametrize(
+    "outline, message",
+    [
+        ([[0, 0], [10, 0]], "at least 3"),
+        ([[0, 0], [10, 0], [10, "5 s"]], "convertible to m"),
+        ([[0, 0], [10, 0], [math.nan, 5]], "not a finite number"),
+        ([[0, 0], [10, 0], [math.inf, 5]], "not a finite number"),
+        ([[0, 0], [10, 0, 0], [10, 5]], "list of 2 values"),
+        ([[0, 0], [5, 5], [10, 10]], "enclose no area"),
+        ([[1, 1], [1, 1], [1, 1]], "enclose no area"),
+        ([[0, 0], [10, 0], [2000, 5]], "farther than 1000 m"),
+    ],
+)
+def test_deck_outline_refused_naming_key_value_and_rule(raw, outline, message):
+    from decktow.scenario.load import ScenarioError, load_scenario
+
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", [f"ship.deck_outline={_toml(outline)}"])
+    text = str(info.value)
+    assert "ship.deck_outline" in text and message in text, text
+
+
+def _toml(value) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml(v) for v in value) + "]"
+    if isinstance(value, str):
+        return f'"{value}"'
+    return repr(float(value))  # nan, inf: TOML floats

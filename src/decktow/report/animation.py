@@ -4,7 +4,8 @@ Everything the page's script draws comes from here as one JSON object (inlined i
 geometry is in body axes relative to the CG (z from the CG, so a gear's wheel centre is at
 ``-cg_height`` plus its radius); the script turns it into deck axes with each frame's pose (CG
 position and Cardan x-y-z angles relative to the deck, ``euler_angles``), the same rotation as
-:func:`decktow.physics.frames.cardan_matrix`. Without a scenario (a folder without scenario.toml)
+:func:`decktow.physics.frames.cardan_matrix`. The deck's edges are drawn when the scenario gives
+``ship.deck_outline``. Without a scenario (a folder without scenario.toml)
 the animation shows what the results alone give: the CG tracks and the deck.
 """
 
@@ -221,6 +222,7 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
         "tie_downs": [],
         "tires": [],
         "paths": [],
+        "deck_outline": None,  # [[x, y], ...] in deck axes [m] when the scenario gives ship.deck_outline
         "plots": _series(ds, idx),
         "output_step": float(t[1] - t[0]) if n > 1 else 0.0,
         "frame_step": float(t[idx[1]] - t[idx[0]]) if len(idx) > 1 else 0.0,
@@ -294,6 +296,11 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
                     "f": _r(axial[idx], 0),
                 }
             )
+        outline = scenario.ship.deck_outline
+        if outline:  # the deck's edges (ship.deck_outline): drawn, and the view holds them
+            data["deck_outline"] = [_r(q) for q in outline]
+            xs += [q[0] for q in outline]
+            ys += [q[1] for q in outline]
         for p in scenario.paths:
             curve = _bezier(p.control_points)
             data["paths"].append({"body": p.body, "points": curve})  # drawn; the deck shown is where bodies went

@@ -289,7 +289,7 @@ ANIMATION_HTML = """
       <span><i class="swatch" style="background:#212529"></i>tire rolling</span>
       <span><i class="swatch" style="background:#e03131"></i>tire sliding sideways</span>
       <span><i class="swatch" style="border:2px solid #f08c00"></i>tire off the deck</span>
-      <span>&#9632; winch / deck fitting</span><span>- - path</span>
+      <span>&#9632; winch / deck fitting</span><span>- - path</span>{outline}
     </div>
   </div>
   <div id="plots">{plots}</div>
@@ -303,14 +303,26 @@ def animation_section(ds: xr.Dataset, sc, summary: dict) -> Section:
         f'<div><canvas class="ts" id="plot{i}" data-plot="{i}" width="470" height="130"></canvas></div>'
         for i in range(len(data["plots"]))
     )
+    outline = (
+        '<span id="outline-legend"><i class="swatch" style="border:2px solid #1c3d5a;border-radius:0"></i>deck edge'
+        "</span>"
+        if data.get("deck_outline")
+        else ""
+    )
     note = (
         f'<p class="muted">Top view, deck x (forward) to the right, deck y (port) up the page; '
         f"{len(data['t'])} frames every {data['frame_step']:.2f} s (decimated from the {data['output_step']:.3g} s "
         "output; a tire is marked if it slid or lifted at any sample since the previous frame). Ropes, chains "
         "and the tow bar are coloured and widened by their force on the scale at the right (tow bar dashed in "
-        "compression). The scenarios give no deck edges: the grey area is where the bodies and fittings are, "
-        "plus 3 m (a path is drawn as far as it lies in it). "
-        "Footprints: the hull of each body's wheels and hard points. Thin grey: the whole CG track; black: up "
+        "compression). "
+        + (
+            "The thick dark line is the deck's edge (ship.deck_outline, light inside); the grey area is where the "
+            "bodies, fittings and deck edge are, plus 3 m (a path is drawn as far as it lies in it). "
+            if data.get("deck_outline")
+            else "The scenario gives no deck edges (ship.deck_outline would draw them): the grey area is where "
+            "the bodies and fittings are, plus 3 m (a path is drawn as far as it lies in it). "
+        )
+        + "Footprints: the hull of each body's wheels and hard points. Thin grey: the whole CG track; black: up "
         "to now.</p>"
     )
     if not data["complete"]:
@@ -318,7 +330,8 @@ def animation_section(ds: xr.Dataset, sc, summary: dict) -> Section:
             f'<p class="unsafe-cell">The run stopped at {data["final_time"]:.2f} s ({esc(data["status"])}): the '
             "animation ends there.</p>"
         )
-    return Section("animation", "Top view of the move", ANIMATION_HTML.replace("{plots}", plots) + note, data=data)
+    body = ANIMATION_HTML.replace("{plots}", plots).replace("{outline}", outline) + note
+    return Section("animation", "Top view of the move", body, data=data)
 
 
 def figures_section(ds: xr.Dataset, figures_dir: Path | None) -> Section:

@@ -156,6 +156,8 @@ class Ship(_Model):
     presets put it on the rotation centre (0, 0, 0); ``deck_origin`` is accepted as its old name.
     ``speed``: the ship's forward speed: the synthetic wind (winch paper Eq. 12) and, in an
     irregular sea, the encounter frequencies and the RAO's speed.
+    ``deck_outline``: optional, the deck's edges as a polygon (at least 3 ``[x, y]`` points in deck
+    axes, from the deck origin) [m], drawn in the report's top view; the model has no deck edge.
     """
 
     roll: AngularHarmonic | None = None
@@ -165,6 +167,9 @@ class Ship(_Model):
     spot: V("m", 3) | None = None  # None: the default of the motion source (see DEFAULT_SPOTS)
     rao: str | None = None  # packaged RAO set ("supply", "s175") or a RAO file (.nc or .csv)
     particulars: ShipParticulars | None = None
+    # the deck's edges: a polygon of [x, y] points in deck axes (from the deck origin, x forward, y to
+    # port) [m]; drawn by the report's top view, not a model boundary (nothing stops at it)
+    deck_outline: list[V("m", 2)] | None = Field(None, min_length=3)
 
     @model_validator(mode="before")
     @classmethod
@@ -174,6 +179,25 @@ class Ship(_Model):
                 raise ValueError("give ship.spot or its old name ship.deck_origin, not both")
             data = {("spot" if k == "deck_origin" else k): v for k, v in data.items()}
         return data
+
+    @field_validator("deck_outline")
+    @classmethod
+    def _a_polygon(cls, pts):
+        if pts is None:
+            return pts
+        far = [p for p in pts if max(abs(p[0]), abs(p[1])) > 1000.0]
+        if far:
+            raise ValueError(
+                f"point {far[0]} m is farther than 1000 m from the deck origin; the rule is a polygon of [x, y] "
+                "points in deck axes within 1000 m"
+            )
+        area = 0.5 * sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(pts, pts[1:] + pts[:1], strict=True))
+        if abs(area) < 1e-6:
+            raise ValueError(
+                "the points enclose no area (they coincide or lie on one line); the rule is a polygon of at "
+                "least 3 [x, y] points in deck axes"
+            )
+        return pts
 
     @model_validator(mode="after")
     def _one_rao(self):

@@ -97,6 +97,22 @@
     }
     ctx.fillText("deck x [m] \u2192", W - right - 70, Math.min(px(dk.xmax, dk.ymin)[1] + 24, H - 3));
     ctx.fillText("y [m] \u2191", 2, Math.max(px(dk.xmin, dk.ymax)[1], 36) - 6);
+    // the deck's edges (ship.deck_outline), when the scenario gives them
+    if (D.deck_outline) {
+      ctx.beginPath();
+      D.deck_outline.forEach(function (q, i) {
+        var s = px(q[0], q[1]);
+        if (i === 0) ctx.moveTo(s[0], s[1]);
+        else ctx.lineTo(s[0], s[1]);
+      });
+      ctx.closePath();
+      ctx.fillStyle = "rgba(250, 252, 255, 0.75)";
+      ctx.fill();
+      ctx.strokeStyle = "#1c3d5a";
+      ctx.lineWidth = 3;
+      ctx.stroke();
+      deck.dataset.outlinePoints = String(D.deck_outline.length);
+    }
     // paths, clipped to the deck area shown
     ctx.save();
     ctx.beginPath();
