@@ -146,14 +146,15 @@ def test_kept_realisations_linked_and_report_command(study, monkeypatch):
     assert "none kept" in (out / "report.html").read_text(encoding="utf-8")
 
 
-def test_extreme_figures_legends_outside(study, monkeypatch):
-    """The exceedance and Gumbel figures: the legend clear of the axes and of the data."""
+def test_figures_legends_outside(study, monkeypatch):
+    """The exceedance and Gumbel figures and the envelope's grid (no heading key): the legend clear of
+    the axes and of the data; the grid's axes labelled with the keys and units."""
     import matplotlib.pyplot as plt
     from test_legends import check_no_legend_over_data
 
     from decktow.operability import load_operability
-    from decktow.operability.envelope import extreme_rows
-    from decktow.operability.figures import extreme_figures
+    from decktow.operability.envelope import condition_rows, extreme_rows
+    from decktow.operability.figures import extreme_figures, polar_envelope
     from decktow.operability.runner import read_records
     from decktow.plots import figures as plot_figures
 
@@ -162,7 +163,11 @@ def test_extreme_figures_legends_outside(study, monkeypatch):
     seen = []
     monkeypatch.setattr(plot_figures, "save_figure", lambda fig, path: seen.append((fig, path)) or path)
     extreme_figures(st, records, extreme_rows(st, records)[:1], study / "unused")
-    assert len(seen) == 2
+    polar_envelope(st, condition_rows(st, records), study / "unused")
+    assert len(seen) == 2 + 2  # one envelope per value of the key that is neither heading nor Hs
+    for fig, _ in seen[2:]:
+        grid = fig.axes[0]
+        assert grid.get_xlabel() == "sea.hs [m]" and grid.get_ylabel().startswith("limits.rope_safe_working_load")
     try:
         for fig, path in seen:
             assert check_no_legend_over_data(fig, path.name) == 1

@@ -118,11 +118,19 @@ def polar_envelope(study, rows, folder: Path) -> list[Path]:
                 y = c.si[yk] if yk else 0.0
                 ax.scatter([x], [y], s=600, marker="s", color=COLOURS[r["decision"]])
                 ax.annotate(_pct(r), (x, y), ha="center", va="center", fontsize=8)
-            ax.set_xlabel(xk)
-            ax.set_ylabel(yk or "")
+            ax.set_xlabel(_axis_label(xk))
+            if yk:
+                ax.set_ylabel(_axis_label(yk))
+            else:
+                ax.set_yticks([])  # one key: a row of cells
             ax.set_title(f"{study.name}" + (f": {label}" if label else ""))
         handles = [Patch(color=v, label=k) for k, v in COLOURS.items()]
-        fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False)
+        if angle is not None and radial is not None:
+            fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False)
+        else:  # beside the axes, never over the cells or the axis label (the figures' rule)
+            from ..plots.figures import LEGEND_OUTSIDE
+
+            ax.legend(handles=handles, **LEGEND_OUTSIDE)
         name = "envelope" + ("_" + _slug(label.replace(" = ", "=").replace(", ", "__")) if label else "") + ".png"
         paths.append(save(fig, folder / name))
     return paths
@@ -132,6 +140,14 @@ def _fmt(key, v):
     if isinstance(v, float) and key.endswith(("heading", "direction")):
         return f"{math.degrees(v):g} deg"
     return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def _axis_label(key: str) -> str:
+    """A condition key as an axis label with its SI unit (the cells sit at the SI values)."""
+    from .outputs import _si_unit
+
+    unit = _si_unit(key)
+    return f"{key} [{unit}]" if unit != "SI" else f"{key} (SI units)"
 
 
 def _unit(key: str) -> str:
