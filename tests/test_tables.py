@@ -13,7 +13,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from conftest_data import make_dataset  # noqa: E402
 from decktow.analysis import summary as make_summary  # noqa: E402
-from decktow.tables import _fmt_intervals, _summary_table, comparison_table, validation_tables  # noqa: E402
+from decktow.tables import (  # noqa: E402
+    _fmt_intervals,
+    _summary_table,
+    comparison_table,
+    operability_table,
+    validation_tables,
+)
 
 
 def render(table) -> list[str]:
@@ -125,3 +131,26 @@ def test_comparison_and_validation_tables_fit():
     assert len(tables) == 2
     for t in tables:
         check_fits(t, [1, 2, 3, 4, 5])
+
+
+def test_operability_table_fits_80_columns():
+    """Long condition names fold (all of the name is there), the numbers and decisions stay whole."""
+    rows = [
+        {
+            "condition": f"sea.hs=3-m__sea.heading={h}-deg__limits.rope_safe_working_load=30-kN",
+            "realisations": 1000,
+            "diverged": 12,
+            "probability": 1.0 if h == 90 else 0.0123,
+            "ci_low": 0.43850296824495455,
+            "ci_high": 1.0,
+            "decision": "undecided" if h == 90 else "no-go",
+        }
+        for h in (90, 135)
+    ]
+    rows.append({**rows[0], "condition": "empty", "realisations": 0, "probability": float("nan")})
+    table = operability_table("a-long-study-name: P(any violation) in 60 s (judged, diverged)", rows)
+    check_fits(table, [1, 2, 3, 4, 5])
+    lines = render(table)
+    first = "".join(line.split("│")[1].strip() for line in lines if line.startswith("│"))
+    assert first == "".join(r["condition"] for r in rows)  # folded, not cut with an ellipsis
+    assert "[43.9, 100.0]" in "\n".join(lines) and "n/a" in "\n".join(lines)

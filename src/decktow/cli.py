@@ -545,22 +545,11 @@ def operability(
             bar.stop()
     if not quiet:
         from .operability.envelope import condition_rows
+        from .tables import operability_table
 
         rows = [r for r in condition_rows(st, result["records"]) if r["criterion"] == "any"]
-        table = Table(title=f"{st.name}: P(any violation) in {st.conditions[0].scenario.duration:g} s")
-        for col in ("condition", "realisations", "diverged", "P(any)", "95 % interval", "decision"):
-            table.add_column(col)
-        colour = {"go": "green", "undecided": "yellow", "no-go": "red"}
-        for r in rows:
-            p = "n/a" if not r["realisations"] else f"{100 * r['probability']:.1f} %"
-            table.add_row(
-                r["condition"],
-                str(r["realisations"]),
-                str(r["diverged"]),
-                p,
-                f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}] %",
-                f"[{colour[r['decision']]}]{r['decision']}[/]",
-            )
+        duration = st.conditions[0].scenario.duration
+        table = operability_table(f"{st.name}: P(any violation) in {duration:g} s (judged, diverged)", rows)
         console.print(table)
         console.print(
             f"{result['ran']} realisation(s) run; {time.perf_counter() - t0:.1f} s; wrote {out}/: conditions.parquet, "

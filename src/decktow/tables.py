@@ -189,3 +189,25 @@ def validation_tables(rows: list[dict]) -> list[Table]:
             "yes" if r["pass"] else "[bold red]no[/]",
         )
     return list(tables.values())
+
+
+def operability_table(title: str, rows: list[dict]) -> Table:
+    """``decktow operability``'s table at 80 columns: one row per condition (its ``any`` row); the
+    condition's name folds (it can be long), every number and decision stays on one line."""
+    table = Table(title=title)
+    table.add_column("condition", min_width=20, overflow="fold")
+    for col in ("judged", "div.", "P [%]", "95 % CI [%]", "decision"):
+        table.add_column(col, justify="right" if col != "decision" else "left", no_wrap=True)
+    colour = {"go": "green", "undecided": "yellow", "no-go": "red"}
+    for r in rows:
+        p = "n/a" if not r["realisations"] else f"{100 * r['probability']:.1f}"
+        ci = "n/a" if not r["realisations"] else f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}]"
+        table.add_row(
+            escape(str(r["condition"])),
+            str(r["realisations"]),
+            str(r["diverged"]),
+            p,
+            ci,
+            f"[{colour.get(r['decision'], 'white')}]{r['decision']}[/]",
+        )
+    return table
