@@ -217,3 +217,41 @@ def test_deck_outline_in_the_animation(short_run):
     page = render_page("t", [section])
     assert _anim_data(page)["deck_outline"] == outline
     assert "D.deck_outline" in page  # the script draws it
+
+
+def test_operability_report_from_files_alone(tmp_path):
+    """An operability folder without figures or kept runs (fast, no simulation): the decisions, the
+    table and the binding criteria come from conditions.csv; a condition whose realisations all
+    diverged shows n/a and its diverged count."""
+    (tmp_path / "operability.json").write_text(json.dumps({"name": "files", "identity": {"base": "x", "seed": 3}}))
+    head = "condition,sea_hs,criterion,violations,realisations,diverged,probability,ci_low,ci_high,decision\n"
+    rows = [
+        "a,2.0,rope_safe_working_load,0,40,0,0.0,0.0,0.0876,undecided",
+        "a,2.0,any,0,40,0,0.0,0.0,0.0876,undecided",
+        "b,4.0,rope_safe_working_load,9,10,0,0.9,0.596,0.982,no-go",
+        "b,4.0,tire_load,2,10,0,0.2,0.057,0.51,no-go",
+        "b,4.0,any,9,10,0,0.9,0.596,0.982,no-go",
+        "c,6.0,rope_safe_working_load,0,0,5,,,,undecided",
+        "c,6.0,any,0,0,5,,,,undecided",
+    ]
+    (tmp_path / "conditions.csv").write_text(head + "\n".join(rows) + "\n")
+    assert report_kind(tmp_path) == "operability"
+    html = write_report(tmp_path).read_text(encoding="utf-8")
+    assert_self_contained(html)
+    assert 'id="verdict-text">3 conditions: 0 go, 2 undecided, 1 no-go</p>' in html
+    assert "55 realisations, 5 diverged" in html  # 40 + 10 judged, 5 diverged
+    body = re.search(r'<section id="conditions">.*?<tbody>(.*?)</tbody>', html, re.S)[1]
+    cells = [re.findall(r"<td[^>]*>(.*?)</td>", r) for r in re.findall(r"<tr>(.*?)</tr>", body)]
+    assert [c[0] for c in cells] == ["a", "b", "c"]
+    # condition, sea_hs, decision, P [CI], binding criterion, judged, diverged, kept realisations
+    assert cells[1][2:7] == [
+        '<span class="unsafe-cell">no-go</span>',
+        "90.0 % [59.6, 98.2]",
+        "rope_safe_working_load",
+    ] + [
+        "10",
+        "0",
+    ]
+    assert cells[2][3:7] == ["n/a", "none", "0", "5"]
+    assert "no envelope figure" in html.lower() and "none kept" in html
+    assert "<b>9/10 (90.0 %)</b>" in html and "2/10 (20.0 %)" in html
