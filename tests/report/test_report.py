@@ -244,14 +244,8 @@ def test_operability_report_from_files_alone(tmp_path):
     cells = [re.findall(r"<td[^>]*>(.*?)</td>", r) for r in re.findall(r"<tr>(.*?)</tr>", body)]
     assert [c[0] for c in cells] == ["a", "b", "c"]
     # condition, sea_hs, decision, P [CI], binding criterion, judged, diverged, kept realisations
-    assert cells[1][2:7] == [
-        '<span class="unsafe-cell">no-go</span>',
-        "90.0 % [59.6, 98.2]",
-        "rope_safe_working_load",
-    ] + [
-        "10",
-        "0",
-    ]
+    no_go = ['<span class="unsafe-cell">no-go</span>', "90.0 % [59.6, 98.2]", "rope_safe_working_load", "10", "0"]
+    assert cells[1][2:7] == no_go
     assert cells[2][3:7] == ["n/a", "none", "0", "5"]
     assert "no envelope figure" in html.lower() and "none kept" in html
     assert "<b>9/10 (90.0 %)</b>" in html and "2/10 (20.0 %)" in html
