@@ -144,9 +144,9 @@ def _fmt(key, v):
 
 def _axis_label(key: str) -> str:
     """A condition key as an axis label with its SI unit (the cells sit at the SI values)."""
-    from .outputs import _si_unit
+    from .spec import si_unit
 
-    unit = _si_unit(key)
+    unit = si_unit(key)
     return f"{key} [{unit}]" if unit != "SI" else f"{key} (SI units)"
 
 

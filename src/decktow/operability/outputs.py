@@ -27,6 +27,7 @@ import numpy as np
 from ..io import atomic_write_bytes, atomic_write_text, write_netcdf
 from .envelope import condition_rows, extreme_rows, operability, values_of
 from .spec import short_key
+from .spec import si_unit as _si_unit
 
 __all__ = ["write_outputs", "realisation_rows", "write_table", "envelope_dataset", "DECISION_CODE"]
 
@@ -187,23 +188,6 @@ def envelope_dataset(study, rows, extremes):
         }
     )
     return ds
-
-
-def _si_unit(key: str) -> str:
-    last = key.split(".")[-1]
-    for part, unit in (
-        ("hs", "m"),
-        ("tp", "s"),
-        ("t1", "s"),
-        ("heading", "rad"),
-        ("direction", "rad"),
-        ("speed", "m/s"),
-        ("duration", "s"),
-        ("spreading", "1"),
-    ):
-        if last == part:
-            return unit
-    return "SI"
 
 
 def write_outputs(study, out: Path, records, *, figures: bool = True) -> dict:

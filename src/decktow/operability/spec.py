@@ -41,7 +41,7 @@ from ..scenario.load import ScenarioError, load_scenario, preset_names
 from ..scenario.schema import Scenario
 from ..studies.spec import toml_value
 
-__all__ = ["OperabilityStudy", "Condition", "load_operability", "si_value", "condition_key", "short_key"]
+__all__ = ["OperabilityStudy", "Condition", "load_operability", "si_value", "condition_key", "short_key", "si_unit"]
 
 
 class _Model(BaseModel):
@@ -261,3 +261,21 @@ def expand(spec: OperabilityFile, folder: Path | None, where: str, *, extra=None
         folder=None if folder is None else str(folder),
         extra=list(extra or []),
     )
+
+
+def si_unit(key: str) -> str:
+    """The SI unit of a condition key's values by its last part ("sea.hs" -> "m"); "SI" when not known."""
+    last = key.split(".")[-1]
+    for part, unit in (
+        ("hs", "m"),
+        ("tp", "s"),
+        ("t1", "s"),
+        ("heading", "rad"),
+        ("direction", "rad"),
+        ("speed", "m/s"),
+        ("duration", "s"),
+        ("spreading", "1"),
+    ):
+        if last == part:
+            return unit
+    return "SI"
