@@ -16,7 +16,7 @@ from .analysis.criteria import limits_from_scenario
 from .analysis.metrics import FORMAT_VERSION  # the output contract's version (README, "Output contract")
 from .io import atomic_write_text, write_netcdf
 
-__all__ = ["Result", "build_dataset"]
+__all__ = ["Result", "build_dataset", "run_arrays"]
 
 
 def build_dataset(
@@ -27,7 +27,18 @@ def build_dataset(
     Every element block declares its outputs (``model/elements``); a kind the scenario lacks (no
     winch, no tow bar) has no variables and no dimension. ``only``: a set of output names, the
     variables to build (an operability realisation needs only those its verdict reads); None: all.
+    The Dataset of :func:`run_arrays`' arrays.
     """
+    return run_arrays(
+        model, scenario, rec, rec_state, nsamples, complete=complete, message=message, only=only
+    ).to_dataset()
+
+
+def run_arrays(model, scenario, rec, rec_state, nsamples: int, *, complete: bool, message: str, only=None):
+    """The outputs of :func:`build_dataset` as numpy arrays (:class:`decktow.analysis.arrays.RunArrays`):
+    the same variables, coordinates and attributes, without an xarray Dataset (which costs more to
+    build than the verdict costs to judge: an operability realisation judges these)."""
+    from .analysis.arrays import RunArrays, Var
     from .model.elements import BLOCKS
 
     time = np.round(np.arange(nsamples) * (model.dt * model.stride), 9)  # [s], exact to 1 ns: clean interval ends
@@ -41,10 +52,12 @@ def build_dataset(
                 continue
             got = o.data(model, record)
             if got is not None:
-                data_vars[o.name] = (*got, {"units": o.units, "long_name": o.long_name, **o.attrs})
+                data_vars[o.name] = Var(*got, {"units": o.units, "long_name": o.long_name, **o.attrs})
         coords.update(blk.coords(model))
-    ds = xr.Dataset(data_vars=data_vars, coords=coords)
-    ds.attrs.update(
+    return RunArrays(
+        time,
+        data_vars,
+        coords,
         {
             "title": f"decktow run of scenario {scenario.name}",
             "scenario_name": scenario.name,
@@ -63,9 +76,8 @@ def build_dataset(
             **{k: (json.dumps(v) if isinstance(v, list) else v) for k, v in getattr(model, "sea", {}).items()},
             "Conventions": "CF-1.10",
             "source": "decktow (https://github.com/decktow/decktow)",
-        }
+        },
     )
-    return ds
 
 
 @dataclass

@@ -1,10 +1,11 @@
 """The re-seeded fast path gives the numbers of a full compile and of decktow.simulate, bit for bit."""
 
 import numpy as np
+import pytest
 
 import decktow
 from decktow.model.compile import compile_model
-from decktow.model.elements.ship import ship_rao
+from decktow.model.elements.ship import sea_plan, ship_rao
 from decktow.operability.realisation import criteria_of, realisation_model, realisation_scenario, run_realisation
 
 
@@ -28,6 +29,30 @@ def test_reseeded_model_equals_full_compile():
         assert a.flags.writeable == b.flags.writeable  # the same numba type: no second compilation
     assert np.array_equal(full.y0, fast.y0) and full.sea == fast.sea
     assert not np.array_equal(model.arrays.ship_table, fast.arrays.ship_table)
+
+
+@pytest.mark.parametrize(
+    "sets",
+    [
+        [],
+        ["sea.spreading=4", "sea.random_amplitudes=true", 'sea.heading="200 deg"', 'sea.spectrum="pierson-moskowitz"'],
+    ],
+)
+def test_condition_sea_plan_gives_the_full_compile_table_bit_for_bit(sets):
+    """The band and the RAO at the ship speed computed once per condition, the seed's draw per
+    realisation: the motion table (and the sea's description) of compile_model for that seed."""
+    sc = decktow.load_scenario(
+        "three-winch-irregular", ['duration="6 s"', 'sea.ramp="4 s"', 'traction_start="4 s"', *sets]
+    )
+    model, rao = compile_model(sc), ship_rao(sc)
+    plan = sea_plan(sc, rao)
+    for seed in (2, 99, 123456789):
+        sc_s = realisation_scenario(sc, seed)
+        full = compile_model(sc_s)
+        fast = realisation_model(model, sc_s, rao, plan)
+        assert fast is not None
+        assert np.array_equal(full.arrays.ship_table, fast.arrays.ship_table), seed
+        assert full.sea == fast.sea and fast.sea["sea_seed"] == seed
 
 
 def test_realisation_verdict_and_extremes_match_simulate():

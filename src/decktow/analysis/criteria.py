@@ -28,7 +28,8 @@ import math
 from typing import Any
 
 import numpy as np
-import xarray as xr
+
+from .arrays import RunArrays
 
 __all__ = ["CRITERIA", "limits_from_scenario", "verdict"]
 
@@ -101,27 +102,20 @@ def _first_time(time: np.ndarray, over: np.ndarray) -> float | None:
     return float(time[idx[0]]) if idx.size else None
 
 
-def _columns(da: xr.DataArray, dim: str):
-    da = da.transpose(TIME, dim)
-    values = np.asarray(da.values, dtype=float)
-    for j, label in enumerate(da[dim].values):
-        yield str(label), values[:, j]
-
-
-def _aircraft_only(ds: xr.Dataset, dim: str, aircraft: str | None) -> list[str] | None:
+def _aircraft_only(ds: RunArrays, dim: str, aircraft: str | None) -> list[str] | None:
     """Labels of `dim` (gear / tire) that belong to the aircraft; None: all (no body coordinate)."""
-    body = f"{dim}_body"
-    if body not in ds.coords or aircraft is None:
+    body = ds.coord(f"{dim}_body")
+    if body is None or aircraft is None:
         return None
-    return [str(e) for e, b in zip(ds[dim].values, ds[body].values, strict=True) if str(b) == aircraft]
+    return [e for e, b in zip(ds.labels(dim), body, strict=True) if str(b) == aircraft]
 
 
-def _other_bodies(ds: xr.Dataset, dim: str, aircraft: str | None) -> list[str]:
+def _other_bodies(ds: RunArrays, dim: str, aircraft: str | None) -> list[str]:
     """Labels of `dim` (gear / tire) that belong to a body other than the aircraft (the tractors')."""
-    body = f"{dim}_body"
-    if body not in ds.coords or aircraft is None or dim not in ds.coords:
+    body = ds.coord(f"{dim}_body")
+    if body is None or aircraft is None or ds.coord(dim) is None:
         return []
-    return [str(e) for e, b in zip(ds[dim].values, ds[body].values, strict=True) if str(b) != aircraft]
+    return [e for e, b in zip(ds.labels(dim), body, strict=True) if str(b) != aircraft]
 
 
 class _Judge:
@@ -171,41 +165,39 @@ class _Judge:
 
 
 def _per_element_limit(j: _Judge, ds, criterion, var, dim, limit, unit, *, only=None, transform=None) -> None:
-    if var not in ds.data_vars:
+    if var not in ds:
         j.missing(criterion, f"the run has no {var!r} output")
         return
     if only is not None and not only:
         j.missing(criterion, f"no {dim} of the body it applies to in the run")
         return
-    da = ds[var]
-    for label, x in _columns(da, dim):
+    for label, x in ds.columns(var, dim):
         if only is not None and label not in only:
             continue
         j.above(criterion, label, x if transform is None else transform(x), limit, unit)
 
 
-def _tire_load(j: _Judge, ds: xr.Dataset, criterion: str, limit: float, only) -> None:
+def _tire_load(j: _Judge, ds: RunArrays, criterion: str, limit: float, only) -> None:
     """The normal tire force of the tires in `only` (None: all) against `limit`."""
-    if "tire_force" not in ds.data_vars:
+    if "tire_force" not in ds:
         j.missing(criterion, "the run has no 'tire_force' output")
         return
     if only is not None and not only:
         j.missing(criterion, "no tire of the body it applies to in the run")
         return
-    normal = ds["tire_force"].sel(direction="vertical", drop=True)
-    for label, x in _columns(normal, "tire"):
+    for label, x in ds.columns("tire_force", "tire", direction="vertical"):
         if only is None or label in only:
             j.above(criterion, label, x, limit, "N")
 
 
-def _stability(j: _Judge, ds: xr.Dataset, summary: dict, limit: float) -> None:
+def _stability(j: _Judge, ds: RunArrays, summary: dict, limit: float) -> None:
     """The stability margin (defined with the overturning outputs, docs/criteria.md) against its minimum."""
     unit = CRITERIA["min_stability_margin"][1]
-    if "stability_margin" in ds.data_vars:
-        da = ds["stability_margin"]
+    if "stability_margin" in ds:
+        da = ds.var("stability_margin")
         unit = str(da.attrs.get("units", unit))
         dim = next(d for d in da.dims if d != TIME)
-        for label, x in _columns(da, dim):
+        for label, x in ds.columns("stability_margin", dim):
             j.below("min_stability_margin", label, x, limit, unit)
         return
     mins = summary.get("min_stability_margin")
@@ -220,15 +212,15 @@ def _stability(j: _Judge, ds: xr.Dataset, summary: dict, limit: float) -> None:
     j.missing("min_stability_margin", "the run has no stability margin output")
 
 
-def _flag_time(j: _Judge, ds: xr.Dataset, criterion: str, var: str, dt: float, limit: float, only) -> None:
+def _flag_time(j: _Judge, ds: RunArrays, criterion: str, var: str, dt: float, limit: float, only) -> None:
     """Accumulated time of a 0/1 tire flag (``sideslip``, ``sliding``) against `limit` [s]."""
-    if var not in ds.data_vars:
+    if var not in ds:
         j.missing(criterion, f"the run has no {var!r} output")
         return
     if only is not None and not only:
         j.missing(criterion, "no tire of the aircraft in the run")
         return
-    for label, x in _columns(ds[var], "tire"):
+    for label, x in ds.columns(var, "tire"):
         if only is not None and label not in only:
             continue
         if not j.judgeable(criterion, label, x):
@@ -239,14 +231,14 @@ def _flag_time(j: _Judge, ds: xr.Dataset, criterion: str, var: str, dt: float, l
             j.add(criterion, label, _first_time(j.time, over), float(accumulated[-1]), limit, "s")
 
 
-def _lift_off(j: _Judge, ds: xr.Dataset, dt: float, only) -> None:
-    if "off_ground" not in ds.data_vars:
+def _lift_off(j: _Judge, ds: RunArrays, dt: float, only) -> None:
+    if "off_ground" not in ds:
         j.missing("lift_off", "the run has no 'off_ground' output")
         return
     if only is not None and not only:
         j.missing("lift_off", "no tire of the aircraft in the run")
         return
-    for label, x in _columns(ds["off_ground"], "tire"):
+    for label, x in ds.columns("off_ground", "tire"):
         if only is not None and label not in only:
             continue
         if not j.judgeable("lift_off", label, x):
@@ -256,30 +248,32 @@ def _lift_off(j: _Judge, ds: xr.Dataset, dt: float, only) -> None:
             j.add("lift_off", label, _first_time(j.time, flag), float(np.count_nonzero(flag)) * dt, 0.0, "s")
 
 
-def _attitude(j: _Judge, ds: xr.Dataset, criterion: str, axis: str, limit_rad: float, aircraft: str) -> None:
+def _attitude(j: _Judge, ds: RunArrays, criterion: str, axis: str, limit_rad: float, aircraft: str) -> None:
     """|roll| or |pitch| relative to the deck of every body (the Dataset holds the angles in deg)."""
     limit = math.degrees(limit_rad)
     found = False
-    if "euler_angles" in ds.data_vars:
+    if "euler_angles" in ds:
         found = True
-        j.above(criterion, aircraft, np.abs(ds["euler_angles"].sel(axis=axis).values.astype(float)), limit, "deg")
-    if "tractor_euler_angles" in ds.data_vars:
+        j.above(criterion, aircraft, np.abs(ds.series("euler_angles", axis=axis)), limit, "deg")
+    if "tractor_euler_angles" in ds:
         found = True
-        for label, x in _columns(ds["tractor_euler_angles"].sel(axis=axis, drop=True), "tractor"):
+        for label, x in ds.columns("tractor_euler_angles", "tractor", axis=axis):
             j.above(criterion, label, np.abs(x), limit, "deg")
     if not found:
         j.missing(criterion, "the run has no 'euler_angles' output")
 
 
-def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
+def verdict(ds, summary: dict | None = None) -> dict[str, Any]:
     """Judge a run against the limits in its ``limits`` attribute (see the module docstring).
 
     Parameters
     ----------
-    ds : xarray.Dataset
+    ds : xarray.Dataset or decktow.analysis.arrays.RunArrays
         The run's result Dataset (``metrics`` module contract), with the attribute ``limits`` (JSON of
         :func:`limits_from_scenario`); without it only the run's completeness is judged and ``safe`` is
-        None unless the run is incomplete (not judged; ``not_evaluated`` says why).
+        None unless the run is incomplete (not judged; ``not_evaluated`` says why). Or the same
+        outputs as numpy arrays (:class:`RunArrays`, e.g. straight from the kernel's buffers): the
+        Dataset is judged through that view, so both give the same verdict.
     summary : dict, optional
         The run's summary (``analysis.summary``): the stability margin's minimum is read there when
         the Dataset has no ``stability_margin`` variable.
@@ -291,9 +285,11 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
         ``violations``, ``not_evaluated``, ``limits_source`` (plain JSON values).
     """
     summary = summary or {}
+    if not isinstance(ds, RunArrays):
+        ds = RunArrays.from_dataset(ds)
     raw = ds.attrs.get("limits")
     limits = json.loads(raw) if isinstance(raw, str) and raw else {}
-    time = np.asarray(ds[TIME].values, dtype=float)
+    time = ds.time
     dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
     j = _Judge(time)
     aircraft = limits.get("aircraft")
@@ -315,11 +311,10 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
     for key, sign in (("towbar_tension", 1.0), ("towbar_compression", -1.0)):
         if key not in limits:
             continue
-        if "towbar_force" not in ds.data_vars:
+        if "towbar_force" not in ds:
             j.missing(key, "the run has no 'towbar_force' output")
             continue
-        axial = ds["towbar_force"].sel(component="axial", drop=True)
-        for label, x in _columns(axial, "tow_bar"):
+        for label, x in ds.columns("towbar_force", "tow_bar", component="axial"):
             j.above(key, label, sign * x, limits[key], "N")
     if "strut_force" in limits:
         _per_element_limit(
@@ -331,9 +326,9 @@ def verdict(ds: xr.Dataset, summary: dict | None = None) -> dict[str, Any]:
         _tire_load(j, ds, "tractor_tire_load", limits["tractor_tire_load"], _other_bodies(ds, "tire", aircraft))
     if "tie_down_load" in limits:
         rated = limits["tie_down_load"]
-        if "tie_down_tension" in ds.data_vars:
-            present = {str(c) for c in ds["tie_down"].values}
-            for label, x in _columns(ds["tie_down_tension"], "tie_down"):
+        if "tie_down_tension" in ds:
+            present = set(ds.labels("tie_down"))
+            for label, x in ds.columns("tie_down_tension", "tie_down"):
                 if label in rated:
                     j.above("tie_down_load", label, x, rated[label], "N")
             for chain in sorted(set(rated) - present):

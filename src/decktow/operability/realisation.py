@@ -2,9 +2,10 @@
 
 The fast path of an operability study. Per condition a worker validates the scenario and compiles the
 model once; per realisation it only rebuilds the ship's motion table for the new ``sea.seed`` (with
-the RAO read once per worker) and swaps it into the model's arrays, runs the kernel, builds the
-Dataset in memory and judges it with :func:`decktow.analysis.criteria.verdict` (the same verdict as
-``summary.json``'s). Nothing is written per realisation unless its time series is kept
+the RAO read once per worker) and swaps it into the model's arrays, runs the kernel and judges its
+sample buffers as numpy arrays (:func:`decktow.result.run_arrays`) with
+:func:`decktow.analysis.criteria.verdict` (the same verdict as ``summary.json``'s, which judges the
+Dataset of the same arrays). Nothing is written per realisation unless its time series is kept
 (``--keep-timeseries``). The swap is used only when the new table leaves the model's initial state
 unchanged (the table's first row, the deck at t = 0, is the same: with ``sea.ramp`` > 0 it is zero);
 otherwise the realisation is compiled in full. Tests check that both give the same numbers bit for bit.
@@ -20,7 +21,15 @@ import numpy as np
 
 from ..analysis.criteria import CRITERIA
 
-__all__ = ["criteria_of", "realisation_scenario", "realisation_model", "evaluate", "run_realisation", "LOAD_METRICS"]
+__all__ = [
+    "criteria_of",
+    "realisation_scenario",
+    "realisation_model",
+    "judge",
+    "evaluate",
+    "run_realisation",
+    "LOAD_METRICS",
+]
 
 #: verdict criterion -> the [limits] key that switches it on (the verdict's own table, so that a new
 #: limit of analysis.criteria is judged here too)
@@ -60,13 +69,15 @@ def realisation_scenario(scenario, seed: int):
     return scenario.model_copy(update={"sea": scenario.sea.model_copy(update={"seed": int(seed)})})
 
 
-def realisation_model(model, scenario, rao=None):
+def realisation_model(model, scenario, rao=None, plan=None):
     """``model`` (compiled for the same scenario with another seed) with the ship table of ``scenario``'s
-    seed; None when the swap would change the initial state (then compile in full)."""
+    seed; None when the swap would change the initial state (then compile in full). ``rao``, ``plan``:
+    the condition's ``ship_rao`` and ``sea_plan`` (decktow.model.elements.ship), computed once for all
+    its seeds (the same table bit for bit as without them)."""
     from ..model.elements.ship import sea_motion_table, stage_grid
 
     half, n = stage_grid(scenario)
-    table, meta = sea_motion_table(scenario, half, n, rao=rao)
+    table, meta = sea_motion_table(scenario, half, n, rao=rao, plan=plan)
     old = model.arrays.ship_table
     if table.shape != old.shape or not np.array_equal(table[0], old[0]):
         return None
@@ -79,53 +90,41 @@ def _nanmax(x) -> float:
     return float(np.nanmax(x)) if x.size and not np.all(np.isnan(x)) else math.nan
 
 
-def _columns(ds, var, dim, select=None):
-    """(label, samples) per element of ``ds[var]`` along ``dim`` (after picking ``select`` {dim: label});
-    plain numpy indexing: xarray's sel and transpose cost more than the reductions here."""
-    da = ds[var]
-    values = np.asarray(da.values, dtype=float)
-    dims = list(da.dims)
-    for d, label in (select or {}).items():
-        k = dims.index(d)
-        values = np.take(values, list(da[d].values).index(label), axis=k)
-        dims.pop(k)
-    values = np.moveaxis(values, [dims.index("time"), dims.index(dim)], [0, 1])
-    for j, label in enumerate(da[dim].values):
-        yield str(label), values[:, j]
-
-
 def metrics(ds) -> dict[str, float]:
-    """Per-realisation extremes (floats, NaN when not computable), ``<metric>.<element>``."""
+    """Per-realisation extremes (floats, NaN when not computable), ``<metric>.<element>``, of a run's
+    :class:`~decktow.analysis.arrays.RunArrays` (or its Dataset, read through one)."""
+    from ..analysis.arrays import RunArrays
+
+    a = ds if isinstance(ds, RunArrays) else RunArrays.from_dataset(ds)
     out: dict[str, float] = {}
-    dv = ds.data_vars
-    if "rope_tension" in dv:
-        for label, x in _columns(ds, "rope_tension", "winch"):
+    if "rope_tension" in a:
+        for label, x in a.columns("rope_tension", "winch"):
             out[f"max_rope_tension_N.{label}"] = _nanmax(x)
-    if "towbar_force" in dv:
-        for label, x in _columns(ds, "towbar_force", "tow_bar", {"component": "axial"}):
+    if "towbar_force" in a:
+        for label, x in a.columns("towbar_force", "tow_bar", component="axial"):
             out[f"max_towbar_tension_N.{label}"] = _nanmax(x)
             out[f"max_towbar_compression_N.{label}"] = _nanmax(-x)
-    if "tie_down_tension" in dv:
-        for label, x in _columns(ds, "tie_down_tension", "tie_down"):
+    if "tie_down_tension" in a:
+        for label, x in a.columns("tie_down_tension", "tie_down"):
             out[f"max_tie_down_tension_N.{label}"] = _nanmax(x)
-    if "gear_force" in dv:
-        for label, x in _columns(ds, "gear_force", "gear"):
+    if "gear_force" in a:
+        for label, x in a.columns("gear_force", "gear"):
             out[f"max_strut_force_N.{label}"] = _nanmax(np.abs(x))
-    if "tire_force" in dv:
-        for label, x in _columns(ds, "tire_force", "tire", {"direction": "vertical"}):
+    if "tire_force" in a:
+        for label, x in a.columns("tire_force", "tire", direction="vertical"):
             out[f"max_tire_load_N.{label}"] = _nanmax(x)
-    if "stability_margin" in dv:
-        for label, x in _columns(ds, "stability_margin", "body"):
+    if "stability_margin" in a:
+        for label, x in a.columns("stability_margin", "body"):
             out[f"min_stability_margin.{label}"] = -_nanmax(-x)
-    time = np.asarray(ds["time"].values, dtype=float)
+    time = a.time
     dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
     for var in ("sideslip", "off_ground"):
-        if var in dv:
-            for label, x in _columns(ds, var, "tire"):
+        if var in a:
+            for label, x in a.columns(var, "tire"):
                 out[f"{var}_time_s.{label}"] = float(np.count_nonzero(x > 0)) * dt
-    if "euler_angles" in dv:
+    if "euler_angles" in a:
         for axis, name in (("x", "roll"), ("y", "pitch")):
-            out[f"max_abs_relative_{name}_deg.aircraft"] = _nanmax(np.abs(ds["euler_angles"].sel(axis=axis).values))
+            out[f"max_abs_relative_{name}_deg.aircraft"] = _nanmax(np.abs(a.series("euler_angles", axis=axis)))
     return out
 
 
@@ -147,12 +146,14 @@ VERDICT_OUTPUTS = frozenset(
 )
 
 
-def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = False) -> tuple[dict[str, Any], Any]:
-    """The realisation's record (status, judged, the violated criteria, the metrics) and its Dataset
-    (with ``full``: every output, as ``decktow run`` writes it; else only :data:`VERDICT_OUTPUTS`)."""
+def judge(model, scenario, kernel_out, full: bool = False):
+    """A kernel run's outputs as numpy arrays (:func:`decktow.result.run_arrays`: only
+    :data:`VERDICT_OUTPUTS` unless ``full``, the attributes of ``decktow.simulate``'s Dataset) and their
+    :func:`~decktow.analysis.criteria.verdict`, the same function that judges a Dataset. Returns
+    (arrays, verdict, run status, message)."""
     from ..analysis.criteria import verdict
     from ..physics import layout as L
-    from ..result import build_dataset
+    from ..result import run_arrays
     from ..simulate import _STATUS_NAME, _STATUS_TEXT
 
     rec, rec_state, ns, status, element, t_stop = kernel_out
@@ -163,14 +164,23 @@ def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = Fals
         else f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})"
     )
     only = None if full else VERDICT_OUTPUTS
-    ds = build_dataset(model, scenario, rec, rec_state, ns, complete=complete, message=message, only=only)
+    arrays = run_arrays(model, scenario, rec, rec_state, ns, complete=complete, message=message, only=only)
     run_status = _STATUS_NAME.get(status, "diverged")
-    ds.attrs["run_status"] = run_status
+    arrays.attrs["run_status"] = run_status
     if status == L.STATUS_OVERTURNED:
-        ds.attrs["overturned_body"] = model.body_names[element % 1000]
-        ds.attrs["overturned_time_s"] = float(t_stop)
+        arrays.attrs["overturned_body"] = model.body_names[element % 1000]
+        arrays.attrs["overturned_time_s"] = float(t_stop)
+    return arrays, verdict(arrays, {}), run_status, message
+
+
+def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = False) -> tuple[dict[str, Any], Any]:
+    """The realisation's record (status, judged, the violated criteria, the metrics) and, with ``full``,
+    its Dataset with every output as ``decktow run`` writes it (else None).
+
+    The verdict and the metrics are computed on the kernel's sample buffers as numpy arrays
+    (:func:`judge`); no Dataset is built unless it is kept."""
+    arrays, v, run_status, message = judge(model, scenario, kernel_out, full)
     judged = run_status != "diverged"
-    v = verdict(ds, {})
     hit = {c["criterion"] for c in v["violations"]}
     if any(c["criterion"] == "run_incomplete" and c["element"] != "diverged" for c in v["violations"]):
         hit.add(OVERTURNING)
@@ -185,23 +195,24 @@ def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = Fals
     record = {
         "status": run_status,
         "judged": judged,
-        "final_time_s": float(ds["time"].values[-1]) if ds.sizes["time"] else 0.0,
+        "final_time_s": float(arrays.time[-1]) if arrays.time.size else 0.0,
         "violated": violated,
-        "metrics": metrics(ds),
+        "metrics": metrics(arrays),
     }
     if not judged:
         record["message"] = message
-    return record, ds
+    return record, (arrays.to_dataset() if full else None)
 
 
-def run_realisation(model, scenario, seed: int, criteria: list[str], rao=None, full: bool = False):
+def run_realisation(model, scenario, seed: int, criteria: list[str], rao=None, full: bool = False, plan=None):
     """Simulate realisation ``seed`` of a condition whose compiled ``model`` and validated ``scenario``
-    (any seed) are given. Returns (record, Dataset); ``full``: the Dataset with every output."""
+    (any seed) are given. Returns (record, Dataset or None); ``full``: the Dataset with every output.
+    ``rao``, ``plan``: see :func:`realisation_model`."""
     from ..model.compile import compile_model
     from ..simulate import run_kernel
 
     sc = realisation_scenario(scenario, seed)
-    m = realisation_model(model, sc, rao)
+    m = realisation_model(model, sc, rao, plan)
     if m is None:
         m = compile_model(sc)
     record, ds = evaluate(m, sc, run_kernel(m), criteria, full)

@@ -58,7 +58,7 @@ def _condition(task: dict):
     key = task["scenario_id"]  # the scenario itself, not the condition key: another study may share that
     if key not in cache:
         from ..model.compile import compile_model
-        from ..model.elements.ship import ship_rao
+        from ..model.elements.ship import sea_plan, ship_rao
         from ..scenario.schema import Scenario
         from .realisation import criteria_of
 
@@ -68,7 +68,8 @@ def _condition(task: dict):
             _WORKER["rao"][source] = ship_rao(sc)
         if len(cache) >= 4:  # bounded memory: a worker holds a few conditions' models
             cache.pop(next(iter(cache)))
-        cache[key] = (sc, compile_model(sc), criteria_of(sc), _WORKER["rao"][source])
+        model, rao = compile_model(sc), _WORKER["rao"][source]
+        cache[key] = (sc, model, criteria_of(sc), rao, sea_plan(sc, rao))  # the sea's seed-free part: once
     return cache[key]
 
 
@@ -83,13 +84,14 @@ def run_batch(task: dict) -> dict:
     from ..io import write_netcdf
     from .realisation import run_realisation
 
-    sc, model, criteria, rao = _condition(task)
+    sc, model, criteria, rao, plan = _condition(task)
     path = Path(task["path"])
     records: list[dict] = []
     for index, seed in zip(task["indices"], task["seeds"], strict=True):
         t0 = time.perf_counter()
         try:
-            rec, ds = run_realisation(model, sc, seed, criteria, rao, full=index < task["keep_timeseries"])
+            full = index < task["keep_timeseries"]
+            rec, ds = run_realisation(model, sc, seed, criteria, rao, full=full, plan=plan)
         except Exception as exc:  # recorded as not judged, like a diverged run; the study goes on
             rec, ds = (
                 {

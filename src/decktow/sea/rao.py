@@ -45,6 +45,7 @@ Faltinsen, O. M. (1990), *Sea Loads on Ships and Offshore Structures*, chapter 2
 from __future__ import annotations
 
 import csv
+import functools
 import math
 from dataclasses import dataclass, field, replace
 from importlib import resources
@@ -184,13 +185,21 @@ class RAO:
         -------
         ndarray complex, shape ``broadcast(omega, heading).shape + (6,)``
         """
+        return self.interpolator(speed, outside)(omega, heading_deg)
+
+    def interpolator(self, speed: float = 0.0, outside: str = "nearest"):
+        """``f(omega, heading_deg)`` = ``evaluate(omega, heading_deg, speed, outside)``, with the
+        speed's table and its periodic heading axis prepared once (a sea re-drawn for many seeds)."""
+        vs = self._at_speed(speed, outside)  # (nh, nf, 6)
+        hd = np.concatenate((self.heading, [self.heading[0] + 360.0]))
+        vs = np.concatenate((vs, vs[:1]), axis=0)
+        return functools.partial(self._interpolate, hd, vs)
+
+    def _interpolate(self, hd, vs, omega, heading_deg) -> np.ndarray:
         w, h = np.broadcast_arrays(np.asarray(omega, dtype=float), np.asarray(heading_deg, dtype=float))
         shape = w.shape
         w = w.ravel()
         h = np.mod(h.ravel(), 360.0)
-        vs = self._at_speed(speed, outside)  # (nh, nf, 6)
-        hd = np.concatenate((self.heading, [self.heading[0] + 360.0]))
-        vs = np.concatenate((vs, vs[:1]), axis=0)
         hh = np.where(h < hd[0], h + 360.0, h)
         ih = np.clip(np.searchsorted(hd, hh, side="right") - 1, 0, hd.size - 2)
         fh = ((hh - hd[ih]) / (hd[ih + 1] - hd[ih]))[:, None]

@@ -47,6 +47,9 @@ __all__ = [
     "MOTION_COLUMNS",
     "MotionComponents",
     "sea_components",
+    "SeaPlan",
+    "sea_plan",
+    "draw_components",
     "table_from_components",
     "hermite_ratio",
     "motion_table",
@@ -186,6 +189,41 @@ def sea_components(
     random_amplitudes : bool
         Rayleigh amplitudes instead of deterministic ``sqrt(2 S d omega)``.
     """
+    plan = sea_plan(spectrum, rao, heading, speed, spreading, components, band, random_amplitudes, g, outside)
+    return draw_components(plan, seed)
+
+
+@dataclass(frozen=True)
+class SeaPlan:
+    """What :func:`sea_components` computes without the seed: the checked inputs, the band and the RAO
+    prepared at the ship speed. :func:`draw_components` draws a seed's components from it, with the same
+    operations as :func:`sea_components` (which is ``draw_components(sea_plan(...), seed)``)."""
+
+    spectrum: object
+    rao: RAO
+    response: object  # H(omega, heading) at the ship speed (RAO.interpolator)
+    heading: float
+    speed: float
+    spreading: float
+    components: int
+    band: tuple[float, float]
+    random_amplitudes: bool
+    g: float
+
+
+def sea_plan(
+    spectrum,
+    rao: RAO,
+    heading: float,
+    speed: float = 0.0,
+    spreading: float = 0.0,
+    components: int = 300,
+    band: tuple[float, float] | None = None,
+    random_amplitudes: bool = False,
+    g: float = G,
+    outside: str = "nearest",
+) -> SeaPlan:
+    """The seed-independent part of :func:`sea_components` (same parameters but the seed)."""
     K = int(components)
     if K < 200:
         raise ValueError(f"components = {K}: at least 200 (jittered) components are needed")
@@ -198,6 +236,13 @@ def sea_components(
     lo, hi = band if band is not None else default_band(spec, rao)
     if not (0.0 < lo < hi):
         raise ValueError(f"band = ({lo}, {hi}): need 0 < omega_lo < omega_hi")
+    response = rao.interpolator(speed, outside)
+    return SeaPlan(spec, rao, response, heading, speed, spreading, K, (lo, hi), random_amplitudes, g)
+
+
+def draw_components(plan: SeaPlan, seed: int) -> MotionComponents:
+    """The components of :func:`sea_components` for ``seed``, from its seed-independent ``plan``."""
+    K, (lo, hi), spec, heading, spreading = plan.components, plan.band, plan.spectrum, plan.heading, plan.spreading
     rng = np.random.default_rng(seed)
     jitter = rng.random(K)
     phase = rng.uniform(0.0, 2.0 * math.pi, K)
@@ -209,24 +254,25 @@ def sea_components(
     if not np.all(np.isfinite(s)) or np.any(s < 0):
         raise ValueError("spectrum: S(omega) must be finite and >= 0")
     var = 2.0 * s * dw
-    amplitude = np.sqrt(-var * np.log1p(-u_amp)) if random_amplitudes else np.sqrt(var)
+    amplitude = np.sqrt(-var * np.log1p(-u_amp)) if plan.random_amplitudes else np.sqrt(var)
     # direction quantiles: a golden-ratio sequence in frequency order (random start), so every run of
     # neighbouring frequencies spans the spreading evenly; jittered within +-1/(2K)
     u_dir = np.mod(v[0] + np.arange(K) * _GOLDEN + (v - 0.5) / K, 1.0)
     offsets = np.degrees(spreading_quantile(u_dir, spreading)) if spreading > 0 else np.zeros(K)
     beta = np.mod(float(heading) + offsets, 360.0)
-    omega_e = encounter_frequency(omega, speed, beta, g)
-    H = rao.evaluate(omega, beta, speed, outside=outside)
+    omega_e = encounter_frequency(omega, plan.speed, beta, plan.g)
+    H = plan.response(omega, beta)
     response = H * (amplitude * np.exp(1j * phase))[:, None]
+    rao = plan.rao
     meta = {
         "spectrum": repr(spec),
         "heading_deg": float(heading),
-        "speed_m_per_s": float(speed),
+        "speed_m_per_s": float(plan.speed),
         "spreading_s": float(spreading),
         "seed": int(seed),
         "components": K,
         "band_rad_per_s": (lo, hi),
-        "random_amplitudes": bool(random_amplitudes),
+        "random_amplitudes": bool(plan.random_amplitudes),
         "rao": rao.name,
         "rao_source": rao.attrs.get("source", ""),
     }

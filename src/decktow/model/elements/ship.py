@@ -186,7 +186,7 @@ def _ramp(table: np.ndarray, dt: float, ramp: float) -> None:
     if ramp <= 0.0:
         return
     t = np.arange(table.shape[0]) * dt
-    on = t < ramp
+    on = slice(0, int(np.count_nonzero(t < ramp)))  # the rows t < ramp: t increases (a slice: no copies)
     r = 0.5 * (1.0 - np.cos(np.pi * t[on] / ramp))
     dr = 0.5 * np.pi / ramp * np.sin(np.pi * t[on] / ramp)
     table[on, S.TAB_RATE :] = r[:, None] * table[on, S.TAB_RATE :] + dr[:, None] * table[on, : S.TAB_RATE]
@@ -225,17 +225,44 @@ def _table_budget(sc, n: int) -> None:
         raise ScenarioError(problems)
 
 
-def sea_motion_table(sc, dt: float, n: int, rao=None):
+def sea_plan(sc, rao=None):
+    """The seed-independent part of an irregular sea's synthesis (decktow.sea.synthesis.SeaPlan: the
+    component band, the RAO at the ship speed) and the sea's description without the seed; None for a
+    measured motion. ``rao``: as in :func:`sea_motion_table`. An operability study computes it once per
+    condition and passes it to :func:`sea_motion_table` for each seed (``sea.seed`` is not read here)."""
+    from ...sea.synthesis import sea_plan as plan_of
+
+    sea = sc.sea
+    if sea is None or sea.motion is not None:
+        return None
+    spectrum, meta = _spectrum(sea)
+    rao, source = ship_rao(sc) if rao is None else rao
+    meta.update(_speed_rule(rao, sc.ship.speed))
+    plan = plan_of(
+        spectrum,
+        rao,
+        float(np.degrees(sea.heading)),
+        speed=sc.ship.speed,
+        spreading=sea.spreading,
+        components=sea.components,
+        random_amplitudes=sea.random_amplitudes,
+    )
+    return plan, meta, source
+
+
+def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
     """The ship's six-DOF motion table at ``j dt``, j = 0..n-1, and the sea's description (results.nc
     attributes). An irregular sea: random-phase synthesis through the RAO (decktow.sea.synthesis); a
     measured motion: its file resampled (decktow.sea.measured). Errors become ScenarioErrors.
 
     ``rao``: the ``(RAO, source)`` pair :func:`ship_rao` gives for ``sc``, when the caller has it already
     (an operability study re-seeds one scenario many times: reading the RAO file is most of a table's time).
+    ``plan``: :func:`sea_plan` of a scenario that differs from ``sc`` at most in ``sea.seed`` (the same
+    operations as without it: the same table bit for bit).
     """
     from ...scenario.load import ScenarioError
     from ...sea.measured import measured_table
-    from ...sea.synthesis import sea_components, table_from_components
+    from ...sea.synthesis import draw_components, table_from_components
 
     sea = sc.sea
     _table_budget(sc, n)
@@ -244,19 +271,9 @@ def sea_motion_table(sc, dt: float, n: int, rao=None):
             table = measured_table(sea.motion, 0.0, dt, n)
             meta = {"sea_kind": "measured", "sea_motion_file": str(sea.motion)}
         else:
-            spectrum, meta = _spectrum(sea)
-            rao, source = ship_rao(sc) if rao is None else rao
-            meta.update(_speed_rule(rao, sc.ship.speed))
-            comp = sea_components(
-                spectrum,
-                rao,
-                float(np.degrees(sea.heading)),
-                speed=sc.ship.speed,
-                spreading=sea.spreading,
-                seed=sea.seed,
-                components=sea.components,
-                random_amplitudes=sea.random_amplitudes,
-            )
+            sea_plan_, meta, source = sea_plan(sc, rao) if plan is None else plan
+            meta = dict(meta)
+            comp = draw_components(sea_plan_, sea.seed)
             table = table_from_components(comp, 0.0, dt, n)
             meta = {
                 "sea_kind": "irregular",

@@ -1,0 +1,129 @@
+"""A run's outputs as plain numpy arrays: what the verdict and the per-realisation metrics read.
+
+:func:`decktow.analysis.criteria.verdict` judges a :class:`RunArrays`. Two things give one:
+
+- an xarray Dataset (a ``results.nc``, ``Result.data``): :meth:`RunArrays.from_dataset`, which reads a
+  variable's values only when the verdict asks for it;
+- the kernel's sample buffers: :func:`decktow.result.run_arrays`, with the same output declarations
+  (``model/elements``) that build the Dataset; ``build_dataset`` is ``run_arrays(...).to_dataset()``.
+
+An operability realisation judges the second directly (no Dataset per realisation: building one cost
+more than the reductions); ``decktow run`` and ``summary.json`` judge the first. The rules are the same
+code either way: only the container differs. Labels are compared as strings, as the verdict reports them.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Var", "RunArrays"]
+
+TIME = "time"
+
+
+class Var:
+    """One output variable: ``dims`` (tuple of names, ``time`` among them), ``values`` (ndarray), ``attrs``."""
+
+    __slots__ = ("dims", "values", "attrs")
+
+    def __init__(self, dims, values, attrs=None):
+        self.dims = tuple(dims)
+        self.values = values
+        self.attrs = dict(attrs or {})
+
+
+class RunArrays:
+    """A run's time axis, output variables, coordinates and attributes, as numpy arrays.
+
+    ``coords`` holds the coordinates in Dataset form, ``{name: (dim, labels[, attrs])}`` (a dimension's
+    own labels, e.g. ``winch``, and the labels along one, e.g. ``tire_body`` along ``tire``).
+    """
+
+    def __init__(self, time, variables: dict[str, Var], coords: dict[str, tuple], attrs: dict[str, Any], source=None):
+        self.time = np.asarray(time, dtype=float)
+        self._vars = variables
+        self.coords = coords
+        self.attrs = attrs
+        self._source = source  # a Dataset whose variables are read on demand
+        self._names = set(variables) if source is None else {str(n) for n in source.data_vars}
+        self._labels: dict[str, list[str]] = {}
+        if source is not None:
+            self.sizes = {str(d): int(n) for d, n in source.sizes.items()}
+        else:
+            self.sizes = {d: n for v in variables.values() for d, n in zip(v.dims, np.shape(v.values), strict=True)}
+
+    @classmethod
+    def from_dataset(cls, ds) -> RunArrays:
+        coords = {str(n): (str(c.dims[0]), c.values) for n, c in ds.coords.items() if c.ndim == 1}
+        time = ds[TIME].values if TIME in ds.variables else np.zeros(0)
+        return cls(time, {}, coords, dict(ds.attrs), source=ds)
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._names
+
+    @property
+    def names(self) -> list[str]:
+        return list(self._vars) if self._source is None else [str(n) for n in self._source.data_vars]
+
+    def var(self, name: str) -> Var:
+        v = self._vars.get(name)
+        if v is None:
+            if self._source is None or name not in self._names:
+                raise KeyError(name)
+            da = self._source[name]
+            v = self._vars[name] = Var(tuple(str(d) for d in da.dims), np.asarray(da.values), da.attrs)
+        return v
+
+    def coord(self, name: str):
+        """The labels of coordinate ``name`` (ndarray) or None when the run has none."""
+        c = self.coords.get(name)
+        return None if c is None else np.asarray(c[1])
+
+    def labels(self, dim: str) -> list[str]:
+        """The labels of dimension ``dim`` as strings (0, 1, ... without a coordinate, as xarray)."""
+        got = self._labels.get(dim)
+        if got is None:
+            c = self.coord(dim)
+            got = [str(x) for x in c] if c is not None else [str(i) for i in range(self.sizes.get(dim, 0))]
+            self._labels[dim] = got
+        return got
+
+    def select(self, name: str, **select) -> tuple[tuple[str, ...], np.ndarray]:
+        """(dims, float values) of ``name`` with each ``dim=label`` of ``select`` picked (and dropped)."""
+        v = self.var(name)
+        values = np.asarray(v.values, dtype=float)
+        dims = list(v.dims)
+        for d, label in select.items():
+            k = dims.index(d)
+            values = np.take(values, self.labels(d).index(str(label)), axis=k)
+            dims.pop(k)
+        return tuple(dims), values
+
+    def series(self, name: str, **select) -> np.ndarray:
+        """The samples of a variable that is over time only once ``select`` is picked."""
+        dims, values = self.select(name, **select)
+        if dims != (TIME,):
+            raise ValueError(f"{name}: dims {dims} after selecting {select}, expected ('time',)")
+        return values
+
+    def columns(self, name: str, dim: str, **select):
+        """(label, samples over time) per element of ``name`` along ``dim`` (after ``select``); the
+        variable must be over (time, dim) once ``select`` is picked."""
+        dims, values = self.select(name, **select)
+        if set(dims) != {TIME, dim} or len(dims) != 2:
+            raise ValueError(f"{name}: dims {dims} after selecting {select}, expected time and {dim!r}")
+        if dims[0] != TIME:
+            values = values.T
+        for j, label in enumerate(self.labels(dim)):
+            yield label, values[:, j]
+
+    def to_dataset(self):
+        """The xarray Dataset of these arrays (the ``decktow run`` output contract)."""
+        import xarray as xr
+
+        data_vars = {n: (v.dims, v.values, v.attrs) for n, v in ((n, self.var(n)) for n in self.names)}
+        ds = xr.Dataset(data_vars=data_vars, coords=self.coords)
+        ds.attrs.update(self.attrs)
+        return ds
