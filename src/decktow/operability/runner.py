@@ -15,8 +15,10 @@ Adaptive: after the first ``realisations`` of every condition, each undecided co
 round's decisions are computed from exactly the realisations below its target, so a resumed study
 takes the same rounds.
 
-Ctrl-C (KeyboardInterrupt) in the parent: the local workers ignore SIGINT and are terminated by the
-parent, pending batches are cancelled, finished realisations are on disk; ``--resume`` continues.
+Ctrl-C (KeyboardInterrupt) in the parent: the local workers (the studies' pool,
+:mod:`decktow.studies.procs`) ignore SIGINT and are killed by the parent, pending batches are cancelled,
+finished realisations are on disk; ``--resume`` continues. A parent killed by kill -9 takes its workers
+with it (Linux: PR_SET_PDEATHSIG), so no worker writes into the folder after it.
 """
 
 from __future__ import annotations
@@ -25,10 +27,9 @@ import hashlib
 import json
 import math
 import os
-import signal
 import time
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, wait
 from pathlib import Path
 from typing import Any
 
@@ -172,11 +173,6 @@ def set_blas_threads(n: int) -> list[int]:
     return old
 
 
-def _worker_init() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops the workers
-    set_blas_threads(1)
-
-
 def _warm_kernel(study: OperabilityStudy) -> None:
     """Compile (or load) the kernel in this process before forking: forked workers inherit it."""
     import dataclasses
@@ -189,35 +185,30 @@ def _warm_kernel(study: OperabilityStudy) -> None:
 
 
 class _Local:
-    """A process pool whose workers ignore SIGINT; ``stop()`` terminates them (Ctrl-C)."""
+    """The studies' process pool (:func:`decktow.studies.procs.local_pool`): its workers ignore Ctrl-C,
+    die with this process (also on kill -9) and run OpenBLAS on one thread; ``stop()`` kills them."""
 
     def __init__(self, workers: int, study: OperabilityStudy):
-        import multiprocessing as mp
+        import functools
 
-        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-        try:
-            ctx = mp.get_context("fork")
-        except ValueError:
-            ctx = mp.get_context("spawn")
-        if ctx.get_start_method() == "fork":
-            _warm_kernel(study)
-        self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init)
+        from ..studies.procs import local_pool
+
+        self.pool = local_pool(workers, functools.partial(_warm_kernel, study), set_blas_threads, (1,))
 
     def run(self, tasks, finished):
-        pending = {self.pool.submit(run_batch, t) for t in tasks}
+        from ..studies.procs import sigint_blocked
+
+        with sigint_blocked():  # the workers are forked at the submits: none starts with Ctrl-C pending
+            pending = {self.pool.submit(run_batch, t) for t in tasks}
         while pending:
             complete, pending = wait(pending, return_when=FIRST_COMPLETED)
             for f in complete:
                 finished(f.result())
 
     def stop(self):
-        procs = list(getattr(self.pool, "_processes", {}).values())  # the pool's own worker processes
-        self.pool.shutdown(wait=False, cancel_futures=True)
-        for p in procs:
-            if p.is_alive():
-                p.terminate()
-        for p in procs:
-            p.join(timeout=5)
+        from ..studies.procs import stop_workers
+
+        stop_workers(self.pool)
 
     def close(self):
         self.pool.shutdown(wait=True)

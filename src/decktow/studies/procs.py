@@ -1,15 +1,66 @@
-"""Worker processes of studies (case runs, case checks): they ignore Ctrl-C, which the main process
-handles by stopping them, and they die with the main process, also when it is killed (kill -9)."""
+"""Worker processes of studies (case runs, case checks, operability realisations): they ignore Ctrl-C,
+which the main process handles by stopping them, and they die with the main process, also when it is
+killed (kill -9). :func:`local_pool` is the process pool of ``decktow study`` and ``decktow
+operability``; :func:`stop_workers` kills its workers (Ctrl-C, an error)."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sys
 import threading
 import time
 
-__all__ = ["worker_start"]
+__all__ = ["worker_start", "local_pool", "stop_workers", "sigint_blocked"]
+
+
+def local_pool(workers: int, warm=None, initializer=None, initargs=()):
+    """A ProcessPoolExecutor of ``workers`` processes that start with :func:`worker_start`, then
+    ``initializer(*initargs)``. Where fork exists (Linux, macOS) ``warm()`` runs here first (compile or
+    load the kernel once: the forked workers inherit it, none imports or compiles anything); elsewhere
+    the workers are spawned. OPENBLAS_NUM_THREADS defaults to 1 (idle OpenBLAS threads spin on small
+    machines). Submit the first tasks inside :func:`sigint_blocked`: the workers are forked then."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    try:
+        ctx = mp.get_context("fork")
+    except ValueError:
+        ctx = mp.get_context("spawn")
+    if ctx.get_start_method() == "fork" and warm is not None:
+        warm()
+    return ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=_start, initargs=(os.getpid(), initializer, tuple(initargs))
+    )
+
+
+def _start(parent: int, initializer, initargs) -> None:
+    worker_start(parent)
+    if initializer is not None:
+        initializer(*initargs)
+
+
+@contextlib.contextmanager
+def sigint_blocked():
+    """Ctrl-C blocked in this thread while the body runs (a worker forked then does not start with it
+    pending; :func:`worker_start` unblocks it there, ignored); delivered after, if it came."""
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def stop_workers(pool) -> None:
+    """Kill a pool's workers now (their running tasks are abandoned) and shut it down."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())  # no public way before Python 3.14
+    for p in procs:
+        p.kill()
+    for p in procs:
+        p.join(5)
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def worker_start(parent: int) -> None:

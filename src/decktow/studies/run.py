@@ -9,18 +9,19 @@ model arrays change between cases, the compiled code does not.
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import signal
 import time
 import traceback
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, wait
 from pathlib import Path
 from typing import Any
 
 from ..io import atomic_write_text, claim, write_netcdf
-from .procs import worker_start
+from .procs import local_pool, sigint_blocked, stop_workers
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
@@ -125,19 +126,9 @@ def _warm_kernel(study: Study) -> None:
 
 
 def _local_executor(workers: int, study: Study):
-    """A process pool. Where fork exists (Linux, macOS) the kernel is compiled once here first and the
-    workers are forked with it: no worker imports or compiles anything. Elsewhere: spawn. The workers
-    ignore Ctrl-C and die with this process (:func:`.procs.worker_start`)."""
-    import multiprocessing as mp
-
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle OpenBLAS threads spin on small machines
-    try:
-        ctx = mp.get_context("fork")
-    except ValueError:
-        ctx = mp.get_context("spawn")
-    if ctx.get_start_method() == "fork":
-        _warm_kernel(study)
-    return ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=worker_start, initargs=(os.getpid(),))
+    """A process pool (:func:`.procs.local_pool`): forked after compiling the kernel here where fork
+    exists; the workers ignore Ctrl-C and die with this process."""
+    return local_pool(workers, warm=functools.partial(_warm_kernel, study))
 
 
 def run_study(
@@ -351,12 +342,8 @@ def _run_pool(todo, out, n, study, finished, timeseries) -> None:
 
     pool = _local_executor(n, study)
     try:
-        # the workers are forked at the first submit: with Ctrl-C blocked, so that none starts with it pending
-        old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-        try:
+        with sigint_blocked():  # the workers are forked at the first submit: none starts with Ctrl-C pending
             pending = {f for f in (submit(pool) for _ in range(2 * n)) if f is not None}
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
         while pending:
             complete, pending = wait(pending, return_when=FIRST_COMPLETED)
             for f in complete:
@@ -365,19 +352,9 @@ def _run_pool(todo, out, n, study, finished, timeseries) -> None:
                 if nxt is not None:
                     pending.add(nxt)
     except BaseException:
-        _stop_workers(pool)
+        stop_workers(pool)
         raise
     pool.shutdown()
-
-
-def _stop_workers(pool) -> None:
-    """Kill a pool's workers now (their running cases are abandoned) and shut it down."""
-    procs = list((getattr(pool, "_processes", None) or {}).values())  # no public way before Python 3.14
-    for p in procs:
-        p.kill()
-    for p in procs:
-        p.join(5)
-    pool.shutdown(wait=True, cancel_futures=True)
 
 
 _DASK_IN_FLIGHT = 1000  # cases submitted to a cluster at a time: a study's 100,000 scenarios are not all sent at once
