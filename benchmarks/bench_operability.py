@@ -1,6 +1,7 @@
 """Benchmark of an operability study's throughput: prints JSON.
 
     python benchmarks/bench_operability.py [--realisations 1000] [--workers 2] [--scenario three-winch-irregular]
+        [--naive 100] [--serial 10] [--kernel-runs 200]
 
 Measures, in one process, on this machine:
 - reference: one warm ``decktow.simulate`` of the scenario (the kernel compiled or loaded first; the
@@ -15,6 +16,11 @@ Measures, in one process, on this machine:
   drift hits both: ``realisation_over_simulate`` (below 1: the fast path is cheaper), free of scaling;
 - naive_parallel: --naive plain ``decktow.simulate`` calls (+ summary) on --workers forked workers,
   extrapolated to --realisations: what the machine really gives 2 workers now; ``study_over_naive``;
+- kernel_bound: the kernel alone (``rk4_span`` through ``run_kernel``, nothing else timed) for
+  --kernel-runs runs of the scenario's realisations, split over --workers forked processes that start
+  together (a barrier; each compiles its model and builds 8 re-seeded tables first, untimed, then runs
+  the kernel on them in turn), extrapolated to --realisations: ``kernel_bound_s``, what the study
+  would take if everything but the kernel were free; ``study_over_kernel_bound``;
 - memory: peak resident set of the largest worker process (``ru_maxrss`` of the children) and of this
   process, to check that it does not grow with the number of realisations (compare two --realisations).
 - ``loadavg_start`` / ``loadavg_end``: the 1-minute load average; on a shared machine numbers drift.
@@ -43,6 +49,55 @@ def _naive(scenario: str, i: int) -> bool:
     return bool(r.summary["verdict"]["safe"])
 
 
+def _kernel_only(scenario: str, runs: int, barrier, results) -> None:
+    """In a forked worker: ``runs`` kernel runs on 8 pre-built re-seeded models; (kernel seconds, runs)."""
+    import decktow
+    from decktow.model.compile import compile_model
+    from decktow.model.elements.ship import sea_plan, ship_rao
+    from decktow.operability.realisation import realisation_model, realisation_scenario
+    from decktow.operability.runner import set_blas_threads
+    from decktow.simulate import run_kernel
+
+    set_blas_threads(1)
+    sc = decktow.load_scenario(scenario)
+    model, rao = compile_model(sc), ship_rao(sc)
+    plan = sea_plan(sc, rao)
+    models = []
+    for seed in range(7000, 7008):
+        s = realisation_scenario(sc, seed)
+        models.append(realisation_model(model, s, rao, plan) or compile_model(s))
+    run_kernel(models[0])  # warm: the first call of a process pays for its page faults
+    barrier.wait()
+    t0 = time.perf_counter()
+    for i in range(runs):
+        run_kernel(models[i % len(models)])
+    results.put((time.perf_counter() - t0, runs))
+
+
+def kernel_bound(scenario: str, runs: int, workers: int, realisations: int) -> dict:
+    """The kernel alone on ``workers`` concurrent processes (module docstring), extrapolated."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    barrier, results = ctx.Barrier(workers), ctx.Queue()
+    share = [runs // workers + (1 if w < runs % workers else 0) for w in range(workers)]
+    procs = [ctx.Process(target=_kernel_only, args=(scenario, n, barrier, results)) for n in share]
+    for p in procs:
+        p.start()
+    got = [results.get() for _ in procs]
+    for p in procs:
+        p.join()
+    wall = max(t for t, _ in got)  # the slowest worker: when the last kernel run ends
+    per_run = [t / n for t, n in got]
+    return {
+        "runs": runs,
+        "workers": workers,
+        "wall_s": wall,
+        "per_run_s_by_worker": per_run,
+        "kernel_bound_s": wall * realisations / runs,
+    }
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--realisations", type=int, default=1000)
@@ -51,6 +106,7 @@ def main():
     ap.add_argument("--reference-runs", type=int, default=5)
     ap.add_argument("--serial", type=int, default=10, help="alternating in-process runs of each (fast path, simulate)")
     ap.add_argument("--naive", type=int, default=100, help="plain simulate calls on --workers workers (0: skip)")
+    ap.add_argument("--kernel-runs", type=int, default=200, help="kernel-only runs on --workers workers (0: skip)")
     args = ap.parse_args()
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     import decktow
@@ -115,6 +171,11 @@ def main():
             "extrapolated_wall_s": naive * args.realisations / args.naive,
             "study_over_naive": wall / (naive * args.realisations / args.naive),
         }
+    if args.kernel_runs:
+        kb = kernel_bound(args.scenario, args.kernel_runs, args.workers, args.realisations)
+        out["kernel_bound"] = kb
+        out["kernel_bound_s"] = kb["kernel_bound_s"]
+        out["study_over_kernel_bound"] = wall / kb["kernel_bound_s"]
     out["study"] = {
         "realisations": args.realisations,
         "workers": args.workers,
@@ -126,7 +187,7 @@ def main():
     }
     out["ratio"] = wall / out["reference_wall_s"]
     out["within_1_5x"] = out["ratio"] <= 1.5
-    out["within_30_s"] = wall <= 30.0
+    out["within_30_s"] = wall <= 30.0 if args.realisations == 1000 else None  # the target is for 1000
     out["peak_rss_worker_MB"] = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     out["peak_rss_parent_MB"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     out["loadavg_end"] = os.getloadavg()[0]
