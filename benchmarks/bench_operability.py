@@ -19,8 +19,9 @@ Measures, in one process, on this machine:
 - kernel_bound: the kernel alone (``rk4_span`` through ``run_kernel``, nothing else timed) for
   --kernel-runs runs of the scenario's realisations, split over --workers forked processes that start
   together (a barrier; each compiles its model and builds 8 re-seeded tables first, untimed, then runs
-  the kernel on them in turn), extrapolated to --realisations: ``kernel_bound_s``, what the study
-  would take if everything but the kernel were free; ``study_over_kernel_bound``;
+  the kernel on them in turn), extrapolated to --realisations, measured before and after the study:
+  ``kernel_bound_s`` (their mean), what the study would take if everything but the kernel were free;
+  ``study_over_kernel_bound``;
 - memory: peak resident set of the largest worker process (``ru_maxrss`` of the children) and of this
   process, to check that it does not grow with the number of realisations (compare two --realisations).
 - ``loadavg_start`` / ``loadavg_end``: the 1-minute load average; on a shared machine numbers drift.
@@ -125,6 +126,9 @@ def main():
     out["simulate_warm_s"] = ref
     out["simulate_warm_all_s"] = times
     out["reference_wall_s"] = args.realisations * ref / args.workers
+    bounds = []
+    if args.kernel_runs:
+        bounds.append(kernel_bound(args.scenario, args.kernel_runs, args.workers, args.realisations))
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         study = tmp / "bench.toml"
@@ -137,16 +141,19 @@ def main():
         wall = time.perf_counter() - t0
         records = next(iter(res["records"].values()))
         per = [r["wall_time_s"] for r in records.values()]
+    if args.kernel_runs:  # before and after the study: the load drifts
+        bounds.append(kernel_bound(args.scenario, args.kernel_runs, args.workers, args.realisations))
     # in this process, alternating (the VM drifts): the fast path's realisation against one simulate
     from decktow.model.compile import compile_model
-    from decktow.model.elements.ship import ship_rao
+    from decktow.model.elements.ship import sea_plan, ship_rao
     from decktow.operability.realisation import criteria_of, realisation_scenario, run_realisation
 
     model, rao, crit = compile_model(sc), ship_rao(sc), criteria_of(sc)
+    plan = sea_plan(sc, rao)  # once per condition, as a study's worker
     fast, slow = [], []
     for i in range(args.serial):
         t0 = time.perf_counter()
-        run_realisation(model, sc, 5000 + i, crit, rao)
+        run_realisation(model, sc, 5000 + i, crit, rao, plan=plan)
         fast.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         decktow.simulate(realisation_scenario(sc, 5000 + i))
@@ -171,11 +178,10 @@ def main():
             "extrapolated_wall_s": naive * args.realisations / args.naive,
             "study_over_naive": wall / (naive * args.realisations / args.naive),
         }
-    if args.kernel_runs:
-        kb = kernel_bound(args.scenario, args.kernel_runs, args.workers, args.realisations)
-        out["kernel_bound"] = kb
-        out["kernel_bound_s"] = kb["kernel_bound_s"]
-        out["study_over_kernel_bound"] = wall / kb["kernel_bound_s"]
+    if bounds:
+        out["kernel_bound"] = {"before_study": bounds[0], "after_study": bounds[1]}
+        out["kernel_bound_s"] = statistics.fmean(b["kernel_bound_s"] for b in bounds)
+        out["study_over_kernel_bound"] = wall / out["kernel_bound_s"]
     out["study"] = {
         "realisations": args.realisations,
         "workers": args.workers,
@@ -183,6 +189,10 @@ def main():
         "wall_s": wall,
         "realisations_per_s": args.realisations / wall,
         "median_realisation_s": statistics.median(per),
+        "mean_realisation_s": statistics.fmean(per),
+        "realisations_s": res["wall_s"],  # from the start to the last realisation (no outputs)
+        "outputs_s": wall - res["wall_s"],  # the tables, envelope.nc and report.md
+        "busy_fraction": sum(per) / (args.workers * res["wall_s"]),  # of the workers' time in realisations
         "diverged": sum(1 for r in records.values() if not r["judged"]),
     }
     out["ratio"] = wall / out["reference_wall_s"]
