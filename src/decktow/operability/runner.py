@@ -173,17 +173,6 @@ def set_blas_threads(n: int) -> list[int]:
     return old
 
 
-def _warm_kernel(study: OperabilityStudy) -> None:
-    """Compile (or load) the kernel in this process before forking: forked workers inherit it."""
-    import dataclasses
-
-    from ..model.compile import compile_model
-    from ..simulate import run_kernel
-
-    model = compile_model(study.conditions[0].scenario)
-    run_kernel(dataclasses.replace(model, nsteps=1, stride=1))
-
-
 class _Local:
     """The studies' process pool (:func:`decktow.studies.procs.local_pool`): its workers ignore Ctrl-C,
     die with this process (also on kill -9) and run OpenBLAS on one thread; ``stop()`` kills them."""
@@ -191,9 +180,10 @@ class _Local:
     def __init__(self, workers: int, study: OperabilityStudy):
         import functools
 
-        from ..studies.procs import local_pool
+        from ..studies.procs import local_pool, warm_kernel
 
-        self.pool = local_pool(workers, functools.partial(_warm_kernel, study), set_blas_threads, (1,))
+        warm = functools.partial(warm_kernel, study.conditions[0].scenario)
+        self.pool = local_pool(workers, warm, set_blas_threads, (1,))
 
     def run(self, tasks, finished):
         from ..studies.procs import sigint_blocked

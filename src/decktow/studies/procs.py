@@ -12,7 +12,19 @@ import sys
 import threading
 import time
 
-__all__ = ["worker_start", "local_pool", "stop_workers", "sigint_blocked"]
+__all__ = ["worker_start", "local_pool", "stop_workers", "sigint_blocked", "warm_kernel"]
+
+
+def warm_kernel(scenario) -> None:
+    """Compile (or load from numba's cache) the kernel in this process, with ``scenario``'s model: one
+    step-free span of the same types, so the same machine code (forked workers inherit it)."""
+    import dataclasses
+
+    from ..model.compile import compile_model
+    from ..simulate import run_kernel
+
+    model = compile_model(scenario)
+    run_kernel(dataclasses.replace(model, nsteps=1, stride=1))
 
 
 def local_pool(workers: int, warm=None, initializer=None, initargs=()):

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from ..io import atomic_write_text, claim, write_netcdf
-from .procs import local_pool, sigint_blocked, stop_workers
+from .procs import local_pool, sigint_blocked, stop_workers, warm_kernel
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
@@ -114,21 +114,10 @@ class StudyOutcome(dict):
     """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float}``."""
 
 
-def _warm_kernel(study: Study) -> None:
-    """Compile (or load from numba's cache) the kernel here, once: forked workers inherit it."""
-    import dataclasses
-
-    from ..model.compile import compile_model
-    from ..simulate import run_kernel
-
-    model = compile_model(study.cases[0].scenario)
-    run_kernel(dataclasses.replace(model, nsteps=1, stride=1))  # same types, so the same machine code
-
-
 def _local_executor(workers: int, study: Study):
     """A process pool (:func:`.procs.local_pool`): forked after compiling the kernel here where fork
     exists; the workers ignore Ctrl-C and die with this process."""
-    return local_pool(workers, warm=functools.partial(_warm_kernel, study))
+    return local_pool(workers, warm=functools.partial(warm_kernel, study.cases[0].scenario))
 
 
 def run_study(
