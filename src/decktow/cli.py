@@ -141,6 +141,63 @@ def _kernel_progress(sc, quiet: bool):
             bar.stop()
 
 
+class _Counter:
+    """A rich progress bar of a count (cases checked or run, realisations) for ``progress(done, total,
+    *_)`` callbacks: the task is added on the first call; no refresh thread (``auto_refresh=False``,
+    drawn on each call), because study and operability workers are forked. ``quiet``: draws nothing.
+    A context manager: the bar shows inside the ``with`` and is gone before an exception is handled."""
+
+    def __init__(self, label: str, unit: str, *, quiet: bool = False, eta: bool = True, rate: str | None = None, **kw):
+        self.bar, self.task = None, None
+        if quiet:
+            return
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            ProgressColumn,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        columns = [TextColumn(label), BarColumn(), MofNCompleteColumn(), TextColumn(unit)]
+        if rate:
+            from rich.text import Text
+
+            class _Rate(ProgressColumn):
+                def render(self, task):
+                    return Text("" if task.speed is None else f"{task.speed:.2f} {rate}/s")
+
+            columns.append(_Rate())
+        columns.append(TimeElapsedColumn())
+        if eta:
+            columns += [TextColumn("eta"), TimeRemainingColumn()]
+        self.bar = Progress(*columns, console=console, auto_refresh=False, **kw)
+
+    def __call__(self, done: int, total: int, *_) -> None:
+        if self.bar is None:
+            return
+        if self.task is None:
+            self.task = self.bar.add_task("count", total=total, completed=done)
+        else:
+            self.bar.update(self.task, completed=done, total=total)
+        self.bar.refresh()
+
+    def __enter__(self):
+        if self.bar is not None:
+            self.bar.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+    def stop(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+            self.bar = None
+
+
 def _interrupted(what: str) -> typer.Exit:
     err_console.print(f"[bold red]interrupted:[/] {what}")
     return typer.Exit(EXIT_INTERRUPTED)
@@ -316,72 +373,28 @@ def study(
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
     folder = _open_out(out, overwrite, "study")
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
     from .io import recording
-
-    bar = (
-        None
-        if quiet
-        else Progress(
-            TextColumn(f"study {st.name}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("cases"),
-            TimeElapsedColumn(),
-            TextColumn("eta"),
-            TimeRemainingColumn(),
-            console=console,
-            transient=False,
-            auto_refresh=False,
-        )
-    )  # no refresh thread: workers are forked
-    task = None
-
-    def progress(done, total, case):
-        nonlocal task
-        if bar is None:
-            return
-        if task is None:
-            task = bar.add_task("cases", total=total, completed=done)
-        else:
-            bar.update(task, completed=done)
-        bar.refresh()
 
     with recording(folder):  # the study's files in --out's manifest (a --resume keeps its cases)
         t0 = time.perf_counter()
         try:
-            if bar is not None:
-                bar.start()
-            outcome = run_study(
-                st,
-                out,
-                workers=workers,
-                scheduler=scheduler,
-                resume=resume,
-                progress=progress,
-                timeseries=timeseries,
-                connect_timeout=scheduler_timeout,
-            )
+            with _Counter(f"study {st.name}", "cases", quiet=quiet) as progress:
+                outcome = run_study(
+                    st,
+                    out,
+                    workers=workers,
+                    scheduler=scheduler,
+                    resume=resume,
+                    progress=progress,
+                    timeseries=timeseries,
+                    connect_timeout=scheduler_timeout,
+                )
         except StudyError as exc:
             err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
             raise typer.Exit(EXIT_BAD_INPUT) from None
         except (StudyInterrupted, KeyboardInterrupt) as stop:
-            if bar is not None:
-                bar.stop()
-                bar = None
             done = (stop.finished, stop.total) if isinstance(stop, StudyInterrupted) else (0, len(st.cases))
             raise _study_interrupted(name, out, *done) from None
-        finally:
-            if bar is not None:
-                bar.stop()
         written = ["cases.parquet", "cases.csv", "results/"]
         if figures and timeseries:
             study_figures(st, out)
@@ -411,23 +424,16 @@ def _load_study(name: str, overrides: list[str], max_cases: int, quiet: bool, wo
     """load_study with its case count first and, on a terminal, a progress bar while the cases are checked."""
     from .studies import load_study
 
-    bar, task = None, None
+    bar = None
 
     def progress(checked: int, total: int) -> None:
-        nonlocal bar, task
+        nonlocal bar
         if bar is None and checked == 0 and total >= 100 and not quiet:
             console.print(f"checking {total:,} cases ...")
             if console.is_terminal:
-                from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-                bar = Progress(
-                    TextColumn("checking"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), auto_refresh=False
-                )  # no refresh thread: the checkers of a large study are forked
-                bar.start()
-                task = bar.add_task("check", total=total)
-        elif bar is not None:
-            bar.update(task, completed=checked)
-            bar.refresh()
+                bar = _Counter("checking", "cases", eta=False).__enter__()  # the checkers of a large study are forked
+        if bar is not None:
+            bar(checked, total)
 
     try:
         return load_study(name, overrides, max_cases=max_cases, progress=progress, workers=workers)
@@ -483,66 +489,27 @@ def operability(
         if v is not None and v < (1 if opt == "--workers" else 0):
             err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {1 if opt == '--workers' else 0}.")
             raise typer.Exit(EXIT_BAD_INPUT)
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn, TimeRemainingColumn
-    from rich.text import Text
-
-    class _Rate(ProgressColumn):
-        def render(self, task):
-            return Text("" if task.speed is None else f"{task.speed:.2f} real./s")
-
-    bar = (
-        None
-        if quiet
-        else Progress(
-            TextColumn(f"operability {st.name}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("realisations"),
-            _Rate(),
-            TextColumn("eta"),
-            TimeRemainingColumn(),
-            console=console,
-            auto_refresh=False,
-            speed_estimate_period=120.0,
-        )
-    )  # no refresh thread: workers are forked
-    task = None
-
-    def progress(done, total):
-        nonlocal task
-        if bar is None:
-            return
-        if task is None:
-            task = bar.add_task("realisations", total=total, completed=done)
-        else:
-            bar.update(task, completed=done, total=total)
-        bar.refresh()
-
     t0 = time.perf_counter()
     try:
-        if bar is not None:
-            bar.start()
-        result = run_operability(
-            st,
-            out,
-            workers=workers,
-            scheduler=scheduler,
-            resume=resume,
-            keep_timeseries=keep_timeseries,
-            progress=progress,
-            figures=figures,
-        )
+        with _Counter(
+            f"operability {st.name}", "realisations", quiet=quiet, rate="real.", speed_estimate_period=120.0
+        ) as progress:
+            result = run_operability(
+                st,
+                out,
+                workers=workers,
+                scheduler=scheduler,
+                resume=resume,
+                keep_timeseries=keep_timeseries,
+                progress=progress,
+                figures=figures,
+            )
     except OperabilityError as exc:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except KeyboardInterrupt:
-        if bar is not None:
-            bar.stop()
         err_console.print(f"interrupted: the finished realisations are in {escape(str(out))}/; --resume continues.")
-        raise typer.Exit(130) from None
-    finally:
-        if bar is not None:
-            bar.stop()
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     if not quiet:
         from .operability.envelope import condition_rows
         from .tables import operability_table

@@ -226,21 +226,31 @@ def simulate(
     return _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call)
 
 
+def run_outcome(model: Model, status: int, element: int, t_stop: float) -> tuple[bool, str, dict]:
+    """How a kernel run ended: (complete, message, attributes). The message is results.nc's ``status``
+    ("complete", or when and why the run stopped, naming the element); the attributes are ``run_status``
+    (summary.json's status) and, after an overturn, ``overturned_body`` and ``overturned_time_s`` [s].
+    One place for ``decktow run`` and an operability realisation."""
+    complete = status == L.STATUS_OK
+    if complete:
+        message = "complete"
+    elif status == STATUS_INTERRUPTED:
+        message = f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT[status]}"
+    else:
+        why = f"{_STATUS_TEXT.get(status, status)} ({model.element_name(element)})"
+        message = f"run stopped at t = {t_stop:.4f} s: {why}"
+    attrs = {"run_status": _STATUS_NAME.get(status, "diverged")}
+    if status == L.STATUS_OVERTURNED:
+        attrs["overturned_body"] = model.body_names[element % 1000]
+        attrs["overturned_time_s"] = float(t_stop)
+    return complete, message, attrs
+
+
 def _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call) -> Result:
     """The Result of a kernel run: the Dataset, its status and message."""
-    complete = status == L.STATUS_OK
-    message = (
-        "complete"
-        if complete
-        else (f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})")
-    )
-    if status == STATUS_INTERRUPTED:
-        message = f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT[status]}"
+    complete, message, attrs = run_outcome(model, status, element, t_stop)
     ds = build_dataset(model, sc, rec, rec_state, ns, complete=complete, message=message)
-    ds.attrs["run_status"] = _STATUS_NAME.get(status, "diverged")
-    if status == L.STATUS_OVERTURNED:
-        ds.attrs["overturned_body"] = model.body_names[element % 1000]
-        ds.attrs["overturned_time_s"] = float(t_stop)
+    ds.attrs.update(attrs)
     return Result(
         status=ds.attrs["run_status"],
         data=ds,

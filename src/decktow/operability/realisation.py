@@ -152,24 +152,15 @@ def judge(model, scenario, kernel_out, full: bool = False):
     :func:`~decktow.analysis.criteria.verdict`, the same function that judges a Dataset. Returns
     (arrays, verdict, run status, message)."""
     from ..analysis.criteria import verdict
-    from ..physics import layout as L
     from ..result import run_arrays
-    from ..simulate import _STATUS_NAME, _STATUS_TEXT
+    from ..simulate import run_outcome
 
     rec, rec_state, ns, status, element, t_stop = kernel_out
-    complete = status == L.STATUS_OK
-    message = (
-        "complete"
-        if complete
-        else f"run stopped at t = {t_stop:.4f} s: {_STATUS_TEXT.get(status, status)} ({model.element_name(element)})"
-    )
+    complete, message, attrs = run_outcome(model, status, element, t_stop)
     only = None if full else VERDICT_OUTPUTS
     arrays = run_arrays(model, scenario, rec, rec_state, ns, complete=complete, message=message, only=only)
-    run_status = _STATUS_NAME.get(status, "diverged")
-    arrays.attrs["run_status"] = run_status
-    if status == L.STATUS_OVERTURNED:
-        arrays.attrs["overturned_body"] = model.body_names[element % 1000]
-        arrays.attrs["overturned_time_s"] = float(t_stop)
+    arrays.attrs.update(attrs)
+    run_status = attrs["run_status"]
     return arrays, verdict(arrays, {}), run_status, message
 
 
@@ -182,7 +173,7 @@ def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = Fals
     arrays, v, run_status, message = judge(model, scenario, kernel_out, full)
     judged = run_status != "diverged"
     hit = {c["criterion"] for c in v["violations"]}
-    if any(c["criterion"] == "run_incomplete" and c["element"] != "diverged" for c in v["violations"]):
+    if run_status in ("overturned", "deck_penetration"):  # the safety stops (a diverged run is not judged)
         hit.add(OVERTURNING)
     violated = {}
     for c in criteria:
