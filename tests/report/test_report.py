@@ -249,3 +249,18 @@ def test_operability_report_from_files_alone(tmp_path):
     assert cells[2][3:7] == ["n/a", "none", "0", "5"]
     assert "no envelope figure" in html.lower() and "none kept" in html
     assert "<b>9/10 (90.0 %)</b>" in html and "2/10 (20.0 %)" in html
+
+
+def test_operability_key_columns_in_display_units():
+    """conditions.csv holds SI values; the report shows headings in degrees and names the unit."""
+    import math
+
+    from decktow.report.operability import _key_display
+
+    assert _key_display("sea_heading", math.pi / 2) == ("sea_heading [deg]", "90")
+    assert _key_display("wind_direction", str(math.pi)) == ("wind_direction [deg]", "180")
+    assert _key_display("sea_hs", "3.0") == ("sea_hs [m]", "3")
+    assert _key_display("sea_tp", 9.7) == ("sea_tp [s]", "9.7")
+    assert _key_display("wind_speed", 12.5) == ("wind_speed [m/s]", "12.5")
+    assert _key_display("limits_rope_safe_working_load", 30000.0) == ("limits_rope_safe_working_load", "30000")
+    assert _key_display("sea_hs", "n/a") == ("sea_hs", "n/a")

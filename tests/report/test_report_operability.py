@@ -101,7 +101,8 @@ def test_decisions_and_table_are_those_of_conditions_csv(study):
     assert [t[0] for t in table] == [r["condition"] for r in rows]
     for t, r in zip(table, rows, strict=True):
         # condition, sea_hs, limit, decision, P [CI], binding, judged, diverged, kept
-        assert t[1:3] == [r["sea_hs"], r["limits_rope_safe_working_load"]]
+        # the keys' SI values in display units (sea_hs in m, the limit in N: no display unit known)
+        assert [float(x) for x in t[1:3]] == [float(r["sea_hs"]), float(r["limits_rope_safe_working_load"])]
         assert t[3] == r["decision"]
         p, lo, hi = (100 * float(r[k]) for k in ("probability", "ci_low", "ci_high"))
         assert t[4] == f"{p:.1f} % [{lo:.1f}, {hi:.1f}]"

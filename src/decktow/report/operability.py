@@ -96,6 +96,23 @@ def _key_columns(rows: list[dict]) -> list[str]:
     return cols[cols.index("condition") + 1 : cols.index("criterion")]
 
 
+def _key_display(column: str, value) -> tuple[str, str]:
+    """A condition-key column of conditions.csv (SI values) for a reader: (header with its display unit,
+    value in it): ``sea_heading`` 1.5708 -> ("sea_heading [deg]", "90"), ``sea_hs`` 3.0 -> ("sea_hs [m]", "3")."""
+    from ..operability.spec import si_unit
+
+    unit = si_unit(column.split("_")[-1])  # the column is the key with "_" for "."
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return column, str(value)
+    if unit == "rad":
+        return f"{column} [deg]", f"{math.degrees(x):.4g}"
+    if unit in ("SI", "1"):
+        return column, f"{x:.6g}"
+    return f"{column} [{unit}]", f"{x:.6g}"
+
+
 def _scenario_of(manifest: dict, condition: str, seed):
     """A kept realisation's scenario rebuilt from operability.json (base, set, the condition's SI values,
     the realisation's sea seed); None when the base cannot be found from here (a study file's relative
@@ -212,7 +229,8 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
     sections = [Section("envelope", "Envelope", body)]
 
     # the probability table, one row per condition
-    header = ["condition", *keys, "decision", "P(any) [95 % CI]", "binding criterion", "judged", "diverged"]
+    key_heads = [_key_display(k, next(iter(anyrows.values()))[k])[0] for k in keys] if anyrows else keys
+    header = ["condition", *key_heads, "decision", "P(any) [95 % CI]", "binding criterion", "judged", "diverged"]
     header.append("kept realisations")
     table = []
     for name, r in anyrows.items():
@@ -221,7 +239,7 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
         table.append(
             [
                 esc(name),
-                *(esc(r[k]) for k in keys),
+                *(esc(_key_display(k, r[k])[1]) for k in keys),
                 _decision(r["decision"]),
                 esc(_p_ci(r)),
                 esc(binding_criterion(by[name])),
