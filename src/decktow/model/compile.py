@@ -130,21 +130,33 @@ def _freeze(a: np.ndarray) -> np.ndarray:
     return a
 
 
+def _empty_shapes() -> dict:
+    """(shape, dtype) of every model array with no elements: the fixed ones, then the blocks' (zero rows)."""
+    shapes = {name: (shape, np.float64) for name, shape in _FIXED.items()}
+    for blk in BLOCKS:
+        for name, spec in blk.ARRAYS.items():
+            shape = spec if isinstance(spec, tuple) else (0, spec)
+            shapes[name] = (shape, np.int64 if name.endswith("_i") else np.float64)
+    return shapes
+
+
+_EMPTY = _empty_shapes()
+_NO_BLOCK = sorted(set(ModelArrays._fields) - set(_EMPTY))  # model arrays that a caller must give
+# the blocks with an initial state and with stiff modes, in ORDER
+_INITIAL = tuple(blk for blk in BLOCKS if hasattr(blk, "initial"))
+_MODES = tuple(blk for blk in BLOCKS if hasattr(blk, "modes"))
+
+
 def bare_arrays(**given: np.ndarray) -> ModelArrays:
     """Model arrays with the ``given`` fields and no elements of the other kinds (zero rows), frozen.
 
     For hand-built models such as validation.analytic.free_body_model (a scenario cannot switch
     gravity off).
     """
-    empty = {name: np.zeros(shape) for name, shape in _FIXED.items()}
-    for blk in BLOCKS:
-        for name, spec in blk.ARRAYS.items():
-            shape = spec if isinstance(spec, tuple) else (0, spec)
-            empty[name] = np.zeros(shape, dtype=np.int64 if name.endswith("_i") else np.float64)
-    missing = set(ModelArrays._fields) - set(empty) - set(given)
+    missing = [n for n in _NO_BLOCK if n not in given]
     if missing:
-        raise ValueError(f"model arrays without an element block or a value: {sorted(missing)}")
-    return ModelArrays._make(_freeze(given.get(n, empty.get(n))) for n in ModelArrays._fields)
+        raise ValueError(f"model arrays without an element block or a value: {missing}")
+    return ModelArrays._make(_freeze(given[n] if n in given else np.zeros(*_EMPTY[n])) for n in ModelArrays._fields)
 
 
 def compile_model(sc: Scenario) -> Model:
@@ -153,10 +165,9 @@ def compile_model(sc: Scenario) -> Model:
     for blk in BLOCKS:
         blk.compile(build)
     y0 = np.zeros(len(build.state_names))
-    for blk in BLOCKS:
-        if hasattr(blk, "initial"):
-            blk.initial(build, y0)
-    check_time_step(sc.time_step, [m for blk in BLOCKS if hasattr(blk, "modes") for m in blk.modes(build, y0)])
+    for blk in _INITIAL:
+        blk.initial(build, y0)
+    check_time_step(sc.time_step, [m for blk in _MODES for m in blk.modes(build, y0)])
     return Model(
         arrays=bare_arrays(**build.arrays),
         y0=_freeze(y0),

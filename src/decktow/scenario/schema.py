@@ -10,7 +10,9 @@ controller. Adding a fourth winch is one more ``[[winches]]`` table: no code cha
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Annotated, Literal
 
@@ -335,6 +337,14 @@ HELICOPTER_HARD_POINTS = (
     ("cabin_roof_port", (0.0, 1.2, 4.3)),
     ("cabin_roof_starboard", (0.0, -1.2, 4.3)),
 )
+
+
+@functools.cache
+def _helicopter_hard_points() -> tuple[HardPoint, ...]:
+    """The helicopter's default hard points, validated once (read only: Aircraft.shared_hard_points)."""
+    return tuple(HardPoint(name=n, position=list(p)) for n, p in HELICOPTER_HARD_POINTS)
+
+
 TRACTOR_CORNER_OVERHANG = (0.3, 0.2)  # [m] beyond the outermost wheel centres, x and y (assumed)
 TRACTOR_CORNER_HEIGHT = 0.3  # [m] above the deck, parked (assumed)
 
@@ -359,6 +369,11 @@ class Body(_Model):
     def resolved_hard_points(self) -> list[HardPoint]:
         """The body's hard points: its ``hard_points``, or its kind's defaults when not given."""
         return self.default_hard_points() if self.hard_points is None else list(self.hard_points)
+
+    def shared_hard_points(self) -> Sequence[HardPoint]:
+        """:meth:`resolved_hard_points` to read only: the same points, but a kind's defaults that do not
+        depend on the body (the helicopter's) are validated once and shared, not built again."""
+        return self.resolved_hard_points()
 
     @field_validator("inertia")
     @classmethod
@@ -388,6 +403,9 @@ class Aircraft(Body):
 
     def default_hard_points(self) -> list[HardPoint]:
         return [HardPoint(name=n, position=list(p)) for n, p in HELICOPTER_HARD_POINTS]
+
+    def shared_hard_points(self) -> Sequence[HardPoint]:
+        return _helicopter_hard_points() if self.hard_points is None else self.hard_points
 
     @model_validator(mode="after")
     def _tires_below_cg(self):

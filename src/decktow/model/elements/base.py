@@ -120,7 +120,7 @@ def fittings_at_start(build, y0, body: int, attachment, deck_fitting):
     q = y0[s + 3 : s + 7]
     R = F.quat_to_matrix.py_func(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
     pa = F.vadd.py_func(tuple(y0[s : s + 3]), F.matvec.py_func(R, tuple(attachment)))
-    Rs, Os, Vs, ws, _ = S.ship_state.py_func(a["ship"], a["ship_table"], 0.0)
+    Rs, Os, Vs, ws, _ = build.ship_at_start()
     pd, _ = S.deck_point.py_func(a["ship"], Rs, Os, ws, Vs, tuple(deck_fitting))
     return R, pa, pd
 
@@ -135,6 +135,15 @@ class Build:
         self.state_names: list[str] = []
         self.state_prefix: dict[str, list[str]] = {}  # per kind: each element's state-name prefix
         self.info: dict = {}  # what a block leaves for later blocks (e.g. the gears' static loads)
+        self._ship_at_start = None
+
+    def ship_at_start(self):
+        """``physics.ship.ship_state`` of the built ship arrays at t = 0 (R, O, V, w, ...), computed once:
+        the bodies' placement and every fitting read it (the ship block compiles first)."""
+        if self._ship_at_start is None:
+            a = self.arrays
+            self._ship_at_start = S.ship_state.py_func(a["ship"], a["ship_table"], 0.0)
+        return self._ship_at_start
 
     def alloc(self, kind: str, prefix: str, names: list[str]) -> int:
         """Reserve state slots ``<prefix>.<name>`` for one element of ``kind``; returns the first index."""

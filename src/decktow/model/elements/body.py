@@ -166,7 +166,9 @@ def initial(build, y0) -> None:
         else:  # struts extended, tires just touching: the body then settles on its gears
             strut = tire = np.zeros(len(idx))
         s_k = a["body_i"][k, L.BI_STATE]
-        place_body(y0, s_k, b, idx, a["gear_f"], a["gear_i"], a["ship"], strut, tire, a["ship_table"])
+        place_body(
+            y0, s_k, b, idx, a["gear_f"], a["gear_i"], a["ship"], strut, tire, a["ship_table"], build.ship_at_start()
+        )
 
 
 def support_polygons(bodies):
@@ -221,10 +223,10 @@ def coords(model) -> dict:
     return c
 
 
-def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, table):
+def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, table, ship0=None):
     """Place a body at t = 0 with strut compressions ``strut_target`` [m] and tire compressions
     ``tire_comp`` [m] at its gears (deck taken as at t = 0; ``ship``, ``table``: ModelArrays.ship and
-    .ship_table).
+    .ship_table; ``ship0``: their ``ship_state`` at t = 0 when known, e.g. ``Build.ship_at_start``).
 
     Height, roll and pitch are found by a few Gauss-Newton steps on the exact geometry: each step
     fits the plane of the residual strut compressions at the gears.
@@ -235,10 +237,12 @@ def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, tab
     xs = ch * gf[gear_idx, L.GF_X] - sh * gf[gear_idx, L.GF_Y]
     ys = sh * gf[gear_idx, L.GF_X] + ch * gf[gear_idx, L.GF_Y]
     P = np.column_stack([np.ones_like(xs), ys, -xs])
-    Rs, Os, Vs, ws, _ = ship_state(ship, table, 0.0)
+    Rs, Os, Vs, ws, _ = ship_state(ship, table, 0.0) if ship0 is None else ship0
     n = (Rs[2], Rs[5], Rs[8])
     Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     pose = np.zeros(3)  # z, phi, theta
+    rows = [gf[j].tolist() for j in gear_idx]  # the gears' parameters as Python floats (the same values)
+    tire = np.asarray(tire_comp, dtype=np.float64).tolist()
     for _ in range(20):
         z, phi, theta = pose
         r, v = deck_point(
@@ -246,14 +250,14 @@ def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, tab
         )
         R = matmul(Rs, cardan_matrix(phi, theta, body.initial_heading))
         d1 = np.empty(len(gear_idx))
-        for local, j in enumerate(gear_idx):
-            rho0 = matvec(R, (gf[j, L.GF_X], gf[j, L.GF_Y], gf[j, L.GF_Z]))
-            axis = matvec(R, tuple(gf[j, L.GF_AX : L.GF_AZ + 1]))
+        for local, g in enumerate(rows):
+            rho0 = matvec(R, (g[L.GF_X], g[L.GF_Y], g[L.GF_Z]))
+            axis = matvec(R, (g[L.GF_AX], g[L.GF_AY], g[L.GF_AZ]))
             h0 = sum(n[i] * (r[i] + rho0[i] - Od[i]) for i in range(3))
             ah = sum(n[i] * axis[i] for i in range(3))
-            d1[local] = (gf[j, L.GF_R] - tire_comp[local] - h0) / ah
+            d1[local] = (g[L.GF_R] - tire[local] - h0) / ah
         residual = d1 - strut_target  # > 0: the body sits too low at that gear
-        if np.max(np.abs(residual)) < 1e-12:
+        if max(abs(x) for x in residual.tolist()) < 1e-12:  # np.max(np.abs(residual)), exactly
             break
         step, *_ = np.linalg.lstsq(P, residual, rcond=None)
         pose += step

@@ -67,26 +67,31 @@ def tire_name(gear_name: str) -> str:
 def compile(build) -> None:
     bodies = build.scenario.bodies
     gears = [(k, g) for k, b in enumerate(bodies) for g in b.gears]
-    gf = np.zeros((len(gears), L.GF_N))
-    gi = np.zeros((len(gears), L.GI_N), dtype=np.int64)
-    for j, (k, g) in enumerate(gears):
+    # each row as a Python list first (numpy item assignment costs more than the values)
+    gf_rows, gi_rows = [], []
+    for k, g in gears:
         t = g.tire
-        gf[j, L.GF_X], gf[j, L.GF_Y] = g.position
-        gf[j, L.GF_Z] = 0.0  # set below from the parked static configuration
-        gf[j, L.GF_AX : L.GF_AZ + 1] = (0.0, 0.0, 1.0)  # vertical strut in body axes, wheel -> fuselage
-        gf[j, L.GF_KS], gf[j, L.GF_CS], gf[j, L.GF_MW] = g.strut_stiffness, g.strut_damping, g.wheel_mass
-        gf[j, L.GF_R] = t.radius
-        gf[j, L.GF_KZ], gf[j, L.GF_CZ] = t.vertical_stiffness, t.vertical_damping
-        gf[j, L.GF_KX], gf[j, L.GF_CX] = t.longitudinal_stiffness, t.longitudinal_damping
-        gf[j, L.GF_KY], gf[j, L.GF_CY] = t.lateral_stiffness, t.lateral_damping
-        gf[j, L.GF_MUX], gf[j, L.GF_MUY] = t.friction_longitudinal, t.friction_lateral
-        gf[j, L.GF_MUR], gf[j, L.GF_JW] = t.rolling_resistance, t.spin_inertia
-        gf[j, L.GF_ELLIPSE] = 1.0 if t.friction_limit == "ellipse" else 0.0
-        gi[j, L.GI_BODY] = k
-        gi[j, L.GI_STATE] = build.alloc(KIND, g.name, L.GEAR_STATES)
-        gi[j, L.GI_STEER_STATE] = -1
-        gi[j, L.GI_STEER_BAR] = -1
-        gi[j, L.GI_DRIVE] = L.GEAR_BRAKED if g.brake else -1  # a drive block sets its driven wheels
+        f, i = [0.0] * L.GF_N, [0] * L.GI_N
+        f[L.GF_X], f[L.GF_Y] = g.position
+        f[L.GF_Z] = 0.0  # set below from the parked static configuration
+        f[L.GF_AX : L.GF_AZ + 1] = (0.0, 0.0, 1.0)  # vertical strut in body axes, wheel -> fuselage
+        f[L.GF_KS], f[L.GF_CS], f[L.GF_MW] = g.strut_stiffness, g.strut_damping, g.wheel_mass
+        f[L.GF_R] = t.radius
+        f[L.GF_KZ], f[L.GF_CZ] = t.vertical_stiffness, t.vertical_damping
+        f[L.GF_KX], f[L.GF_CX] = t.longitudinal_stiffness, t.longitudinal_damping
+        f[L.GF_KY], f[L.GF_CY] = t.lateral_stiffness, t.lateral_damping
+        f[L.GF_MUX], f[L.GF_MUY] = t.friction_longitudinal, t.friction_lateral
+        f[L.GF_MUR], f[L.GF_JW] = t.rolling_resistance, t.spin_inertia
+        f[L.GF_ELLIPSE] = 1.0 if t.friction_limit == "ellipse" else 0.0
+        i[L.GI_BODY] = k
+        i[L.GI_STATE] = build.alloc(KIND, g.name, L.GEAR_STATES)
+        i[L.GI_STEER_STATE] = -1
+        i[L.GI_STEER_BAR] = -1
+        i[L.GI_DRIVE] = L.GEAR_BRAKED if g.brake else -1  # a drive block sets its driven wheels
+        gf_rows.append(f)
+        gi_rows.append(i)
+    gf = np.array(gf_rows, dtype=np.float64).reshape(len(gears), L.GF_N)
+    gi = np.array(gi_rows, dtype=np.int64).reshape(len(gears), L.GI_N)
     # parked configuration (Table 1: CG at cg_height above the deck, fuselage level): static loads
     gravity = build.arrays["glob"][L.G_GRAVITY]
     static = {}
@@ -153,11 +158,14 @@ def static_gear_loads(weight, xs, ys, ks, kz):
     aircraft: nose m g 2/6.6, each main m g 4.6/13.2), for more gears it shares by stiffness.
     """
     keff = ks * kz / (ks + kz)
+    total = np.add.reduce  # np.sum of a 1-D array, without its Python wrapper: the same sums
+    ky, kx = keff * ys, keff * xs
+    s_ky, s_kx = total(ky), total(kx)
     A = np.array(
         [
-            [np.sum(keff), np.sum(keff * ys), np.sum(keff * xs)],
-            [np.sum(keff * ys), np.sum(keff * ys * ys), np.sum(keff * ys * xs)],
-            [np.sum(keff * xs), np.sum(keff * xs * ys), np.sum(keff * xs * xs)],
+            [total(keff), s_ky, s_kx],
+            [s_ky, total(ky * ys), total(ky * xs)],
+            [s_kx, total(kx * ys), total(kx * xs)],
         ]
     )
     a, b, c = np.linalg.solve(A, np.array([weight, 0.0, 0.0]))

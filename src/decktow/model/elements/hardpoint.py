@@ -31,7 +31,7 @@ OUTPUTS = (
 
 def names(scenario) -> list[tuple[int, str, object]]:
     """(body index, element name, hard point) of every hard point; names are ``<body>.<point>``."""
-    return [(k, f"{b.name}.{h.name}", h) for k, b in enumerate(scenario.bodies) for h in b.resolved_hard_points()]
+    return [(k, f"{b.name}.{h.name}", h) for k, b in enumerate(scenario.bodies) for h in b.shared_hard_points()]
 
 
 def compile(build) -> None:

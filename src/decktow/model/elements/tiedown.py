@@ -113,6 +113,7 @@ def initial(build, y0) -> None:
             strut_comp + load / gf[idx, L.GF_KS],
             tire_comp + load / gf[idx, L.GF_KZ],
             a["ship_table"],
+            build.ship_at_start(),
         )
         for j in idx:  # the tires' horizontal deflections carry the chains' horizontal pull: F = -k delta
             for _, row, _, state in _gear_springs(build, b, j)[1:]:
