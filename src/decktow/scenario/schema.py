@@ -19,6 +19,7 @@ from typing import Annotated, Literal
 from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
+from . import units as _units
 from .sea_states import SEA_STATES, sea_state_motion
 from .units import UnitError, to_si
 
@@ -57,7 +58,13 @@ class Unit:
 
 
 def _converter(si: str):
+    seen = _units.STR_SI  # to_si's results of the texts read before (a study validates one base many times)
+
     def convert(value):
+        if type(value) is str:  # the common case first, without a call (a scenario has ~150 quantities)
+            hit = seen.get((value, si))
+            if hit is not None:
+                return hit
         try:
             return to_si(value, si)
         except UnitError as exc:

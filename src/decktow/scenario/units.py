@@ -115,7 +115,7 @@ def to_si(value, si_unit: str) -> float:
         The magnitude in ``si_unit``.
     """
     if type(value) is str:  # the same text again (a study validates thousands of cases of one base)
-        hit = _STR_SI.get((value, si_unit))
+        hit = STR_SI.get((value, si_unit))
         if hit is not None:
             return hit
     if isinstance(value, bool):
@@ -128,13 +128,13 @@ def to_si(value, si_unit: str) -> float:
         raise UnitError(f"expected a number or a quantity string such as '5 {si_unit}', got {value!r}")
     if not math.isfinite(result):
         raise UnitError(f"{value!r} is not a finite number")
-    if type(value) is str and len(_STR_SI) < _STR_SI_MAX:
-        _STR_SI[(value, si_unit)] = result
+    if type(value) is str and len(STR_SI) < STR_SI_MAX:
+        STR_SI[(value, si_unit)] = result
     return result
 
 
-_STR_SI: dict = {}  # (text, SI unit) -> to_si's finite result, for the texts read before
-_STR_SI_MAX = 65536
+STR_SI: dict = {}  # (text, SI unit) -> to_si's finite result, for the texts read before
+STR_SI_MAX = 65536
 
 
 def format_quantity(si_value: float, display_unit: str, si_unit: str) -> str:
