@@ -29,6 +29,8 @@ import numpy as np
 
 
 def _load(path: str, name: str):
+    """Import the physics copy at ``path`` as the package ``name``, a child of the installed decktow: the
+    kernel's relative imports beyond itself (its cache stamp's ``..io``) resolve to decktow's own."""
     spec = importlib.util.spec_from_file_location(
         name, os.path.join(path, "__init__.py"), submodule_search_locations=[path]
     )
@@ -76,7 +78,7 @@ def main():
     model = compile_model(decktow.load_scenario(args.scenario))
     variants = []
     for k, d in enumerate(args.dirs):
-        integrate, layout, system = _load(os.path.abspath(d), f"_decktow_ab_variant{k}")
+        integrate, layout, system = _load(os.path.abspath(d), f"decktow._ab_variant{k}")
         variants.append((integrate.rk4, _arguments(model, system, allocate(model, layout))))
 
     def run(rk4, args):

@@ -6,9 +6,10 @@ numba code has no line profiler, so this measures by removing parts: it copies t
 temporary folder once per step, switches off one more section of ``physics/system.py`` in each
 copy (the stage calls of ``rhs``: path followers, winches, drives, tow bars, tie-downs, hard points,
 tip-over margins, gears, strut accelerations, body solves, ship, bodies, in that order, each on top of
-the previous), and times ``rhs`` alone in a numba loop (200,000
-calls at a state from the run, best of 15) in a fresh process pinned to one CPU (``--cpu``, Linux
-``taskset``). The cost of a section is the drop when it is removed. The ablated copies compute
+the previous), and times ``rhs`` alone in a numba loop (200,000 calls at the state a third into the
+complete kernel's run, best of 15) in a fresh process pinned to one CPU (``--cpu``, Linux
+``taskset``); ``--steps K`` stops the ladder after its first K steps (each costs a cold compile).
+The cost of a section is the drop when it is removed. The ablated copies compute
 nonsense: only their timing means something.
 
 Notes on reading the numbers:
@@ -65,11 +66,22 @@ STEPS = [
     ("body stage (pose, weight, wind, system init)", *_skip("body_stage")),
 ]
 
+# the state of every step: a third into the run of the complete kernel (the ablated ones run nonsense,
+# and compiling rk4 for each of them doubled the time of a step)
+STATE = r"""
+import sys, numpy as np, decktow
+from decktow.model import compile_model
+from decktow.simulate import run_kernel
+
+rec, rs, ns, st, el, ts = run_kernel(compile_model(decktow.load_scenario(sys.argv[1])))
+np.save(sys.argv[2], rs[ns // 3])
+"""
+
 HARNESS = r"""
 import sys, time, numpy as np, decktow
 from numba import njit
 from decktow.model import compile_model
-from decktow.simulate import allocate, run_kernel
+from decktow.simulate import allocate
 from decktow.physics.system import rhs
 
 @njit(cache=False)
@@ -81,8 +93,7 @@ def loop(n, y, dy, model, work, out):
     return acc
 
 m = compile_model(decktow.load_scenario(sys.argv[1]))
-rec, rs, ns, st, el, ts = run_kernel(m)
-y = rs[ns // 3].copy()
+y = np.load(sys.argv[2])
 dy = np.zeros_like(y)
 work, out, _, _ = allocate(m)
 loop(10, y, dy, m.arrays, work, out)
@@ -95,10 +106,10 @@ print(best / 200000 * 1e9)
 """
 
 
-def _copies(root: Path) -> list[tuple[str, Path]]:
+def _copies(root: Path, steps: int) -> list[tuple[str, Path]]:
     text = (SRC / "decktow" / "physics" / "system.py").read_text()
     out = []
-    for k, (name, old, new) in enumerate([("full rhs", "", "")] + STEPS):
+    for k, (name, old, new) in enumerate([("full rhs", "", "")] + STEPS[:steps]):
         if old:
             if old not in text:
                 raise SystemExit(f"profile_rhs: the pattern of step {name!r} is not in physics/system.py any more")
@@ -110,8 +121,16 @@ def _copies(root: Path) -> list[tuple[str, Path]]:
     return out
 
 
-def _time(path: Path, scenario: str, cpu: int | None, cache: Path) -> float:
-    cmd = [sys.executable, "-c", HARNESS, scenario]
+def _state(scenario: str, root: Path) -> Path:
+    """Save the state a third into the scenario's run of the complete kernel (``SRC``) to an .npy."""
+    dst = root / "state.npy"
+    env = dict(os.environ, PYTHONPATH=str(SRC), NUMBA_CACHE_DIR=str(root / "cache-state"))
+    subprocess.run([sys.executable, "-c", STATE, scenario, str(dst)], env=env, check=True)
+    return dst
+
+
+def _time(path: Path, scenario: str, cpu: int | None, cache: Path, state: Path) -> float:
+    cmd = [sys.executable, "-c", HARNESS, scenario, str(state)]
     if cpu is not None and shutil.which("taskset"):
         cmd = ["taskset", "-c", str(cpu)] + cmd
     env = dict(os.environ, PYTHONPATH=str(path), NUMBA_CACHE_DIR=str(cache))
@@ -124,13 +143,17 @@ def main():
     ap.add_argument("--scenario", default="rod-traction")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--cpu", type=int, default=1, help="CPU to pin to (-1: no pinning)")
+    ap.add_argument("--steps", type=int, default=len(STEPS), help="ladder steps to run (from the first)")
     args = ap.parse_args()
     cpu = None if args.cpu < 0 else args.cpu
     with tempfile.TemporaryDirectory() as tmp:
-        copies = _copies(Path(tmp))
+        copies = _copies(Path(tmp), args.steps)
+        state = _state(args.scenario, Path(tmp))
         rounds = []
         for _ in range(args.rounds):
-            rounds.append([_time(p, args.scenario, cpu, Path(tmp) / f"cache{k}") for k, (_, p) in enumerate(copies)])
+            rounds.append(
+                [_time(p, args.scenario, cpu, Path(tmp) / f"cache{k}", state) for k, (_, p) in enumerate(copies)]
+            )
     best = [min(r[k] for r in rounds) for k in range(len(copies))]
     rows = [{"section": copies[k][0], "ns_per_rhs": round(best[k - 1] - best[k], 1)} for k in range(1, len(copies))]
     rows.append({"section": "rest (call, unpacking, harness loop)", "ns_per_rhs": round(best[-1], 1)})
