@@ -39,7 +39,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from ..scenario.load import ScenarioError, load_scenario, preset_names
 from ..scenario.schema import Scenario
-from ..studies.spec import toml_value
+from ..studies.spec import _slug, _study_errors, toml_value
 
 __all__ = ["OperabilityStudy", "Condition", "load_operability", "si_value", "condition_key", "short_key", "si_unit"]
 
@@ -147,23 +147,6 @@ def condition_key(pairs: list[tuple[str, Any]]) -> str:
     return json.dumps([[k, v] for k, v in pairs], separators=(",", ":"))
 
 
-def _slug(value: Any) -> str:
-    if isinstance(value, list):
-        return "_".join(_slug(v) for v in value)
-    return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", str(value)).rstrip("-") or "x"
-
-
-def _errors(where: str, exc: ValidationError) -> list[str]:
-    lines = []
-    for err in exc.errors():
-        key = ".".join(str(p) for p in err["loc"]) or "(top level)"
-        msg = err["msg"].removeprefix("Value error, ")
-        if err["type"] == "extra_forbidden":
-            msg = "unknown key"
-        lines.append(f"{where}: {key}: {msg}")
-    return lines
-
-
 def load_operability(source: str | Path, extra: list[str] | None = None, *, compile_check: bool = True):
     """Read an operability study file, expand its conditions and validate every one.
 
@@ -186,7 +169,7 @@ def load_operability(source: str | Path, extra: list[str] | None = None, *, comp
     try:
         spec = OperabilityFile.model_validate(raw)
     except ValidationError as exc:
-        raise ScenarioError(_errors(where, exc)) from None
+        raise ScenarioError(_study_errors(exc, where)) from None
     return expand(spec, folder, where, extra=extra, compile_check=compile_check)
 
 
