@@ -18,18 +18,9 @@ import decktow
 from decktow.physics import ship as S
 from decktow.scenario.load import ScenarioError
 from decktow.sea.measured import write_measured_csv
+from decktow.validation.sea_model import harmonic_record
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
-
-
-def harmonic_record(sc, t):
-    """The harmonic motion of scenario ``sc`` (roll, pitch, heave) as six-DOF values and rates [SI]."""
-    values, rates = np.zeros((t.size, 6)), np.zeros((t.size, 6))
-    for k, h in ((2, sc.ship.heave), (3, sc.ship.roll), (4, sc.ship.pitch)):
-        w = 2 * math.pi / h.period
-        values[:, k] = h.amplitude * np.sin(w * t + h.phase)
-        rates[:, k] = h.amplitude * w * np.cos(w * t + h.phase)
-    return values, rates
 
 
 @pytest.fixture(scope="module")

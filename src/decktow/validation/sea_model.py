@@ -24,10 +24,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["model_table", "main"]
+__all__ = ["harmonic_record", "model_table", "main"]
 
 
-def _harmonic_record(sc, t):
+def harmonic_record(sc, t):
+    """The harmonic motion of scenario ``sc`` (roll, pitch, heave) as six-DOF values and rates [SI] at
+    the times ``t`` [s]: the record a measured-motion run reads to reproduce the harmonic run."""
     values, rates = np.zeros((t.size, 6)), np.zeros((t.size, 6))
     for k, h in ((2, sc.ship.heave), (3, sc.ship.roll), (4, sc.ship.pitch)):
         w = 2 * math.pi / h.period
@@ -47,7 +49,7 @@ def measured_reproduces_harmonic() -> float:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         t = np.arange(0, 12.5, 0.02)
-        write_measured_csv(folder / "motion.csv", t, *_harmonic_record(base, t))
+        write_measured_csv(folder / "motion.csv", t, *harmonic_record(base, t))
         (folder / "m.toml").write_text(
             'extends = "rod-traction-ss4"\nduration = "12 s"\nsteady_start = "6 s"\n'
             '[sea]\nmotion = "motion.csv"\nramp = "0 s"\n',
