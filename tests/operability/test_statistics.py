@@ -68,9 +68,33 @@ def test_gumbel_mle_satisfies_likelihood_equations():
     x = rng.gumbel(10.0, 2.0, size=400)
     mu, beta = gumbel_mle(x)
     w = np.exp(-x / beta)
-    assert beta == pytest.approx(x.mean() - (x * w).sum() / w.sum(), rel=1e-4)
-    assert mu == pytest.approx(-beta * math.log(w.mean()), rel=1e-4)
+    assert beta == pytest.approx(x.mean() - (x * w).sum() / w.sum(), rel=1e-12)
+    assert mu == pytest.approx(-beta * math.log(w.mean()), rel=1e-12)
     assert mu == pytest.approx(10.0, abs=0.3) and beta == pytest.approx(2.0, abs=0.2)
+
+
+@pytest.mark.parametrize(
+    "n, loc, scale",
+    [(3, 1e5, 3e3), (20, -1e4, 50.0), (100, 0.0, 1.0), (1000, 37.9e3, 2.1e3), (5000, 5.0, 1e-3), (50, 1e9, 1e6)],
+)
+def test_gumbel_mle_equals_scipy(n, loc, scale):
+    """The peer estimate: scipy.stats.gumbel_r.fit, on samples of several sizes, offsets and scales
+    (loads near 1e5 N, margins near -1e4 N m, a sample of 3)."""
+    from scipy.stats import gumbel_r
+
+    x = np.random.default_rng(n).gumbel(loc, scale, size=n)
+    mu, beta = gumbel_mle(x)
+    mu_s, beta_s = gumbel_r.fit(x, loc=x.mean(), scale=x.std())
+    assert beta == pytest.approx(beta_s, rel=1e-7)
+    assert mu == pytest.approx(mu_s, rel=1e-9, abs=1e-7 * beta_s)
+
+
+def test_gumbel_mle_refuses_and_degenerates():
+    assert gumbel_mle([4.0, 4.0, 4.0]) == (4.0, 0.0)
+    with pytest.raises(ValueError):
+        gumbel_mle([1.0])
+    with pytest.raises(ValueError):
+        gumbel_mle([1.0, math.nan])
 
 
 def test_gumbel_quantiles_and_exceedance():

@@ -140,14 +140,14 @@ class _Judge:
         """Violation when any sample of `x` is above `limit` (NaN samples ignored; all NaN: not evaluated)."""
         if not self.judgeable(criterion, element, x):
             return
-        over = np.nan_to_num(x, nan=-np.inf) > limit
+        over = x > limit  # NaN samples compare False
         if over.any():
             self.add(criterion, element, _first_time(self.time, over), _f(np.nanmax(x)), limit, unit)
 
     def below(self, criterion: str, element: str, x: np.ndarray, limit: float, unit: str) -> None:
         if not self.judgeable(criterion, element, x):
             return
-        under = np.nan_to_num(x, nan=np.inf) < limit
+        under = x < limit  # NaN samples compare False
         if under.any():
             self.add(criterion, element, _first_time(self.time, under), _f(np.nanmin(x)), limit, unit)
 

@@ -86,8 +86,14 @@ def realisation_model(model, scenario, rao=None, plan=None):
 
 
 def _nanmax(x) -> float:
+    """The largest sample, NaN samples left out; NaN when none is left."""
     x = np.asarray(x, dtype=float)
-    return float(np.nanmax(x)) if x.size and not np.all(np.isnan(x)) else math.nan
+    if not x.size:
+        return math.nan
+    m = float(np.max(x))  # NaN only when a sample is NaN: then the slower nanmax
+    if m == m:
+        return m
+    return float(np.nanmax(x)) if not np.all(np.isnan(x)) else math.nan
 
 
 def metrics(ds) -> dict[str, float]:

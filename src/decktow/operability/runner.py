@@ -80,7 +80,10 @@ def run_batch(task: dict) -> dict:
         import multiprocessing
 
         if multiprocessing.parent_process() is not None:  # not a user's own process (an in-process cluster)
+            from ..studies.procs import keep_heap
+
             set_blas_threads(1)
+            keep_heap()
         _WORKER["blas"] = True
     from ..io import write_netcdf
     from .realisation import run_realisation

@@ -97,25 +97,54 @@ def gumbel_moments(x) -> tuple[float, float]:
 
 
 def gumbel_mle(x) -> tuple[float, float]:
-    """Gumbel (maxima) location and scale by maximum likelihood (``scipy.stats.gumbel_r.fit``).
+    """Gumbel (maxima) location and scale by maximum likelihood.
 
-    The estimate satisfies the likelihood equations (Gumbel 1958, section 6.2.3)::
+    The estimate is the root of the likelihood equations (Gumbel 1958, section 6.2.3)::
 
         beta = mean(x) - sum(x exp(-x / beta)) / sum(exp(-x / beta))
         mu   = -beta log(mean(exp(-x / beta)))
 
-    A sample with no spread gives beta = 0 and mu = its value.
-    """
-    from scipy.stats import gumbel_r
+    The first is solved for beta by bisection to the last bit (its left side minus its right side
+    rises from min(x) - mean(x) < 0 at beta -> 0 to beta > 0: one root), in the sample's standard
+    units and with exp(-(x - min x) / beta), so nothing overflows. The same estimate as
+    ``scipy.stats.gumbel_r.fit`` (tests/operability/test_statistics.py), without importing
+    scipy.stats (1.3 s, most of an operability study's table time). A sample with no spread gives
+    beta = 0 and mu = its value.
 
+    References
+    ----------
+    Gumbel, E. J. (1958), Statistics of Extremes, Columbia University Press.
+    """
     x = np.asarray(x, dtype=float)
     if x.size < 2:
         raise ValueError("gumbel_mle: the rule is at least 2 values")
+    if not np.all(np.isfinite(x)):
+        raise ValueError("gumbel_mle: the rule is finite values")
     if float(np.ptp(x)) == 0.0:
         return float(x[0]), 0.0
-    mu0, beta0 = gumbel_moments(x)
-    mu, beta = gumbel_r.fit(x, loc=mu0, scale=beta0)
-    return float(mu), float(beta)
+    mean, std = float(np.mean(x)), float(np.std(x))
+    z = (x - mean) / std  # mean 0, std 1
+    dz = z - float(z.min())  # >= 0: the weights exp(-dz / b) are in (0, 1], the largest 1
+
+    def excess(b: float) -> float:  # b - mean(z) + (weighted mean of z): increasing, one root
+        w = np.exp(-dz / b)
+        return b + float(np.dot(z, w)) / float(w.sum())
+
+    lo, hi = 0.0, 1.0  # excess(0+) = min(z) < 0
+    while excess(hi) <= 0.0:
+        lo, hi = hi, 2.0 * hi
+    for _ in range(200):  # bisection to adjacent doubles
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        if excess(mid) > 0.0:
+            hi = mid
+        else:
+            lo = mid
+    b = 0.5 * (lo + hi)
+    beta = b * std
+    mu = float(x.min()) - beta * math.log(float(np.mean(np.exp(-(x - float(x.min())) / beta))))
+    return mu, beta
 
 
 def gumbel_quantile(mu: float, beta: float, exceedance: float) -> float:

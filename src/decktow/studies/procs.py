@@ -12,7 +12,37 @@ import sys
 import threading
 import time
 
-__all__ = ["worker_start", "local_pool", "stop_workers", "sigint_blocked", "warm_kernel"]
+__all__ = ["worker_start", "local_pool", "stop_workers", "sigint_blocked", "warm_kernel", "keep_heap"]
+
+#: glibc mallopt parameters (malloc.h) and the values :func:`keep_heap` sets
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+MMAP_THRESHOLD = 32 * 2**20  # the largest glibc accepts on 64-bit (HEAP_MAX_SIZE / 2)
+TRIM_THRESHOLD = 128 * 2**20
+
+
+def keep_heap() -> bool:
+    """Let this process's allocator keep freed blocks of up to 32 MiB for reuse (glibc; elsewhere nothing).
+
+    A realisation allocates and frees the same few MB every time (the sea's motion table and its
+    synthesis temporaries, the kernel's sample buffers). glibc serves blocks over its (dynamic) mmap
+    threshold with fresh mappings and returns them on free, so every realisation page-faulted them in
+    again: 1354 minor faults per motion table of the winch baseline, 3 of its 9 ms on this VM.
+    With blocks up to 32 MiB served from the heap and a heap top trimmed only beyond 128 MiB free,
+    the second and later tables fault no page (``tests/studies/test_procs_heap.py``). Memory stays
+    bounded by the largest realisation's peak plus 128 MiB. Returns True when the settings were made.
+    Called first thing in every pool worker (:func:`worker_start`) and in dask workers that run
+    operability batches; not in a user's own process.
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None)
+        mallopt = libc.mallopt
+    except (OSError, AttributeError):  # not glibc (musl has mallopt as a no-op; others none)
+        return False
+    return bool(mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)) and bool(mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD))
 
 
 def warm_kernel(scenario) -> None:
@@ -81,6 +111,7 @@ def worker_start(parent: int) -> None:
     stop them itself."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    keep_heap()
     if sys.platform.startswith("linux"):  # the kernel sends SIGKILL when the parent dies: also mid-case
         import ctypes
 
