@@ -39,6 +39,22 @@ TAB_N = 12
 
 
 @njit(**_JIT)
+def ramp_rows(table, r, dr):
+    """Ramp the first ``len(r)`` rows of a motion table in place: f -> r f, f' -> r f' + r' f.
+
+    ``r``, ``dr``: the ramp and its rate at those rows (computed by the caller). The same operations
+    in the same order as the numpy expression ``r * f' + dr * f`` (no contraction: bit-identical),
+    in one pass without the strided temporaries of broadcasting (0.8 -> 0.1 ms for 5000 rows).
+    """
+    for i in range(r.shape[0]):
+        ri, dri = r[i], dr[i]
+        for k in range(TAB_RATE):
+            f = table[i, k]
+            table[i, TAB_RATE + k] = ri * table[i, TAB_RATE + k] + dri * f
+            table[i, k] = ri * f
+
+
+@njit(**_JIT)
 def harmonic(amplitude, period, phase, t):
     """Value and rate of ``amplitude * sin(2 pi t / period + phase)``.
 

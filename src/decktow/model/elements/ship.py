@@ -186,13 +186,10 @@ def _ramp(table: np.ndarray, dt: float, ramp: float) -> None:
     if ramp <= 0.0:
         return
     t = np.arange(table.shape[0]) * dt
-    on = slice(0, int(np.count_nonzero(t < ramp)))  # the rows t < ramp: t increases (a slice: no copies)
-    r = 0.5 * (1.0 - np.cos(np.pi * t[on] / ramp))
-    dr = 0.5 * np.pi / ramp * np.sin(np.pi * t[on] / ramp)
-    rate, value = table[on, S.TAB_RATE :], table[on, : S.TAB_RATE]  # views: in place, no temporaries
-    rate *= r[:, None]  # r f' + r' f, the same operations in the same order as written out
-    rate += dr[:, None] * value
-    value *= r[:, None]
+    m = int(np.count_nonzero(t < ramp))  # the rows t < ramp: t increases
+    r = 0.5 * (1.0 - np.cos(np.pi * t[:m] / ramp))
+    dr = 0.5 * np.pi / ramp * np.sin(np.pi * t[:m] / ramp)
+    S.ramp_rows(table, r, dr)
 
 
 TABLE_PEAK_FACTOR = 3  # the table and the synthesis' intermediates at their largest (measured 2.6 at 300,001 rows)
