@@ -13,6 +13,8 @@ import copy
 import itertools
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from pydantic import ValidationError
 
 from decktow.model.compile import compile_model
@@ -154,3 +156,104 @@ def test_renote_by_prefix_equals_the_general_rule(n_gone):
     want = {k: v for k, v in notes.items() if not under(k, gone)}
     want.update({p: "new" for p in gone})
     assert got == want
+
+
+# The check of a large study (scenarios not kept): the tables of spec._REUSED that a case does not
+# override are validated once, notes and names are not built, check_model runs once per distinct rest.
+# Each list: overrides of one base, every reused table touched by some, refusals by the schema (in a
+# reused table and elsewhere) and by the compile checks among them.
+POOLS = {
+    "three-winch": [
+        'ship.roll.amplitude="7 deg"',
+        'ship.roll.period="9 s"',
+        'ship.roll.amplitude="50 deg"',  # schema (ship)
+        'time_step="10 ms"',  # RK4
+        'aircraft.mass="9000 kg"',
+        'aircraft.mass="-1 kg"',  # schema (a reused table)
+        'aircraft.gears.gear_1.tire.radius="5 m"',  # schema: Aircraft's after-validator
+        'winches.front.rope.axial_stiffness="2.23e9 N"',  # RK4 in some combinations
+        'winches.rear_1.control.speed="4 km/h"',
+        'winches.front.deck_point=["0 m", "0 m", "1 m"]',
+        'wind.speed="12 m/s"',
+        'wind.speed="200 m/s"',  # schema (wind)
+        'limits.max_sliding_time="2 s"',
+        'limits.nonsense="2 s"',  # unknown key
+        'initial_state="touching"',
+        "sea_state=3",
+        'path.lookahead="3 m"',
+        'path.max_steer="120 deg"',  # a cross-field rule (Scenario's after-validator) on a reused table
+    ],
+    "rod-traction": [
+        "sea_state=2",
+        "sea_state=4",
+        'tractors.tractor.mass="9000 kg"',
+        'tow_bars.tow_bar.length="4 m"',
+        'tow_bars.tow_bar.stiffness="1e11 N/m"',  # RK4
+        'path.lookahead="3 m"',
+        'path.max_steer="120 deg"',  # a cross-field rule
+        'aircraft.initial_heading="10 deg"',
+        'wind.speed="8 m/s"',
+        'time_step="2 ms"',
+    ],
+    "secured-helicopter": [
+        "sea_state=2",
+        "sea_state=5",
+        'tie_downs.front_left.pretension="8 kN"',
+        'tie_downs.front_left.stiffness="5e9 N/m"',  # RK4
+        'tie_downs.rear_right.deck_point=["-4 m", "-2 m", "0 m"]',
+        'aircraft.cg_height="2.5 m"',
+        'wind.direction="30 deg"',
+        'limits.max_relative_roll="5 deg"',
+    ],
+}
+
+
+def _unkept_against_full(base: str, cases: list[list[str]]):
+    """Each case by a fresh unkept checker (in order, as in one checker process) and by the full path."""
+    source = (read_raw(base), base)
+    pristine = copy.deepcopy(source[0])
+    fast = [spec._check_unkept(source, f"c{i}", o) for i, o in enumerate(cases)]
+    for i, (o, (sc, messages)) in enumerate(zip(cases, fast, strict=True)):
+        assert sc is None
+        assert messages == spec._check_case_full(source, f"c{i}", o, keep=False)[1], (base, o)
+    assert source[0] == pristine  # the base is not changed
+    return fast, spec._CHECKER
+
+
+@pytest.mark.parametrize("base", sorted(POOLS))
+def test_unkept_check_equals_the_full_path_over_pairs_of_overrides(base, monkeypatch):
+    monkeypatch.setattr(spec, "_CHECKER", None)
+    pool = POOLS[base]
+    cases = [[]] + [[a] for a in pool] + [[a, b] for a, b in itertools.combinations(pool, 2)] + [[]]
+    calls = []
+    real = spec._check_problems
+    monkeypatch.setattr(spec, "_check_problems", lambda sc: calls.append(1) or real(sc))
+    fast, checker = _unkept_against_full(base, cases)
+    refused = sum(1 for _, m in fast if m)
+    assert 0 < refused < len(cases)
+    assert {"aircraft", "wind"} <= set(checker.sections)  # reused for the cases that do not touch them
+    # the compile checks ran once per distinct rest: the last case (no overrides) is the first's
+    compiled = sum(1 for _, m in fast if not m or any("RK4" in x or "cannot place" in x for x in m))
+    assert len(calls) < compiled
+
+
+def test_unkept_check_names_every_kind_of_refusal(monkeypatch):
+    monkeypatch.setattr(spec, "_CHECKER", None)
+    pool = POOLS["three-winch"]
+    fast, _ = _unkept_against_full("three-winch", [[a] for a in pool] + [[pool[7], 'time_step="8 ms"']])
+    text = "\n".join(m for _, ms in fast for m in ms)
+    for mark in ("<= 45 deg", "RK4", "aircraft.mass", "tire radius", "wind.speed", "unknown key", "path.max_steer"):
+        assert mark in text, mark
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_unkept_check_equals_the_full_path_on_random_case_sequences(data, monkeypatch):
+    """Random studies: any order of cases drawn from a pool, so that tables are reused after cases that
+    touched them, refused cases come between accepted ones and the compile cache hits and misses."""
+    base = data.draw(st.sampled_from(sorted(POOLS)))
+    pool = POOLS[base]
+    case = st.lists(st.sampled_from(pool), max_size=3, unique=True)
+    cases = data.draw(st.lists(case, min_size=1, max_size=8))
+    monkeypatch.setattr(spec, "_CHECKER", None)
+    _unkept_against_full(base, cases)

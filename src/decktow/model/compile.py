@@ -21,7 +21,16 @@ from ..scenario.schema import Scenario
 from .elements import BLOCKS, Build, block
 from .elements.stability import RK4_STABILITY
 
-__all__ = ["Model", "ElementView", "compile_model", "bare_arrays", "check_time_step", "CHECK_FREE_FIELDS", "check_key"]
+__all__ = [
+    "Model",
+    "ElementView",
+    "compile_model",
+    "check_model",
+    "bare_arrays",
+    "check_time_step",
+    "CHECK_FREE_FIELDS",
+    "check_key",
+]
 
 # Scenario fields that no check of compile_model reads (the RK4 step against the stiff modes, the
 # bodies' placement, the ship-motion table's budget and files): two scenarios that differ only in these
@@ -145,6 +154,12 @@ _NO_BLOCK = sorted(set(ModelArrays._fields) - set(_EMPTY))  # model arrays that 
 # the blocks with an initial state and with stiff modes, in ORDER
 _INITIAL = tuple(blk for blk in BLOCKS if hasattr(blk, "initial"))
 _MODES = tuple(blk for blk in BLOCKS if hasattr(blk, "modes"))
+# the initial states check_model computes: those of the blocks whose initial state a check reads or
+# whose initial() checks (a block with CHECKS_READ_INITIAL = False, the paths' u, is left out; it must
+# come after every block kept, so that the kept ones compute what they do in compile_model)
+_CHECKED_INITIAL = tuple(blk for blk in _INITIAL if getattr(blk, "CHECKS_READ_INITIAL", True))
+if _INITIAL[: len(_CHECKED_INITIAL)] != _CHECKED_INITIAL:
+    raise ImportError("a block whose initial state no check reads comes before one that a check reads")
 
 
 def bare_arrays(**given: np.ndarray) -> ModelArrays:
@@ -159,15 +174,23 @@ def bare_arrays(**given: np.ndarray) -> ModelArrays:
     return ModelArrays._make(_freeze(given[n] if n in given else np.zeros(*_EMPTY[n])) for n in ModelArrays._fields)
 
 
-def compile_model(sc: Scenario) -> Model:
-    """Translate a validated scenario into a :class:`Model`: every element block in turn."""
+def _build(sc: Scenario, initial: tuple) -> tuple[Build, np.ndarray, list]:
+    """Every element block compiled, the ``initial`` blocks' initial states, the time step checked
+    against the blocks' stiff modes: (build, y0, modes)."""
     build = Build(sc)
     for blk in BLOCKS:
         blk.compile(build)
     y0 = np.zeros(len(build.state_names))
-    for blk in _INITIAL:
+    for blk in initial:
         blk.initial(build, y0)
-    check_time_step(sc.time_step, [m for blk in _MODES for m in blk.modes(build, y0)])
+    modes = [m for blk in _MODES for m in blk.modes(build, y0)]
+    check_time_step(sc.time_step, modes)
+    return build, y0, modes
+
+
+def compile_model(sc: Scenario) -> Model:
+    """Translate a validated scenario into a :class:`Model`: every element block in turn."""
+    build, y0, _ = _build(sc, _INITIAL)
     return Model(
         arrays=bare_arrays(**build.arrays),
         y0=_freeze(y0),
@@ -182,6 +205,21 @@ def compile_model(sc: Scenario) -> Model:
         state_prefix={kind: tuple(v) for kind, v in build.state_prefix.items()},
         sea=build.info.get("sea", {}),
     )
+
+
+def check_model(sc: Scenario) -> list:
+    """compile_model's checks of ``sc`` without the model: the same ScenarioError (or none), for a
+    study's up-front check of its cases. The blocks compile as in :func:`compile_model` and the initial
+    states that a check reads or that check are computed (the placement on the gears, the tie-downs'
+    settling, the ropes' free lengths); the paths' initial u (read by no check) and the frozen Model
+    are not built. Returns the stiff modes that the time step was checked against (equal to
+    compile_model's: tests/model/test_check_model.py)."""
+    return _build(sc, _CHECKED_INITIAL)[2]
+
+
+def block_kinds_skipped_by_check_model() -> set:
+    """The element kinds whose initial state :func:`check_model` does not compute."""
+    return {blk.KIND for blk in _INITIAL} - {blk.KIND for blk in _CHECKED_INITIAL}
 
 
 def check_key(sc: Scenario) -> str:

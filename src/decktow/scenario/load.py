@@ -266,12 +266,22 @@ def _merge_named(base: list, over: list, where: str) -> list:
     return list(items.values())
 
 
+_PARSED: dict[str, object] = {}  # text -> its value, for the immutable ones (a study's grid repeats its values)
+_PARSED_MAX = 100_000
+
+
 def _parse_override_value(text: str):
     """Read the right-hand side of ``--set key=value`` as a TOML value, else as a plain string."""
+    value = _PARSED.get(text)
+    if value is not None:
+        return value
     try:
-        return tomllib.loads(f"v = {text}")["v"]
+        value = tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
-        return text.strip()
+        value = text.strip()
+    if type(value) in (str, float, int, bool) and len(_PARSED) < _PARSED_MAX:  # lists and tables: new each time
+        _PARSED[text] = value
+    return value
 
 
 def apply_override(raw: dict, assignment: str, *, copy_path: bool = False) -> None:

@@ -34,9 +34,11 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
-from ..model.compile import check_key, compile_model
+from ..model.compile import CHECK_FREE_FIELDS, check_key, check_model, compile_model
 from ..scenario.load import (
     ScenarioError,
+    _override_motion_kind,
+    apply_override,
     parse_toml,
     plain_message,
     preset_names,
@@ -227,23 +229,27 @@ _COMPILED_MAX = 256
 
 
 def _compile_problems(sc: Scenario) -> list[str]:
-    """compile_model's refusal messages of ``sc`` ([] when accepted), compiled once per distinct
-    :func:`~decktow.model.compile.check_key`: a grid over wind speeds (not read by any check) compiles
-    once per value of its other keys."""
+    """compile_model's refusal messages of ``sc`` ([] when accepted; :func:`~decktow.model.compile.check_model`,
+    its checks without the model), checked once per distinct :func:`~decktow.model.compile.check_key`: a
+    grid over wind speeds (not read by any check) compiles once per value of its other keys."""
     key = check_key(sc)
     hit = _COMPILED.get(key)
     if hit is not None:
         _COMPILED.move_to_end(key)
         return hit
-    try:
-        compile_model(sc)
-        problems = []
-    except ScenarioError as exc:
-        problems = exc.messages
+    problems = _check_problems(sc)
     _COMPILED[key] = problems
     if len(_COMPILED) > _COMPILED_MAX:
         _COMPILED.popitem(last=False)
     return problems
+
+
+def _check_problems(sc: Scenario) -> list[str]:
+    try:
+        check_model(sc)
+    except ScenarioError as exc:
+        return exc.messages
+    return []
 
 
 def _check_case(source: tuple, name: str, overrides: list[str], keep: bool) -> tuple[Scenario | None, list[str]]:
@@ -269,13 +275,83 @@ def _check_case_full(source: tuple, name: str, overrides: list[str], keep: bool)
     return (sc if keep else None), []
 
 
+# The scenario tables that the check of a large study validates once and reuses: a case that overrides
+# nothing in one (its raw table is the base's own object) gets the object validated for an earlier case.
+# No validator of the Scenario changes these objects (its after-validator changes ship: spot and the sea
+# state's motions, a tractor's initial_position on its tow bar, and notes; those are validated per case)
+# and the compiler only reads them.
+_REUSED = ("aircraft", "winches", "tow_bars", "path", "tie_downs", "wind", "limits")
+
+
+class _Checker:
+    """The check of a study's cases whose scenarios are not kept (more than KEEP_SCENARIOS cases; they are
+    built again, fully, when they run): the same accepted cases and refusal messages as
+    :func:`_check_case`, with less work per accepted case. Per case: the overrides applied to a shallow
+    copy of the base, without the provenance notes (no check reads them) and the case name; the tables
+    of ``_REUSED`` the case does not override are the objects validated once (not validated again);
+    compile_model's checks (:func:`~decktow.model.compile.check_model`) run once per distinct rest of the
+    scenario (the reused objects by identity, the rest as check_key's JSON). A case refused by the
+    schema is checked again by :func:`_check_case`, whose messages it reports (refusals are rare)."""
+
+    def __init__(self, source: tuple):
+        self.source = source
+        self.sections: dict[str, Any] = {}  # table -> its validated object (alive: ids are unique)
+        self.compiled: OrderedDict[tuple, list[str]] = OrderedDict()
+        self.fast = isinstance(source[0].get("notes", {}), dict)  # else _note_override's own outcome
+
+    def check(self, name: str, overrides: list[str]) -> tuple[None, list[str]]:
+        base_raw = self.source[0]
+        if not self.fast:
+            return _check_case(self.source, name, overrides, keep=False)
+        raw = dict(base_raw)
+        try:
+            _override_motion_kind(raw, overrides)
+            for assignment in overrides:
+                apply_override(raw, assignment, copy_path=True)
+        except ScenarioError:
+            return _check_case(self.source, name, overrides, keep=False)
+        same = tuple(k for k in _REUSED if k in raw and raw[k] is base_raw[k])
+        for k in same:
+            if k in self.sections:
+                raw[k] = self.sections[k]
+        try:
+            sc = Scenario.model_validate(raw)
+        except ValidationError:
+            return _check_case(self.source, name, overrides, keep=False)
+        for k in same:
+            self.sections.setdefault(k, getattr(sc, k))
+        key = (
+            tuple((k, id(self.sections[k])) for k in same),
+            sc.model_dump_json(exclude=CHECK_FREE_FIELDS.union(same)),
+        )
+        problems = self.compiled.get(key)
+        if problems is None:
+            problems = self.compiled[key] = _check_problems(sc)
+            if len(self.compiled) > _COMPILED_MAX:
+                self.compiled.popitem(last=False)
+        else:
+            self.compiled.move_to_end(key)
+        return None, problems
+
+
+_CHECKER: _Checker | None = None
+
+
+def _check_unkept(source: tuple, name: str, overrides: list[str]) -> tuple[None, list[str]]:
+    """:func:`_check_case` of a case whose scenario is not kept, by this process's :class:`_Checker`."""
+    global _CHECKER
+    if _CHECKER is None or _CHECKER.source is not source:
+        _CHECKER = _Checker(source)
+    return _CHECKER.check(name, overrides)
+
+
 _CHUNK = 250
 _TO_CHECK: tuple = ()  # (source, named) of the study being checked, inherited by the forked checkers
 
 
 def _check_chunk(start: int) -> list[tuple[None, list[str]]]:
     source, named = _TO_CHECK
-    return [_check_case(source, n, o, keep=False) for n, o in named[start : start + _CHUNK]]
+    return [_check_unkept(source, n, o) for n, o in named[start : start + _CHUNK]]
 
 
 def _check_cases(source: tuple, named: list, workers: int | None, progress) -> list:
@@ -290,7 +366,7 @@ def _check_cases(source: tuple, named: list, workers: int | None, progress) -> l
     if keep or n == 1 or "fork" not in mp.get_all_start_methods():
         out, step = [], max(1, total // 100)
         for i, (name, overrides) in enumerate(named):
-            out.append(_check_case(source, name, overrides, keep))
+            out.append(_check_case(source, name, overrides, keep) if keep else _check_unkept(source, name, overrides))
             if progress and ((i + 1) % step == 0 or i + 1 == total):
                 progress(i + 1, total)
         return out
@@ -410,7 +486,9 @@ def load_study(
         raise ScenarioError([f"{where}: base: {m}" for m in exc.messages]) from None
     source = (base_raw, str(base))
     named = [(name, common + overrides + extra) for name, overrides in named]
+    global _CHECKER
     _COMPILED.clear()  # a data file (RAO, motion) may have changed since the last study
+    _CHECKER = None
     checked = _check_cases(source, named, workers, progress)
     cases = []
     for (name, overrides), (sc, messages) in zip(named, checked, strict=True):
