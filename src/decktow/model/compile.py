@@ -10,6 +10,7 @@ run; the state vector is separate, so many states can share one model.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,6 +27,8 @@ __all__ = [
     "ElementView",
     "compile_model",
     "check_model",
+    "ModelChecker",
+    "SHIP_ONLY_FIELDS",
     "bare_arrays",
     "check_time_step",
     "CHECK_FREE_FIELDS",
@@ -215,6 +218,84 @@ def check_model(sc: Scenario) -> list:
     are not built. Returns the stiff modes that the time step was checked against (equal to
     compile_model's: tests/model/test_check_model.py)."""
     return _build(sc, _CHECKED_INITIAL)[2]
+
+
+# The scenario fields that only the ship block's compile reads (the other blocks' compile reads ship.speed
+# alone, for the bodies' wind force, which no check reads: tests/model/test_check_model.py), and the
+# arrays only it builds, which no other block's compile reads (the initial states do).
+SHIP_ONLY_FIELDS = frozenset({"ship", "sea"})
+_SHIP_BLOCK = next(blk for blk in BLOCKS if blk.KIND == "ship")
+_SHIP_ARRAYS = ("glob", "ship", "ship_table")
+if BLOCKS[0] is not _SHIP_BLOCK:
+    raise ImportError("the ship block must compile first (ModelChecker compiles it again over the other blocks)")
+
+
+def _copied(value):
+    """A copy of a build's contents (dicts, lists, tuples, arrays) that shares nothing mutable."""
+    if isinstance(value, np.ndarray):
+        return value.copy()
+    if isinstance(value, dict):
+        return {k: _copied(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copied(v) for v in value]
+    if isinstance(value, tuple):
+        return tuple(_copied(v) for v in value)
+    return value
+
+
+def _build_part(b) -> tuple:
+    """A copy of a build's (or of such a copy's) arrays, names, state names, state prefixes and info."""
+    arrays, names, state_names, state_prefix, info = (
+        (b.arrays, b.names, b.state_names, b.state_prefix, b.info) if isinstance(b, Build) else b
+    )
+    return (
+        {k: v.copy() for k, v in arrays.items()},
+        {k: list(v) for k, v in names.items()},  # lists of names (str)
+        list(state_names),
+        {k: list(v) for k, v in state_prefix.items()},
+        _copied(info),
+    )
+
+
+class ModelChecker:
+    """:func:`check_model` of many scenarios of which many differ only in :data:`SHIP_ONLY_FIELDS` (a
+    study over the ship's motion): the other blocks' compiled part is kept per ``key`` and only the ship
+    block compiles again over a copy of it; the initial states, the modes and the checks are computed
+    per scenario. The same refusals and modes as check_model (tests/model/test_check_model.py).
+
+    ``key`` (the caller's): equal for two scenarios only when they are equal but for SHIP_ONLY_FIELDS
+    and CHECK_FREE_FIELDS (e.g. check_key's JSON without ship and sea)."""
+
+    def __init__(self, size: int = 64):
+        self.size = size
+        self._parts: OrderedDict = OrderedDict()  # key -> the build's contents after the blocks' compile
+
+    def check(self, sc: Scenario, key) -> list:
+        return self._check(sc, key)[2]
+
+    def _check(self, sc: Scenario, key) -> tuple[Build, np.ndarray, list]:
+        part = self._parts.get(key)
+        if part is None:
+            build = Build(sc)
+            for blk in BLOCKS:
+                blk.compile(build)
+            self._parts[key] = _build_part(build)
+            if len(self._parts) > self.size:
+                self._parts.popitem(last=False)
+        else:
+            self._parts.move_to_end(key)
+            build = Build(sc)
+            build.arrays, build.names, build.state_names, build.state_prefix, build.info = _build_part(part)
+            for name in _SHIP_ARRAYS:
+                del build.arrays[name]
+            build.info.pop("sea", None)
+            _SHIP_BLOCK.compile(build)
+        y0 = np.zeros(len(build.state_names))
+        for blk in _CHECKED_INITIAL:
+            blk.initial(build, y0)
+        modes = [m for blk in _MODES for m in blk.modes(build, y0)]
+        check_time_step(sc.time_step, modes)
+        return build, y0, modes
 
 
 def block_kinds_skipped_by_check_model() -> set:

@@ -34,7 +34,14 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
-from ..model.compile import CHECK_FREE_FIELDS, check_key, check_model, compile_model
+from ..model.compile import (
+    CHECK_FREE_FIELDS,
+    SHIP_ONLY_FIELDS,
+    ModelChecker,
+    check_key,
+    check_model,
+    compile_model,
+)
 from ..scenario.load import (
     ScenarioError,
     _override_motion_kind,
@@ -290,13 +297,16 @@ class _Checker:
     copy of the base, without the provenance notes (no check reads them) and the case name; the tables
     of ``_REUSED`` the case does not override are the objects validated once (not validated again);
     compile_model's checks (:func:`~decktow.model.compile.check_model`) run once per distinct rest of the
-    scenario (the reused objects by identity, the rest as check_key's JSON). A case refused by the
+    scenario (the reused objects by identity, the rest as check_key's JSON), and for cases that differ
+    only in the ship's motion (:data:`~decktow.model.compile.SHIP_ONLY_FIELDS`) over the other blocks'
+    compiled part kept (:class:`~decktow.model.compile.ModelChecker`). A case refused by the
     schema is checked again by :func:`_check_case`, whose messages it reports (refusals are rare)."""
 
     def __init__(self, source: tuple):
         self.source = source
         self.sections: dict[str, Any] = {}  # table -> its validated object (alive: ids are unique)
         self.compiled: OrderedDict[tuple, list[str]] = OrderedDict()
+        self.models = ModelChecker()  # the compiled part but the ship block's, per distinct rest
         self.fast = isinstance(source[0].get("notes", {}), dict)  # else _note_override's own outcome
 
     def check(self, name: str, overrides: list[str]) -> tuple[None, list[str]]:
@@ -320,13 +330,20 @@ class _Checker:
             return _check_case(self.source, name, overrides, keep=False)
         for k in same:
             self.sections.setdefault(k, getattr(sc, k))
-        key = (
+        # the scenario but the check-free fields: the reused objects by identity, the ship's motion apart
+        part = (
             tuple((k, id(self.sections[k])) for k in same),
-            sc.model_dump_json(exclude=CHECK_FREE_FIELDS.union(same)),
+            sc.model_dump_json(exclude=CHECK_FREE_FIELDS.union(SHIP_ONLY_FIELDS, same)),
         )
+        key = (part, sc.model_dump_json(include=SHIP_ONLY_FIELDS))
         problems = self.compiled.get(key)
         if problems is None:
-            problems = self.compiled[key] = _check_problems(sc)
+            try:
+                self.models.check(sc, part)
+                problems = []
+            except ScenarioError as exc:
+                problems = exc.messages
+            self.compiled[key] = problems
             if len(self.compiled) > _COMPILED_MAX:
                 self.compiled.popitem(last=False)
         else:
