@@ -116,13 +116,18 @@ def fittings_at_start(build, y0, body: int, attachment, deck_fitting):
     the two points (3-tuples), computed with the kernel's own functions as plain Python.
     """
     a = build.arrays
-    s = a["body_i"][body, L.BI_STATE]
-    q = y0[s + 3 : s + 7]
-    R = F.quat_to_matrix.py_func(float(q[0]), float(q[1]), float(q[2]), float(q[3]))
-    pa = F.vadd.py_func(tuple(y0[s : s + 3]), F.matvec.py_func(R, tuple(attachment)))
+    s = int(a["body_i"][body, L.BI_STATE])
+    # Python floats, not numpy scalars: the same IEEE operations on the same values, faster
+    R = F.quat_to_matrix.py_func(*y0[s + 3 : s + 7].tolist())
+    pa = F.vadd.py_func(tuple(y0[s : s + 3].tolist()), F.matvec.py_func(R, _floats(attachment)))
     Rs, Os, Vs, ws, _ = build.ship_at_start()
-    pd, _ = S.deck_point.py_func(a["ship"], Rs, Os, ws, Vs, tuple(deck_fitting))
+    pd, _ = S.deck_point.py_func(a["ship"].tolist(), Rs, Os, ws, Vs, _floats(deck_fitting))
     return R, pa, pd
+
+
+def _floats(v) -> tuple:
+    """A vector (array or sequence) as a tuple of Python floats (the same values)."""
+    return tuple(v.tolist()) if isinstance(v, np.ndarray) else tuple(float(x) for x in v)
 
 
 class Build:

@@ -233,18 +233,16 @@ def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, tab
     """
     # gear positions in deck axes: the tilt (phi, theta) of A(phi) A(theta) A(heading) is about the
     # deck axes, so a gear at deck offset (x', y') rises by z + y' sin(phi) - x' sin(theta) (Eq. 17)
-    ch, sh = math.cos(body.initial_heading), math.sin(body.initial_heading)
-    xs = ch * gf[gear_idx, L.GF_X] - sh * gf[gear_idx, L.GF_Y]
-    ys = sh * gf[gear_idx, L.GF_X] + ch * gf[gear_idx, L.GF_Y]
-    P = np.column_stack([np.ones_like(xs), ys, -xs])
+    P = None  # the step's design matrix, built when a step is needed (often never: at once when parked)
     Rs, Os, Vs, ws, _ = ship_state(ship, table, 0.0) if ship0 is None else ship0
+    ship = np.asarray(ship, dtype=np.float64).tolist()  # floats, not numpy scalars: the same operations, faster
     n = (Rs[2], Rs[5], Rs[8])
     Od, _ = deck_point(ship, Rs, Os, ws, Vs, (0.0, 0.0, 0.0))
     pose = np.zeros(3)  # z, phi, theta
     rows = [gf[j].tolist() for j in gear_idx]  # the gears' parameters as Python floats (the same values)
     tire = np.asarray(tire_comp, dtype=np.float64).tolist()
     for _ in range(20):
-        z, phi, theta = pose
+        z, phi, theta = pose.tolist()
         r, v = deck_point(
             ship, Rs, Os, ws, Vs, (body.initial_position[0], body.initial_position[1], body.cg_height + z)
         )
@@ -259,6 +257,11 @@ def place_body(y0, s, body, gear_idx, gf, gi, ship, strut_target, tire_comp, tab
         residual = d1 - strut_target  # > 0: the body sits too low at that gear
         if max(abs(x) for x in residual.tolist()) < 1e-12:  # np.max(np.abs(residual)), exactly
             break
+        if P is None:
+            ch, sh = math.cos(body.initial_heading), math.sin(body.initial_heading)
+            xs = ch * gf[gear_idx, L.GF_X] - sh * gf[gear_idx, L.GF_Y]
+            ys = sh * gf[gear_idx, L.GF_X] + ch * gf[gear_idx, L.GF_Y]
+            P = np.column_stack([np.ones_like(xs), ys, -xs])
         step, *_ = np.linalg.lstsq(P, residual, rcond=None)
         pose += step
     else:

@@ -116,10 +116,10 @@ def compile(build) -> None:
 def modes(build, y0) -> list:
     """Each wheel on strut + tire (m_w, c_s + c_z, k_s + k_z); each tire's longitudinal mode with wheel
     spin (J / R^2, c_x, k_x) and its sliding relaxation (k / c)."""
-    gf, tire_load = build.arrays["gear_f"], build.info["tire_load"]
+    gf, tire_load = build.arrays["gear_f"], build.info["tire_load"].tolist()
     out = []
     for j, name in enumerate(build.names[KIND]):
-        g = gf[j]
+        g = gf[j].tolist()  # Python floats, not numpy scalars: the same operations, faster
         out.append(
             (mode_rate(g[L.GF_MW], g[L.GF_CS] + g[L.GF_CZ], g[L.GF_KS] + g[L.GF_KZ]), f"{name} wheel on strut and tire")
         )

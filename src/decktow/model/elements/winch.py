@@ -92,13 +92,14 @@ def modes(build, y0) -> list:
     wf, wi = build.arrays["winch_f"], build.arrays["winch_i"]
     out = []
     for k, name in enumerate(build.names[KIND]):
-        kr = wf[k, L.WF_EA] / y0[wi[k, L.WI_STATE]]
-        out.append((mode_rate(wf[k, L.WF_MEQ], wf[k, L.WF_TAU] * kr, kr), f"winch {name} drum on its rope"))
-        out.append((1.0 / wf[k, L.WF_TF], f"winch {name} PID derivative filter"))
-        speed_mode = wi[k, L.WI_MODE] == L.WINCH_MODE_SPEED
-        pull = wf[k, L.WF_FMAX] if speed_mode else abs(wf[k, L.WF_TENSION_MOTOR])  # the largest pull it makes
-        out.append((2.0 * pull / (wf[k, L.WF_VMAX] * wf[k, L.WF_MEQ]), f"winch {name} motor speed limit"))
-        out.append((1.0 / wf[k, L.WF_BRAKE_TAU], f"winch {name} end-of-travel brake"))
+        w, i = wf[k].tolist(), wi[k].tolist()  # Python numbers, not numpy scalars: the same operations, faster
+        kr = w[L.WF_EA] / float(y0[i[L.WI_STATE]])
+        out.append((mode_rate(w[L.WF_MEQ], w[L.WF_TAU] * kr, kr), f"winch {name} drum on its rope"))
+        out.append((1.0 / w[L.WF_TF], f"winch {name} PID derivative filter"))
+        speed_mode = i[L.WI_MODE] == L.WINCH_MODE_SPEED
+        pull = w[L.WF_FMAX] if speed_mode else abs(w[L.WF_TENSION_MOTOR])  # the largest pull it makes
+        out.append((2.0 * pull / (w[L.WF_VMAX] * w[L.WF_MEQ]), f"winch {name} motor speed limit"))
+        out.append((1.0 / w[L.WF_BRAKE_TAU], f"winch {name} end-of-travel brake"))
     return out
 
 
