@@ -244,16 +244,17 @@ def _copied(value):
 
 
 def _build_part(b) -> tuple:
-    """A copy of a build's (or of such a copy's) arrays, names, state names, state prefixes and info."""
+    """A copy of a build's (or of such a copy's) arrays, names, state names, state prefixes and info,
+    without what the ship block builds (its arrays, e.g. a sea's motion table, and the sea's info)."""
     arrays, names, state_names, state_prefix, info = (
         (b.arrays, b.names, b.state_names, b.state_prefix, b.info) if isinstance(b, Build) else b
     )
     return (
-        {k: v.copy() for k, v in arrays.items()},
+        {k: v.copy() for k, v in arrays.items() if k not in _SHIP_ARRAYS},
         {k: list(v) for k, v in names.items()},  # lists of names (str)
         list(state_names),
         {k: list(v) for k, v in state_prefix.items()},
-        _copied(info),
+        {k: _copied(v) for k, v in info.items() if k != "sea"},
     )
 
 
@@ -269,6 +270,7 @@ class ModelChecker:
     def __init__(self, size: int = 64):
         self.size = size
         self._parts: OrderedDict = OrderedDict()  # key -> the build's contents after the blocks' compile
+        # (without the ship block's: a sea's motion table is not kept)
 
     def check(self, sc: Scenario, key) -> list:
         return self._check(sc, key)[2]
@@ -286,10 +288,7 @@ class ModelChecker:
             self._parts.move_to_end(key)
             build = Build(sc)
             build.arrays, build.names, build.state_names, build.state_prefix, build.info = _build_part(part)
-            for name in _SHIP_ARRAYS:
-                del build.arrays[name]
-            build.info.pop("sea", None)
-            _SHIP_BLOCK.compile(build)
+            _SHIP_BLOCK.compile(build)  # its arrays and the sea's info, for this scenario
         y0 = np.zeros(len(build.state_names))
         for blk in _CHECKED_INITIAL:
             blk.initial(build, y0)
