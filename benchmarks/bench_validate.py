@@ -6,7 +6,8 @@ Writes a study of the winch baseline over a square grid of roll amplitude x wind
 ``--second period``, x roll period: every case then differs in a key the compile checks read) with about
 --cases cases and times ``load_study`` on it: every case expanded, validated (pydantic schema) and
 compiled for the model compiler's checks (RK4 step, placement), as `decktow study` does before any
-case runs. Reports the wall time, the time per case, the number of progress calls and the seconds to
+case runs. Reports the wall time, the time per case, the CPU time of this process and of the checker
+processes (what the wall time is made of on a shared machine), the number of progress calls and the seconds to
 the first progress call (the case count, known before any case is expanded), and the refusal time of
 the same grid over --max-cases.
 """
@@ -16,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -55,6 +57,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path, n = _grid_file(Path(tmp), args.cases, args.base, args.second)
         calls, first = [], []
+        c0 = os.times()
         t0 = time.perf_counter()
 
         def progress(done, total):
@@ -64,6 +67,7 @@ def main() -> None:
 
         st = load_study(path, progress=progress)
         wall = time.perf_counter() - t0
+        c1 = os.times()
         t1 = time.perf_counter()
         try:
             load_study(path, max_cases=n - 1)
@@ -79,6 +83,10 @@ def main() -> None:
                 "cases": len(st.cases),
                 "validate_s": round(wall, 3),
                 "per_case_ms": round(1e3 * wall / n, 3),
+                # CPU seconds of this process and of the checkers (reaped before load_study returns): with
+                # the wall time, how much of the 2 cores the run had (the VM is shared)
+                "main_cpu_s": round(c1.user - c0.user + c1.system - c0.system, 3),
+                "workers_cpu_s": round(sum(c1[2:4]) - sum(c0[2:4]), 3),  # children_user + children_system
                 "cases_per_s": round(n / wall, 1),
                 "progress_calls": len(calls),
                 "first_progress_s": round(first[0], 4) if first else None,
