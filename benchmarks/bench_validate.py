@@ -1,12 +1,12 @@
 """Benchmark of a study's up-front validation: prints JSON.
 
-    python benchmarks/bench_validate.py [--cases 10000] [--base three-winch]
+    python benchmarks/bench_validate.py [--cases 10000] [--base three-winch] [--second period] [--workers N]
 
 Writes a study of the winch baseline over a square grid of roll amplitude x wind speed (or, with
 ``--second period``, x roll period: every case then differs in a key the compile checks read) with about
 --cases cases and times ``load_study`` on it: every case expanded, validated (pydantic schema) and
-compiled for the model compiler's checks (RK4 step, placement), as `decktow study` does before any
-case runs. Reports the wall time, the time per case, the CPU time of this process and of the checker
+put through the model compiler's checks (RK4 step, placement: ``model.compile.check_model``), as
+`decktow study` does before any case runs (``--workers 1``: in this process, for a pinned CPU time). Reports the wall time, the time per case, the CPU time of this process and of the checker
 processes (what the wall time is made of on a shared machine), the number of progress calls and the seconds to
 the first progress call (the case count, known before any case is expanded), and the refusal time of
 the same grid over --max-cases.
@@ -48,6 +48,7 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=10_000)
     ap.add_argument("--base", default="three-winch")
     ap.add_argument("--second", choices=sorted(SECOND), default="wind", help="the grid's second key")
+    ap.add_argument("--workers", type=int, default=None, help="checker processes (default: all cores)")
     args = ap.parse_args()
 
     from decktow.scenario.load import ScenarioError
@@ -65,7 +66,7 @@ def main() -> None:
                 first.append(time.perf_counter() - t0)
             calls.append(done)
 
-        st = load_study(path, progress=progress)
+        st = load_study(path, progress=progress, workers=args.workers)
         wall = time.perf_counter() - t0
         c1 = os.times()
         t1 = time.perf_counter()
@@ -79,6 +80,7 @@ def main() -> None:
         json.dumps(
             {
                 "base": args.base,
+                "workers": args.workers,
                 "grid": ["ship.roll.amplitude", SECOND[args.second][0]],
                 "cases": len(st.cases),
                 "validate_s": round(wall, 3),
