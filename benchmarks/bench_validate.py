@@ -6,8 +6,9 @@ Writes a study of the winch baseline over a square grid of roll amplitude x wind
 ``--second period``, x roll period: every case then differs in a key the compile checks read) with about
 --cases cases and times ``load_study`` on it: every case expanded, validated (pydantic schema) and
 put through the model compiler's checks (RK4 step, placement: ``model.compile.check_model``), as
-`decktow study` does before any case runs (``--workers 1``: in this process, for a pinned CPU time). Reports the wall time, the time per case, the CPU time of this process and of the checker
-processes (what the wall time is made of on a shared machine), the number of progress calls and the seconds to
+`decktow study` does before any case runs (``--workers 1``: in this process, for a pinned CPU time).
+Reports the wall time, the time per case, the CPU time of this process and of the checker processes
+(what the wall time is made of on a shared machine), the number of progress calls and the seconds to
 the first progress call (the case count, known before any case is expanded), and the refusal time of
 the same grid over --max-cases.
 """
