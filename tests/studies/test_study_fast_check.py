@@ -257,3 +257,34 @@ def test_unkept_check_equals_the_full_path_on_random_case_sequences(data, monkey
     cases = data.draw(st.lists(case, min_size=1, max_size=8))
     monkeypatch.setattr(spec, "_CHECKER", None)
     _unkept_against_full(base, cases)
+
+
+def test_load_study_refusal_of_a_large_study_is_the_full_paths(tmp_path, monkeypatch):
+    """load_study over the large-study check (scenarios not kept, in this process) refuses with the
+    messages and count of the full per-case path."""
+    monkeypatch.setattr(spec, "KEEP_SCENARIOS", 5)
+    lines = "\n".join(f'"{k}" = [{", ".join(spec.toml_value(v) for v in vals)}]' for k, vals in GRID.items())
+    f = tmp_path / "grid.toml"
+    f.write_text(f'name = "g"\nbase = "three-winch"\n\n[grid]\n{lines}\n', encoding="utf-8")
+    with pytest.raises(ScenarioError) as fast:
+        load_study(f, workers=1)
+    monkeypatch.setattr(spec, "_check_unkept", lambda source, n, o: spec._check_case_full(source, n, o, keep=False))
+    with pytest.raises(ScenarioError) as full:
+        load_study(f, workers=1)
+    assert fast.value.messages == full.value.messages and fast.value.count == full.value.count
+    assert spec._CHECKER is None  # not kept after the study
+
+
+def test_accepted_large_study_cases_build_the_full_paths_scenarios(tmp_path, monkeypatch):
+    monkeypatch.setattr(spec, "KEEP_SCENARIOS", 5)
+    f = tmp_path / "ok.toml"
+    f.write_text(
+        'name = "ok"\nbase = "rod-traction"\nset = { duration = "30 s" }\n\n[grid]\n'
+        '"sea_state" = [1, 3]\n"wind.speed" = ["0 m/s", "7 m/s"]\n"tow_bars.tow_bar.length" = ["3.5 m", "4 m"]\n',
+        encoding="utf-8",
+    )
+    st = load_study(f, workers=1)
+    assert len(st.cases) == 8 and all(c._kept is None for c in st.cases)
+    for case in st.cases:
+        ref = load_scenario("rod-traction", case.overrides).model_copy(update={"name": case.name})
+        assert case.scenario.model_dump() == ref.model_dump()

@@ -506,7 +506,10 @@ def load_study(
     global _CHECKER
     _COMPILED.clear()  # a data file (RAO, motion) may have changed since the last study
     _CHECKER = None
-    checked = _check_cases(source, named, workers, progress)
+    try:
+        checked = _check_cases(source, named, workers, progress)
+    finally:
+        _CHECKER = None  # its kept objects and builds (a large study checked in this process)
     cases = []
     for (name, overrides), (sc, messages) in zip(named, checked, strict=True):
         if messages:
