@@ -10,6 +10,7 @@ run; the state vector is separate, so many states can share one model.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,7 +22,18 @@ from ..scenario.schema import Scenario
 from .elements import BLOCKS, Build, block
 from .elements.stability import RK4_STABILITY
 
-__all__ = ["Model", "ElementView", "compile_model", "bare_arrays", "check_time_step", "CHECK_FREE_FIELDS", "check_key"]
+__all__ = [
+    "Model",
+    "ElementView",
+    "compile_model",
+    "check_model",
+    "ModelChecker",
+    "SHIP_ONLY_FIELDS",
+    "bare_arrays",
+    "check_time_step",
+    "CHECK_FREE_FIELDS",
+    "check_key",
+]
 
 # Scenario fields that no check of compile_model reads (the RK4 step against the stiff modes, the
 # bodies' placement, the ship-motion table's budget and files): two scenarios that differ only in these
@@ -145,6 +157,12 @@ _NO_BLOCK = sorted(set(ModelArrays._fields) - set(_EMPTY))  # model arrays that 
 # the blocks with an initial state and with stiff modes, in ORDER
 _INITIAL = tuple(blk for blk in BLOCKS if hasattr(blk, "initial"))
 _MODES = tuple(blk for blk in BLOCKS if hasattr(blk, "modes"))
+# the initial states check_model computes: those of the blocks whose initial state a check reads or
+# whose initial() checks (a block with CHECKS_READ_INITIAL = False, the paths' u, is left out; it must
+# come after every block kept, so that the kept ones compute what they do in compile_model)
+_CHECKED_INITIAL = tuple(blk for blk in _INITIAL if getattr(blk, "CHECKS_READ_INITIAL", True))
+if _INITIAL[: len(_CHECKED_INITIAL)] != _CHECKED_INITIAL:
+    raise ImportError("a block whose initial state no check reads comes before one that a check reads")
 
 
 def bare_arrays(**given: np.ndarray) -> ModelArrays:
@@ -159,15 +177,23 @@ def bare_arrays(**given: np.ndarray) -> ModelArrays:
     return ModelArrays._make(_freeze(given[n] if n in given else np.zeros(*_EMPTY[n])) for n in ModelArrays._fields)
 
 
-def compile_model(sc: Scenario) -> Model:
-    """Translate a validated scenario into a :class:`Model`: every element block in turn."""
+def _build(sc: Scenario, initial: tuple) -> tuple[Build, np.ndarray, list]:
+    """Every element block compiled, the ``initial`` blocks' initial states, the time step checked
+    against the blocks' stiff modes: (build, y0, modes)."""
     build = Build(sc)
     for blk in BLOCKS:
         blk.compile(build)
     y0 = np.zeros(len(build.state_names))
-    for blk in _INITIAL:
+    for blk in initial:
         blk.initial(build, y0)
-    check_time_step(sc.time_step, [m for blk in _MODES for m in blk.modes(build, y0)])
+    modes = [m for blk in _MODES for m in blk.modes(build, y0)]
+    check_time_step(sc.time_step, modes)
+    return build, y0, modes
+
+
+def compile_model(sc: Scenario) -> Model:
+    """Translate a validated scenario into a :class:`Model`: every element block in turn."""
+    build, y0, _ = _build(sc, _INITIAL)
     return Model(
         arrays=bare_arrays(**build.arrays),
         y0=_freeze(y0),
@@ -182,6 +208,98 @@ def compile_model(sc: Scenario) -> Model:
         state_prefix={kind: tuple(v) for kind, v in build.state_prefix.items()},
         sea=build.info.get("sea", {}),
     )
+
+
+def check_model(sc: Scenario) -> list:
+    """compile_model's checks of ``sc`` without the model: the same ScenarioError (or none), for a
+    study's up-front check of its cases. The blocks compile as in :func:`compile_model` and the initial
+    states that a check reads or that check are computed (the placement on the gears, the tie-downs'
+    settling, the ropes' free lengths); the paths' initial u (read by no check) and the frozen Model
+    are not built. Returns the stiff modes that the time step was checked against (equal to
+    compile_model's: tests/model/test_check_model.py)."""
+    return _build(sc, _CHECKED_INITIAL)[2]
+
+
+# The scenario fields that only the ship block's compile reads (the other blocks' compile reads ship.speed
+# alone, for the bodies' wind force, which no check reads: tests/model/test_check_model.py), and the
+# arrays only it builds, which no other block's compile reads (the initial states do).
+SHIP_ONLY_FIELDS = frozenset({"ship", "sea"})
+_SHIP_BLOCK = next(blk for blk in BLOCKS if blk.KIND == "ship")
+_SHIP_ARRAYS = ("glob", "ship", "ship_table")
+if BLOCKS[0] is not _SHIP_BLOCK:
+    raise ImportError("the ship block must compile first (ModelChecker compiles it again over the other blocks)")
+
+
+def _copied(value):
+    """A copy of a build's contents (dicts, lists, tuples, arrays) that shares nothing mutable."""
+    if isinstance(value, np.ndarray):
+        return value.copy()
+    if isinstance(value, dict):
+        return {k: _copied(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copied(v) for v in value]
+    if isinstance(value, tuple):
+        return tuple(_copied(v) for v in value)
+    return value
+
+
+def _build_part(b) -> tuple:
+    """A copy of a build's (or of such a copy's) arrays, names, state names, state prefixes and info,
+    without what the ship block builds (its arrays, e.g. a sea's motion table, and the sea's info)."""
+    arrays, names, state_names, state_prefix, info = (
+        (b.arrays, b.names, b.state_names, b.state_prefix, b.info) if isinstance(b, Build) else b
+    )
+    return (
+        {k: v.copy() for k, v in arrays.items() if k not in _SHIP_ARRAYS},
+        {k: list(v) for k, v in names.items()},  # lists of names (str)
+        list(state_names),
+        {k: list(v) for k, v in state_prefix.items()},
+        {k: _copied(v) for k, v in info.items() if k != "sea"},
+    )
+
+
+class ModelChecker:
+    """:func:`check_model` of many scenarios of which many differ only in :data:`SHIP_ONLY_FIELDS` (a
+    study over the ship's motion): the other blocks' compiled part is kept per ``key`` and only the ship
+    block compiles again over a copy of it; the initial states, the modes and the checks are computed
+    per scenario. The same refusals and modes as check_model (tests/model/test_check_model.py).
+
+    ``key`` (the caller's): equal for two scenarios only when they are equal but for SHIP_ONLY_FIELDS
+    and CHECK_FREE_FIELDS (e.g. check_key's JSON without ship and sea)."""
+
+    def __init__(self, size: int = 64):
+        self.size = size
+        self._parts: OrderedDict = OrderedDict()  # key -> the build's contents after the blocks' compile
+        # (without the ship block's: a sea's motion table is not kept)
+
+    def check(self, sc: Scenario, key) -> list:
+        return self._check(sc, key)[2]
+
+    def _check(self, sc: Scenario, key) -> tuple[Build, np.ndarray, list]:
+        part = self._parts.get(key)
+        if part is None:
+            build = Build(sc)
+            for blk in BLOCKS:
+                blk.compile(build)
+            self._parts[key] = _build_part(build)
+            if len(self._parts) > self.size:
+                self._parts.popitem(last=False)
+        else:
+            self._parts.move_to_end(key)
+            build = Build(sc)
+            build.arrays, build.names, build.state_names, build.state_prefix, build.info = _build_part(part)
+            _SHIP_BLOCK.compile(build)  # its arrays and the sea's info, for this scenario
+        y0 = np.zeros(len(build.state_names))
+        for blk in _CHECKED_INITIAL:
+            blk.initial(build, y0)
+        modes = [m for blk in _MODES for m in blk.modes(build, y0)]
+        check_time_step(sc.time_step, modes)
+        return build, y0, modes
+
+
+def block_kinds_skipped_by_check_model() -> set:
+    """The element kinds whose initial state :func:`check_model` does not compute."""
+    return {blk.KIND for blk in _INITIAL} - {blk.KIND for blk in _CHECKED_INITIAL}
 
 
 def check_key(sc: Scenario) -> str:
