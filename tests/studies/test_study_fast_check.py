@@ -288,3 +288,27 @@ def test_accepted_large_study_cases_build_the_full_paths_scenarios(tmp_path, mon
     for case in st.cases:
         ref = load_scenario("rod-traction", case.overrides).model_copy(update={"name": case.name})
         assert case.scenario.model_dump() == ref.model_dump()
+
+
+def _dump(x):
+    if isinstance(x, list):
+        return [_dump(v) for v in x]
+    return x.model_dump() if hasattr(x, "model_dump") else x
+
+
+@pytest.mark.parametrize("preset", LOAD.preset_names())
+def test_scenario_validation_neither_changes_nor_replaces_the_reused_sections(preset):
+    """The large-study checker hands the sections of ``spec._REUSED`` that a case does not override,
+    validated once, to every case's Scenario validation. That is only sound while Scenario's own
+    validators (``_consistent`` and the rest) neither change those objects in place nor put other
+    values in their place; this guards it for every preset (a validator that did would make one case
+    change what the next is checked with)."""
+    base = load_scenario(preset)
+    raw = base.model_dump()
+    sections = {k: getattr(base, k) for k in spec._REUSED if k in raw}
+    before = {k: _dump(v) for k, v in sections.items()}
+    sc = Scenario.model_validate({**raw, **sections})
+    fresh = Scenario.model_validate(raw)
+    for k, obj in sections.items():
+        assert _dump(obj) == before[k], f"{k}: changed in place by Scenario's validation"
+        assert _dump(getattr(sc, k)) == before[k] == _dump(getattr(fresh, k)), f"{k}: replaced by another value"
