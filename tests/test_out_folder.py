@@ -94,6 +94,7 @@ def test_out_under_a_read_only_file_system_is_refused(tmp_path, monkeypatch):
     assert "cannot be written" in flat(result.stderr)
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_cli_run_again_replaces_its_own_files_and_refuses_foreign_ones(tmp_path, monkeypatch):
     result = invoke(
         [
@@ -129,6 +130,7 @@ def test_cli_run_again_replaces_its_own_files_and_refuses_foreign_ones(tmp_path,
     assert (tmp_path / "out/notes.txt").read_text() == "mine"
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_cli_study_refuses_foreign_files_and_a_resume_keeps_its_cases(tmp_path, monkeypatch):
     (tmp_path / "s.toml").write_text(
         'name = "s"\nbase = "three-winch"\nset = { duration = "2 s", traction_start = "1 s" }\n'

@@ -54,6 +54,7 @@ def test_reproducible_extendable_resumable(study_file, tmp_path):
         run_operability(other, tmp_path / "b", workers=1, resume=True, figures=False)
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_outputs(study_file, tmp_path):
     scatter = tmp_path / "scatter.csv"
     scatter.write_text("hs_m\\tp_s,8,10\n2,0.3,0.2\n4,0.2,0.1\n7,0.1,0.1\n")

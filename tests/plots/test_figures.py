@@ -53,6 +53,7 @@ def test_paper_figures_writes_all_valid_pngs(tmp_path):
     assert plt.get_fignums() == open_before  # every figure closed
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_without_rope_tension_skips_fig12(tmp_path):
     ds = make_dataset(n=200, drop=("rope_tension", "capstan_slip"))
     written = paper_figures(ds, tmp_path)
@@ -73,6 +74,7 @@ def test_only_present_variables_are_drawn(tmp_path):
         assert_png(path)
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_tire_force_without_lateral_component_skips_fig13d(tmp_path):
     ds = make_dataset(n=100)
     ds = ds.sel(direction=["longitudinal", "vertical"])
@@ -82,6 +84,7 @@ def test_tire_force_without_lateral_component_skips_fig13d(tmp_path):
     assert "fig13c_tire_friction_force.png" in names
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_without_traction_start_and_other_winch_names(tmp_path):
     ds = make_dataset(n=100, winches=("bow", "aft_port", "aft_starboard", "spare"))
     del ds.attrs["traction_start_s"]

@@ -415,6 +415,7 @@ def test_study_file_mistakes_without_pydantic_internals(tmp_path):
     assert "cases: the rule is a list" in text and "Input should" not in text
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_dask_submits_a_bounded_number_of_cases_at_a_time(tmp_path, monkeypatch):
     from dask.distributed import Client, LocalCluster
 

@@ -425,10 +425,12 @@ def _per_tractor_outputs_hold(result, tractors, bars, tmp_path):
         assert name in names, name
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_two_tractors_get_every_one_tractor_output(two_tractor_run, tmp_path):
     _per_tractor_outputs_hold(two_tractor_run, ["tractor", "tractor2"], ["tow_bar"], tmp_path)
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_tandem_tractors_two_tow_bars_get_every_output(tandem_run, tmp_path):
     _per_tractor_outputs_hold(tandem_run, ["tractor", "tractor2"], ["tow_bar", "tow_bar_2"], tmp_path)
     ds = tandem_run.data.isel(time=-1)

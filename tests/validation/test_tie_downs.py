@@ -118,6 +118,7 @@ def test_bad_chains_are_refused(override, message):
         decktow.load_scenario("secured-helicopter", [override])
 
 
+@pytest.mark.slow  # over 4 s: out of the quick loop (CI runs it)
 def test_decktow_run_secured_helicopter_writes_the_chains(tmp_path, monkeypatch):
     """``decktow run secured-helicopter``: chain tensions in results.nc, summary.json, the table and a figure."""
     import json
