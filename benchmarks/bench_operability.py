@@ -158,12 +158,13 @@ def main():
         t0 = time.perf_counter()
         decktow.simulate(realisation_scenario(sc, 5000 + i))
         slow.append(time.perf_counter() - t0)
-    out["alternating"] = {
-        "runs": args.serial,
-        "realisation_s": statistics.median(fast),
-        "simulate_s": statistics.median(slow),
-        "realisation_over_simulate": statistics.median(fast) / statistics.median(slow),
-    }
+    if args.serial:  # --serial 0 skips it
+        out["alternating"] = {
+            "runs": args.serial,
+            "realisation_s": statistics.median(fast),
+            "simulate_s": statistics.median(slow),
+            "realisation_over_simulate": statistics.median(fast) / statistics.median(slow),
+        }
     if args.naive:  # plain simulate calls on the same number of forked workers: the machine's real scaling
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
