@@ -10,34 +10,20 @@ import numpy as np
 
 import decktow.model as model_pkg
 from decktow.model import compile as C
-from decktow.model.elements import BLOCKS, Build
 from decktow.model.elements import body as BODY
 from decktow.physics import layout as L
 from decktow.scenario.load import load_scenario
 
 
-def _build(sc):
-    """compile_model's steps up to the checks: the build, y0 and the blocks' stiff modes."""
-    build = Build(sc)
-    for blk in BLOCKS:
-        blk.compile(build)
-    y0 = np.zeros(len(build.state_names))
-    for blk in BLOCKS:
-        if hasattr(blk, "initial"):
-            blk.initial(build, y0)
-    modes = [m for blk in BLOCKS if hasattr(blk, "modes") for m in blk.modes(build, y0)]
-    return build, y0, modes
-
-
-def test_the_wind_force_reaches_no_check(monkeypatch):
+def test_the_wind_force_reaches_no_check(monkeypatch, reference_build):
     """With the bodies' wind force NaN the placement (y0) and every stiff mode are unchanged: no check
     reads it, so check_key may leave the wind out."""
     for preset in ("three-winch", "rod-traction", "secured-helicopter"):
         sc = load_scenario(preset, ['wind.speed="20 m/s"'])
-        build, y0, modes = _build(sc)
+        build, y0, modes = reference_build(sc)
         assert np.any(build.arrays["body_f"][:, L.B_WIND_FX : L.B_WIND_FY + 1] != 0.0)
         monkeypatch.setattr(BODY, "wind_force", lambda *a: (math.nan, math.nan, math.nan))
-        build2, y02, modes2 = _build(sc)
+        build2, y02, modes2 = reference_build(sc)
         monkeypatch.undo()
         assert np.array_equal(y0, y02)
         assert modes == modes2 and all(math.isfinite(r) for r, _ in modes2)

@@ -16,18 +16,6 @@ from decktow.physics import layout as L
 from decktow.scenario.load import ScenarioError, load_scenario, preset_names
 
 
-def _full_modes(sc):
-    """The stiff modes from compile_model's own steps: every block compiled, every initial state."""
-    build = Build(sc)
-    for blk in BLOCKS:
-        blk.compile(build)
-    y0 = np.zeros(len(build.state_names))
-    for blk in BLOCKS:
-        if hasattr(blk, "initial"):
-            blk.initial(build, y0)
-    return [m for blk in BLOCKS if hasattr(blk, "modes") for m in blk.modes(build, y0)], build
-
-
 def _outcome(fn, sc):
     try:
         fn(sc)
@@ -45,9 +33,9 @@ ACCEPTED = [(p, []) for p in preset_names()] + [
 
 
 @pytest.mark.parametrize(("preset", "overrides"), ACCEPTED)
-def test_check_model_checks_the_same_modes_as_compile_model(preset, overrides):
+def test_check_model_checks_the_same_modes_as_compile_model(preset, overrides, reference_build):
     sc = load_scenario(preset, overrides)
-    modes, build = _full_modes(sc)
+    build, _y0, modes = reference_build(sc)
     assert C.check_model(sc) == modes
     C.compile_model(sc)  # accepted by both
     if preset.startswith("rod"):  # a path's initial u (left out by check_model) is set and read by no mode

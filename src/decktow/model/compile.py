@@ -183,6 +183,12 @@ def _build(sc: Scenario, initial: tuple) -> tuple[Build, np.ndarray, list]:
     build = Build(sc)
     for blk in BLOCKS:
         blk.compile(build)
+    return _initial_and_modes(sc, build, initial)
+
+
+def _initial_and_modes(sc: Scenario, build: Build, initial: tuple) -> tuple[Build, np.ndarray, list]:
+    """The ``initial`` blocks' initial states of a compiled ``build`` and the time step checked against
+    the blocks' stiff modes: (build, y0, modes)."""
     y0 = np.zeros(len(build.state_names))
     for blk in initial:
         blk.initial(build, y0)
@@ -289,12 +295,7 @@ class ModelChecker:
             build = Build(sc)
             build.arrays, build.names, build.state_names, build.state_prefix, build.info = _build_part(part)
             _SHIP_BLOCK.compile(build)  # its arrays and the sea's info, for this scenario
-        y0 = np.zeros(len(build.state_names))
-        for blk in _CHECKED_INITIAL:
-            blk.initial(build, y0)
-        modes = [m for blk in _MODES for m in blk.modes(build, y0)]
-        check_time_step(sc.time_step, modes)
-        return build, y0, modes
+        return _initial_and_modes(sc, build, _CHECKED_INITIAL)
 
 
 def block_kinds_skipped_by_check_model() -> set:
