@@ -44,7 +44,8 @@ def ramp_rows(table, r, dr):
 
     ``r``, ``dr``: the ramp and its rate at those rows (computed by the caller). The same operations
     in the same order as the numpy expression ``r * f' + dr * f`` (no contraction: bit-identical),
-    in one pass without the strided temporaries of broadcasting (0.8 -> 0.1 ms for 5000 rows).
+    in one pass without the strided temporaries of broadcasting (the ramp of the winch baseline's 5000
+    ramped rows, with its cos and sin: 0.83 -> 0.23 ms).
     """
     for i in range(r.shape[0]):
         ri, dri = r[i], dr[i]
