@@ -226,8 +226,8 @@ def test_unkept_check_equals_the_full_path_over_pairs_of_overrides(base, monkeyp
     pool = POOLS[base]
     cases = [[]] + [[a] for a in pool] + [[a, b] for a, b in itertools.combinations(pool, 2)] + [[]]
     calls = []
-    real = spec._check_problems
-    monkeypatch.setattr(spec, "_check_problems", lambda sc: calls.append(1) or real(sc))
+    real = spec.check_model
+    monkeypatch.setattr(spec, "check_model", lambda sc: calls.append(1) or real(sc))
     fast, checker = _unkept_against_full(base, cases)
     refused = sum(1 for _, m in fast if m)
     assert 0 < refused < len(cases)

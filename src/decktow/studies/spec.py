@@ -239,24 +239,25 @@ def _compile_problems(sc: Scenario) -> list[str]:
     """compile_model's refusal messages of ``sc`` ([] when accepted; :func:`~decktow.model.compile.check_model`,
     its checks without the model), checked once per distinct :func:`~decktow.model.compile.check_key`: a
     grid over wind speeds (not read by any check) compiles once per value of its other keys."""
-    key = check_key(sc)
-    hit = _COMPILED.get(key)
+    return _memo_problems(_COMPILED, check_key(sc), lambda: check_model(sc))
+
+
+def _memo_problems(cache: OrderedDict, key, check) -> list[str]:
+    """The refusal messages of ``check()`` ([] when it raises no ScenarioError), kept in ``cache`` under
+    ``key`` (the last _COMPILED_MAX keys used)."""
+    hit = cache.get(key)
     if hit is not None:
-        _COMPILED.move_to_end(key)
+        cache.move_to_end(key)
         return hit
-    problems = _check_problems(sc)
-    _COMPILED[key] = problems
-    if len(_COMPILED) > _COMPILED_MAX:
-        _COMPILED.popitem(last=False)
-    return problems
-
-
-def _check_problems(sc: Scenario) -> list[str]:
     try:
-        check_model(sc)
+        check()
+        problems = []
     except ScenarioError as exc:
-        return exc.messages
-    return []
+        problems = exc.messages
+    cache[key] = problems
+    if len(cache) > _COMPILED_MAX:
+        cache.popitem(last=False)
+    return problems
 
 
 def _check_case(source: tuple, name: str, overrides: list[str], keep: bool) -> tuple[Scenario | None, list[str]]:
@@ -336,19 +337,7 @@ class _Checker:
             sc.model_dump_json(exclude=CHECK_FREE_FIELDS.union(SHIP_ONLY_FIELDS, same)),
         )
         key = (part, sc.model_dump_json(include=SHIP_ONLY_FIELDS))
-        problems = self.compiled.get(key)
-        if problems is None:
-            try:
-                self.models.check(sc, part)
-                problems = []
-            except ScenarioError as exc:
-                problems = exc.messages
-            self.compiled[key] = problems
-            if len(self.compiled) > _COMPILED_MAX:
-                self.compiled.popitem(last=False)
-        else:
-            self.compiled.move_to_end(key)
-        return None, problems
+        return None, _memo_problems(self.compiled, key, lambda: self.models.check(sc, part))
 
 
 _CHECKER: _Checker | None = None
