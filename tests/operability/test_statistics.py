@@ -15,6 +15,7 @@ from decktow.operability.statistics import (
     gumbel_moments,
     gumbel_ppcc,
     gumbel_quantile,
+    realisations_to_go,
     wilson_interval,
 )
 
@@ -52,6 +53,21 @@ def test_decisions():
     # 0 violations in 72 realisations: upper bound 3.84 / 75.84 = 0.0507, still undecided at 5 %; 73: go
     assert decide(*wilson_interval(0, 72), 0.05) == "undecided"
     assert decide(*wilson_interval(0, 73), 0.05) == "go"
+
+
+def test_realisations_to_go():
+    # by hand: n > z^2 (1 - a) / a; a = 0.05: 3.841459 * 0.95 / 0.05 = 72.99 -> 73; a = 0.01: 380.3 -> 381
+    assert realisations_to_go(0.05) == 73
+    assert realisations_to_go(0.01) == 381
+    assert realisations_to_go(0.1) == 35  # 3.841459 * 0.9 / 0.1 = 34.57
+    for a in (0.001, 0.02, 0.05, 0.1, 0.2, 0.5, 0.9):
+        n = realisations_to_go(a)
+        assert decide(*wilson_interval(0, n), a) == "go"
+        if n > 1:
+            assert decide(*wilson_interval(0, n - 1), a) == "undecided"
+    for bad in (0.0, -0.1, 1.5):
+        with pytest.raises(ValueError, match="acceptance"):
+            realisations_to_go(bad)
 
 
 def test_gumbel_moments_hand_values():

@@ -6,8 +6,12 @@ import math
 from pathlib import Path
 
 from .realisation import ANY, OVERTURNING
+from .statistics import realisations_to_go
 
-__all__ = ["report_text", "binding_criterion"]
+__all__ = ["report_text", "binding_criterion", "TOO_FEW"]
+
+#: why a condition without any violation is not go: it needs more realisations, not another limit
+TOO_FEW = "no violation (too few realisations to decide)"
 
 
 def binding_criterion(rows_of_condition: list[dict]) -> str:
@@ -55,15 +59,25 @@ def report_text(study, rows, extremes, oper, figures) -> str:
         if anyrows[name]["decision"] != "go":
             binding[b] = binding.get(b, 0) + 1
     if binding:
-        text = ", ".join(f"`{k}` in {v}" for k, v in sorted(binding.items(), key=lambda kv: -kv[1]))
+        text = ", ".join(
+            f"`{k}` in {v}" if k != "none" else f"{TOO_FEW} in {v}"
+            for k, v in sorted(binding.items(), key=lambda kv: -kv[1])
+        )
         lines += [f"What keeps conditions from go (the criterion violated most often): {text}.", ""]
+        if "none" in binding:
+            lines += [
+                f"A condition without a violation is go after {realisations_to_go(study.acceptance)} judged "
+                f"realisations at acceptance {study.acceptance:g} (the upper Wilson bound of 0/n is "
+                "z^2 / (n + z^2)).",
+                "",
+            ]
     lines += ["| condition | decision | P(any) [95 % CI] | binding criterion | realisations | diverged |"]
     lines += ["|---|---|---|---|---|---|"]
     for name, r in anyrows.items():
-        lines.append(
-            f"| {name} | {r['decision']} | {_p(r)} | {binding_criterion(by[name])} | {r['realisations']} "
-            f"| {r['diverged']} |"
-        )
+        b = binding_criterion(by[name])
+        if b == "none" and r["decision"] != "go":
+            b = "none yet" if r["realisations"] else "nothing judged"
+        lines.append(f"| {name} | {r['decision']} | {_p(r)} | {b} | {r['realisations']} | {r['diverged']} |")
     lines.append("")
     over = [r for r in rows if r["criterion"] == OVERTURNING and r["violations"]]
     if over:
@@ -85,9 +99,11 @@ def report_text(study, rows, extremes, oper, figures) -> str:
         lines += [
             "## Extremes (Gumbel, maximum likelihood, on the per-realisation extremes)",
             "",
-            "Largest most probable extreme of each load over the conditions (extremes.csv has all):",
+            "The worst most probable extreme of each output over the conditions (the largest of a maximum, the "
+            "smallest of a minimum; extremes.csv has all), and the values exceeded (for a minimum: undercut) "
+            "with probability 1e-2 and 1e-3 in the exposure:",
             "",
-            "| metric | element | condition | most probable | exceeded w.p. 1e-2 | 1e-3 | PPCC | n |",
+            "| metric | element | condition | most probable | P 1e-2 | P 1e-3 | PPCC | n |",
             "|---|---|---|---|---|---|---|---|",
         ]
         seen: dict[tuple, dict] = {}

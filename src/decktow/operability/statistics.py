@@ -14,6 +14,7 @@ __all__ = [
     "EULER_GAMMA",
     "wilson_interval",
     "decide",
+    "realisations_to_go",
     "gumbel_moments",
     "gumbel_mle",
     "gumbel_quantile",
@@ -74,6 +75,24 @@ def decide(ci_low: float, ci_high: float, acceptance: float) -> str:
     if ci_low > acceptance:
         return "no-go"
     return "undecided"
+
+
+def realisations_to_go(acceptance: float, z: float = Z95) -> int:
+    """The fewest realisations, none violating, that decide a condition **go** at ``acceptance``.
+
+    With k = 0 the Wilson upper bound is ``z^2 / (n + z^2)`` (:func:`wilson_interval`), below the
+    acceptance a when ``n > z^2 (1 - a) / a``: 73 for a = 0.05, 381 for a = 0.01. A condition that has
+    seen no violation in fewer realisations is undecided for want of realisations, not because of a
+    criterion. Checked against :func:`wilson_interval` itself, so the two never disagree at the edge.
+    """
+    if not (0.0 < acceptance <= 1.0):
+        raise ValueError(f"realisations_to_go: the rule is 0 < acceptance <= 1, got {acceptance!r}")
+    n = max(1, math.floor(z * z * (1.0 - acceptance) / acceptance) + 1)
+    while wilson_interval(0, n, z)[1] >= acceptance:
+        n += 1
+    while n > 1 and wilson_interval(0, n - 1, z)[1] < acceptance:
+        n -= 1
+    return n
 
 
 def gumbel_moments(x) -> tuple[float, float]:

@@ -175,7 +175,8 @@ def _figure_what(stem: str) -> str:
 def operability_sections(folder: Path, realisation_reports: dict | None = None) -> list[Section]:
     """The sections of an operability study's report."""
     from ..operability.realisation import ANY, OVERTURNING
-    from ..operability.report import binding_criterion
+    from ..operability.report import TOO_FEW, binding_criterion
+    from ..operability.statistics import realisations_to_go
 
     folder = Path(folder)
     manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
@@ -218,10 +219,14 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
             binding[b] = binding.get(b, 0) + 1
     if binding:
         items = ", ".join(
-            f"{esc(k) if k != 'none' else 'no violation (too few realisations to decide)'} in {v}"
-            for k, v in sorted(binding.items(), key=lambda kv: -kv[1])
+            f"{esc(k) if k != 'none' else TOO_FEW} in {v}" for k, v in sorted(binding.items(), key=lambda kv: -kv[1])
         )
         body += f"<p>What keeps conditions from go (the criterion violated most often): {items}.</p>"
+        if "none" in binding and acceptance is not None:
+            body += (
+                f"<p>A condition without a violation is go after {realisations_to_go(acceptance)} judged "
+                f"realisations at acceptance {esc(f'{acceptance:g}')}.</p>"
+            )
     envelopes = sorted(figs.glob("envelope*.png")) if figs.is_dir() else []
     body += "".join(figure_html(p, CAPTIONS["envelope"], alt=p.name) for p in envelopes) or (
         "<p>No envelope figure (the study ran with --no-figures).</p>"

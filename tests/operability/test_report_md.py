@@ -1,0 +1,37 @@
+"""report.md's account of what keeps conditions from go (operability.report.report_text)."""
+
+from types import SimpleNamespace
+
+from decktow.operability.report import TOO_FEW, report_text
+
+
+def _rows(name, decision, violations, realisations, sideslip=0):
+    p = violations / realisations if realisations else 0.0
+    any_row = dict(condition=name, criterion="any", violations=violations, realisations=realisations, diverged=0)
+    side = dict(condition=name, criterion="max_sideslip_time", violations=sideslip, realisations=realisations)
+    for r in (any_row, side):
+        r.update(probability=p, ci_low=0.0, ci_high=0.5, decision=decision, diverged=0)
+    return [side, any_row]
+
+
+def _study(acceptance=0.05):
+    cond = SimpleNamespace(scenario=SimpleNamespace(duration=30.0))
+    return SimpleNamespace(name="s", base="three-winch-irregular", seed=1, acceptance=acceptance, conditions=[cond])
+
+
+def test_a_condition_without_violations_is_said_to_need_realisations():
+    rows = _rows("a", "undecided", 0, 6) + _rows("b", "no-go", 5, 6, sideslip=5) + _rows("c", "go", 0, 80)
+    text = report_text(_study(), rows, [], [], [])
+    keeps = next(line for line in text.splitlines() if line.startswith("What keeps conditions from go"))
+    assert "`max_sideslip_time` in 1" in keeps and f"{TOO_FEW} in 1" in keeps and "`none`" not in keeps
+    assert "go after 73 judged realisations at acceptance 0.05" in text
+    table = {line.split(" | ")[0][2:]: line for line in text.splitlines() if line.startswith("| ") and " | " in line}
+    assert " | none yet | 6 | " in table["a"]
+    assert " | max_sideslip_time | 6 | " in table["b"]
+    assert " | none | 80 | " in table["c"]  # go: nothing binds, nothing is missing
+
+
+def test_no_realisation_hint_when_every_condition_has_a_violation_or_is_go():
+    rows = _rows("b", "no-go", 5, 6, sideslip=5) + _rows("c", "go", 0, 80)
+    text = report_text(_study(0.01), rows, [], [], [])
+    assert TOO_FEW not in text and "judged realisations at acceptance" not in text
