@@ -1,9 +1,12 @@
 """Kernel time of two decktow source trees (e.g. two commits), timed in turn: prints JSON.
 
     python benchmarks/ab_trees.py SRC_A SRC_B [--scenario three-winch] [--rounds 20] [--runs 3] [--cpu 1]
+    python benchmarks/ab_trees.py src src,NUMBA_OPT=max,NUMBA_CACHE_DIR=/tmp/optmax   # a numba setting
 
 Each SRC is a folder holding a ``decktow`` package (``git worktree add --detach /tmp/old <commit>``,
-then ``/tmp/old/src``). One persistent process per tree (``PYTHONPATH=SRC``, pinned to ``--cpu`` with
+then ``/tmp/old/src``), optionally followed by ``,NAME=VALUE`` environment settings for its process
+(a numba setting needs its own ``NUMBA_CACHE_DIR``: numba's cache does not key on every setting).
+One persistent process per tree (``PYTHONPATH=SRC``, pinned to ``--cpu`` with
 ``taskset`` where it exists) compiles the scenario with its own code, runs its kernel once (compiling or
 loading it), then, round after round and in alternating order, runs it ``--runs`` times and reports the
 fastest. The host's drift hits both trees alike, as in ``ab_kernel.py``; unlike it, the trees may differ
@@ -43,8 +46,10 @@ for line in sys.stdin:
 """
 
 
-def _start(src: str, scenario: str, cpu: int | None) -> subprocess.Popen:
+def _start(spec: str, scenario: str, cpu: int | None) -> subprocess.Popen:
+    src, *settings = spec.split(",")
     env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
+    env.update(kv.split("=", 1) for kv in settings)
     pin = ["taskset", "-c", str(cpu)] if cpu is not None and shutil.which("taskset") else []
     cmd = [*pin, sys.executable, "-c", _SERVER, scenario]
     return subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
