@@ -2,7 +2,9 @@
 
 from types import SimpleNamespace
 
-from decktow.operability.report import TOO_FEW, report_text
+from decktow.operability.report import REASON_TEXT, report_text
+
+TOO_FEW = REASON_TEXT["none yet"]
 
 
 def _rows(name, decision, violations, realisations, sideslip=0):
@@ -35,3 +37,13 @@ def test_no_realisation_hint_when_every_condition_has_a_violation_or_is_go():
     rows = _rows("b", "no-go", 5, 6, sideslip=5) + _rows("c", "go", 0, 80)
     text = report_text(_study(0.01), rows, [], [], [])
     assert TOO_FEW not in text and "judged realisations at acceptance" not in text
+
+
+def test_a_condition_with_every_realisation_diverged_is_not_said_to_need_realisations():
+    rows = _rows("d", "undecided", 0, 0) + _rows("a", "undecided", 0, 6)
+    for r in rows[:2]:
+        r["diverged"] = 6
+    text = report_text(_study(), rows, [], [], [])
+    keeps = next(line for line in text.splitlines() if line.startswith("What keeps conditions from go"))
+    assert f"{REASON_TEXT['nothing judged']} in 1" in keeps and f"{TOO_FEW} in 1" in keeps
+    assert " | nothing judged | 0 | 6 |" in next(line for line in text.splitlines() if line.startswith("| d |"))

@@ -246,7 +246,11 @@ def test_operability_report_from_files_alone(tmp_path):
     # condition, sea_hs, decision, P [CI], binding criterion, judged, diverged, kept realisations
     no_go = ['<span class="unsafe-cell">no-go</span>', "90.0 % [59.6, 98.2]", "rope_safe_working_load", "10", "0"]
     assert cells[1][2:7] == no_go
-    assert cells[2][3:7] == ["n/a", "none", "0", "5"]
+    assert cells[0][4] == "none yet"  # 0/40: undecided for want of realisations, not of a criterion
+    assert cells[2][3:7] == ["n/a", "nothing judged", "0", "5"]
+    assert "no violation (too few realisations to decide) in 1" in html
+    assert "nothing judged (every realisation diverged) in 1" in html
+    assert "judged realisations at acceptance" not in html  # no envelope.nc here: the acceptance is unknown
     assert "no envelope figure" in html.lower() and "none kept" in html
     assert "<b>9/10 (90.0 %)</b>" in html and "2/10 (20.0 %)" in html
 
@@ -264,3 +268,18 @@ def test_operability_key_columns_in_display_units():
     assert _key_display("wind_speed", 12.5) == ("wind_speed [m/s]", "12.5")
     assert _key_display("limits_rope_safe_working_load", 30000.0) == ("limits_rope_safe_working_load", "30000")
     assert _key_display("sea_hs", "n/a") == ("sea_hs", "n/a")
+
+
+def test_operability_report_says_how_many_realisations_decide_go(tmp_path):
+    """With the acceptance known (envelope.nc's attributes), a condition without a violation that is not
+    go is said to need realisations, and how many decide it."""
+    import xarray as xr
+
+    (tmp_path / "operability.json").write_text(json.dumps({"name": "n", "identity": {"base": "x", "seed": 1}}))
+    head = "condition,sea_hs,criterion,violations,realisations,diverged,probability,ci_low,ci_high,decision\n"
+    rows = ["a,2.0,rope_safe_working_load,0,6,0,0.0,0.0,0.39,undecided", "a,2.0,any,0,6,0,0.0,0.0,0.39,undecided"]
+    (tmp_path / "conditions.csv").write_text(head + "\n".join(rows) + "\n")
+    xr.Dataset(attrs={"acceptance": 0.01, "exposure_s": 30.0}).to_netcdf(tmp_path / "envelope.nc", engine="h5netcdf")
+    html = write_report(tmp_path).read_text(encoding="utf-8")
+    assert "no violation (too few realisations to decide) in 1" in html
+    assert "go after 381 judged realisations at acceptance 0.01" in html

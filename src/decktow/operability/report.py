@@ -8,10 +8,13 @@ from pathlib import Path
 from .realisation import ANY, OVERTURNING
 from .statistics import realisations_to_go
 
-__all__ = ["report_text", "binding_criterion", "TOO_FEW"]
+__all__ = ["report_text", "binding_criterion", "not_go_reasons", "reason_counts", "REASON_TEXT"]
 
-#: why a condition without any violation is not go: it needs more realisations, not another limit
-TOO_FEW = "no violation (too few realisations to decide)"
+#: why a condition that is not go has no binding criterion (:func:`not_go_reasons`), in words
+REASON_TEXT = {
+    "none yet": "no violation (too few realisations to decide)",
+    "nothing judged": "nothing judged (every realisation diverged)",
+}
 
 
 def binding_criterion(rows_of_condition: list[dict]) -> str:
@@ -24,6 +27,27 @@ def binding_criterion(rows_of_condition: list[dict]) -> str:
         if best is None or r["violations"] > best["violations"]:
             best = r
     return "none" if best is None else best["criterion"]
+
+
+def not_go_reasons(by: dict[str, list[dict]], anyrows: dict[str, dict]) -> dict[str, str]:
+    """{condition: why it is not go} for every condition that is not go: its binding criterion, or
+    "none yet" when nothing was violated in its judged realisations (more realisations decide it), or
+    "nothing judged" when none was judged (every realisation diverged)."""
+    out = {}
+    for name, r in anyrows.items():
+        if r["decision"] == "go":
+            continue
+        b = binding_criterion(by[name])
+        out[name] = b if b != "none" else ("none yet" if r["realisations"] else "nothing judged")
+    return out
+
+
+def reason_counts(reasons: dict[str, str]) -> list[tuple[str, int]]:
+    """(reason, number of conditions), the most frequent first (ties in order of appearance)."""
+    counts: dict[str, int] = {}
+    for why in reasons.values():
+        counts[why] = counts.get(why, 0) + 1
+    return sorted(counts.items(), key=lambda kv: -kv[1])
 
 
 def _p(r) -> str:
@@ -53,18 +77,11 @@ def report_text(study, rows, extremes, oper, figures) -> str:
         f"{decisions.count('no-go')} no-go.",
         "",
     ]
-    binding: dict[str, int] = {}
-    for name, rs in by.items():
-        b = binding_criterion(rs)
-        if anyrows[name]["decision"] != "go":
-            binding[b] = binding.get(b, 0) + 1
-    if binding:
-        text = ", ".join(
-            f"`{k}` in {v}" if k != "none" else f"{TOO_FEW} in {v}"
-            for k, v in sorted(binding.items(), key=lambda kv: -kv[1])
-        )
+    reasons = not_go_reasons(by, anyrows)
+    if reasons:
+        text = ", ".join(f"{REASON_TEXT.get(k, f'`{k}`')} in {v}" for k, v in reason_counts(reasons))
         lines += [f"What keeps conditions from go (the criterion violated most often): {text}.", ""]
-        if "none" in binding:
+        if "none yet" in reasons.values():
             lines += [
                 f"A condition without a violation is go after {realisations_to_go(study.acceptance)} judged "
                 f"realisations at acceptance {study.acceptance:g} (the upper Wilson bound of 0/n is "
@@ -74,9 +91,7 @@ def report_text(study, rows, extremes, oper, figures) -> str:
     lines += ["| condition | decision | P(any) [95 % CI] | binding criterion | realisations | diverged |"]
     lines += ["|---|---|---|---|---|---|"]
     for name, r in anyrows.items():
-        b = binding_criterion(by[name])
-        if b == "none" and r["decision"] != "go":
-            b = "none yet" if r["realisations"] else "nothing judged"
+        b = reasons.get(name) or binding_criterion(by[name])
         lines.append(f"| {name} | {r['decision']} | {_p(r)} | {b} | {r['realisations']} | {r['diverged']} |")
     lines.append("")
     over = [r for r in rows if r["criterion"] == OVERTURNING and r["violations"]]

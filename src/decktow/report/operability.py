@@ -175,7 +175,7 @@ def _figure_what(stem: str) -> str:
 def operability_sections(folder: Path, realisation_reports: dict | None = None) -> list[Section]:
     """The sections of an operability study's report."""
     from ..operability.realisation import ANY, OVERTURNING
-    from ..operability.report import TOO_FEW, binding_criterion
+    from ..operability.report import REASON_TEXT, binding_criterion, not_go_reasons, reason_counts
     from ..operability.statistics import realisations_to_go
 
     folder = Path(folder)
@@ -212,17 +212,11 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
         f'<p id="diverged-text">{judged + diverged} realisations, {diverged} diverged (neither safe nor unsafe: '
         "left out of the probabilities and counted per condition below).</p>"
     )
-    binding: dict[str, int] = {}
-    for name, rs in by.items():
-        if anyrows[name]["decision"] != "go":
-            b = binding_criterion(rs)
-            binding[b] = binding.get(b, 0) + 1
-    if binding:
-        items = ", ".join(
-            f"{esc(k) if k != 'none' else TOO_FEW} in {v}" for k, v in sorted(binding.items(), key=lambda kv: -kv[1])
-        )
+    reasons = not_go_reasons(by, anyrows)
+    if reasons:
+        items = ", ".join(f"{esc(REASON_TEXT.get(k, k))} in {v}" for k, v in reason_counts(reasons))
         body += f"<p>What keeps conditions from go (the criterion violated most often): {items}.</p>"
-        if "none" in binding and acceptance is not None:
+        if "none yet" in reasons.values() and acceptance is not None:
             body += (
                 f"<p>A condition without a violation is go after {realisations_to_go(acceptance)} judged "
                 f"realisations at acceptance {esc(f'{acceptance:g}')}.</p>"
@@ -247,7 +241,7 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
                 *(esc(_key_display(k, r[k])[1]) for k in keys),
                 _decision(r["decision"]),
                 esc(_p_ci(r)),
-                esc(binding_criterion(by[name])),
+                esc(reasons.get(name) or binding_criterion(by[name])),
                 str(r["realisations"]),
                 str(r["diverged"]),
                 link,
