@@ -242,6 +242,12 @@ def _write_run(result, folder, figures: bool) -> dict:
         ) from None
 
 
+def _print_warnings(warnings) -> None:
+    """What of a run lies off the ship's deck (summary.json ``warnings``), on stderr, also with --quiet."""
+    for w in warnings:
+        err_console.print(f"[bold yellow]warning:[/] {escape(w)}")
+
+
 def _exit_code(result) -> int:
     """The exit code of an incomplete run (README "Exit codes")."""
     if result.status == "interrupted":
@@ -284,6 +290,7 @@ def run(
             f"wrote {paths['results']}, {paths['summary'].name}, {paths['scenario'].name}"
             + (", figures/" if figures else "")
         )
+    _print_warnings(result.summary.get("warnings", []))
     if report:
         _write_report(out, quiet)
     if not result.complete:
@@ -523,6 +530,9 @@ def operability(
             "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md"
             + (", figures/" if figures else "")
         )
+    from .operability.report import study_warnings
+
+    _print_warnings(study_warnings(st))
     if report:
         _write_report(out, quiet)
 

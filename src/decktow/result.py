@@ -74,10 +74,25 @@ def run_arrays(model, scenario, rec, rec_state, nsamples: int, *, complete: bool
             "time_step_s": float(model.dt),
             "limits": json.dumps(limits_from_scenario(scenario)),  # what the verdict judges against [SI]
             **{k: (json.dumps(v) if isinstance(v, list) else v) for k, v in getattr(model, "sea", {}).items()},
+            # the deck's plan and the deck points off it (model.geometry): only when there are some
+            **_geometry_attrs(model),
             "Conventions": "CF-1.10",
             "source": "decktow (https://github.com/decktow/decktow)",
         },
     )
+
+
+def _geometry_attrs(model) -> dict:
+    """results.nc's ``deck_plan`` (JSON polygon, deck axes [m]), ``deck_plan_source`` and
+    ``geometry_warnings`` (JSON list), each only when the model has it (decktow.model.geometry)."""
+    attrs = {}
+    plan = getattr(model, "deck_plan", ())
+    if plan:
+        attrs["deck_plan"] = json.dumps([[round(float(x), 6), round(float(y), 6)] for x, y in plan[0]])
+        attrs["deck_plan_source"] = plan[1]
+    if getattr(model, "warnings", ()):
+        attrs["geometry_warnings"] = json.dumps(list(model.warnings))
+    return attrs
 
 
 @dataclass

@@ -47,3 +47,21 @@ def test_a_condition_with_every_realisation_diverged_is_not_said_to_need_realisa
     keeps = next(line for line in text.splitlines() if line.startswith("What keeps conditions from go"))
     assert f"{REASON_TEXT['nothing judged']} in 1" in keeps and f"{TOO_FEW} in 1" in keeps
     assert " | nothing judged | 0 | 6 |" in next(line for line in text.splitlines() if line.startswith("| d |"))
+
+
+def test_study_warnings_name_the_fittings_off_the_ship_once(tmp_path):
+    from decktow.operability import load_operability
+    from decktow.operability.report import study_warnings
+
+    f = tmp_path / "s.toml"
+    f.write_text(
+        'name = "w"\nbase = "three-winch-irregular"\nrealisations = 2\nseed = 1\n'
+        '[conditions]\n"sea.hs" = ["2 m", "3 m"]\n',
+        encoding="utf-8",
+    )
+    warnings = study_warnings(load_operability(f))
+    assert [w.split(".deck_point")[0] for w in warnings] == ["winches.front", "winches.rear_1", "winches.rear_2"]
+    assert all("(conditions" not in w for w in warnings)  # both conditions: no names
+    text = report_text(_study(), _rows("a", "go", 0, 80), [], [], [], warnings)
+    assert "**Outside the model's domain**" in text and f"- {warnings[0]}" in text
+    assert "Outside the model's domain" not in report_text(_study(), _rows("a", "go", 0, 80), [], [], [])

@@ -283,3 +283,11 @@ def test_operability_report_says_how_many_realisations_decide_go(tmp_path):
     html = write_report(tmp_path).read_text(encoding="utf-8")
     assert "no violation (too few realisations to decide) in 1" in html
     assert "go after 381 judged realisations at acceptance 0.01" in html
+
+
+def test_run_report_shows_points_off_the_deck():
+    from decktow.report.run import verdict_section
+
+    body = verdict_section({"verdict": {"safe": True, "violations": []}, "warnings": ["winches.a <off> the ship"]}).body
+    assert 'id="domain-warnings"' in body and "<li>winches.a &lt;off&gt; the ship</li>" in body
+    assert "domain-warnings" not in verdict_section({"verdict": {"safe": True, "violations": []}}).body

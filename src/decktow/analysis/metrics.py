@@ -31,6 +31,7 @@ tire deformation and force (Figs. 20, 21), sideslip and off-ground intervals (Fi
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
@@ -203,6 +204,33 @@ def declared_summaries(ds: xr.Dataset, time: np.ndarray, dt: float) -> dict[str,
     return out
 
 
+def _off_deck_tracks(ds: xr.Dataset) -> list[str]:
+    """A message for each body whose CG leaves the deck's plan (results.nc ``deck_plan``,
+    :mod:`decktow.model.geometry`): when, where, and how far out it gets; [] without a plan."""
+    if not ds.attrs.get("deck_plan") or "time" not in ds.coords or ds.sizes.get("time", 0) == 0:
+        return []
+    from ..model.geometry import first_exit
+
+    poly = [tuple(q) for q in json.loads(ds.attrs["deck_plan"])]
+    text = ds.attrs.get("deck_plan_source", "the deck's plan")
+    tracks = []
+    if "cg_position" in ds:
+        tracks.append(("the aircraft's CG", ds["cg_position"]))
+    if "tractor_position" in ds:
+        tracks += [(f"tractor {t}'s CG", ds["tractor_position"].sel(tractor=t)) for t in ds["tractor"].values]
+    out = []
+    for what, pos in tracks:
+        xy = np.asarray(pos.transpose("time", "axis").values, dtype=float)
+        hit = first_exit(poly, ds["time"].values, xy[:, 0], xy[:, 1])
+        if hit is not None:
+            t, x, y, far = hit
+            out.append(
+                f"{what} leaves {text} at t = {t:.2f} s at ({x:.1f}, {y:.1f}) m, up to {far:.1f} m outside: the "
+                "deck motion there is the rigid ship's, extrapolated to a point off the ship"
+            )
+    return out
+
+
 def summary(ds: xr.Dataset) -> dict[str, Any]:
     """Safety metrics of one run, as a JSON-serialisable dict of plain Python values.
 
@@ -236,6 +264,10 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         - ``max_abs_cg_velocity_m_s`` : {axis: float} peak |cg_velocity| per deck axis [m/s].
         - ``max_abs_lateral_tire_force_steady_N`` : {tire: float} the same peak over the steady stage,
           ``time >= steady_start_s`` (rod paper section 4.3 quotes steady-stage peaks) [N].
+        - ``warnings`` : [str] what of the run lies off the ship's deck (:mod:`decktow.model.geometry`):
+          winch or tie-down deck fittings (attribute ``geometry_warnings``) and bodies whose CG leaves
+          the deck's plan (attribute ``deck_plan``, with when and where): the run is outside the
+          model's domain there. Omitted when there is none.
         - ``max_abs_towbar_force_N`` : {tow_bar: {component: float}} peak |towbar_force| per tow bar
           and component (``longitudinal``, ``lateral`` in the towed body's axes, ``axial``) [N].
         - ``towbar_force_amplitude_N`` : same keys, half the peak-to-peak over the steady stage [N].
@@ -350,6 +382,9 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
 
     if time.size > 0:
         out["final_time_s"] = float(time[-1])
+    warnings = [str(w) for w in json.loads(ds.attrs.get("geometry_warnings") or "[]")] + _off_deck_tracks(ds)
+    if warnings:
+        out["warnings"] = warnings
 
     from .criteria import verdict
 

@@ -21,6 +21,7 @@ from ..physics.system import ModelArrays
 from ..scenario.schema import Scenario
 from .elements import BLOCKS, Build, block
 from .elements.stability import RK4_STABILITY
+from .geometry import deck_plan, off_deck_points
 
 __all__ = [
     "Model",
@@ -78,6 +79,8 @@ class Model:
     body_kinds: tuple = ()  # "aircraft" or "tractor" per body
     state_prefix: dict = field(default_factory=dict, repr=False)  # per kind: each element's state-name prefix
     sea: dict = field(default_factory=dict)  # the irregular or measured sea's description (results.nc attributes)
+    deck_plan: tuple = ()  # (polygon in deck axes [m], its description) or (): model.geometry.deck_plan
+    warnings: tuple = ()  # deck points off the ship's deck (model.geometry.off_deck_points): flagged in every output
 
     @property
     def nstate(self) -> int:
@@ -213,6 +216,8 @@ def compile_model(sc: Scenario) -> Model:
         body_kinds=build.info["body_kinds"],
         state_prefix={kind: tuple(v) for kind, v in build.state_prefix.items()},
         sea=build.info.get("sea", {}),
+        deck_plan=deck_plan(sc, build.info.get("sea")) or (),
+        warnings=tuple(off_deck_points(sc, build.info.get("sea"))),
     )
 
 

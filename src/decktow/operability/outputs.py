@@ -210,7 +210,13 @@ def write_outputs(study, out: Path, records, *, figures: bool = True) -> dict:
     if oper:
         paths["operability"] = out / "operability.csv"
         write_table(oper, None, paths["operability"])
-    write_netcdf(envelope_dataset(study, rows, extremes), paths["envelope"])
+    from .report import study_warnings
+
+    warnings = study_warnings(study)
+    env = envelope_dataset(study, rows, extremes)
+    if warnings:  # for report.html, which reads the folder's files
+        env.attrs["geometry_warnings"] = json.dumps(warnings)
+    write_netcdf(env, paths["envelope"])
     drawn = []
     if figures:
         from .figures import study_figures
@@ -219,5 +225,5 @@ def write_outputs(study, out: Path, records, *, figures: bool = True) -> dict:
         paths["figures"] = out / "figures"
     from .report import report_text
 
-    atomic_write_text(paths["report"], report_text(study, rows, extremes, oper, drawn))
+    atomic_write_text(paths["report"], report_text(study, rows, extremes, oper, drawn, warnings))
     return paths

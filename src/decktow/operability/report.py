@@ -8,7 +8,7 @@ from pathlib import Path
 from .realisation import ANY, OVERTURNING
 from .statistics import realisations_to_go
 
-__all__ = ["report_text", "binding_criterion", "not_go_reasons", "reason_counts", "REASON_TEXT"]
+__all__ = ["report_text", "binding_criterion", "not_go_reasons", "reason_counts", "study_warnings", "REASON_TEXT"]
 
 #: why a condition that is not go has no binding criterion (:func:`not_go_reasons`), in words
 REASON_TEXT = {
@@ -50,13 +50,34 @@ def reason_counts(reasons: dict[str, str]) -> list[tuple[str, int]]:
     return sorted(counts.items(), key=lambda kv: -kv[1])
 
 
+def study_warnings(study) -> list[str]:
+    """What of the study's scenarios lies off the ship's deck (decktow.model.geometry.off_deck_points),
+    each message once; one that holds for some conditions only names them."""
+    import json
+
+    from ..model.elements.ship import ship_rao
+    from ..model.geometry import off_deck_points, ship_plan_of
+
+    plans: dict[str, dict] = {}
+    found: dict[str, list[str]] = {}
+    for c in study.conditions:
+        sc = c.scenario
+        key = json.dumps([sc.ship.rao, sc.ship.particulars.model_dump() if sc.ship.particulars else None])
+        if key not in plans:
+            plans[key] = ship_plan_of(ship_rao(sc)[0]) if sc.sea is not None and sc.sea.motion is None else {}
+        for w in off_deck_points(sc, plans[key]):
+            found.setdefault(w, []).append(c.name)
+    n = len(study.conditions)
+    return [w if len(names) == n else f"{w} (conditions {', '.join(names)})" for w, names in found.items()]
+
+
 def _p(r) -> str:
     if not r["realisations"]:
         return "n/a"
     return f"{100 * r['probability']:.1f} % [{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}]"
 
 
-def report_text(study, rows, extremes, oper, figures) -> str:
+def report_text(study, rows, extremes, oper, figures, warnings=()) -> str:
     by: dict[str, list[dict]] = {}
     for r in rows:
         by.setdefault(r["condition"], []).append(r)
@@ -77,6 +98,12 @@ def report_text(study, rows, extremes, oper, figures) -> str:
         f"{decisions.count('no-go')} no-go.",
         "",
     ]
+    if warnings:
+        lines += [
+            "**Outside the model's domain** (the deck motion at these points is the rigid ship's, extrapolated):",
+            "",
+        ]
+        lines += [f"- {w}" for w in warnings] + [""]
     reasons = not_go_reasons(by, anyrows)
     if reasons:
         text = ", ".join(f"{REASON_TEXT.get(k, f'`{k}`')} in {v}" for k, v in reason_counts(reasons))

@@ -212,6 +212,13 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
         f'<p id="diverged-text">{judged + diverged} realisations, {diverged} diverged (neither safe nor unsafe: '
         "left out of the probabilities and counted per condition below).</p>"
     )
+    warnings = json.loads(attrs.get("geometry_warnings") or "[]")
+    if warnings:
+        items = "".join(f"<li>{esc(w)}</li>" for w in warnings)
+        body += (
+            '<p class="unsafe-cell" id="domain-warnings">Outside the model\'s domain: the deck motion at these '
+            f"points is the rigid ship's, extrapolated.</p><ul>{items}</ul>"
+        )
     reasons = not_go_reasons(by, anyrows)
     if reasons:
         items = ", ".join(f"{esc(REASON_TEXT.get(k, k))} in {v}" for k, v in reason_counts(reasons))

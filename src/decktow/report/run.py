@@ -83,6 +83,12 @@ def verdict_section(summary: dict) -> Section:
             f'<p class="unsafe-cell" id="run-status">The run stopped: status {esc(status)} at '
             f"{summary.get('final_time_s', float('nan')):.2f} s (results up to then; the animation ends there).</p>"
         )
+    if summary.get("warnings"):
+        items = "".join(f"<li>{esc(w)}</li>" for w in summary["warnings"])
+        body += (
+            '<p class="unsafe-cell" id="domain-warnings">Outside the model\'s domain (summary.json warnings): the '
+            f"deck motion at these points is the rigid ship's, extrapolated.</p><ul>{items}</ul>"
+        )
     if violations:
         rows = []
         for x in violations:

@@ -70,6 +70,8 @@ def summary_rows(case: str, summary: dict[str, Any]) -> list[dict[str, Any]]:
             for drive, (lo, hi) in value.items():
                 add("tractor_speed_steady_min_m_s", drive, lo)
                 add("tractor_speed_steady_max_m_s", drive, hi)
+        elif metric == "warnings":  # what lies off the ship's deck (decktow.model.geometry): their number
+            add("warnings", "", len(value), "1")
         elif metric == "hard_point_strikes":  # {hard_point: [times]}: the number of strikes
             for point, times in value.items():
                 add("hard_point_strikes", point, len(times), "1")

@@ -262,6 +262,7 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
     from ...scenario.load import ScenarioError
     from ...sea.measured import measured_table
     from ...sea.synthesis import draw_components, table_from_components
+    from ..geometry import ship_plan_of
 
     sea = sc.sea
     _table_budget(sc, n)
@@ -286,6 +287,7 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
                 "sea_random_amplitudes": int(sea.random_amplitudes),
                 "ship_speed_m_s": sc.ship.speed,
                 "ship_rao": source,
+                **ship_plan_of(sea_plan_.rao),  # Lpp, beam, reference point: where the deck is (model.geometry)
             }
     except (ValueError, OSError) as exc:
         raise ScenarioError([f"[sea]: {exc}"]) from None

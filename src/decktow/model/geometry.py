@@ -1,0 +1,121 @@
+"""Where a scenario's deck points lie on its ship: a point off the deck is flagged, never used silently.
+
+The model has no deck edge: a winch's deck fitting, a tie-down's deck fitting or the path may lie
+anywhere in deck axes, and the deck motion there is the rigid ship's motion extrapolated to that point.
+A point off the ship is outside the model's domain (the fitting does not exist; its motion, and so the
+rope's or chain's stretch, is that of a point in the air). This module finds such points:
+
+- the deck's plan is ``ship.deck_outline`` when the scenario gives it (the user's deck edges, deck axes);
+- otherwise, for a ship with particulars (a packaged or user RAO set that gives them, or
+  ``[ship.particulars]``), the hull between perpendiculars seen from above: the rectangle
+  ``|x_s| <= Lpp / 2``, ``|y_s| <= B / 2`` in ship axes from midships, moved into deck axes through the
+  motion reference point's place ``x_ref`` (forward of midships) and ``ship.spot`` (the deck origin from
+  the reference point): ``x_deck = x_s - x_ref - spot_x``, ``y_deck = y_s - spot_y``. The rectangle is
+  larger than any real deck (no taper at the bow, no superstructure), so a point outside it is off the
+  ship for certain; a point inside may still be off a real deck (give ``ship.deck_outline`` then);
+- the papers' harmonic motion and a measured record name no ship: nothing is checked.
+
+Checked when the model is compiled: every winch's and tie-down's ``deck_point`` (:func:`off_deck_points`,
+results.nc attribute ``geometry_warnings``); after the run, the bodies' CG tracks (:func:`first_exit`, on
+the plan that results.nc keeps as ``deck_plan``; ``decktow.analysis.metrics.summary``). The findings go to
+summary.json (``warnings``), the CLI and the reports.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["ship_plan_of", "deck_plan", "off_deck_points", "outside", "distance", "first_exit", "PLAN_KEYS"]
+
+#: the ship's plan in a model's sea description (results.nc attributes): Lpp, beam [m] and the motion
+#: reference point's distance forward of midships [m]
+PLAN_KEYS = ("ship_lpp_m", "ship_beam_m", "ship_reference_x_m")
+
+
+def ship_plan_of(rao) -> dict:
+    """``PLAN_KEYS`` of a RAO set (:class:`decktow.sea.rao.RAO`), or {} when it gives no Lpp or beam."""
+    p = rao.particulars or {}
+    lpp, beam = float(p.get("lpp_m", 0.0) or 0.0), float(p.get("beam_m", 0.0) or 0.0)
+    if not (lpp > 0.0 and beam > 0.0):
+        return {}
+    return dict(zip(PLAN_KEYS, (lpp, beam, float(rao.reference_point[0])), strict=True))
+
+
+def deck_plan(sc, ship: dict | None = None):
+    """(polygon of [x, y] in deck axes [m], its description) or None (module docstring).
+
+    ``ship``: a dict holding ``PLAN_KEYS`` (a model's ``sea`` description, or :func:`ship_plan_of`).
+    """
+    if sc.ship.deck_outline:
+        return [tuple(map(float, q)) for q in sc.ship.deck_outline], "the deck outline (ship.deck_outline)"
+    ship = ship or {}
+    if not all(k in ship for k in PLAN_KEYS):
+        return None
+    lpp, beam, xref = (float(ship[k]) for k in PLAN_KEYS)
+    sx, sy = float(sc.ship.spot[0]), float(sc.ship.spot[1])
+    x0, x1 = -0.5 * lpp - xref - sx, 0.5 * lpp - xref - sx
+    y0, y1 = -0.5 * beam - sy, 0.5 * beam - sy
+    text = (
+        f"the ship's hull between perpendiculars (Lpp {lpp:g} m x B {beam:g} m: deck x {x0:.1f} .. {x1:.1f} m, "
+        f"y {y0:.1f} .. {y1:.1f} m)"
+    )
+    return [(x0, y0), (x1, y0), (x1, y1), (x0, y1)], text
+
+
+def distance(poly, x, y) -> np.ndarray:
+    """Distance [m] from the points (x, y) [m] (arrays or floats) to the polygon's boundary."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    best = np.full(np.broadcast(x, y).shape, np.inf)
+    n = len(poly)
+    for i in range(n):
+        (xa, ya), (xb, yb) = poly[i], poly[(i + 1) % n]
+        dx, dy = xb - xa, yb - ya
+        L2 = dx * dx + dy * dy
+        s = np.zeros_like(best) if L2 == 0.0 else np.clip(((x - xa) * dx + (y - ya) * dy) / L2, 0.0, 1.0)
+        best = np.minimum(best, np.hypot(x - (xa + s * dx), y - (ya + s * dy)))
+    return best
+
+
+def outside(poly, x, y) -> np.ndarray:
+    """Boolean mask: which of the points (x, y) [m] (arrays or floats) lie outside the polygon (the
+    even-odd rule; a point on an edge is inside)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    inside = np.zeros(np.broadcast(x, y).shape, dtype=bool)
+    n = len(poly)
+    for i in range(n):
+        (xa, ya), (xb, yb) = poly[i], poly[(i + 1) % n]
+        if ya == yb:  # a horizontal edge: no crossing of the ray along +x
+            continue
+        inside ^= ((ya > y) != (yb > y)) & (x < xa + (y - ya) * (xb - xa) / (yb - ya))
+    return ~inside & (distance(poly, x, y) > 1e-9)
+
+
+def first_exit(poly, time, x, y):
+    """(time [s], x, y of the first sample outside the polygon, the largest distance outside [m]) or None."""
+    out = outside(poly, x, y)
+    if not out.any():
+        return None
+    i = int(np.argmax(out))
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    worst = float(distance(poly, x[out], y[out]).max())
+    return float(np.asarray(time)[i]), float(x[i]), float(y[i]), worst
+
+
+def off_deck_points(sc, ship: dict | None = None) -> list[str]:
+    """Messages for every deck point of ``sc`` outside its deck's plan (:func:`deck_plan`); [] when all
+    lie on it or there is no plan to check against."""
+    found = deck_plan(sc, ship)
+    if found is None:
+        return []
+    poly, text = found
+    out = []
+    for kind, items in (("winches", sc.winches), ("tie_downs", sc.tie_downs)):
+        for item in items:
+            x, y = float(item.deck_point[0]), float(item.deck_point[1])
+            if outside(poly, x, y):
+                d = float(distance(poly, x, y))
+                out.append(
+                    f"{kind}.{item.name}.deck_point ({x:.1f}, {y:.1f}) m lies {d:.1f} m outside {text}: its deck "
+                    "motion is the rigid ship's, extrapolated to a point off the ship"
+                )
+    return out
