@@ -11,8 +11,10 @@ rope's or chain's stretch, is that of a point in the air). This module finds suc
   ``|x_s| <= Lpp / 2``, ``|y_s| <= B / 2`` in ship axes from midships, moved into deck axes through the
   motion reference point's place ``x_ref`` (forward of midships) and ``ship.spot`` (the deck origin from
   the reference point): ``x_deck = x_s - x_ref - spot_x``, ``y_deck = y_s - spot_y``. The rectangle is
-  larger than any real deck (no taper at the bow, no superstructure), so a point outside it is off the
-  ship for certain; a point inside may still be off a real deck (give ``ship.deck_outline`` then);
+  larger than the deck nearly everywhere (no taper at the bow, no superstructure); only a stern overhang
+  aft of the aft perpendicular, a few metres at most, can lie outside it. A point well outside it is off
+  the ship (the message gives how far); a point inside may still be off a real deck (give
+  ``ship.deck_outline`` then);
 - the papers' harmonic motion and a measured record name no ship: nothing is checked.
 
 Checked when the model is compiled: every winch's and tie-down's ``deck_point`` (:func:`off_deck_points`,
