@@ -88,3 +88,13 @@ def test_cli_run_warns_on_stderr_and_still_exits_0(tmp_path, monkeypatch):
     assert text.count("warning: winches.") == 3 and "winches.front.deck_point (89.0, 0.0) m lies 17.2 m" in text
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert len(summary["warnings"]) == 3
+
+
+def test_any_element_with_a_deck_point_is_checked():
+    # the secured helicopter's chains end at x = +-4 m: a deck from x = -3 m leaves the two aft ones off it
+    box = '[["-3 m", "-5 m"], ["10 m", "-5 m"], ["10 m", "5 m"], ["-3 m", "5 m"]]'
+    sc = decktow.load_scenario("secured-helicopter", [f"ship.deck_outline={box}"])
+    found = off_deck_points(sc)
+    aft = [c.name for c in sc.tie_downs if c.deck_point[0] < -3.0]
+    assert len(aft) == 2 and [w.split(".deck_point")[0] for w in found] == [f"tie_downs.{n}" for n in aft]
+    assert all("lies 1.0 m outside the deck outline" in w for w in found)

@@ -17,10 +17,11 @@ rope's or chain's stretch, is that of a point in the air). This module finds suc
   ``ship.deck_outline`` then);
 - the papers' harmonic motion and a measured record name no ship: nothing is checked.
 
-Checked when the model is compiled: every winch's and tie-down's ``deck_point`` (:func:`off_deck_points`,
-results.nc attribute ``geometry_warnings``); after the run, the bodies' CG tracks (:func:`first_exit`, on
-the plan that results.nc keeps as ``deck_plan``; ``decktow.analysis.metrics.summary``). The findings go to
-summary.json (``warnings``), the CLI and the reports.
+Checked when the model is compiled: every element's ``deck_point`` (any scenario list whose items have
+one: winches, tie-downs; :func:`off_deck_points`, results.nc attribute ``geometry_warnings``); after the
+run, the bodies' CG tracks (:func:`first_exit`, on the plan that results.nc keeps as ``deck_plan``;
+``decktow.analysis.metrics.summary``). The findings go to summary.json (``warnings``), the CLI and the
+reports.
 """
 
 from __future__ import annotations
@@ -111,8 +112,13 @@ def off_deck_points(sc, ship: dict | None = None) -> list[str]:
         return []
     poly, text = found
     out = []
-    for kind, items in (("winches", sc.winches), ("tie_downs", sc.tie_downs)):
+    for kind in type(sc).model_fields:  # every list of elements with a ship-fixed deck_point (winches, tie-downs)
+        items = getattr(sc, kind)
+        if not isinstance(items, list):
+            continue
         for item in items:
+            if getattr(item, "deck_point", None) is None:
+                continue
             x, y = float(item.deck_point[0]), float(item.deck_point[1])
             if outside(poly, x, y):
                 d = float(distance(poly, x, y))
