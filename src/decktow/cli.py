@@ -530,9 +530,7 @@ def operability(
             "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md"
             + (", figures/" if figures else "")
         )
-    from .operability.report import study_warnings
-
-    _print_warnings(study_warnings(st))
+    _print_warnings(result.get("warnings", []))
     if report:
         _write_report(out, quiet)
 

@@ -190,7 +190,7 @@ def envelope_dataset(study, rows, extremes):
     return ds
 
 
-def write_outputs(study, out: Path, records, *, figures: bool = True) -> dict:
+def write_outputs(study, out: Path, records, *, figures: bool = True, warnings=None) -> dict:
     out = Path(out)
     rows = condition_rows(study, records)
     extremes = extreme_rows(study, records)
@@ -210,9 +210,10 @@ def write_outputs(study, out: Path, records, *, figures: bool = True) -> dict:
     if oper:
         paths["operability"] = out / "operability.csv"
         write_table(oper, None, paths["operability"])
-    from .report import study_warnings
+    if warnings is None:  # what of the study lies off the ship's deck (decktow.model.geometry)
+        from .report import study_warnings
 
-    warnings = study_warnings(study)
+        warnings = study_warnings(study)
     env = envelope_dataset(study, rows, extremes)
     if warnings:  # for report.html, which reads the folder's files
         env.attrs["geometry_warnings"] = json.dumps(warnings)

@@ -340,7 +340,8 @@ def run_operability(
     -------
     dict
         ``records`` {condition key: {index: record}} (those the tables use), ``targets``, ``ran``
-        (realisations run now), ``wall_s``, and ``paths`` of the files written.
+        (realisations run now), ``wall_s``, and ``paths`` of the files written with ``warnings`` (what of
+        the study's scenarios lies off the ship's deck: operability.report.study_warnings).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -400,8 +401,10 @@ def run_operability(
     result = {"records": used, "targets": targets, "ran": ran, "wall_s": time.perf_counter() - t0}
     if write:
         from .outputs import write_outputs
+        from .report import study_warnings
 
-        result["paths"] = write_outputs(study, out, used, figures=figures)
+        result["warnings"] = study_warnings(study)  # deck points off the ship (decktow.model.geometry)
+        result["paths"] = write_outputs(study, out, used, figures=figures, warnings=result["warnings"])
     return result
 
 
