@@ -98,3 +98,41 @@ def test_any_element_with_a_deck_point_is_checked():
     aft = [c.name for c in sc.tie_downs if c.deck_point[0] < -3.0]
     assert len(aft) == 2 and [w.split(".deck_point")[0] for w in found] == [f"tie_downs.{n}" for n in aft]
     assert all("lies 1.0 m outside the deck outline" in w for w in found)
+
+
+def test_plan_of_a_rao_without_usable_particulars_and_an_off_centre_reference_point():
+    from types import SimpleNamespace
+
+    from decktow.model.geometry import ship_plan_of
+
+    def rao(particulars, ref=(0.0, 0.0, 0.0)):
+        return SimpleNamespace(particulars=particulars, reference_point=ref)
+
+    assert ship_plan_of(rao({"lpp_m": 82.8, "beam_m": "19.2 m (moulded)"})) == {}  # free text: no check
+    assert ship_plan_of(rao({"lpp_m": 82.8})) == {} and ship_plan_of(rao(None)) == {}
+    plan = ship_plan_of(rao({"lpp_m": 100.0, "beam_m": 20.0}, (-5.0, 1.0, 6.0)))
+    sc = decktow.load_scenario("three-winch-irregular")  # spot (-25, 0, 2) m
+    poly, _ = deck_plan(sc, plan)
+    # x = +-50 + 5 + 25, y = +-10 - 1 (the reference point 1 m to port of the centre line)
+    assert poly[0] == pytest.approx((-20.0, -11.0)) and poly[2] == pytest.approx((80.0, 9.0))
+
+
+def test_samples_that_are_not_finite_are_no_place():
+    t = [0.0, 1.0, 2.0, 3.0]
+    assert first_exit(SQUARE, t, [1.0, math.inf, math.nan, 12.0], [1.0, 1.0, 1.0, 1.0]) == (3.0, 12.0, 1.0, 2.0)
+    assert first_exit(SQUARE, t[:2], [1.0, math.nan], [1.0, 1.0]) is None
+
+
+def test_an_operability_realisation_records_when_the_cg_leaves_the_deck():
+    from decktow.operability.realisation import OFF_DECK, criteria_of, run_realisation
+
+    outline = '[["-30 m", "-20 m"], ["12 m", "-20 m"], ["12 m", "20 m"], ["-30 m", "20 m"]]'
+    sc = decktow.load_scenario("three-winch-irregular", ["duration=25 s", f"ship.deck_outline={outline}"])
+    rec, _ = run_realisation(compile_model(sc), sc, 5, criteria_of(sc))
+    t = rec["metrics"][f"{OFF_DECK}.aircraft"]
+    full = decktow.simulate(sc.model_copy(update={"sea": sc.sea.model_copy(update={"seed": 5})}))
+    track = [w for w in full.summary["warnings"] if w.startswith("the aircraft's CG")]
+    assert 15.0 < t < 25.0 and track and f"at t = {t:.2f} s" in track[0]  # the same exit as decktow run's
+    sc_on = decktow.load_scenario("three-winch-irregular", ["duration=12 s"])
+    rec_on, _ = run_realisation(compile_model(sc_on), sc_on, 5, criteria_of(sc_on))
+    assert f"{OFF_DECK}.aircraft" not in rec_on["metrics"]  # on the hull's plan throughout: no entry

@@ -8,6 +8,7 @@ metric must be equal, bit for bit, and the metrics also equal plain xarray reduc
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -85,6 +86,13 @@ def _xarray_metrics(ds) -> dict[str, float]:
             out[f"{var}_time_s.{t}"] = float((ds[var].sel(tire=t) > 0).sum()) * dt
     for axis, name in (("x", "roll"), ("y", "pitch")):
         out[f"max_abs_relative_{name}_deg.aircraft"] = _nanmax(abs(ds.euler_angles.sel(axis=axis)))
+    if "deck_plan" in ds.attrs:  # the CG's first sample off the deck's plan, by matplotlib's polygon test
+        from matplotlib.path import Path
+
+        xy = ds.cg_position.sel(axis=["x", "y"]).values
+        off = ~Path(json.loads(ds.attrs["deck_plan"])).contains_points(xy)
+        if off.any():  # recorded only for a body that leaves the plan
+            out["off_deck_time_s.aircraft"] = float(ds.time.values[np.argmax(off)])
     return out
 
 

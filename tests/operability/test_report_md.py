@@ -65,3 +65,32 @@ def test_study_warnings_name_the_fittings_off_the_ship_once(tmp_path):
     text = report_text(_study(), _rows("a", "go", 0, 80), [], [], [], warnings)
     assert "**Outside the model's domain**" in text and f"- {warnings[0]}" in text
     assert "Outside the model's domain" not in report_text(_study(), _rows("a", "go", 0, 80), [], [], [])
+
+
+def test_study_warnings_count_the_realisations_whose_cg_left_the_deck(tmp_path):
+    import math
+
+    from decktow.operability import load_operability
+    from decktow.operability.report import study_warnings
+
+    f = tmp_path / "s.toml"
+    f.write_text(
+        'name = "w"\nbase = "three-winch-irregular"\nrealisations = 2\nseed = 1\n'
+        '[conditions]\n"sea.hs" = ["2 m", "3 m"]\n',
+        encoding="utf-8",
+    )
+    st = load_operability(f)
+    a, b = st.conditions
+    records = {
+        a.key: {
+            0: {"metrics": {"off_deck_time_s.aircraft": 19.84}},
+            1: {"metrics": {"max_rope_tension_N.front": 1.0}},  # stayed on the deck: no entry
+        },
+        b.key: {0: {"metrics": {"off_deck_time_s.aircraft": math.nan}}},  # a NaN counts as never left
+    }
+    tracks = [w for w in study_warnings(st, records) if w.startswith("condition ")]
+    assert tracks == [
+        f"condition {a.name}: a body's CG left the deck's plan in 1 of 2 realisations (first at t = 19.84 s; "
+        "realisations.parquet, off_deck_time_s.<body>): the deck motion there is the rigid ship's, extrapolated "
+        "to a point off the ship"
+    ]

@@ -204,31 +204,47 @@ def declared_summaries(ds: xr.Dataset, time: np.ndarray, dt: float) -> dict[str,
     return out
 
 
-def _off_deck_tracks(ds: xr.Dataset) -> list[str]:
-    """A message for each body whose CG leaves the deck's plan (results.nc ``deck_plan``,
-    :mod:`decktow.model.geometry`): when, where, and how far out it gets; [] without a plan."""
-    if not ds.attrs.get("deck_plan") or "time" not in ds.coords or ds.sizes.get("time", 0) == 0:
+def body_tracks(a) -> list[tuple[str, str, np.ndarray]]:
+    """(body label, what, (n, 2) CG positions x, y in deck axes [m]) of the aircraft and every tractor of a
+    run's :class:`~decktow.analysis.arrays.RunArrays` (the bodies whose variables it has)."""
+    tracks = []
+    if "cg_position" in a:
+        xy = np.column_stack([a.series("cg_position", axis="x"), a.series("cg_position", axis="y")])
+        tracks.append(("aircraft", "the aircraft's CG", xy))
+    if "tractor_position" in a:
+        ys = dict(a.columns("tractor_position", "tractor", axis="y"))
+        for t, x in a.columns("tractor_position", "tractor", axis="x"):
+            tracks.append((t, f"the CG of tractor {t}", np.column_stack([x, ys[t]])))
+    return tracks
+
+
+def deck_exits(a) -> list[tuple[str, str, tuple]]:
+    """(body label, what, :func:`decktow.model.geometry.first_exit`) of each body whose CG leaves the deck's
+    plan (the run's ``deck_plan`` attribute, :mod:`decktow.model.geometry`); [] without a plan."""
+    if not a.attrs.get("deck_plan") or a.time.size == 0:
         return []
     from ..model.geometry import first_exit
 
-    poly = [tuple(q) for q in json.loads(ds.attrs["deck_plan"])]
-    text = ds.attrs.get("deck_plan_source", "the deck's plan")
-    tracks = []
-    if "cg_position" in ds:
-        tracks.append(("the aircraft's CG", ds["cg_position"]))
-    if "tractor_position" in ds:
-        tracks += [(f"tractor {t}'s CG", ds["tractor_position"].sel(tractor=t)) for t in ds["tractor"].values]
+    poly = [tuple(q) for q in json.loads(a.attrs["deck_plan"])]
     out = []
-    for what, pos in tracks:
-        xy = np.asarray(pos.transpose("time", "axis").values, dtype=float)
-        hit = first_exit(poly, ds["time"].values, xy[:, 0], xy[:, 1])
+    for label, what, xy in body_tracks(a):
+        hit = first_exit(poly, a.time, xy[:, 0], xy[:, 1])
         if hit is not None:
-            t, x, y, far = hit
-            out.append(
-                f"{what} leaves {text} at t = {t:.2f} s at ({x:.1f}, {y:.1f}) m, up to {far:.1f} m outside: the "
-                "deck motion there is the rigid ship's, extrapolated to a point off the ship"
-            )
+            out.append((label, what, hit))
     return out
+
+
+def _off_deck_tracks(ds: xr.Dataset) -> list[str]:
+    """A message for each body whose CG leaves the deck's plan: when, where, and how far out it gets."""
+    from .arrays import RunArrays
+
+    a = RunArrays.from_dataset(ds)
+    text = ds.attrs.get("deck_plan_source", "the deck's plan")
+    return [
+        f"{what} leaves {text} at t = {t:.2f} s at ({x:.1f}, {y:.1f}) m, up to {far:.1f} m outside: the deck "
+        "motion there is the rigid ship's, extrapolated to a point off the ship"
+        for _, what, (t, x, y, far) in deck_exits(a)
+    ]
 
 
 def summary(ds: xr.Dataset) -> dict[str, Any]:

@@ -9,8 +9,9 @@ rope's or chain's stretch, is that of a point in the air). This module finds suc
 - otherwise, for a ship with particulars (a packaged or user RAO set that gives them, or
   ``[ship.particulars]``), the hull between perpendiculars seen from above: the rectangle
   ``|x_s| <= Lpp / 2``, ``|y_s| <= B / 2`` in ship axes from midships, moved into deck axes through the
-  motion reference point's place ``x_ref`` (forward of midships) and ``ship.spot`` (the deck origin from
-  the reference point): ``x_deck = x_s - x_ref - spot_x``, ``y_deck = y_s - spot_y``. The rectangle is
+  motion reference point's place ``(x_ref, y_ref)`` (from midships on the centre line) and ``ship.spot``
+  (the deck origin from the reference point): ``x_deck = x_s - x_ref - spot_x``,
+  ``y_deck = y_s - y_ref - spot_y``. The rectangle is
   larger than the deck nearly everywhere (no taper at the bow, no superstructure); only a stern overhang
   aft of the aft perpendicular, a few metres at most, can lie outside it. A point well outside it is off
   the ship (the message gives how far); a point inside may still be off a real deck (give
@@ -28,20 +29,33 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ship_plan_of", "deck_plan", "off_deck_points", "outside", "distance", "first_exit", "PLAN_KEYS"]
+__all__ = [
+    "ship_plan_of",
+    "deck_plan",
+    "off_deck_points",
+    "outside",
+    "distance",
+    "first_exit",
+    "PLAN_KEYS",
+]
 
 #: the ship's plan in a model's sea description (results.nc attributes): Lpp, beam [m] and the motion
-#: reference point's distance forward of midships [m]
-PLAN_KEYS = ("ship_lpp_m", "ship_beam_m", "ship_reference_x_m")
+#: reference point's place from midships on the centre line, forward and to port [m]
+PLAN_KEYS = ("ship_lpp_m", "ship_beam_m", "ship_reference_x_m", "ship_reference_y_m")
 
 
 def ship_plan_of(rao) -> dict:
-    """``PLAN_KEYS`` of a RAO set (:class:`decktow.sea.rao.RAO`), or {} when it gives no Lpp or beam."""
+    """``PLAN_KEYS`` of a RAO set (:class:`decktow.sea.rao.RAO`), or {} when it gives no usable Lpp or beam
+    (absent, not a plain positive number: a user file's free-text particulars are not read as numbers)."""
     p = rao.particulars or {}
-    lpp, beam = float(p.get("lpp_m", 0.0) or 0.0), float(p.get("beam_m", 0.0) or 0.0)
-    if not (lpp > 0.0 and beam > 0.0):
+    try:
+        lpp, beam = float(p.get("lpp_m", 0.0) or 0.0), float(p.get("beam_m", 0.0) or 0.0)
+        ref_x, ref_y = float(rao.reference_point[0]), float(rao.reference_point[1])
+    except (TypeError, ValueError, IndexError):
         return {}
-    return dict(zip(PLAN_KEYS, (lpp, beam, float(rao.reference_point[0])), strict=True))
+    if not all(np.isfinite((lpp, beam, ref_x, ref_y))) or not (lpp > 0.0 and beam > 0.0):
+        return {}
+    return dict(zip(PLAN_KEYS, (lpp, beam, ref_x, ref_y), strict=True))
 
 
 def deck_plan(sc, ship: dict | None = None):
@@ -54,10 +68,10 @@ def deck_plan(sc, ship: dict | None = None):
     ship = ship or {}
     if not all(k in ship for k in PLAN_KEYS):
         return None
-    lpp, beam, xref = (float(ship[k]) for k in PLAN_KEYS)
+    lpp, beam, xref, yref = (float(ship[k]) for k in PLAN_KEYS)
     sx, sy = float(sc.ship.spot[0]), float(sc.ship.spot[1])
     x0, x1 = -0.5 * lpp - xref - sx, 0.5 * lpp - xref - sx
-    y0, y1 = -0.5 * beam - sy, 0.5 * beam - sy
+    y0, y1 = -0.5 * beam - yref - sy, 0.5 * beam - yref - sy
     text = (
         f"the ship's hull between perpendiculars (Lpp {lpp:g} m x B {beam:g} m: deck x {x0:.1f} .. {x1:.1f} m, "
         f"y {y0:.1f} .. {y1:.1f} m)"
@@ -94,12 +108,15 @@ def outside(poly, x, y) -> np.ndarray:
 
 
 def first_exit(poly, time, x, y):
-    """(time [s], x, y of the first sample outside the polygon, the largest distance outside [m]) or None."""
-    out = outside(poly, x, y)
+    """(time [s], x, y of the first sample outside the polygon, the largest distance outside [m]) or None.
+    Samples that are not finite (a diverged run's last ones) are left out: they are no place."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    finite = np.isfinite(x) & np.isfinite(y)
+    out = np.zeros(x.shape, dtype=bool)
+    out[finite] = outside(poly, x[finite], y[finite])
     if not out.any():
         return None
     i = int(np.argmax(out))
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     worst = float(distance(poly, x[out], y[out]).max())
     return float(np.asarray(time)[i]), float(x[i]), float(y[i]), worst
 

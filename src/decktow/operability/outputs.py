@@ -213,7 +213,7 @@ def write_outputs(study, out: Path, records, *, figures: bool = True, warnings=N
     if warnings is None:  # what of the study lies off the ship's deck (decktow.model.geometry)
         from .report import study_warnings
 
-        warnings = study_warnings(study)
+        warnings = study_warnings(study, records)
     env = envelope_dataset(study, rows, extremes)
     if warnings:  # for report.html, which reads the folder's files
         env.attrs["geometry_warnings"] = json.dumps(warnings)

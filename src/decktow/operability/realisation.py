@@ -34,6 +34,7 @@ __all__ = [
 #: verdict criterion -> the [limits] key that switches it on (the verdict's own table, so that a new
 #: limit of analysis.criteria is judged here too)
 _LIMIT_CRITERIA = {criterion: key for criterion, (key, _unit) in CRITERIA.items()}
+OFF_DECK = "off_deck_time_s"  # metric: when a body's CG first left the deck's plan (decktow.model.geometry)
 OVERTURNING = "overturning"  # the run stopped on a safety event: overturned or a hard point through the deck
 ANY = "any"
 
@@ -131,6 +132,12 @@ def metrics(ds) -> dict[str, float]:
     if "euler_angles" in a:
         for axis, name in (("x", "roll"), ("y", "pitch")):
             out[f"max_abs_relative_{name}_deg.aircraft"] = _nanmax(np.abs(a.series("euler_angles", axis=axis)))
+    # when a body's CG first left the deck's plan: only for a body that left it (realisations.parquet has
+    # NaN for the others), so that a record holds no NaN that a read-back record would not equal
+    from ..analysis.metrics import deck_exits
+
+    for label, _, hit in deck_exits(a):
+        out[f"{OFF_DECK}.{label}"] = hit[0]
     return out
 
 
@@ -148,6 +155,8 @@ VERDICT_OUTPUTS = frozenset(
         "off_ground",
         "euler_angles",
         "tractor_euler_angles",
+        "cg_position",  # the CG tracks, checked against the deck's plan
+        "tractor_position",
     }
 )
 

@@ -50,13 +50,16 @@ def reason_counts(reasons: dict[str, str]) -> list[tuple[str, int]]:
     return sorted(counts.items(), key=lambda kv: -kv[1])
 
 
-def study_warnings(study) -> list[str]:
-    """What of the study's scenarios lies off the ship's deck (decktow.model.geometry.off_deck_points),
-    each message once; one that holds for some conditions only names them."""
+def study_warnings(study, records: dict | None = None) -> list[str]:
+    """What of the study lies off the ship's deck (decktow.model.geometry): the scenarios' deck fittings
+    (each message once; one that holds for some conditions only names them) and, from the realisations'
+    ``records`` ({condition key: {index: record}}), each condition in which a body's CG left the deck's
+    plan, in how many realisations and first when."""
     import json
 
     from ..model.elements.ship import ship_rao
     from ..model.geometry import off_deck_points, ship_plan_of
+    from .realisation import OFF_DECK
 
     plans: dict[str, dict] = {}
     found: dict[str, list[str]] = {}
@@ -68,7 +71,21 @@ def study_warnings(study) -> list[str]:
         for w in off_deck_points(sc, plans[key]):
             found.setdefault(w, []).append(c.name)
     n = len(study.conditions)
-    return [w if len(names) == n else f"{w} (conditions {', '.join(names)})" for w, names in found.items()]
+    out = [w if len(names) == n else f"{w} (conditions {', '.join(names)})" for w, names in found.items()]
+    for c in study.conditions:
+        recs = (records or {}).get(c.key, {}).values()
+        times = [
+            min(v for k, v in r.get("metrics", {}).items() if k.startswith(OFF_DECK + ".") and math.isfinite(v))
+            for r in recs
+            if any(k.startswith(OFF_DECK + ".") and math.isfinite(v) for k, v in r.get("metrics", {}).items())
+        ]
+        if times:
+            out.append(
+                f"condition {c.name}: a body's CG left the deck's plan in {len(times)} of {len(recs)} realisations "
+                f"(first at t = {min(times):.2f} s; realisations.parquet, {OFF_DECK}.<body>): the deck motion there "
+                "is the rigid ship's, extrapolated to a point off the ship"
+            )
+    return out
 
 
 def _p(r) -> str:

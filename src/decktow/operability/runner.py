@@ -403,7 +403,7 @@ def run_operability(
         from .outputs import write_outputs
         from .report import study_warnings
 
-        result["warnings"] = study_warnings(study)  # deck points off the ship (decktow.model.geometry)
+        result["warnings"] = study_warnings(study, used)  # deck points off the ship (decktow.model.geometry)
         result["paths"] = write_outputs(study, out, used, figures=figures, warnings=result["warnings"])
     return result
 
