@@ -96,15 +96,19 @@ def distance(poly, x, y) -> np.ndarray:
 def outside(poly, x, y) -> np.ndarray:
     """Boolean mask: which of the points (x, y) [m] (arrays or floats) lie outside the polygon (the
     even-odd rule; a point on an edge is inside)."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    inside = np.zeros(np.broadcast(x, y).shape, dtype=bool)
+    shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
+    x, y = (np.broadcast_to(np.asarray(v, dtype=float), shape).ravel() for v in (x, y))
+    inside = np.zeros(x.shape, dtype=bool)
     n = len(poly)
     for i in range(n):
         (xa, ya), (xb, yb) = poly[i], poly[(i + 1) % n]
         if ya == yb:  # a horizontal edge: no crossing of the ray along +x
             continue
         inside ^= ((ya > y) != (yb > y)) & (x < xa + (y - ya) * (xb - xa) / (yb - ya))
-    return ~inside & (distance(poly, x, y) > 1e-9)
+    out = ~inside
+    if out.any():  # the even-odd rule may put a point on an edge on either side: on an edge is inside
+        out[out] = distance(poly, x[out], y[out]) > 1e-9
+    return out.reshape(shape)
 
 
 def first_exit(poly, time, x, y):
