@@ -236,13 +236,13 @@ def deck_exits(a) -> list[tuple[str, str, tuple]]:
 
 def _off_deck_tracks(ds: xr.Dataset) -> list[str]:
     """A message for each body whose CG leaves the deck's plan: when, where, and how far out it gets."""
+    from ..model.geometry import OFF_SHIP
     from .arrays import RunArrays
 
     a = RunArrays.from_dataset(ds)
     text = ds.attrs.get("deck_plan_source", "the deck's plan")
     return [
-        f"{what} leaves {text} at t = {t:.2f} s at ({x:.1f}, {y:.1f}) m, up to {far:.1f} m outside: the deck "
-        "motion there is the rigid ship's, extrapolated to a point off the ship"
+        f"{what} leaves {text} at t = {t:.2f} s at ({x:.1f}, {y:.1f}) m, up to {far:.1f} m outside: {OFF_SHIP}"
         for _, what, (t, x, y, far) in deck_exits(a)
     ]
 

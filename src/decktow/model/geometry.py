@@ -37,7 +37,11 @@ __all__ = [
     "distance",
     "first_exit",
     "PLAN_KEYS",
+    "OFF_SHIP",
 ]
+
+#: what every off-deck warning says of the point (fittings here, CG tracks in analysis and operability)
+OFF_SHIP = "the deck motion there is the rigid ship's, extrapolated to a point off the ship"
 
 #: the ship's plan in a model's sea description (results.nc attributes): Lpp, beam [m] and the motion
 #: reference point's place from midships on the centre line, forward and to port [m]
@@ -144,7 +148,6 @@ def off_deck_points(sc, ship: dict | None = None) -> list[str]:
             if outside(poly, x, y):
                 d = float(distance(poly, x, y))
                 out.append(
-                    f"{kind}.{item.name}.deck_point ({x:.1f}, {y:.1f}) m lies {d:.1f} m outside {text}: its deck "
-                    "motion is the rigid ship's, extrapolated to a point off the ship"
+                    f"{kind}.{item.name}.deck_point ({x:.1f}, {y:.1f}) m lies {d:.1f} m outside {text}: {OFF_SHIP}"
                 )
     return out

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .realisation import ANY, OVERTURNING
+from .realisation import ANY, OFF_DECK, OVERTURNING
 from .statistics import realisations_to_go
 
 __all__ = ["report_text", "binding_criterion", "not_go_reasons", "reason_counts", "study_warnings", "REASON_TEXT"]
@@ -50,6 +50,12 @@ def reason_counts(reasons: dict[str, str]) -> list[tuple[str, int]]:
     return sorted(counts.items(), key=lambda kv: -kv[1])
 
 
+def _first_off_deck(record: dict) -> float | None:
+    """The earliest time any body's CG left the deck's plan in a realisation's record, or None."""
+    times = [v for k, v in record.get("metrics", {}).items() if k.startswith(OFF_DECK + ".") and math.isfinite(v)]
+    return min(times) if times else None
+
+
 def study_warnings(study, records: dict | None = None) -> list[str]:
     """What of the study lies off the ship's deck (decktow.model.geometry): the scenarios' deck fittings
     (each message once; one that holds for some conditions only names them) and, from the realisations'
@@ -58,8 +64,7 @@ def study_warnings(study, records: dict | None = None) -> list[str]:
     import json
 
     from ..model.elements.ship import ship_rao
-    from ..model.geometry import off_deck_points, ship_plan_of
-    from .realisation import OFF_DECK
+    from ..model.geometry import OFF_SHIP, off_deck_points, ship_plan_of
 
     plans: dict[str, dict] = {}
     found: dict[str, list[str]] = {}
@@ -73,17 +78,12 @@ def study_warnings(study, records: dict | None = None) -> list[str]:
     n = len(study.conditions)
     out = [w if len(names) == n else f"{w} (conditions {', '.join(names)})" for w, names in found.items()]
     for c in study.conditions:
-        recs = (records or {}).get(c.key, {}).values()
-        times = [
-            min(v for k, v in r.get("metrics", {}).items() if k.startswith(OFF_DECK + ".") and math.isfinite(v))
-            for r in recs
-            if any(k.startswith(OFF_DECK + ".") and math.isfinite(v) for k, v in r.get("metrics", {}).items())
-        ]
-        if times:
+        recs = list((records or {}).get(c.key, {}).values())
+        exits = [t for t in map(_first_off_deck, recs) if t is not None]
+        if exits:
             out.append(
-                f"condition {c.name}: a body's CG left the deck's plan in {len(times)} of {len(recs)} realisations "
-                f"(first at t = {min(times):.2f} s; realisations.parquet, {OFF_DECK}.<body>): the deck motion there "
-                "is the rigid ship's, extrapolated to a point off the ship"
+                f"condition {c.name}: a body's CG left the deck's plan in {len(exits)} of {len(recs)} realisations "
+                f"(first at t = {min(exits):.2f} s; realisations.parquet, {OFF_DECK}.<body>): {OFF_SHIP}"
             )
     return out
 
