@@ -73,9 +73,20 @@ def test_a_write_cut_short_leaves_every_file_in_the_manifest(tmp_path):
 def test_temporaries_of_a_killed_write_are_removed(tmp_path):
     out = tmp_path / "out"
     _write(open_out(out), ["a.txt"])
-    (out / ".results.nc.0123abcd.tmp").write_text("half")
-    open_out(out)
-    assert not (out / ".results.nc.0123abcd.tmp").exists()
+    (out / ".a.txt.0123abcd.tmp").write_text("half")  # a write of a.txt (in the manifest) killed
+    open_out(out).release()
+    assert not (out / ".a.txt.0123abcd.tmp").exists()
+
+
+def test_a_temporary_of_a_file_decktow_never_listed_is_foreign_and_kept(tmp_path):
+    out = tmp_path / "out"
+    _write(open_out(out), ["a.txt"])
+    (out / ".mine.txt.0123abcd.tmp").write_text("mine")  # the name of a temporary, not of decktow's file
+    (out / ".b.tmp").write_text("mine")
+    with pytest.raises(OutFolderError, match=r"holds 2 file\(s\) decktow did not write"):
+        open_out(out)
+    open_out(out, overwrite=True).release()
+    assert (out / ".mine.txt.0123abcd.tmp").read_text() == "mine" and (out / ".b.tmp").read_text() == "mine"
 
 
 def test_an_unwritable_out_is_refused_before_the_run(tmp_path, monkeypatch):

@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 import decktow
+from decktow.io import MANIFEST_NAME
 from decktow.result import Result
 from decktow.scenario.load import load_scenario
 
@@ -239,22 +240,37 @@ def test_scenario_toml_loads_back(written, scenario):
 
 def test_no_temporary_files_left(written):
     out, _ = written
-    leftovers = [p for p in out.rglob("*") if p.name.startswith(".") or ".tmp" in p.name or p.name.endswith("~")]
+    leftovers = [
+        p
+        for p in out.rglob("*")
+        if (p.name.startswith(".") and p.name != MANIFEST_NAME) or ".tmp" in p.name or p.name.endswith("~")
+    ]
     assert not leftovers
-    assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml", "figures"}
+    assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml", "figures", MANIFEST_NAME}
 
 
 def test_to_files_without_figures(result, tmp_path):
     paths = result.to_files(tmp_path / "nofig", figures=False)
     assert "figures" not in paths
-    assert {p.name for p in (tmp_path / "nofig").iterdir()} == {"results.nc", "summary.json", "scenario.toml"}
+    assert {p.name for p in (tmp_path / "nofig").iterdir()} == {
+        "results.nc",
+        "summary.json",
+        "scenario.toml",
+        MANIFEST_NAME,
+    }
 
 
 def test_to_files_overwrites(result, tmp_path):
     out = tmp_path / "again"
     result.to_files(out, figures=False)
     result.to_files(out, figures=False)
-    assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml"}
+    assert {p.name for p in out.iterdir()} == {"results.nc", "summary.json", "scenario.toml", MANIFEST_NAME}
+    assert json.loads((out / MANIFEST_NAME).read_text()) == {
+        "written_by": "decktow",
+        "command": "run",
+        "complete": True,
+        "files": ["results.nc", "scenario.toml", "summary.json"],
+    }
 
 
 def test_deck_series_one_unit_each(ds):

@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 from typing import Annotated
 
+import click
 import typer
 from rich.console import Console
 from rich.markup import escape
@@ -83,14 +84,20 @@ def _load(scenario: str, overrides: list[str] | None):
         raise _refuse(exc) from None
 
 
-def _open_out(out: Path, overwrite: bool, command: str):
-    """--out checked before anything runs (decktow.io.open_out): exit 2 when refused."""
+def _open_out(out: Path, overwrite: bool, command: str, expect=(), report: bool = False):
+    """--out checked before anything runs (decktow.io.open_out): exit 2 when refused. ``expect``: the
+    files the command writes (a file of that name decktow did not write is refused, even with
+    --overwrite); ``report``: with report.html."""
     from .io import OutFolderError, open_out
 
     try:
-        return open_out(out, overwrite=overwrite, command=command)
+        folder = open_out(out, overwrite=overwrite, command=command, expect=[*expect, *(["report.html"] * report)])
     except OutFolderError as exc:
         raise _refuse(exc, "the output folder was refused; nothing was simulated or written") from None
+    ctx = click.get_current_context(silent=True)
+    if ctx is not None:  # the folder's lock ends with the command, however it ends
+        ctx.call_on_close(folder.release)
+    return folder
 
 
 def _check_budget(sc, max_memory: str | None, max_steps: str | None) -> None:
@@ -223,23 +230,35 @@ def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, fo
         ) from None
 
 
-def _write_run(result, folder, figures: bool) -> dict:
+def _write_run(result, folder, figures: bool, report: bool) -> dict:
     """Write the run's files into --out, recorded in its manifest (earlier files not written again are
-    removed). Exit 1 when they cannot be written, 130 on Ctrl-C (the files written until then stay)."""
-    from .io import recording
+    removed). Exit 1 when they cannot be written (no summary.json then, the manifest says incomplete),
+    2 when one would replace a file decktow did not write, 130 on Ctrl-C (the files written until then
+    stay)."""
+    from .io import OutFolderError, recording
 
     try:
-        with recording(folder):
-            return result.to_files(folder.path, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
+        with recording(folder):  # the report too, under the same lock and manifest
+            paths = result.to_files(folder, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
+            if report:
+                from .report import write_report
+
+                paths["report"] = write_report(folder.path)
+        return paths
+    except OutFolderError as exc:
+        raise _refuse(exc, "a file in the output folder was refused; it was not touched") from None
     except OSError as exc:
-        err_console.print(
-            f"[bold red]error:[/] cannot write the results into {escape(str(folder.path))}: {escape(str(exc))}"
-        )
-        raise typer.Exit(EXIT_DIVERGED) from None
+        raise _write_failed(folder.path, exc) from None
     except KeyboardInterrupt:
         raise _interrupted(
             f"while writing into {escape(str(folder.path))}; the files written until then stay"
         ) from None
+
+
+def _write_failed(out: Path, exc: OSError) -> typer.Exit:
+    """A file could not be written (a full disk, a folder gone): one line, exit 1."""
+    err_console.print(f"[bold red]error:[/] cannot write into {escape(str(out))}: {escape(exc.strerror or str(exc))}")
+    return typer.Exit(EXIT_DIVERGED)
 
 
 def _print_warnings(warnings) -> None:
@@ -272,12 +291,14 @@ def run(
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
     _check_budget(sc, max_memory, max_steps)
-    folder = _open_out(out, overwrite, "run")
+    from .result import RUN_FILES
+
+    folder = _open_out(out, overwrite, "run", RUN_FILES, report)
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
     result = _simulate(sc, quiet, max_memory, max_steps, folder)
-    paths = _write_run(result, folder, figures)
+    paths = _write_run(result, folder, figures, report)
     wall = time.perf_counter() - t0
     if not quiet:
         console.print(_summary_table(result.summary))
@@ -291,8 +312,8 @@ def run(
             + (", figures/" if figures else "")
         )
     _print_warnings(result.summary.get("warnings", []))
-    if report:
-        _write_report(out, quiet)
+    if report and not quiet:
+        _print_report(paths["report"])
     if not result.complete:
         err_console.print(
             f"[bold red]incomplete:[/] {escape(result.message)}; results up to that time were written "
@@ -359,7 +380,7 @@ def study(
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
-    from .studies import StudyError, StudyInterrupted, run_study
+    from .studies import StudyError, StudyFailed, StudyInterrupted, run_study
     from .studies.compare import study_figures, write_paper_comparison
 
     if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
@@ -379,8 +400,10 @@ def study(
     if workers is not None and workers < 1:
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
-    folder = _open_out(out, overwrite, "study")
-    from .io import recording
+    from .studies.run import STUDY_FILES
+
+    folder = _open_out(out, overwrite, "study", STUDY_FILES, report)
+    from .io import OutFolderError, recording
 
     with recording(folder):  # the study's files in --out's manifest (a --resume keeps its cases)
         t0 = time.perf_counter()
@@ -388,7 +411,7 @@ def study(
             with _Counter(f"study {st.name}", "cases", quiet=quiet) as progress:
                 outcome = run_study(
                     st,
-                    out,
+                    folder,
                     workers=workers,
                     scheduler=scheduler,
                     resume=resume,
@@ -396,22 +419,34 @@ def study(
                     timeseries=timeseries,
                     connect_timeout=scheduler_timeout,
                 )
+        except OutFolderError as exc:
+            raise _refuse(exc, "a file in the output folder was refused; no case was run") from None
         except StudyError as exc:
             err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
             raise typer.Exit(EXIT_BAD_INPUT) from None
         except (StudyInterrupted, KeyboardInterrupt) as stop:
             done = (stop.finished, stop.total) if isinstance(stop, StudyInterrupted) else (0, len(st.cases))
             raise _study_interrupted(name, out, *done) from None
+        except StudyFailed as exc:
+            err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+            raise typer.Exit(EXIT_DIVERGED) from None
+        except OSError as exc:
+            raise _write_failed(out, exc) from None
         written = ["cases.parquet", "cases.csv", "results/"]
-        if figures and timeseries:
-            study_figures(st, out)
-            written.append("figures/")
-        elif figures and not quiet:
-            console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
-        rows = []
-        if st.paper or st.trend:
-            rows = write_paper_comparison(st, out)
-            written.append("paper_comparison.csv")
+        try:
+            if figures and timeseries:
+                study_figures(st, out)
+                written.append("figures/")
+            elif figures and not quiet:
+                console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
+            rows = []
+            if st.paper or st.trend:
+                rows = write_paper_comparison(st, out)
+                written.append("paper_comparison.csv")
+        except OSError as exc:
+            raise _write_failed(out, exc) from None
+        if report:
+            _write_report(out, quiet)
     if not quiet:
         if rows:
             console.print(comparison_table(f"{st.name}: decktow against the paper", rows))
@@ -419,8 +454,6 @@ def study(
             f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
             f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: " + ", ".join(written)
         )
-    if report:
-        _write_report(out, quiet)
     if outcome["failed"]:
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
@@ -479,6 +512,7 @@ def operability(
         bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
 ):
     """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
     from .operability import OperabilityError, load_operability, run_operability
@@ -489,13 +523,15 @@ def operability(
     except ScenarioError as exc:
         raise _refuse(exc, "the operability study was refused; nothing was run") from None
     out = out or Path(f"decktow-operability-{st.name}")
-    if out.exists() and not out.is_dir():
-        err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
-        raise typer.Exit(EXIT_BAD_INPUT)
     for opt, v in (("--workers", workers), ("--keep-timeseries", keep_timeseries)):
         if v is not None and v < (1 if opt == "--workers" else 0):
             err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {1 if opt == '--workers' else 0}.")
             raise typer.Exit(EXIT_BAD_INPUT)
+    from .operability.runner import OPERABILITY_FILES
+
+    folder = _open_out(out, overwrite, "operability", OPERABILITY_FILES, report)
+    from .io import OutFolderError
+
     t0 = time.perf_counter()
     try:
         with _Counter(
@@ -503,7 +539,7 @@ def operability(
         ) as progress:
             result = run_operability(
                 st,
-                out,
+                folder,
                 workers=workers,
                 scheduler=scheduler,
                 resume=resume,
@@ -511,9 +547,13 @@ def operability(
                 progress=progress,
                 figures=figures,
             )
+    except OutFolderError as exc:
+        raise _refuse(exc, "a file in the output folder was refused; it was not touched") from None
     except OperabilityError as exc:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OSError as exc:  # a full disk: the finished realisations stay, --resume continues
+        raise _write_failed(out, exc) from None
     except KeyboardInterrupt:
         err_console.print(f"interrupted: the finished realisations are in {escape(str(out))}/; --resume continues.")
         raise typer.Exit(EXIT_INTERRUPTED) from None
@@ -537,12 +577,13 @@ def operability(
 
 def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
     """Write folder/report.html; exit 1 when it cannot be written, 2 when the folder is no output."""
-    from .io import add_to_manifest
+    from .io import OutFolderError
     from .report import ReportError, write_report
 
     try:
-        path = write_report(folder, case_reports=case_reports)
-        add_to_manifest(folder, [path, *Path(folder).glob("reports/**/*.html")])  # decktow's, for the next run
+        path = write_report(folder, case_reports=case_reports)  # its pages join the folder's manifest
+    except OutFolderError as exc:
+        raise _refuse(exc, "the report was refused; no file was replaced") from None
     except ReportError as exc:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(EXIT_BAD_INPUT) from None
@@ -550,8 +591,12 @@ def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
         err_console.print(f"[bold red]error:[/] cannot write the report into {escape(str(folder))}: {escape(str(exc))}")
         raise typer.Exit(EXIT_DIVERGED) from None
     if not quiet:
-        console.print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, one file, opens offline)")
+        _print_report(path)
     return path
+
+
+def _print_report(path: Path) -> None:
+    console.print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, one file, opens offline)")
 
 
 @app.command("report")
@@ -632,7 +677,7 @@ def validate_mujoco(
         loaded = [
             _load(s, list(set_ or []) + _duration_overrides(sc, duration)) for s, sc in zip(names, loaded, strict=True)
         ]
-    folder = _open_out(out, overwrite, "validate mujoco")
+    folder = _open_out(out, overwrite, "validate mujoco", ["validation.csv"])
     t0 = time.perf_counter()
     from .io import recording
     from .scenario.load import ScenarioError

@@ -6,9 +6,19 @@ file. The finished file gets the permissions a file created with ``open(path, "w
 (``0o666`` less the user's umask), not the ``0o600`` of :func:`tempfile.mkstemp`.
 
 An output folder (``--out``) keeps a manifest of the files decktow wrote there,
-:data:`MANIFEST_NAME` (:func:`open_out`, :func:`recording`): a new run into the folder removes the
-files of the earlier run it does not write again, refuses a folder holding files decktow did not
-write (unless ``overwrite``), and never deletes a file that is not in the manifest.
+:data:`MANIFEST_NAME` (:func:`open_out`, :func:`recording`, :func:`writing`). The folder rule, the
+same for every command and API function that writes a folder:
+
+- decktow replaces or deletes only the files its manifest lists, and only for the same kind of output
+  (a run's files by a run, a study's by the same study); a folder holding files decktow did not write,
+  or another command's results, is refused unless ``overwrite``, and even then none of those files is
+  deleted or replaced (a file decktow would write over is refused by name);
+- nothing outside the folder is touched: every path is resolved, a symbolic link in the folder that
+  leads out of it is refused, a manifest entry outside the folder or under a link is ignored;
+- one process at a time: the folder is locked (``flock`` on the folder) while it is written, so a
+  second command into it is refused at once;
+- the manifest says ``"complete": false`` until every file was written, so a write cut short (a full
+  disk, Ctrl-C) never leaves a manifest claiming success.
 
 This module imports nothing else from decktow, so any module may use it without an import circle.
 """
@@ -16,6 +26,7 @@ This module imports nothing else from decktow, so any module may use it without 
 from __future__ import annotations
 
 import contextlib
+import glob
 import json
 import os
 import re
@@ -32,7 +43,10 @@ __all__ = [
     "OutFolder",
     "open_out",
     "recording",
+    "writing",
+    "active",
     "claim",
+    "discard_temporaries",
     "MANIFEST_NAME",
 ]
 
@@ -80,6 +94,15 @@ def atomic_path(path: str | os.PathLike):
         tmp.unlink(missing_ok=True)
 
 
+def discard_temporaries(path: str | os.PathLike) -> None:
+    """Delete the temporary files a write of ``path`` cut short left (``.<name>.<8 hex digits>.tmp``
+    beside it); nothing else."""
+    path = Path(path)
+    for tmp in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+        if _TEMPORARY.match(tmp.name) and len(tmp.name) == len(path.name) + 14 and not tmp.is_symlink():
+            tmp.unlink(missing_ok=True)
+
+
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically (temporary file in the same folder, then rename)."""
     with atomic_path(path) as tmp:
@@ -91,14 +114,42 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
+IN_MEMORY_NETCDF = 256e6  # [bytes] a Dataset up to this size is encoded in memory, then written in one piece
+
+
 def write_netcdf(ds, path: str | os.PathLike) -> None:
-    """Write an ``xarray.Dataset`` to NetCDF4 (h5netcdf engine) atomically."""
+    """Write an ``xarray.Dataset`` to NetCDF4 (h5netcdf engine) atomically.
+
+    Up to :data:`IN_MEMORY_NETCDF` the file is encoded in memory and written as bytes: a full disk
+    then raises a plain OSError (HDF5 writing into a file on a full disk fails in its destructors and
+    can end the process)."""
+    if ds.nbytes <= IN_MEMORY_NETCDF:
+        atomic_write_bytes(path, bytes(ds.to_netcdf(engine="h5netcdf")))
+        return
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
 
 
 # ---------------------------------------------------------------------------------------------
 # Output folders and their manifest
+
+try:  # POSIX: an advisory lock on the folder while it is written; elsewhere no lock
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None
+
+_LOCKS: list[int] = []  # folder locks this process holds (closed in forked children: not theirs)
+
+
+def _close_locks_in_child() -> None:
+    for fd in _LOCKS:
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _LOCKS.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_close_locks_in_child)
 
 
 class OutFolderError(ValueError):
@@ -111,8 +162,9 @@ class OutFolderError(ValueError):
 
 @dataclass
 class OutFolder:
-    """An output folder being written: the files of its earlier manifest (``old``, relative paths),
-    those this run claims (``claimed``), the command that writes it."""
+    """An output folder being written: the files of its earlier manifest that this command may replace
+    or delete (``old``, relative paths), those this run claims (``claimed``), the command that writes it.
+    ``keep_old``: add files only (``decktow report``), never delete the earlier ones."""
 
     path: Path
     old: set = field(default_factory=set)
@@ -120,6 +172,22 @@ class OutFolder:
     command: str = "run"
     pid: int = field(default_factory=os.getpid)
     created: bool = False  # open_out created the folder
+    keep_old: bool = False
+    lock: int | None = None  # the locked folder's file descriptor
+    changed: bool = False  # a file was claimed or removed: the manifest says incomplete until finish
+
+    @property
+    def root(self) -> str:
+        return os.path.realpath(self.path)
+
+    def release(self) -> None:
+        """Unlock the folder (idempotent): another process may write it from now on."""
+        if self.lock is not None and self.pid == os.getpid():
+            with contextlib.suppress(ValueError):
+                _LOCKS.remove(self.lock)
+            with contextlib.suppress(OSError):
+                os.close(self.lock)
+        self.lock = None
 
     def discard_if_empty(self) -> None:
         """A folder open_out created and nothing was written into: removed again (manifest, empty
@@ -139,73 +207,149 @@ class OutFolder:
             return None
         return None if rel in (".", MANIFEST_NAME) else rel
 
-    def write_manifest(self, files) -> None:
-        """The manifest lists ``files`` (relative paths), sorted; written atomically."""
-        doc = {"written_by": "decktow", "command": self.command, "files": sorted(files)}
+    def write_manifest(self, files, complete: bool = False) -> None:
+        """The manifest lists ``files`` (relative paths), sorted; written atomically. ``complete``: every
+        file of the command was written (False while writing and after a write cut short)."""
+        doc = {"written_by": "decktow", "command": self.command, "complete": complete, "files": sorted(files)}
         atomic_write_text(self.path / MANIFEST_NAME, json.dumps(doc, indent=1) + "\n")
+
+    def retract(self, rel: str) -> None:
+        """Delete one of the earlier run's files now, before this run writes the others (a summary that
+        must never stand beside another run's results); the manifest says incomplete from here on."""
+        if rel in self.old and _regular(Path(self.root), rel):
+            self.changed = True
+            self.write_manifest(self.old | self.claimed)
+            (Path(self.root) / rel).unlink()
+
+    def existing(self) -> set:
+        """The files of the manifest-to-be (earlier and claimed) that are there now."""
+        return {r for r in self.old | self.claimed if _regular(Path(self.root), r)}
 
     def finish(self) -> list[str]:
         """After a run wrote its files: delete the earlier run's files it did not write again (only
-        files of the manifest), remove folders that became empty, and list what is there now."""
+        files of the manifest, of the same kind, inside the folder and not behind a link), remove
+        folders that became empty, and list what is there now."""
         removed = []
-        for rel in sorted(self.old - self.claimed):
-            target = self.path / rel
-            if target.is_file() or target.is_symlink():
-                target.unlink(missing_ok=True)
+        root = Path(self.root)
+        for rel in sorted(set() if self.keep_old else self.old - self.claimed):
+            if _regular(root, rel):
+                (root / rel).unlink(missing_ok=True)
                 removed.append(rel)
-                _remove_empty_parents(target.parent, self.path)
-        self.write_manifest(r for r in self.claimed if (self.path / r).is_file())
+                _remove_empty_parents((root / rel).parent, root)
+        self.old -= set(removed)
+        self.write_manifest(self.existing(), complete=True)
         return removed
 
 
 _ACTIVE: list[OutFolder] = []  # the folder being recorded, in this process
 
 
+def _regular(root: Path, rel: str) -> bool:
+    """``root/rel`` is a regular file reached without a link, inside ``root`` (a real path)."""
+    target = root / rel
+    return (
+        target.is_file()
+        and not target.is_symlink()
+        and os.path.realpath(target.parent) == os.path.normpath(target.parent)
+    )
+
+
+def _inside(root: Path, rel: str) -> bool:
+    """Writing ``root/rel`` stays inside ``root``: no component of its folder is a link."""
+    parent = (root / rel).parent
+    while not parent.exists() and parent != root:  # folders still to be created
+        parent = parent.parent
+    return os.path.realpath(parent) == os.path.normpath(parent) and Path(os.path.normpath(parent)).is_relative_to(root)
+
+
 def claim(paths) -> None:
     """Add ``paths`` to the manifest of the folder being recorded (:func:`recording`), if they are in
     it. Called by :func:`atomic_path` before each file appears, and by writers in other processes'
-    stead (paper_figures before forking, run_study for its cases' result files)."""
+    stead (paper_figures before forking, run_study for its cases' result files).
+
+    Raises OutFolderError, before anything is written, for a path that holds a file decktow may not
+    replace (not in this command's manifest) or that leads out of the folder through a link."""
     if not _ACTIVE or _ACTIVE[-1].pid != os.getpid():  # forked workers: their parent claimed for them
         return
     folder = _ACTIVE[-1]
     new = {rel for rel in map(folder.relative, paths) if rel is not None} - folder.claimed
-    if new:
-        folder.claimed |= new
-        folder.write_manifest(folder.old | folder.claimed)
+    if not new:
+        return
+    root = Path(folder.root)
+    problems = []
+    for rel in sorted(new):
+        target = root / rel
+        if not _inside(root, rel):
+            problems.append(
+                f"--out {folder.path}: {rel} leads out of the folder through a link; decktow writes nothing there"
+            )
+        elif (target.exists() or target.is_symlink()) and rel not in folder.old:
+            problems.append(
+                f"--out {folder.path}: {rel} exists and decktow did not write it (or another command did); "
+                "decktow never replaces such a file: move it or use another --out"
+            )
+    if problems:
+        raise OutFolderError(problems[:SHOWN_FOREIGN])
+    folder.claimed |= new
+    folder.changed = True
+    folder.write_manifest(folder.old | folder.claimed)
 
 
 @contextlib.contextmanager
 def recording(folder: OutFolder):
     """Record every file written into ``folder`` while inside; on success :meth:`OutFolder.finish`.
 
-    On an error (or Ctrl-C) the manifest keeps the earlier files and the new ones, so the next run
-    into the folder still knows them all."""
+    On an error (or Ctrl-C) the manifest keeps the earlier files and the new ones that were written,
+    with ``"complete": false``, so the next run into the folder still knows them all. The folder's
+    lock is released at the end either way."""
     _ACTIVE.append(folder)
     try:
-        folder.write_manifest(folder.old | folder.claimed)
         yield folder
         folder.finish()
     except BaseException:
+        for rel in folder.claimed:  # a write cut short here or in a stopped worker: never a finished file
+            with contextlib.suppress(OSError):
+                discard_temporaries(Path(folder.root) / rel)
         folder.discard_if_empty()  # refused or failed before writing anything
+        if folder.changed and folder.path.is_dir():  # what is there now; a refusal before any change leaves it
+            with contextlib.suppress(OSError):  # a full disk may refuse this too: it says complete: false
+                folder.write_manifest(folder.existing())
         raise
     finally:
         _ACTIVE.remove(folder)
+        folder.release()
 
 
-def add_to_manifest(folder: str | os.PathLike, paths) -> None:
-    """Add files written after a run (``decktow report``'s pages) to ``folder``'s manifest, so that the
-    next run into the folder knows them as decktow's. Nothing is removed; a folder with no manifest is
-    left without one (decktow did not write it)."""
-    folder = Path(folder)
-    if not (folder / MANIFEST_NAME).is_file():
+def active(path: str | os.PathLike) -> OutFolder | None:
+    """The folder being recorded in this process whose real path is ``path``'s, if any."""
+    root = os.path.realpath(path)
+    for folder in reversed(_ACTIVE):
+        if folder.pid == os.getpid() and folder.root == root:
+            return folder
+    return None
+
+
+@contextlib.contextmanager
+def writing(out, *, command: str, overwrite: bool = False, expect=(), add: bool = False):
+    """The folder rule for a writer of the Python API (``Result.to_files``, ``run_study``,
+    ``run_operability``, ``write_report``, the MuJoCo check): yield the :class:`OutFolder` to write.
+
+    ``out`` is a path (opened with :func:`open_out` and recorded here), an OutFolder the caller opened
+    (the CLI opens it before simulating) or a folder already being recorded in this process (a report
+    written by a run): then its recording is used and nothing is opened again."""
+    if isinstance(out, OutFolder):
+        if out in _ACTIVE:
+            yield out
+        else:
+            with recording(out) as folder:
+                yield folder
         return
-    try:
-        doc = json.loads((folder / MANIFEST_NAME).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+    folder = active(out)
+    if folder is not None:
+        yield folder
         return
-    out = OutFolder(folder, command=str(doc.get("command", "run")) if isinstance(doc, dict) else "run")
-    extra = {rel for rel in map(out.relative, paths) if rel is not None}
-    out.write_manifest(_read_manifest(folder) | extra)
+    with recording(open_out(out, overwrite=overwrite, command=command, expect=expect, add=add)) as folder:
+        yield folder
 
 
 def _remove_empty_parents(folder: Path, top: Path) -> None:
@@ -218,19 +362,26 @@ def _remove_empty_parents(folder: Path, top: Path) -> None:
         folder = folder.parent
 
 
-def _read_manifest(folder: Path) -> set:
-    """The relative paths of an earlier manifest (only plain relative paths inside the folder)."""
+def _read_manifest(folder: Path) -> tuple[str | None, set]:
+    """The command and the relative paths of an earlier manifest (only plain relative paths inside the
+    folder); (None, empty) when there is none or it cannot be read."""
     try:
         doc = json.loads((folder / MANIFEST_NAME).read_text(encoding="utf-8"))
-        files = doc["files"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return set()
-    if not isinstance(files, list):
-        return set()
-    return {
+        files, command = doc["files"], doc.get("command", "run")
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None, set()
+    if not isinstance(files, list) or not isinstance(command, str):
+        return None, set()
+    return command, {
         f
         for f in files
-        if isinstance(f, str) and f and not f.startswith("/") and ".." not in Path(f).parts and f != MANIFEST_NAME
+        if isinstance(f, str)
+        and f
+        and not f.startswith("/")
+        and "\\" not in f
+        and ".." not in Path(f).parts
+        and f != MANIFEST_NAME
+        and Path(f).as_posix() == f
     }
 
 
@@ -244,6 +395,18 @@ def _files(folder: Path) -> list[str]:
     return sorted(out)
 
 
+def _leaving_links(folder: Path, files: list[str]) -> list[str]:
+    """The links among ``files`` that lead out of ``folder`` (a real path) or nowhere."""
+    out = []
+    for rel in files:
+        p = folder / rel
+        if p.is_symlink():
+            dest = Path(os.path.realpath(p))
+            if not dest.is_relative_to(folder) or not dest.exists():
+                out.append(rel)
+    return out
+
+
 def _probe(folder: Path) -> None:
     """Create ``folder`` and a probe file in it (then delete it): an unwritable folder fails here."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -254,45 +417,128 @@ def _probe(folder: Path) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def open_out(path: str | os.PathLike, *, overwrite: bool = False, command: str = "run") -> OutFolder:
-    """Check an output folder before anything runs, and return it for :func:`recording`.
-
-    Refused (OutFolderError): a path that is a file; a folder holding files decktow did not write
-    (not in its manifest; the first few named), unless ``overwrite``; a folder that cannot be created
-    or written (a probe file is created and deleted). Temporary files of a killed decktow write
-    (``.<name>.<8 hex digits>.tmp``) are deleted.
-    """
-    path = Path(path)
-    created = not path.exists()
-    if path.exists() and not path.is_dir():
-        raise OutFolderError([f"--out {path}: exists and is not a folder; the rule is a folder (new or decktow's)"])
-    old = _read_manifest(path) if path.is_dir() else set()
-    temporaries = [f for f in (_files(path) if path.is_dir() else []) if _TEMPORARY.match(Path(f).name)]
-    foreign = [f for f in (_files(path) if path.is_dir() else []) if f not in old and f != MANIFEST_NAME]
-    foreign = [f for f in foreign if f not in temporaries]
-    if foreign and not overwrite:
-        shown = ", ".join(foreign[:SHOWN_FOREIGN]) + (
-            f" and {len(foreign) - SHOWN_FOREIGN} more" if len(foreign) > SHOWN_FOREIGN else ""
-        )
+def _lock(folder: Path, shown: Path) -> int | None:
+    """An exclusive advisory lock on ``folder`` (its descriptor), or OutFolderError if another process
+    holds it. None where the platform has no flock."""
+    if fcntl is None:
+        return None
+    fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) | getattr(os, "O_CLOEXEC", 0))
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
         raise OutFolderError(
             [
-                f"--out {path}: holds {len(foreign)} file(s) decktow did not write ({shown}); the rule is a new "
-                "or empty folder or one decktow wrote (it keeps a manifest, "
-                f"{MANIFEST_NAME}), or --overwrite: decktow then writes its files there and deletes none of "
-                "the others"
+                f"--out {shown}: another decktow command is writing into this folder now; the rule is one "
+                "command per folder at a time: wait for it to end, or use another --out"
             ]
+        ) from None
+    _LOCKS.append(fd)
+    return fd
+
+
+def _listing(names: list[str]) -> str:
+    more = f" and {len(names) - SHOWN_FOREIGN} more" if len(names) > SHOWN_FOREIGN else ""
+    return ", ".join(names[:SHOWN_FOREIGN]) + more
+
+
+def _refusals(path: Path, command: str, kind, theirs, foreign, leaving, overwrite, add) -> list[str]:
+    """Why a folder is refused (open_out's rules), one line each; empty when it is not."""
+    if leaving:
+        return [
+            f"--out {path}: holds {len(leaving)} link(s) leading out of the folder ({_listing(leaving)}); the rule "
+            "is a folder whose links stay inside it: decktow never writes or deletes through them"
+        ]
+    if overwrite or add:
+        return []
+    problems = []
+    if theirs:
+        problems.append(
+            f"--out {path}: holds the results of `decktow {kind}` ({len(theirs)} file(s): {_listing(theirs)}); "
+            f"the rule is another --out for this `decktow {command}`, or --overwrite: decktow then writes "
+            "beside them and deletes or replaces none of them"
         )
+    if foreign:
+        problems.append(
+            f"--out {path}: holds {len(foreign)} file(s) decktow did not write ({_listing(foreign)}); the rule is "
+            "a new or empty folder or one decktow wrote (it keeps a manifest, "
+            f"{MANIFEST_NAME}), or --overwrite: decktow then writes its files there and deletes or replaces "
+            "none of the others"
+        )
+    return problems
+
+
+def open_out(
+    path: str | os.PathLike,
+    *,
+    overwrite: bool = False,
+    command: str = "run",
+    expect=(),
+    add: bool = False,
+) -> OutFolder:
+    """Check an output folder before anything runs, lock it, and return it for :func:`recording`.
+
+    Refused (OutFolderError): a path that is a file; a folder that cannot be created or written (a
+    probe file is created and deleted); a folder another process is writing (locked); a folder with a
+    link leading out of it; unless ``overwrite``, a folder holding files decktow did not write (not in
+    its manifest; the first few named) or another command's results (its manifest names the command);
+    a file of ``expect`` (relative paths the command will write) that decktow may not replace, even
+    with ``overwrite``. ``add``: the command adds files to a folder of any kind (``decktow report``):
+    the folder's files are neither refused nor deleted, its manifest's command is kept. Temporary
+    files of a killed decktow write (``.<name>.<8 hex digits>.tmp`` beside a file of the manifest) are
+    deleted.
+    """
+    path = Path(path)
+    created = not path.exists() and not path.is_symlink()
+    if (path.exists() or path.is_symlink()) and not path.is_dir():
+        raise OutFolderError([f"--out {path}: exists and is not a folder; the rule is a folder (new or decktow's)"])
     try:
         _probe(path)
     except OSError as exc:
         raise OutFolderError(
             [f"--out {path}: cannot be written ({exc.strerror or exc}); the rule is a folder you can write"]
         ) from None
+    root = Path(os.path.realpath(path))
+    fd = _lock(root, path)
+    try:
+        return _open_locked(path, root, fd, created, overwrite, command, expect, add)
+    except BaseException:
+        if fd is not None:
+            _LOCKS.remove(fd)
+            os.close(fd)
+        if created:
+            OutFolder(path=path, created=True).discard_if_empty()
+        raise
+
+
+def _open_locked(path, root, fd, created, overwrite, command, expect, add) -> OutFolder:
+    files = _files(root)
+    kind, listed = _read_manifest(root)
+    if add:
+        command = kind or command
+    same = kind is None or kind == command
+    listed = {f for f in listed if _regular(root, f)}  # no entry under a link, nor a link itself
+    ours = listed if same else set()
+    theirs = sorted(listed - ours)
+    temporaries = [
+        f
+        for f in files
+        if _TEMPORARY.match(Path(f).name)
+        and (Path(f).parent / Path(f).name[1:-13]).as_posix() in ours
+        and _regular(root, f)
+    ]
+    foreign = [f for f in files if f not in listed and f != MANIFEST_NAME and f not in temporaries]
+    leaving = _leaving_links(root, files)
+    problems = _refusals(path, command, kind, theirs, foreign, leaving, overwrite, add)
+    for rel in sorted(set(expect)):
+        target = root / rel
+        if (target.exists() or target.is_symlink()) and rel not in ours:
+            problems.append(
+                f"--out {path}: {rel} exists and decktow did not write it (or another command did); decktow never "
+                "replaces such a file, even with --overwrite: move it or use another --out"
+            )
+    if problems:
+        raise OutFolderError(problems)
     for f in temporaries:
-        (path / f).unlink(missing_ok=True)
-    return OutFolder(
-        path=path,
-        old={f for f in old if (path / f).exists() or (path / f).is_symlink()},
-        command=command,
-        created=created,
-    )
+        (root / f).unlink(missing_ok=True)
+    return OutFolder(path=path, old=ours, command=command, created=created, keep_old=add, lock=fd)

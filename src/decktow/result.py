@@ -16,6 +16,8 @@ from .analysis.criteria import limits_from_scenario
 from .analysis.metrics import FORMAT_VERSION  # the output contract's version (README, "Output contract")
 from .io import atomic_write_text, write_netcdf
 
+RUN_FILES = ("results.nc", "summary.json", "scenario.toml")  # what every run writes into its folder
+
 __all__ = ["Result", "build_dataset", "run_arrays"]
 
 
@@ -117,23 +119,32 @@ class Result:
             self._summary = summary(self.data)
         return self._summary
 
-    def to_files(self, out: str | Path, *, figures: bool = True, figure_workers: int = 1) -> dict[str, Path]:
-        """Write results.nc, summary.json, scenario.toml and figures/*.png into ``out``.
+    def to_files(
+        self, out, *, figures: bool = True, figure_workers: int = 1, overwrite: bool = False
+    ) -> dict[str, Path]:
+        """Write results.nc, scenario.toml, figures/*.png and, last, summary.json into ``out``.
 
+        ``out``: a folder path, or an :class:`decktow.io.OutFolder` opened by the caller. The folder rule
+        of :mod:`decktow.io` applies: a folder holding files decktow did not write, or another
+        command's results, is refused (:class:`decktow.io.OutFolderError`) unless ``overwrite``, and
+        even then none of those files is replaced or deleted; an earlier run's files that this run
+        does not write again are removed. summary.json is written last, after the earlier one was
+        removed, so a write cut short (a full disk) never leaves a summary beside other results.
         ``figure_workers`` > 1 renders the figures in that many forked processes.
         """
+        from .io import writing
         from .scenario.load import to_toml
 
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        paths = {"results": out / "results.nc", "summary": out / "summary.json", "scenario": out / "scenario.toml"}
-        write_netcdf(self.data, paths["results"])
-        atomic_write_text(paths["summary"], json.dumps(self.summary, indent=2) + "\n")
-        atomic_write_text(paths["scenario"], to_toml(self.scenario))
-        if figures:
-            from .plots import paper_figures
+        with writing(out, command="run", overwrite=overwrite, expect=RUN_FILES) as folder:
+            out = Path(folder.path)
+            paths = {"results": out / "results.nc", "summary": out / "summary.json", "scenario": out / "scenario.toml"}
+            folder.retract("summary.json")  # the earlier run's: never beside this run's other files
+            write_netcdf(self.data, paths["results"])
+            atomic_write_text(paths["scenario"], to_toml(self.scenario))
+            if figures:
+                from .plots import paper_figures
 
-            paths["figures"] = out / "figures"
-            paths["figures"].mkdir(exist_ok=True)
-            paper_figures(self.data, paths["figures"], workers=figure_workers)
+                paths["figures"] = out / "figures"
+                paper_figures(self.data, paths["figures"], workers=figure_workers)
+            atomic_write_text(paths["summary"], json.dumps(self.summary, indent=2) + "\n")
         return paths

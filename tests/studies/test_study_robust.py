@@ -16,6 +16,7 @@ import pytest
 from typer.testing import CliRunner
 
 from decktow.cli import app
+from decktow.io import MANIFEST_NAME
 from decktow.scenario.load import ScenarioError
 from decktow.studies import StudyError, load_study, run_study
 from decktow.studies.store import finished_cases
@@ -289,6 +290,8 @@ def test_resume_refusal_shows_a_few_cases_not_all(tmp_path):
     (out).mkdir()
     st = load_study(_write(tmp_path, "g.toml", head + grid))
     (out / "study.json").write_text(json.dumps({**st.manifest(), "name": "other", "cases": {}}), encoding="utf-8")
+    # as an earlier decktow study left it (its manifest lists it)
+    (out / MANIFEST_NAME).write_text(json.dumps({"command": "study", "files": ["study.json"]}), encoding="utf-8")
     with pytest.raises(StudyError) as info:
         run_study(st, out, resume=True, workers=1)
     msg = str(info.value)

@@ -33,13 +33,25 @@ from concurrent.futures import FIRST_COMPLETED, wait
 from pathlib import Path
 from typing import Any
 
-from ..io import atomic_write_text
+from ..io import atomic_write_text, claim, writing
 from .seeds import condition_hash, realisation_seed
 from .spec import OperabilityStudy
 
 __all__ = ["run_operability", "run_batch", "OperabilityError", "read_records", "condition_folder"]
 
 FORMAT = 1  # of the batch files and operability.json
+
+
+# the files of an operability study's folder beside realisations/, timeseries/ and figures/
+OPERABILITY_FILES = (
+    "operability.json",
+    "conditions.parquet",
+    "conditions.csv",
+    "realisations.parquet",
+    "extremes.csv",
+    "envelope.nc",
+    "report.md",
+)
 
 
 class OperabilityError(ValueError):
@@ -318,6 +330,7 @@ def run_operability(
     progress: Callable[[int, int], None] | None = None,
     write: bool = True,
     figures: bool = True,
+    overwrite: bool = False,
 ) -> dict:
     """Run every realisation of ``study`` that ``out`` does not hold yet, then write the outputs.
 
@@ -335,6 +348,10 @@ def run_operability(
         Realisations per task (default: about a quarter of a condition's share per worker, 1..8).
     progress : callable, optional
         ``progress(done, total)`` after each batch (realisations).
+    overwrite : bool
+        Write into a folder holding files decktow did not write, or another command's results (the
+        folder rule of :mod:`decktow.io`: none of them is replaced or deleted). ``out`` may also be an
+        :class:`decktow.io.OutFolder` the caller opened.
 
     Returns
     -------
@@ -343,10 +360,24 @@ def run_operability(
         (realisations run now), ``wall_s``, and ``paths`` of the files written with ``warnings`` (what of
         the study's scenarios lies off the ship's deck: operability.report.study_warnings).
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    for stale in out.rglob(".*.tmp"):  # a write cut short by a kill: never a finished result
-        stale.unlink(missing_ok=True)
+    with writing(out, command="operability", overwrite=overwrite, expect=OPERABILITY_FILES) as folder:
+        return _run_in(
+            study,
+            Path(folder.path),
+            workers,
+            scheduler,
+            client,
+            resume,
+            keep_timeseries,
+            batch,
+            progress,
+            write,
+            figures,
+        )
+
+
+def _run_in(study, out, workers, scheduler, client, resume, keep_timeseries, batch, progress, write, figures) -> dict:
+    """run_operability in its opened --out (decktow.io.writing)."""
     _check_out(out, study, resume, keep_timeseries)
     t0 = time.perf_counter()
     records = {c.key: read_records(out, c.key) for c in study.conditions}
@@ -422,6 +453,8 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
             ts.mkdir(parents=True, exist_ok=True)
         for j in range(0, len(missing), size):
             idx = missing[j : j + size]
+            # in --out's manifest before a worker writes them; refused if one is a file decktow did not write
+            claim([folder / f"{idx[0]:06d}.json", *(ts / f"r{i:06d}.nc" for i in idx if i < keep_timeseries)])
             tasks.append(
                 {
                     "key": c.key,

@@ -393,6 +393,11 @@ def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
                 list(pool.map(_render, [ds] * workers, [outdir] * workers, chunks, timeout=FIGURE_TIMEOUT_S))
                 pool.shutdown()
                 return [outdir / name for name in names]
+            except OSError:  # a full disk or a folder gone: rendering here would fail as well
+                for proc in list(getattr(pool, "_processes", {}).values()):
+                    proc.kill()
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
             except Exception:  # a broken or stuck worker: stop the pool, render everything here
                 for proc in list(getattr(pool, "_processes", {}).values()):
                     proc.kill()

@@ -123,14 +123,19 @@ def write_report(folder: str | Path, *, case_reports: bool = True) -> Path:
         raise ReportError(f"{folder}: not a folder")
     for kind, detect, build in _KINDS:
         if detect(folder):
-            if kind == "study":
-                title, subtitle, sections = _build_study(folder, case_reports)
-            elif kind == "operability":
-                title, subtitle, sections = _build_operability(folder, case_reports)
-            else:
-                title, subtitle, sections = build(folder)
-            path = folder / REPORT_NAME
-            atomic_write_text(path, render_page(title, sections, subtitle=subtitle))
+            from ..io import writing
+
+            # decktow's folder rule: the pages join the folder's manifest; a file of that name that decktow
+            # did not write is never replaced
+            with writing(folder, command="report", expect=[REPORT_NAME], add=True):
+                if kind == "study":
+                    title, subtitle, sections = _build_study(folder, case_reports)
+                elif kind == "operability":
+                    title, subtitle, sections = _build_operability(folder, case_reports)
+                else:
+                    title, subtitle, sections = build(folder)
+                path = folder / REPORT_NAME
+                atomic_write_text(path, render_page(title, sections, subtitle=subtitle))
             return path
     raise ReportError(
         f"{folder}: neither a run's output (results.nc + summary.json), a study's (study.json) nor an "

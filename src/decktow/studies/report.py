@@ -12,9 +12,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..io import atomic_write_text
+from ..io import OutFolderError, atomic_write_text, writing
 from .compare import comparison_markdown, study_figures, write_paper_comparison
-from .run import StudyError, run_study
+from .run import STUDY_FILES, StudyError, run_study
 from .spec import load_study, study_names
 
 START, END = "<!-- tables:start -->", "<!-- tables:end -->"
@@ -31,12 +31,13 @@ def main(argv: list[str] | None = None) -> None:
         study = load_study(name)
         out = Path(args.out) / name
         try:
-            run_study(study, out, workers=args.workers, resume=True)
-        except StudyError as exc:  # e.g. results of other decktow code in --out: exit 2, as the CLI
+            with writing(out, command="study", expect=STUDY_FILES) as folder:  # every file in its manifest
+                run_study(study, folder, workers=args.workers, resume=True)
+                study_figures(study, out)
+                rows = write_paper_comparison(study, out)
+        except (StudyError, OutFolderError) as exc:  # e.g. results of other decktow code in --out: exit 2
             print(f"error: {exc}", file=sys.stderr)
             raise SystemExit(2) from None
-        study_figures(study, out)
-        rows = write_paper_comparison(study, out)
         parts.append(comparison_markdown(study, rows))
         print(f"{name}: {len(rows)} rows")
     doc = Path(args.doc)

@@ -17,19 +17,36 @@ import time
 import traceback
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, wait
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from ..io import atomic_write_text, claim, write_netcdf
+from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from .procs import local_pool, sigint_blocked, stop_workers, warm_kernel
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
-__all__ = ["run_case", "run_study", "StudyOutcome", "StudyError", "StudyInterrupted", "code_fingerprint"]
+__all__ = [
+    "run_case",
+    "run_study",
+    "StudyOutcome",
+    "StudyError",
+    "StudyFailed",
+    "StudyInterrupted",
+    "code_fingerprint",
+]
+
+
+STUDY_FILES = ("study.json", "cases.csv", "cases.parquet")  # beside results/<case>.{nc,json}
 
 
 class StudyError(ValueError):
     """The study cannot start (for example an --out with other results and no --resume)."""
+
+
+class StudyFailed(RuntimeError):
+    """The study stopped before its end: a case's results could not be written (a full disk) or a
+    worker process ended abruptly. The finished cases stay in ``out``; ``--resume`` runs the rest."""
 
 
 class StudyInterrupted(Exception):
@@ -66,26 +83,39 @@ def run_case(case: str, scenario_dump: dict, out: str, timeseries: bool = True) 
         result = simulate(sc)
         if getattr(result, "status", None) == "interrupted":  # a run stopped by Ctrl-C is no result
             raise KeyboardInterrupt
-        if timeseries:
-            write_netcdf(result.data, nc)
         simulated = float(result.data["time"].values[-1]) if result.data.sizes["time"] else 0.0
         record = {
             "case": case,
             "summary": result.summary,
             "complete": result.complete,
             "message": result.message,
-            "wall_time_s": time.perf_counter() - t0,
+            "wall_time_s": None,
             "simulated_s": simulated,
         }
-        atomic_write_text(js, json.dumps(record, indent=1) + "\n")
+        try:
+            if timeseries:
+                write_netcdf(result.data, nc)
+            record["wall_time_s"] = time.perf_counter() - t0
+            atomic_write_text(js, json.dumps(record, indent=1) + "\n")
+        except OSError as exc:  # a full disk: no .nc without its .json
+            nc.unlink(missing_ok=True)
+            return {"case": case, "ok": False, "message": str(exc), "write_error": exc.strerror or str(exc)}
         err.unlink(missing_ok=True)
         return {"case": case, "ok": result.complete, "message": result.message}
     except Exception as exc:  # recorded, the study goes on
         if _interrupted(exc):
             raise KeyboardInterrupt from None
         record = {"case": case, "error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
-        atomic_write_text(err, json.dumps(record, indent=1) + "\n")
-        return {"case": case, "ok": False, "message": record["error"]}
+        return _write_record(case, err, record) or {"case": case, "ok": False, "message": record["error"]}
+
+
+def _write_record(case: str, path: Path, record: dict) -> dict | None:
+    """Write a case's .json; None, or the status of a write that failed (a full disk: ``write_error``)."""
+    try:
+        atomic_write_text(path, json.dumps(record, indent=1) + "\n")
+    except OSError as exc:
+        return {"case": case, "ok": False, "message": str(exc), "write_error": exc.strerror or str(exc)}
+    return None
 
 
 # the sources that decide a case's numbers: a --resume across a change of any of them is refused
@@ -131,6 +161,7 @@ def run_study(
     progress: Callable[[int, int, str], None] | None = None,
     timeseries: bool = True,
     connect_timeout: float = 10.0,
+    overwrite: bool = False,
 ) -> StudyOutcome:
     """Run every case of ``study`` that has no finished result in ``out``.
 
@@ -152,6 +183,10 @@ def run_study(
         write is most of a case's time. Part of the study's identity: --resume keeps the choice.
     connect_timeout : float
         Seconds to wait for ``scheduler`` to answer.
+    overwrite : bool
+        Write into a folder holding files decktow did not write, or another command's results (the
+        folder rule of :mod:`decktow.io`: none of them is replaced or deleted). ``out`` may also be an
+        :class:`decktow.io.OutFolder` the caller opened.
 
     Raises
     ------
@@ -161,22 +196,22 @@ def run_study(
         Ctrl-C (KeyboardInterrupt): the workers are stopped, the running cases' partial files removed;
         the finished cases stay and ``resume=True`` runs the rest.
     """
-    out = Path(out)
-    manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
-    have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
-    own_client = client is None and scheduler is not None
-    if own_client:
-        client = _connect(scheduler, connect_timeout)  # before anything is written
-    try:
-        (out / "results").mkdir(parents=True, exist_ok=True)
-        for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
-            stale.unlink(missing_ok=True)
-        claim(p for c in study.cases for p in result_paths(out, c.name))  # --out's manifest: workers write them
-        atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
-        return _run_cases(study, out, have, workers, client, progress, timeseries)
-    finally:
+    with writing(out, command="study", overwrite=overwrite, expect=STUDY_FILES) as folder:
+        out = Path(folder.path)
+        manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
+        have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
+        own_client = client is None and scheduler is not None
         if own_client:
-            client.close()
+            client = _connect(scheduler, connect_timeout)  # before anything is written
+        try:
+            # --out's manifest (the workers write them); refused here if one is a file decktow did not write
+            claim(p for c in study.cases for p in result_paths(out, c.name))
+            (out / "results").mkdir(parents=True, exist_ok=True)
+            atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
+            return _run_cases(study, out, have, workers, client, progress, timeseries)
+        finally:
+            if own_client:
+                client.close()
 
 
 def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tuple[set, set]:
@@ -273,6 +308,11 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
 
     def finished(res):
         nonlocal done_count
+        if res.get("write_error"):  # a full disk: every later case would fail the same way
+            raise StudyFailed(
+                f"cannot write the results of case {res['case']}: {res['write_error']}; the {len(done)} case(s) "
+                f"finished now and the earlier ones stay in {out}/, --resume runs the rest"
+            )
         done_count += 1
         done.append(res["case"])
         if not res["ok"]:
@@ -290,6 +330,14 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
                     finished(run_case(c.name, c.scenario.model_dump(), str(out), timeseries))
             else:
                 _run_pool(todo, out, n, study, finished, timeseries)
+    except (StudyFailed, BrokenProcessPool) as exc:
+        _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
+        if isinstance(exc, StudyFailed):
+            raise
+        raise StudyFailed(
+            f"a worker process ended abruptly ({exc}); {_disk_note(out)}the finished cases stay in {out}/, "
+            "--resume runs the rest"
+        ) from None
     except KeyboardInterrupt:
         try:  # a second Ctrl-C must not cut the clean-up short
             previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -309,13 +357,24 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
     return StudyOutcome(done=done, skipped=skipped, failed=failed, wall_s=time.perf_counter() - t0)
 
 
+def _disk_note(out: Path) -> str:
+    """'the disk holding OUT is full; ' when it has less than 1 MB free (a worker killed by a full disk)."""
+    import shutil
+
+    try:
+        free = shutil.disk_usage(out).free
+    except OSError:
+        return ""
+    return f"the disk holding {out} is full ({free / 1e3:.0f} kB free); " if free < 1e6 else ""
+
+
 def _remove_unfinished(out: Path, cases: list[str]) -> None:
     """After Ctrl-C, with the workers stopped: the partial files of the cases that were running (a
     temporary file, a .nc without its .json) go; finished results stay."""
-    for stale in (out / "results").glob(".*.tmp"):
-        stale.unlink(missing_ok=True)
     for case in cases:
-        nc, js, _ = result_paths(out, case)
+        nc, js, err = result_paths(out, case)
+        for target in (nc, js, err):
+            discard_temporaries(target)
         if not js.is_file():
             nc.unlink(missing_ok=True)
 

@@ -1876,25 +1876,31 @@ def validate(
     fine: bool = True,
     overrides: list[str] | None = None,
     figures: bool = True,
+    overwrite: bool = False,
 ) -> list[dict]:
     """Compare each scenario; write ``out_dir/validation.csv`` (atomically) and ``out_dir/figures/*.png``.
 
+    ``out_dir``: a folder path or an :class:`decktow.io.OutFolder`; decktow's folder rule applies
+    (:mod:`decktow.io`; ``overwrite`` as for ``decktow validate mujoco --overwrite``).
+
     A scenario with an element the check does not model is refused (ScenarioError) before any run.
     """
+    from ..io import writing
     from ..scenario.load import load_scenario
 
-    out = Path(out_dir)
     rows = []
     loaded = [load_scenario(s, list(overrides or [])) for s in scenarios]
     for sc in loaded:  # refuse before anything runs or is written
         _require_modelled(sc)
-    for sc in loaded:
-        runs = {}
-        r = compare(sc, duration=duration, fine=fine, _runs=runs)
-        rows += r
-        if figures:
-            _figures(_with_duration(sc, duration), runs, r, out / "figures")
-    atomic_write_text(out / "validation.csv", _csv(rows))
+    with writing(out_dir, command="validate mujoco", overwrite=overwrite, expect=["validation.csv"]) as folder:
+        out = Path(folder.path)
+        for sc in loaded:
+            runs = {}
+            r = compare(sc, duration=duration, fine=fine, _runs=runs)
+            rows += r
+            if figures:
+                _figures(_with_duration(sc, duration), runs, r, out / "figures")
+        atomic_write_text(out / "validation.csv", _csv(rows))
     return rows
 
 

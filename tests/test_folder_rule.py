@@ -1,0 +1,376 @@
+"""The folder rule of every command and API function that writes a folder: decktow replaces or deletes
+only what its own manifest lists, for the same kind of output; another command's results and foreign
+files are refused (kept even with --overwrite); nothing outside the folder is touched; one process at
+a time; a write cut short never leaves a summary or a manifest claiming success."""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+from cli_helpers import flat, invoke
+from decktow.io import MANIFEST_NAME, OutFolderError, atomic_write_text, open_out, recording, writing
+
+SHORT = ["--set", 'duration="3 s"', "--set", 'traction_start="1 s"']
+STUDY = (
+    'name = "s"\nbase = "three-winch"\nset = { duration = "2 s", traction_start = "1 s" }\n'
+    '[[cases]]\nname = "a"\n[[cases]]\nname = "b"\nset = { "wind.speed" = "3 m/s" }\n'
+)
+OPERABILITY = """
+name = "tiny"
+base = "three-winch-irregular"
+set = { traction_start = "4 s", "sea.ramp" = "4 s", duration = "5 s" }
+realisations = 1
+seed = 1
+acceptance = 0.05
+[conditions]
+"sea.hs" = ["3 m"]
+"""
+
+
+def _tree(folder):
+    """Every file below ``folder`` with its content (links as 'link -> target')."""
+    out = {}
+    for root, dirs, names in os.walk(folder):
+        for n in names + [d for d in dirs if os.path.islink(os.path.join(root, d))]:
+            p = os.path.join(root, n)
+            rel = os.path.relpath(p, folder)
+            out[rel] = f"link -> {os.readlink(p)}" if os.path.islink(p) else open(p, "rb").read()
+    return out
+
+
+def _manifest(folder):
+    return json.loads((folder / MANIFEST_NAME).read_text())
+
+
+def _write(folder, names):
+    with recording(folder):
+        for n in names:
+            atomic_write_text(folder.path / n, n)
+
+
+# --- operability: foreign files, temporaries of others, a report.md of the user's
+
+
+def test_operability_refuses_a_folder_of_foreign_files_and_deletes_none(tmp_path, monkeypatch):
+    (tmp_path / "tiny.toml").write_text(OPERABILITY)
+    x = tmp_path / "X"
+    (x / "sub").mkdir(parents=True)
+    (x / ".a.tmp").write_text("k")
+    (x / "sub/.b.tmp").write_text("k")
+    (x / "report.md").write_text("mine")
+    before = _tree(x)
+    result = invoke(["operability", "tiny.toml", "--out", "X", "--workers", "1", "-q"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert "holds 3 file(s) decktow did not write" in text and "report.md" in text
+    assert _tree(x) == before
+    # --overwrite: still no file of the user's is replaced (report.md is a name decktow writes)
+    result = invoke(
+        ["operability", "tiny.toml", "--out", "X", "--workers", "1", "-q", "--overwrite"], tmp_path, monkeypatch
+    )
+    assert result.exit_code == 2, result.output
+    assert "report.md exists and decktow did not write it" in flat(result.stderr)
+    assert _tree(x) == before
+
+
+@pytest.mark.slow  # runs one realisation (a few seconds)
+def test_operability_with_overwrite_writes_beside_foreign_files_and_keeps_them(tmp_path, monkeypatch):
+    (tmp_path / "tiny.toml").write_text(OPERABILITY)
+    x = tmp_path / "X"
+    (x / "sub").mkdir(parents=True)
+    (x / ".a.tmp").write_text("k")
+    (x / "sub/.b.tmp").write_text("k")
+    before = _tree(x)
+    args = ["operability", "tiny.toml", "--out", "X", "--workers", "1", "-q", "--no-figures"]
+    result = invoke([*args, "--overwrite"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    after = _tree(x)
+    assert {k: after[k] for k in before} == before
+    manifest = _manifest(x)
+    assert manifest["command"] == "operability" and manifest["complete"] is True
+    assert "report.md" in manifest["files"] and not set(before) & set(manifest["files"])
+    # the same study again into its own folder: its files replaced, the foreign ones still kept
+    result = invoke([*args, "--overwrite"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output  # realisations there: --resume, as before
+    result = invoke([*args, "--overwrite", "--resume"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert {k: _tree(x)[k] for k in before} == before
+
+
+# --- another command's results
+
+
+@pytest.mark.slow  # a study of two cases and a run
+def test_a_run_into_a_study_folder_is_refused_and_overwrite_keeps_the_study(tmp_path, monkeypatch):
+    (tmp_path / "s.toml").write_text(STUDY)
+    result = invoke(["study", "s.toml", "--out", "S", "--workers", "1", "-q", "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    s = tmp_path / "S"
+    study = _tree(s)
+    assert {"study.json", "cases.csv", "results/a.nc", "results/b.json"} <= set(study)
+    result = invoke(["run", "--out", "S", *SHORT, "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert "holds the results of `decktow study`" in text and "--overwrite" in text
+    assert _tree(s) == study
+    result = invoke(["run", "--out", "S", *SHORT, "--no-figures", "--overwrite"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    after = _tree(s)
+    assert {k: after[k] for k in study if k != MANIFEST_NAME} == {k: v for k, v in study.items() if k != MANIFEST_NAME}
+    assert _manifest(s)["command"] == "run" and "results.nc" in after
+    # and the study cannot be resumed there without --overwrite: its files are no longer this folder's own
+    result = invoke(["study", "s.toml", "--out", "S", "--workers", "1", "-q", "--resume"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+
+
+def test_the_kind_of_a_folder_comes_from_its_manifest(tmp_path):
+    out = tmp_path / "out"
+    folder = open_out(out, command="study")
+    _write(folder, ["study.json", "cases.csv"])
+    with pytest.raises(OutFolderError, match=r"holds the results of `decktow study` \(2 file\(s\)"):
+        open_out(out, command="run")
+    with pytest.raises(OutFolderError, match="operability"):
+        open_out(out, command="operability")
+    again = open_out(out, command="study")  # the same kind: its files may be replaced
+    assert again.old == {"study.json", "cases.csv"}
+    again.release()
+    other = open_out(out, command="run", overwrite=True)  # replaces and deletes none of the study's
+    assert other.old == set()
+    _write(other, ["results.nc"])
+    assert sorted(p.name for p in out.iterdir()) == sorted([MANIFEST_NAME, "cases.csv", "results.nc", "study.json"])
+    with pytest.raises(OutFolderError, match="cases.csv exists and decktow did not write it"):
+        open_out(out, command="run", overwrite=True, expect=["cases.csv"])
+
+
+# --- links and forged manifests: nothing outside --out
+
+
+def test_a_link_leading_out_of_the_folder_is_refused_even_with_overwrite(tmp_path, monkeypatch):
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    (outside / "fig12_front_rope_force.png").write_text("precious")
+    out = tmp_path / "out"
+    out.mkdir()
+    os.symlink(outside, out / "figures")
+    (out / MANIFEST_NAME).write_text(
+        json.dumps({"written_by": "decktow", "command": "run", "files": ["figures/fig12_front_rope_force.png"]})
+    )
+    result = invoke(["run", "--out", "out", *SHORT, "--no-figures", "--overwrite"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    assert "link(s) leading out of the folder (figures)" in flat(result.stderr)
+    assert (outside / "fig12_front_rope_force.png").read_text() == "precious"
+
+
+def test_a_manifest_entry_behind_a_link_is_never_deleted(tmp_path):
+    out = tmp_path / "out"
+    (out / "real").mkdir(parents=True)
+    (out / "real/f.png").write_text("mine")
+    os.symlink(out / "real", out / "alias")  # a link that stays inside: allowed, never followed
+    (out / MANIFEST_NAME).write_text(json.dumps({"command": "run", "files": ["alias/f.png", "real/../real/f.png"]}))
+    folder = open_out(out, overwrite=True)
+    assert folder.old == set()  # neither entry is decktow's: one is behind a link, one is not plain
+    _write(folder, ["a.txt"])
+    assert (out / "real/f.png").read_text() == "mine" and (out / "alias").is_symlink()
+
+
+def test_writing_through_a_link_made_after_opening_is_refused(tmp_path):
+    outside = tmp_path / "elsewhere"
+    outside.mkdir()
+    out = tmp_path / "out"
+    with pytest.raises(OutFolderError, match="leads out of the folder through a link"), writing(out, command="run"):
+        os.symlink(outside, out / "figures")
+        atomic_write_text(out / "figures/x.png", "x")
+    assert list(outside.iterdir()) == []
+
+
+# --- one process at a time
+
+
+def test_a_second_process_is_refused_while_the_first_writes(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; from decktow.io import open_out; f = open_out(sys.argv[1]); "
+            "print('locked', flush=True); time.sleep(60)",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        with pytest.raises(OutFolderError, match="another decktow command is writing into this folder now"):
+            open_out(out)
+        result = invoke(["run", "--out", "out", *SHORT, "--no-figures"], tmp_path, monkeypatch)
+        assert result.exit_code == 2, result.output
+        assert "another decktow command is writing" in flat(result.stderr)
+        assert "simulating" not in result.stdout
+    finally:
+        holder.kill()
+        holder.wait()
+    deadline = time.monotonic() + 10
+    while True:  # the lock ends with its process
+        try:
+            open_out(out).release()
+            break
+        except OutFolderError:
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+
+
+def test_the_lock_ends_with_the_recording_and_forked_children_do_not_hold_it(tmp_path):
+    out = tmp_path / "out"
+    folder = open_out(out)
+    pid = os.fork()
+    if pid == 0:  # the child: its copy of the lock is closed at fork
+        time.sleep(3)
+        os._exit(0)
+    try:
+        _write(folder, ["a.txt"])  # the recording releases the lock at its end
+        open_out(out).release()  # while the child still lives
+    finally:
+        os.kill(pid, 9)
+        os.waitpid(pid, 0)
+
+
+# --- a write cut short
+
+
+def test_a_run_that_cannot_write_all_its_files_leaves_no_summary(tmp_path, monkeypatch):
+    result = invoke(["run", "--out", "out", *SHORT, "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert json.loads((tmp_path / "out/summary.json").read_text())["verdict"]
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("decktow.result.write_netcdf", full)
+    result = invoke(["run", "--out", "out", *SHORT, "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 1, result.output
+    assert "cannot write into out: No space left on device" in flat(result.stderr)
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "out/summary.json").exists()  # the earlier run's summary went first
+    manifest = _manifest(tmp_path / "out")
+    assert manifest["complete"] is False
+    assert all((tmp_path / "out" / f).is_file() for f in manifest["files"])
+    assert not [p for p in (tmp_path / "out").rglob("*.tmp")]
+
+
+def _tmpfs(path, size: str) -> bool:
+    path.mkdir()
+    if sys.platform != "linux" or os.geteuid() != 0:
+        return False
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)], capture_output=True)
+    return done.returncode == 0
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    disk = tmp_path / "disk"
+    if not _tmpfs(disk, "400k"):
+        pytest.skip("no small tmpfs here (needs Linux and root): the patched-writer tests cover this")
+    yield disk
+    subprocess.run(["umount", "-l", str(disk)], check=False)
+
+
+@pytest.mark.slow  # a run and a study onto a full disk
+def test_a_full_disk_gives_one_line_exit_1_and_no_temporaries(small_disk, monkeypatch):
+    result = invoke(["run", "--out", "r", *SHORT], small_disk, monkeypatch)
+    assert result.exit_code == 1, result.output
+    assert "No space left on device" in flat(result.stderr) and "Traceback" not in result.output
+    assert not (small_disk / "r/summary.json").exists()
+    assert _manifest(small_disk / "r")["complete"] is False
+    assert not [p for p in small_disk.rglob("*.tmp")]
+    subprocess.run(["rm", "-rf", str(small_disk / "r")], check=True)
+    (small_disk / "s.toml").write_text(
+        'name = "s"\nbase = "three-winch"\nset = { duration = "3 s", traction_start = "1 s" }\n[grid]\n'
+        '"wind.speed" = ["1 m/s", "2 m/s", "3 m/s", "4 m/s", "5 m/s", "6 m/s"]\n'
+    )
+    result = invoke(["study", "s.toml", "--out", "st", "--workers", "2", "-q"], small_disk, monkeypatch)
+    assert result.exit_code == 1, result.output
+    text = flat(result.stderr)
+    assert "No space left on device" in text and "--resume runs the rest" in text
+    assert "Traceback" not in result.output and "BrokenProcessPool" not in result.output
+    assert not [p for p in small_disk.rglob("*.tmp")]
+    results = small_disk / "st/results"
+    assert {p.stem for p in results.glob("*.nc")} == {p.stem for p in results.glob("*.json")}  # no .nc alone
+
+
+def test_a_study_case_that_cannot_be_written_stops_the_study_with_one_line(tmp_path, monkeypatch):
+    (tmp_path / "s.toml").write_text(STUDY)
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("decktow.studies.run.write_netcdf", full)
+    result = invoke(["study", "s.toml", "--out", "S", "--workers", "1", "-q"], tmp_path, monkeypatch)
+    assert result.exit_code == 1, result.output
+    text = flat(result.stderr)
+    assert "cannot write the results of case a: No space left on device" in text
+    assert "Traceback" not in result.output
+    assert not list((tmp_path / "S/results").iterdir())
+    assert _manifest(tmp_path / "S")["complete"] is False
+
+
+# --- the Python API follows the same rule
+
+
+def test_result_to_files_follows_the_folder_rule(tmp_path):
+    from decktow import load_scenario, simulate
+
+    result = simulate(load_scenario("three-winch", ['duration="1 s"', 'traction_start="0.5 s"']))
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("mine")
+    with pytest.raises(OutFolderError, match=r"notes.txt"):
+        result.to_files(mine, figures=False)
+    assert sorted(p.name for p in mine.iterdir()) == ["notes.txt"]
+    (mine / "summary.json").write_text("mine")
+    with pytest.raises(OutFolderError, match="summary.json exists and decktow did not write it"):
+        result.to_files(mine, figures=False, overwrite=True)
+    assert (mine / "summary.json").read_text() == "mine"
+    out = tmp_path / "out"
+    result.to_files(out, figures=False)
+    assert _manifest(out)["files"] == ["results.nc", "scenario.toml", "summary.json"]
+    again = open_out(out)  # a later decktow run takes the folder as decktow's
+    assert again.old == {"results.nc", "scenario.toml", "summary.json"}
+    again.release()
+
+
+def test_run_study_and_run_operability_refuse_foreign_files_from_python(tmp_path):
+    from decktow.operability import load_operability, run_operability
+    from decktow.studies import load_study, run_study
+
+    (tmp_path / "s.toml").write_text(STUDY)
+    (tmp_path / "tiny.toml").write_text(OPERABILITY)
+    with pytest.raises(OutFolderError, match="s.toml"):
+        run_study(load_study(str(tmp_path / "s.toml")), tmp_path, workers=1)
+    with pytest.raises(OutFolderError, match="tiny.toml"):
+        run_operability(load_operability(tmp_path / "tiny.toml"), tmp_path, workers=1)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml", "tiny.toml"]
+
+
+def test_report_never_replaces_a_report_decktow_did_not_write(tmp_path, monkeypatch):
+    result = invoke(["run", "--out", "out", *SHORT, "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    (tmp_path / "out/report.html").write_text("mine")
+    result = invoke(["report", "out", "-q"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    assert "report.html exists and decktow did not write it" in flat(result.stderr)
+    assert (tmp_path / "out/report.html").read_text() == "mine"
+    (tmp_path / "out/report.html").unlink()
+    result = invoke(["report", "out", "-q"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    manifest = _manifest(tmp_path / "out")
+    assert manifest["command"] == "run" and "report.html" in manifest["files"]
+    result = invoke(["report", "out", "-q"], tmp_path, monkeypatch)  # its own report: replaced
+    assert result.exit_code == 0, result.output
