@@ -283,7 +283,9 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         - ``warnings`` : [str] what of the run lies off the ship's deck (:mod:`decktow.model.geometry`):
           winch or tie-down deck fittings (attribute ``geometry_warnings``) and bodies whose CG leaves
           the deck's plan (attribute ``deck_plan``, with when and where): the run is outside the
-          model's domain there. Omitted when there is none.
+          model's domain there; and what of the sea's motion is not used as given (attribute
+          ``sea_warnings``: a measured record under a ramp, components the step does not resolve).
+          Omitted when there is none.
         - ``max_abs_towbar_force_N`` : {tow_bar: {component: float}} peak |towbar_force| per tow bar
           and component (``longitudinal``, ``lateral`` in the towed body's axes, ``axial``) [N].
         - ``towbar_force_amplitude_N`` : same keys, half the peak-to-peak over the steady stage [N].
@@ -399,6 +401,7 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
     if time.size > 0:
         out["final_time_s"] = float(time[-1])
     warnings = [str(w) for w in json.loads(ds.attrs.get("geometry_warnings") or "[]")] + _off_deck_tracks(ds)
+    warnings += [str(w) for w in json.loads(ds.attrs.get("sea_warnings") or "[]")]  # a ramped record, a dropped tail
     if warnings:
         out["warnings"] = warnings
 

@@ -20,7 +20,7 @@ from ..physics import ship as S
 from ..physics.system import ModelArrays
 from ..scenario.schema import Scenario
 from .elements import BLOCKS, Build, block
-from .elements.stability import RK4_STABILITY
+from .elements.stability import FORCING_STEPS, RK4_STABILITY, TAIL_FRACTION, format_time
 from .geometry import deck_plan, off_deck_points
 
 __all__ = [
@@ -196,7 +196,7 @@ def _initial_and_modes(sc: Scenario, build: Build, initial: tuple) -> tuple[Buil
     for blk in initial:
         blk.initial(build, y0)
     modes = [m for blk in _MODES for m in blk.modes(build, y0)]
-    check_time_step(sc.time_step, modes)
+    check_time_step(sc.time_step, modes, build.info.get("forcing", ()))
     return build, y0, modes
 
 
@@ -315,19 +315,37 @@ def check_key(sc: Scenario) -> str:
     return sc.model_dump_json(exclude=CHECK_FREE_FIELDS)
 
 
-def check_time_step(dt: float, modes: list) -> None:
-    """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
+def check_time_step(dt: float, modes: list, forcing=()) -> None:
+    """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode, or that cannot
+    resolve the ship motion's forcing (every problem in one ScenarioError).
 
     ``modes``: ``(|lambda| [1/s], description)`` of every element's stiff modes (the blocks' ``modes``).
+    ``forcing``: the ship block's ``(kind, value, "key = value", what)`` (model.elements.ship.forcing):
+    kind "period", a period [s] that must be at least FORCING_STEPS steps; kind "tail", the share of a
+    motion's variance (what: its DOF) in a synthesised sea's components shorter than that, which must be
+    at most TAIL_FRACTION (docs/assumptions.md, "The time step and the forcing").
     """
     from ..scenario.load import ScenarioError
 
+    problems = []
     rate, what = max(modes)
     if rate * dt > RK4_STABILITY:
-        raise ScenarioError(
-            [
-                f"time_step = {dt * 1e3:g} ms: RK4 is unstable for the fastest mode "
-                f"({what}, |lambda| = {rate:.0f} 1/s); "
-                f"the rule is time_step <= {RK4_STABILITY:g} / |lambda| = {RK4_STABILITY / rate * 1e3:.2f} ms"
-            ]
+        problems.append(
+            f"time_step = {dt * 1e3:g} ms: RK4 is unstable for the fastest mode "
+            f"({what}, |lambda| = {rate:.0f} 1/s); "
+            f"the rule is time_step <= {RK4_STABILITY:g} / |lambda| = {RK4_STABILITY / rate * 1e3:.2f} ms"
         )
+    shortest = FORCING_STEPS * dt
+    why = f"{FORCING_STEPS} x time_step = {format_time(dt)}: RK4 follows a forcing of {FORCING_STEPS} steps per period"
+    for kind, value, key, what in forcing:
+        if kind == "period" and not value >= shortest * (1.0 - 1e-9):
+            lead = f"{key}: {what}; the rule is" if what else f"{key}: the rule is"
+            problems.append(f"{lead} a period >= {format_time(shortest)} ({why}, docs/assumptions.md)")
+        elif kind == "tail" and value > TAIL_FRACTION:
+            problems.append(
+                f"{key}: the sea's components of encounter period under {format_time(shortest)} hold "
+                f"{100 * value:.3g} % of its {what} variance; the rule is at most {100 * TAIL_FRACTION:g} % there "
+                f"({why}; a smaller share is dropped and stated, docs/sea.md): a smaller time_step"
+            )
+    if problems:
+        raise ScenarioError(problems)

@@ -241,8 +241,10 @@ class Sea(_Model):
     from starboard, 0 deg following seas. It is also the waves' direction of travel measured from
     the ship's x axis toward y (port), the convention of ``wind.direction``: a wind along the waves
     has ``wind.direction = sea.heading``. ``spreading``: exponent s of cos^2s spreading about it (0:
-    long-crested). ``ramp``: the motion grows from zero over this time (a half-cosine), so the bodies,
-    placed at rest on the deck at t = 0, do not start with a jolt; the summary's statistics include it.
+    long-crested). ``ramp``: when given (> 0), the motion grows from zero over this time (a half-cosine),
+    so the bodies, placed at rest on the deck at t = 0, do not start with a jolt; the summary's
+    statistics include it. Not given (0 s): the motion, synthesised or measured, is used as it is from
+    t = 0 (a measured record is replayed as measured); docs/sea.md, "The ramp".
     """
 
     spectrum: Literal[SPECTRA] = "jonswap"
@@ -256,7 +258,7 @@ class Sea(_Model):
     components: Annotated[int, Ge(50), Le(5000)] = 300
     seed: Annotated[int, Ge(0)] = 1
     random_amplitudes: bool = False  # Rayleigh amplitudes instead of deterministic ones
-    ramp: Q("s", "s", Ge(0)) = 10.0
+    ramp: Q("s", "s", Ge(0)) = 0.0  # no ramp unless one is given (docs/sea.md, "The ramp")
     motion: str | None = None  # measured deck-motion file (CSV or NetCDF) instead of a spectrum
 
     @model_validator(mode="after")

@@ -179,11 +179,15 @@ def _tz(t: np.ndarray, x: np.ndarray, dx: np.ndarray) -> float:
     return 2.0 * math.pi * sx / sv if sv > 0 and sx > 0 else math.inf
 
 
-def resample(rec: MeasuredMotion, t0: float, dt: float, n: int) -> np.ndarray:
+def resample(rec: MeasuredMotion, t0: float, dt: float, n: int, report: dict | None = None) -> np.ndarray:
     """The record on the table grid ``t0 + j dt``, j = 0..n-1: (n, 12) float64, SI.
 
     Columns as :data:`decktow.sea.synthesis.MOTION_COLUMNS`: surge, sway, heave [m], roll, pitch,
-    yaw [rad], then their rates [m/s, rad/s]. Checks rules 3-4 (module docstring).
+    yaw [rad], then their rates [m/s, rad/s]. Checks rules 3-4 (module docstring). A grid row at one
+    of the record's sample times (within 1e-6 dt) holds that sample itself (and its rates, when the
+    record has them), not the spline's value there: the replay is the record at its own times.
+    ``report``: when given, filled with ``shortest_period_s`` (Tz_min of rule 4), ``shortest_period_column``,
+    ``min_interval_s`` and ``max_interval_s`` (the record's sample intervals).
     """
     src = rec.source
     t = rec.time
@@ -218,18 +222,35 @@ def resample(rec: MeasuredMotion, t0: float, dt: float, n: int) -> np.ndarray:
             f"(rule: at most min({MAX_INTERVAL} s, Tz/{SAMPLES_PER_PERIOD}); the shortest mean period is "
             f"{tz[i_min]:.4g} s, column {rec.columns[DOFS[i_min]]})"
         )
+    if report is not None:
+        report.update(
+            shortest_period_s=float(tz[i_min]),
+            shortest_period_column=rec.columns[DOFS[i_min]],
+            min_interval_s=float(h.min()),
+            max_interval_s=hmax,
+        )
     tg = t0 + np.arange(int(n)) * dt
     tg = np.clip(tg, t[0], t[-1])
     out = np.empty((tg.size, 12))
     for i in range(6):
         out[:, i] = splines[i](tg)
         out[:, 6 + i] = derivs[i](tg)
+    # the rows at the record's own sample times: the samples themselves
+    j = np.rint((t - t0) / dt)
+    inside = (j >= 0) & (j < tg.size)
+    k = np.flatnonzero(inside)
+    rows = j[k].astype(np.int64)
+    on = np.abs(tg[rows] - t[k]) <= 1e-6 * dt
+    k, rows = k[on], rows[on]
+    out[rows, :6] = rec.values[k]
+    if rec.rates is not None:
+        out[rows, 6:] = rec.rates[k]
     return out
 
 
-def measured_table(path, t0: float, dt: float, n: int) -> np.ndarray:
+def measured_table(path, t0: float, dt: float, n: int, report: dict | None = None) -> np.ndarray:
     """:func:`read_measured` then :func:`resample`: (n, 12) float64 on ``t0 + j dt``."""
-    return resample(read_measured(path), t0, dt, n)
+    return resample(read_measured(path), t0, dt, n, report)
 
 
 def write_measured_csv(path, time, values, rates=None) -> None:

@@ -50,6 +50,7 @@ __all__ = [
     "SeaPlan",
     "sea_plan",
     "draw_components",
+    "resolved_components",
     "table_from_components",
     "hermite_ratio",
     "motion_table",
@@ -277,6 +278,31 @@ def draw_components(plan: SeaPlan, seed: int) -> MotionComponents:
         "rao_source": rao.attrs.get("source", ""),
     }
     return MotionComponents(omega, omega_e, beta, amplitude, phase, response, rao.reference_point, meta)
+
+
+def resolved_components(comp: MotionComponents, omega_max: float) -> tuple[MotionComponents, dict]:
+    """The components whose encounter frequency a time step resolves, ``|omega_e| <= omega_max``, and
+    what the others held: ``{"dropped": count, "fraction": (6,) their share of each motion's variance
+    (sum |response|^2 / 2 over the dropped over all; 0 for a motion with no variance)}``. With nothing
+    to drop ``comp`` itself is returned (the same table bit for bit)."""
+    keep = np.abs(comp.omega_e) <= omega_max
+    dropped = int(keep.size - np.count_nonzero(keep))
+    if dropped == 0:
+        return comp, {"dropped": 0, "fraction": np.zeros(len(DOFS))}
+    var = 0.5 * np.abs(comp.response) ** 2
+    total = var.sum(axis=0)
+    fraction = np.divide(var[~keep].sum(axis=0), total, out=np.zeros(len(DOFS)), where=total > 0)
+    kept = MotionComponents(
+        comp.omega[keep],
+        comp.omega_e[keep],
+        comp.heading[keep],
+        comp.amplitude[keep],
+        comp.phase[keep],
+        comp.response[keep],
+        comp.reference_point,
+        {**comp.meta, "dropped_components": dropped, "omega_e_max_rad_per_s": float(omega_max)},
+    )
+    return kept, {"dropped": dropped, "fraction": fraction}
 
 
 def _exact(comp: MotionComponents, t0: float, dt: float, n: int, orders, chunk: int | None = None) -> np.ndarray:

@@ -7,6 +7,7 @@ import numpy as np
 from ...physics import layout as L
 from ...physics import ship as S
 from .base import Output
+from .stability import FORCING_STEPS, TAIL_FRACTION, format_time
 
 KIND = "ship"
 ORDER = 0
@@ -114,6 +115,39 @@ def compile(build) -> None:
         ship[S.SHIP_MODE], ship[S.SHIP_TABLE_T0], ship[S.SHIP_TABLE_RATE] = S.SHIP_MODE_TABLE, 0.0, 1.0 / half
     build.arrays["glob"], build.arrays["ship"], build.arrays["ship_table"] = glob, ship, table
     build.names[KIND] = ["ship"]
+    build.info["forcing"] = forcing(sc, build.info.get("sea"))
+
+
+def forcing(sc, sea_meta: dict | None) -> list:
+    """The ship motion's shortest periods for the time step's forcing rule (model.compile.check_time_step):
+    ``(period [s], key = value, what)`` per harmonic motion with an amplitude (``ship.roll.period``, ...),
+    per measured record (its shortest mean period), and for a synthesised sea the variance its dropped
+    components held (``(fraction, "time_step", dof)``, kind "tail")."""
+    out = []
+    for name, h in (("roll", sc.ship.roll), ("pitch", sc.ship.pitch), ("heave", sc.ship.heave)):
+        if h is not None and h.amplitude > 0.0:
+            out.append(("period", h.period, f"ship.{name}.period = {format_time(h.period)}", ""))
+    if sea_meta and "sea_shortest_period_s" in sea_meta:
+        tz = sea_meta["sea_shortest_period_s"]
+        out.append(
+            (
+                "period",
+                tz,
+                f"sea.motion = {sea_meta['sea_motion_file']}",
+                f"its shortest mean period is {format_time(tz)} (column {sea_meta['sea_shortest_period_column']}, "
+                "2 pi std(x) / std(dx/dt))",
+            )
+        )
+    if sea_meta and sea_meta.get("sea_unresolved_variance_fraction", 0.0) > TAIL_FRACTION:
+        out.append(
+            (
+                "tail",
+                sea_meta["sea_unresolved_variance_fraction"],
+                f"time_step = {format_time(sc.time_step)}",
+                sea_meta["sea_unresolved_dof"],
+            )
+        )
+    return out
 
 
 def stage_grid(sc) -> tuple[float, int]:
@@ -260,21 +294,21 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
     operations as without it: the same table bit for bit).
     """
     from ...scenario.load import ScenarioError
-    from ...sea.measured import measured_table
-    from ...sea.synthesis import draw_components, table_from_components
+    from ...sea.synthesis import draw_components, resolved_components, table_from_components
     from ..geometry import ship_plan_of
 
     sea = sc.sea
     _table_budget(sc, n)
+    warnings = []
     try:
         if sea.motion is not None:
-            table = measured_table(sea.motion, 0.0, dt, n)
-            meta = {"sea_kind": "measured", "sea_motion_file": str(sea.motion)}
+            table, meta = _measured(sc, dt, n)
         else:
             sea_plan_, meta, source = sea_plan(sc, rao) if plan is None else plan
             meta = dict(meta)
-            comp = draw_components(sea_plan_, sea.seed)
-            table = table_from_components(comp, 0.0, dt, n)
+            comp, tail = resolved_components(draw_components(sea_plan_, sea.seed), _omega_resolved(sc))
+            table = table_from_components(comp, 0.0, dt, n) if comp.omega.size else np.zeros((n, S.TAB_N))
+            meta.update(_tail_meta(sc, tail, warnings))
             meta = {
                 "sea_kind": "irregular",
                 "sea_spectrum": sea.spectrum,
@@ -294,7 +328,70 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
     table = np.ascontiguousarray(table, dtype=np.float64)
     _ramp(table, dt, sea.ramp)
     meta["sea_ramp_s"] = sea.ramp
+    meta["sea_ramp"] = _ramp_note(sea)
+    if sea.ramp > 0.0 and sea.motion is not None:
+        warnings.append(
+            f"sea.ramp = {format_time(sea.ramp)}: the measured record {sea.motion} is ramped from zero over its "
+            f"first {format_time(sea.ramp)} (half-cosine), so the deck motion before t = {format_time(sea.ramp)} "
+            "is not the record's; without sea.ramp it is replayed as measured (docs/sea.md)"
+        )
+    if warnings:
+        meta["sea_warnings"] = warnings
     meta["ship_spot_m"] = [float(v) for v in sc.ship.spot]
+    return table, meta
+
+
+def _ramp_note(sea) -> str:
+    """results.nc's ``sea_ramp``: whether the motion is ramped, in words."""
+    what = "measured record" if sea.motion is not None else "synthesised motion"
+    if sea.ramp <= 0.0:
+        return f"none: the {what} is used as it is from t = 0"
+    r = format_time(sea.ramp)
+    return f"applied: the {what} times (1 - cos(pi t / {r})) / 2 for t < {r} (rates r f' + r' f), as it is after"
+
+
+def _omega_resolved(sc) -> float:
+    """The highest encounter frequency the time step resolves: a period of FORCING_STEPS steps [rad/s]."""
+    return 2.0 * np.pi / (FORCING_STEPS * sc.time_step)
+
+
+def _tail_meta(sc, tail: dict, warnings: list) -> dict:
+    """results.nc attributes of the components dropped above the step's resolution, and their warning."""
+    if not tail["dropped"]:
+        return {}
+    i = int(np.argmax(tail["fraction"]))
+    frac = float(tail["fraction"][i])
+    limit = FORCING_STEPS * sc.time_step
+    warnings.append(
+        f"[sea]: {tail['dropped']} of {sc.sea.components} components have encounter periods under "
+        f"{format_time(limit)} ({FORCING_STEPS} x time_step = {format_time(sc.time_step)}), which the step does "
+        f"not resolve: dropped; they held {100 * frac:.3g} % of the {DOFS[i]} variance (docs/sea.md)"
+    )
+    return {
+        "sea_unresolved_components": tail["dropped"],
+        "sea_unresolved_variance_fraction": frac,
+        "sea_unresolved_dof": DOFS[i],
+        "sea_resolved_period_s": limit,
+    }
+
+
+def _measured(sc, dt: float, n: int):
+    """A measured record's table on the grid ``j dt`` and its results.nc attributes."""
+    from ...sea.measured import measured_table
+
+    report: dict = {}
+    table = measured_table(sc.sea.motion, 0.0, dt, n, report)
+    meta = {
+        "sea_kind": "measured",
+        "sea_motion_file": str(sc.sea.motion),
+        "sea_shortest_period_s": report["shortest_period_s"],
+        "sea_shortest_period_column": report["shortest_period_column"],
+        "sea_motion_sample_interval_s": [report["min_interval_s"], report["max_interval_s"]],
+        "sea_motion_resampling": (
+            f"the record's spline (quintic, or cubic Hermite with its rates) at the RK4 stage times, every "
+            f"{format_time(dt)}; at its own sample times the samples themselves"
+        ),
+    }
     return table, meta
 
 
