@@ -24,9 +24,11 @@ Rules (each refusal is a ``ValueError`` naming the file, the column, the row and
    frequency, six samples per 3 s period, the shortest ship motion of interest) stops a slow-looking
    record from being accepted when it is an alias of a faster one. The rule does not use dt: the
    interpolant is smooth at any dt, and a record sampled more finely than the simulation step is
-   fine (its fine detail between steps is what RK4 sees at the stage times).
+   resampled (its spline read at the stage times). That the step follows the record's motion is the
+   model's rule (``decktow.model.compile.check_time_step``: Tz_min at least 10 steps; docs/sea.md).
 
-Resampling: without rates, a quintic interpolating spline (``scipy.interpolate.make_interp_spline``,
+Resampling: at the record's own sample times the samples themselves (and the given rates); between
+them, without rates, a quintic interpolating spline (``scipy.interpolate.make_interp_spline``,
 k = 5, not-a-knot) per column; the rate columns of the table are its derivative, so values and
 rates are consistent and the acceleration (its second derivative) is continuous. With rate
 columns, the cubic Hermite spline through values and rates (``CubicHermiteSpline``), whose
