@@ -54,7 +54,7 @@ def test_a_measured_record_is_replayed_as_measured_from_t0(tmp_path):
             np.testing.assert_array_equal(out, col[idx])  # bit for bit
         else:  # deg in the file, rad in the table, deg out: only the two conversions' rounding
             np.testing.assert_allclose(out, col[idx], rtol=2e-16 * 4, atol=0)
-    # heave at 1 s is the record's (a default 10 s ramp would make it 0.0035 m)
+    # heave at 1 s is the record's, not 2.4 % of it (a 10 s half-cosine ramp at 1 s)
     assert ds["ship_motion"].sel(time=1.0, dof="heave").item() == rec["heave_m"][50]
     assert ds["ship_motion"].sel(time=0.0, dof="heave").item() == 0.2
     assert ds.attrs["sea_ramp_s"] == 0.0 and ds.attrs["sea_ramp"].startswith("none")
