@@ -226,3 +226,12 @@ def test_resolved_components_keeps_what_the_step_resolves():
     kept, tail = resolved_components(comp, 10.0)
     assert kept.omega_e.tolist() == [1.0, -2.0, 3.0, 4.0, 5.0] and tail["dropped"] == 3
     assert tail["fraction"][2] == pytest.approx(3 / 8) and tail["fraction"][3] == 1.0 and tail["fraction"][0] == 0.0
+
+
+def test_a_record_without_motion_has_no_period_to_check(tmp_path):
+    t = np.arange(0.0, 3.0 + 1e-9, 0.05)
+    M.write_measured_csv(tmp_path / "still.csv", t, np.zeros((t.size, 6)))
+    f = tmp_path / "m.toml"
+    f.write_text('extends = "rod-traction"\n[sea]\nmotion = "still.csv"\n', encoding="utf-8")
+    meta = compile_model(decktow.load_scenario(f, ["duration=2.5 s", "steady_start=2.2 s"])).sea
+    assert "sea_shortest_period_s" not in meta and meta["sea_kind"] == "measured"

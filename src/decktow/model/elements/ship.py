@@ -119,10 +119,11 @@ def compile(build) -> None:
 
 
 def forcing(sc, sea_meta: dict | None) -> list:
-    """The ship motion's shortest periods for the time step's forcing rule (model.compile.check_time_step):
-    ``(period [s], key = value, what)`` per harmonic motion with an amplitude (``ship.roll.period``, ...),
-    per measured record (its shortest mean period), and for a synthesised sea the variance its dropped
-    components held (``(fraction, "time_step", dof)``, kind "tail")."""
+    """What the time step's forcing rule checks (model.compile.check_time_step), as ``(kind, value,
+    "key = value", what)``: kind "period" with the period [s] of each harmonic motion with an amplitude
+    (``ship.roll.period``, ...) and a measured record's shortest mean period; kind "tail" with the largest
+    share of a motion's variance (what: its DOF) that a synthesised sea's dropped components held, when
+    it is over TAIL_FRACTION."""
     out = []
     for name, h in (("roll", sc.ship.roll), ("pitch", sc.ship.pitch), ("heave", sc.ship.heave)):
         if h is not None and h.amplitude > 0.0:
@@ -381,11 +382,11 @@ def _measured(sc, dt: float, n: int):
 
     report: dict = {}
     table = measured_table(sc.sea.motion, 0.0, dt, n, report)
-    meta = {
-        "sea_kind": "measured",
-        "sea_motion_file": str(sc.sea.motion),
-        "sea_shortest_period_s": report["shortest_period_s"],
-        "sea_shortest_period_column": report["shortest_period_column"],
+    meta = {"sea_kind": "measured", "sea_motion_file": str(sc.sea.motion)}
+    if np.isfinite(report["shortest_period_s"]):  # not for a record without motion
+        meta["sea_shortest_period_s"] = report["shortest_period_s"]
+        meta["sea_shortest_period_column"] = report["shortest_period_column"]
+    meta |= {
         "sea_motion_sample_interval_s": [report["min_interval_s"], report["max_interval_s"]],
         "sea_motion_resampling": (
             f"the record's spline (quintic, or cubic Hermite with its rates) at the RK4 stage times, every "
