@@ -5,17 +5,16 @@ Nothing in a scenario file is executed: TOML is parsed by :mod:`tomllib` and val
 
 from __future__ import annotations
 
-import math
 import re
 import tomllib
-import typing
 from importlib import resources
 from pathlib import Path
 
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
-from .schema import Scenario, Unit
-from .units import format_quantity
+from .schema import Scenario
+from .sea_states import SEA_STATES, sea_state_motion
+from .totoml import to_toml
 
 __all__ = [
     "ScenarioError",
@@ -159,6 +158,7 @@ def _resolve_extends(raw: dict, where: str, folder: Path | None, seen: tuple) ->
         raise ScenarioError([f"{where}: extends = {base_name!r}: the rule is no cycle ({' -> '.join(seen)})"])
     base = _read_raw(source, seen, what="extends")
     _motion_replaces(base, raw)
+    _harmonic_over_harmonic(base, raw, base_name)
     merged = _merge(base, raw)
     notes = _file_notes(base.get("notes", {}), raw, where)
     merged.pop("notes", None)
@@ -203,6 +203,36 @@ def _motion_replaces(base: dict, over: dict) -> None:
     else:
         base.pop("sea", None)
         base["notes"] = {k: v for k, v in base.get("notes", {}).items() if not k.startswith("sea.")}
+
+
+def _harmonic_over_harmonic(base: dict, over: dict, parent: str) -> None:
+    """A file's harmonic motion over its parent's, key by key like any table: ``sea_state`` stands for the
+    amplitudes and periods of ship.roll, ship.pitch and ship.heave (rod paper Table 6). A file's own
+    sea_state replaces the parent's amplitudes and periods (its phases stay); a file's own
+    [ship.roll] / [ship.pitch] / [ship.heave] over a parent's sea_state changes the tables that sea state
+    gives (the parent's sea_state is written out as its three tables first)."""
+    if _motion_kind(over) != "harmonic" or _motion_kind(base) != "harmonic" or not isinstance(base.get("ship"), dict):
+        return
+    ship = dict(base["ship"])
+    if "sea_state" in over:
+        _keep_phases_only(ship)
+        base["notes"] = {
+            k: v
+            for k, v in base.get("notes", {}).items()
+            if not k.endswith((".amplitude", ".period")) or not _harmonic_note(k)
+        }
+    elif base.get("sea_state") is not None:
+        level = base.pop("sea_state")
+        if isinstance(level, bool) or not isinstance(level, int) or level not in SEA_STATES:
+            base["sea_state"] = level  # refused by the schema, with its message
+            return
+        note = base.get("notes", {}).pop("sea_state", "rod paper Table 6")
+        for dof, (amplitude, period) in sea_state_motion(level).items():
+            given = ship.get(dof) if isinstance(ship.get(dof), dict) else {}
+            ship[dof] = {"amplitude": amplitude, "period": period, **given}
+            for key in ("amplitude", "period"):
+                base.setdefault("notes", {})[f"ship.{dof}.{key}"] = f"sea_state = {level} of {parent!r}: {note}"
+    base["ship"] = ship
 
 
 def _harmonic_note(key: str) -> bool:
@@ -293,13 +323,7 @@ def apply_override(raw: dict, assignment: str, *, copy_path: bool = False) -> No
     shallow copy of a shared raw dict can be changed without changing the shared one (a study's cases:
     only the few tables on the way to their overridden keys are copied, not the whole scenario).
     """
-    if "=" not in assignment:
-        raise ScenarioError([f'--set {assignment!r}: expected key=value, e.g. ship.roll.amplitude="9.1 deg"'])
-    key, text = assignment.split("=", 1)
-    key = key.strip()
-    parts = [p for p in key.split(".") if p]
-    if not parts:
-        raise ScenarioError([f"--set {assignment!r}: empty key"])
+    key, text, parts = split_assignment(assignment)
     node = raw
     walked = []
     for part in parts[:-1]:
@@ -325,6 +349,34 @@ def apply_override(raw: dict, assignment: str, *, copy_path: bool = False) -> No
         node[last] = value
     else:
         raise ScenarioError([f"--set {key}: {'.'.join(parts[:-1])} is a value, not a table"])
+
+
+def split_assignment(assignment: str) -> tuple[str, str, list[str]]:
+    """``key.path=value`` -> (key, value text, path segments), checked: one ``=`` between a dotted path
+    of non-empty segments and the value (the value itself may hold ``=`` inside a quoted string or an
+    inline table, never as its first character)."""
+    example = 'e.g. ship.roll.amplitude="9.1 deg"'
+    if not isinstance(assignment, str) or "=" not in assignment:
+        raise ScenarioError([f"--set {assignment!r}: the rule is key=value, {example}"])
+    key, text = assignment.split("=", 1)
+    key = key.strip()
+    if text.lstrip().startswith("="):
+        raise ScenarioError(
+            [f"--set {assignment!r}: the rule is one = between the key and its value ({key}=value), {example}"]
+        )
+    if not text.strip():
+        raise ScenarioError([f"--set {assignment!r}: no value after =; the rule is key=value, {example}"])
+    parts = key.split(".")
+    if not key or any(not p.strip() for p in parts):
+        raise ScenarioError(
+            [
+                f"--set {assignment!r}: key {key!r} has an empty part; the rule is a dotted path of names "
+                f"(table.key, no leading, trailing or doubled dot), {example}"
+            ]
+        )
+    if any(p != p.strip() for p in parts):
+        raise ScenarioError([f"--set {assignment!r}: key {key!r}: the rule is no spaces around the dots"])
+    return key, text, parts
 
 
 def _list_index(items: list, part: str, where: str) -> int:
@@ -653,126 +705,3 @@ def _copy_tree(value):
     if isinstance(value, list):
         return [_copy_tree(v) for v in value]
     return value
-
-
-# ---------------------------------------------------------------------------------------------
-# Scenario -> TOML (with units and the assumption notes as comments)
-
-
-def _unit_of(model: BaseModel, field: str) -> Unit | None:
-    """The Unit marker of a field, also of the items of a list field (path control points)."""
-    info = type(model).model_fields[field]
-    for m in info.metadata:
-        if isinstance(m, Unit):
-            return m
-    for arg in typing.get_args(info.annotation):  # list[Annotated[list[float], ..., Unit]]
-        for m in getattr(arg, "__metadata__", ()):
-            if isinstance(m, Unit):
-                return m
-    return None
-
-
-def _fmt_scalar(value, unit: Unit | None) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return _toml_string(value)
-    if isinstance(value, float | int) and unit is not None:
-        text = format_quantity(float(value), unit.display, unit.si)
-        return text if unit.display in ("", "1") else _toml_string(text)
-    if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else "nan"
-    return str(value)
-
-
-def _fmt_value(value, unit: Unit | None) -> str:
-    if isinstance(value, list):
-        return "[" + ", ".join(_fmt_value(v, unit) for v in value) + "]"
-    return _fmt_scalar(value, unit)
-
-
-def _toml_string(s: str) -> str:
-    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-
-
-def _note_comment(notes: dict[str, str], key: str) -> list[str]:
-    note = notes.get(key)
-    return [f"# {key}: {note}"] if note else []
-
-
-def _emit(
-    model: BaseModel,
-    prefix: str,
-    header: str | None,
-    lines: list[str],
-    notes: dict,
-    array: bool = False,
-    skip: frozenset = frozenset(),
-):
-    scalars, tables, arrays = [], [], []
-    derived = []
-    for name in type(model).model_fields:
-        if name == "notes" and not prefix:
-            continue
-        value = getattr(model, name)
-        if value is None:
-            continue
-        if f"{prefix}{name}" in skip:
-            derived.append(name)
-            continue
-        if isinstance(value, BaseModel):
-            tables.append((name, value))
-        elif isinstance(value, list) and value and isinstance(value[0], BaseModel):
-            arrays.append((name, value))
-        else:
-            scalars.append((name, value))
-    if header is not None:
-        lines.append("")
-        lines.append(f"[[{header}]]" if array else f"[{header}]")
-    for name, value in scalars:
-        key = f"{prefix}{name}"
-        lines.extend(_note_comment(notes, key))
-        lines.append(f"{name} = {_fmt_value(value, _unit_of(model, name))}")
-    for name in derived:
-        h = getattr(model, name)
-        amplitude = format_quantity(h.amplitude, _harmonic_unit(h), _harmonic_si(h))
-        period = format_quantity(h.period, "s", "s")
-        if h.phase == 0.0:
-            lines.append(f"# {prefix}{name}: set by sea_state (amplitude {amplitude}, period {period}, phase 0)")
-        else:  # an explicit phase: written, the sea state gives the rest
-            lines.append(f"# {prefix}{name}: amplitude {amplitude} and period {period} set by sea_state")
-            lines.append(f"{name} = {{ phase = {_fmt_value(h.phase, _unit_of(h, 'phase'))} }}")
-    for name, value in tables:
-        _emit(value, f"{prefix}{name}.", f"{(header + '.') if header else ''}{name}", lines, notes, skip=skip)
-    for name, items in arrays:
-        for item in items:
-            ident = getattr(item, "name", None)
-            item_prefix = f"{prefix}{name}.{ident}." if ident else f"{prefix}{name}."
-            _emit(item, item_prefix, f"{(header + '.') if header else ''}{name}", lines, notes, array=True, skip=skip)
-
-
-def _harmonic_unit(h) -> str:
-    return _unit_of(h, "amplitude").display
-
-
-def _harmonic_si(h) -> str:
-    return _unit_of(h, "amplitude").si
-
-
-def to_toml(scenario: Scenario) -> str:
-    """The fully resolved scenario as TOML text, with units and assumption notes as comments.
-
-    ``load_scenario`` reads the text back to an equal scenario.
-    """
-    lines = [
-        "# decktow scenario, fully resolved (every default written out). Values in the units shown;",
-        "# lines starting with '# key:' are the notes kept in [notes] (sources and assumptions).",
-    ]
-    skip = frozenset(f"ship.{d}" for d in _SEA_STATE_KEYS) if scenario.sea_state is not None else frozenset()
-    _emit(scenario, "", None, lines, scenario.notes, skip=skip)
-    if scenario.notes:
-        lines.append("")
-        lines.append("[notes]")
-        for key, note in scenario.notes.items():
-            lines.append(f"{_toml_string(key)} = {_toml_string(note)}")
-    return "\n".join(lines) + "\n"

@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from typing import Annotated, Literal
 
 from annotated_types import Ge, Gt, Le, Lt
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from . import units as _units
+from .rules import drive_speed_ok, polygon_crossing, reel_in_speed_ok, within_a_turn, wrap_angle_ok
 from .sea_states import SEA_STATES, sea_state_motion
 from .units import UnitError, to_si
 
@@ -51,10 +52,13 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Unit:
-    """Field metadata: stored in ``si`` [SI unit], displayed in ``display``."""
+    """Field metadata: stored in ``si`` [SI unit], displayed in ``display``. A dimensionless field
+    (``si == ""``) is a ratio that takes a fraction ("4 %" = 0.04) unless ``fraction`` is False: a
+    number that is no fraction of anything (an exponent, a peak factor), written plain."""
 
     si: str
     display: str
+    fraction: bool = True
 
 
 def _converter(si: str):
@@ -89,6 +93,24 @@ def Q(si: str, display: str | None = None, *constraints):
     return Annotated[float, BeforeValidator(_converter(si)), Unit(si, display or si), *constraints]
 
 
+def _plain_number(value):
+    """A dimensionless number that is no ratio: a number, or a number written as text ("3.3"); a
+    fraction ("4 %") or any unit is refused."""
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise ValueError(
+                f"{value!r}: the rule is a plain number (this value is no ratio: a percentage or a unit is not read)"
+            ) from None
+    return _converter("")(value)
+
+
+def N(*constraints):
+    """A dimensionless float that is no fraction (an exponent, a peak factor): "4 %" is refused."""
+    return Annotated[float, BeforeValidator(_plain_number), Unit("", "", fraction=False), *constraints]
+
+
 def V(si: str, n: int, display: str | None = None):
     """A fixed-length vector of quantities."""
     return Annotated[list[float], BeforeValidator(_vec_converter(si, n)), Unit(si, display or si)]
@@ -98,8 +120,7 @@ Length = Q("m")
 PosLength = Q("m", "m", Gt(0))
 Time = Q("s", "s")
 PosTime = Q("s", "s", Gt(0))
-Angle = Q("rad", "deg")
-Speed = Q("m/s")
+Angle = Q("rad", "deg", AfterValidator(within_a_turn))  # a direction or a phase: within one turn either way
 Force = Q("N")
 NonNegForce = Q("N", "N", Ge(0))
 PosMass = Q("kg", "kg", Gt(0))
@@ -145,10 +166,10 @@ class ShipParticulars(_Model):
     length: Q("m", "m", Gt(0), Le(500))  # length between perpendiculars
     beam: Q("m", "m", Gt(0), Le(100))
     draught: Q("m", "m", Gt(0), Le(40))
-    block_coefficient: Annotated[float, Gt(0.3), Le(1.0)]
+    block_coefficient: Q("", "", Gt(0.3), Le(1.0))
     gm: Q("m", "m", Gt(0), Le(20))  # transverse metacentric height
     roll_period: Q("s", "s", Gt(0), Le(60))  # natural roll period
-    roll_damping: Annotated[float, Gt(0), Lt(1)] = 0.05  # roll damping ratio (fraction of critical)
+    roll_damping: Q("", "", Gt(0), Lt(1)) = 0.05  # roll damping ratio (fraction of critical)
 
 
 class Ship(_Model):
@@ -206,6 +227,20 @@ class Ship(_Model):
                 "the points enclose no area (they coincide or lie on one line); the rule is a polygon of at "
                 "least 3 [x, y] points in deck axes"
             )
+        crossing = polygon_crossing(pts)
+        if crossing is not None:
+            i, j = crossing
+            n = len(pts)
+            if i == j:
+                raise ValueError(
+                    f"points {i + 1} and {(i + 1) % n + 1} coincide: the rule is a simple polygon (distinct corners, "
+                    "edges that meet only at their shared corners)"
+                )
+            raise ValueError(
+                f"edge {i + 1} (points {i + 1}-{(i + 1) % n + 1}) and edge {j + 1} (points {j + 1}-{(j + 1) % n + 1}) "
+                "cross or touch: the rule is a simple polygon (edges meet only at their shared corners, in order "
+                "around the deck)"
+            )
         return pts
 
     @model_validator(mode="after")
@@ -249,10 +284,10 @@ class Sea(_Model):
     hs: Q("m", "m", Gt(0), Le(20)) | None = None  # significant wave height (not with a table: its own)
     tp: Q("s", "s", Gt(0), Le(40)) | None = None  # peak period (JONSWAP, Pierson-Moskowitz, Bretschneider)
     t1: Q("s", "s", Gt(0), Le(40)) | None = None  # mean period (ITTC two-parameter)
-    gamma: Annotated[float, Ge(1), Le(10)] = 3.3  # JONSWAP peak enhancement
+    gamma: N(Ge(1), Le(10)) = 3.3  # JONSWAP peak enhancement
     table: str | None = None  # spectrum = "table": CSV file of omega_rad_per_s, s_m2_s
-    heading: Q("rad", "deg", Ge(-2 * math.pi), Le(2 * math.pi)) = math.pi
-    spreading: Annotated[float, Ge(0), Le(50)] = 0.0
+    heading: Angle = math.pi
+    spreading: N(Ge(0), Le(50)) = 0.0
     components: Annotated[int, Ge(50), Le(5000)] = 300
     seed: Annotated[int, Ge(0)] = 1
     random_amplitudes: bool = False  # Rayleigh amplitudes instead of deterministic ones
@@ -431,7 +466,8 @@ class Drive(_Model):
     """
 
     gears: list[str] = Field(min_length=1)  # the driven wheels
-    speed: Q("m/s", "km/h")  # travel speed set point from traction_start on (0 before: the tractor holds)
+    # travel speed set point from traction_start on (0 before: the tractor holds)
+    speed: Q("m/s", "km/h", AfterValidator(drive_speed_ok))
     kp: Q("N/m", "N/m", Ge(0))
     ki: Q("N/(m*s)", "N/(m*s)", Ge(0)) = 0.0
     kd: Q("N*s/m", "N*s/m", Gt(0))
@@ -507,7 +543,7 @@ class Capstan(_Model):
     """Capstan by Euler-Eytelwein F1 = F2 exp(mu alpha) (winch paper Eq. 6)."""
 
     friction: Q("", "", Gt(0), Le(2)) = 0.5
-    wrap_angle: Q("rad", "deg", Gt(0))
+    wrap_angle: Q("rad", "deg", Gt(0), AfterValidator(wrap_angle_ok))
     tail_tension: Q("N", "N", Gt(0))
 
 
@@ -522,7 +558,7 @@ class WinchControl(_Model):
     """Speed mode: PID on the rope reel-in speed (section 2.3); tension mode: constant motor pull."""
 
     mode: Literal["speed", "tension"]
-    speed: Speed = 0.0  # reel-in speed set point [m/s], speed mode
+    speed: Q("m/s", "m/s", AfterValidator(reel_in_speed_ok)) = 0.0  # reel-in speed set point [m/s], speed mode
     tension: NonNegForce = 0.0  # pull set point [N], tension mode
     kp: Q("N*s/m", "N*s/m", Ge(0)) = 0.0
     ki: Q("N/m", "N/m", Ge(0)) = 0.0
@@ -627,7 +663,7 @@ class Limits(_Model):
     tire_load: Q("N", "kN", Gt(0)) | None = None  # tire normal force, each aircraft tire
     tractor_tire_load: Q("N", "kN", Gt(0)) | None = None  # tire normal force, each tractor tire
     tie_down_load: Q("N", "kN", Gt(0)) | None = None  # chain tension; None: each chain's rated_load
-    min_stability_margin: Annotated[float, Ge(0)] | None = None  # the stability margin's own units (docs/criteria.md)
+    min_stability_margin: Q("N*m", "N*m", Ge(0)) | None = None  # the stability margin [N m] (docs/criteria.md)
     max_sideslip_time: Q("s", "s", Ge(0)) | None = None  # accumulated sideslip (lateral) per aircraft tire
     max_sliding_time: Q("s", "s", Ge(0)) | None = None  # accumulated sliding (any direction) per aircraft tire
     lift_off_allowed: bool | None = None  # false: any aircraft tire off the deck is a violation

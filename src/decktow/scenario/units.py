@@ -8,6 +8,10 @@ Rules
   ("5 kg" for a length) is an error that names the expected unit.
 * A bare number (``5`` or ``5.0``) is taken to be already in the field's SI unit (metres, newtons,
   seconds, radians for angles). ``decktow show`` always prints values with explicit units.
+* A ratio (a field whose SI unit is dimensionless: a friction coefficient, a damping ratio) takes a
+  bare number or a fraction: ``"4 %"`` and ``"4 percent"`` are 0.04, ``"3 permille"`` and ``"3 ‰"``
+  are 0.003 (computed in decimal: ``"0.9 %"`` is exactly the float 0.009). A fraction is refused for
+  any other field (``"4 %"`` is not a length nor an angle), and an angle is refused for a ratio.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from __future__ import annotations
 import functools
 import math
 import re
+from decimal import Decimal, InvalidOperation
 
 __all__ = ["to_si", "format_quantity", "UnitError"]
 
@@ -69,8 +74,32 @@ FAST_UNITS: dict[str, tuple[float, str]] = {
 _FAST = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?) +([A-Za-z/*^0-9]+)$")
 
 
+# a fraction: number and % / percent / permille / ‰ (pint's percent is "unitless": its magnitude is not the value)
+_FRACTION = re.compile(r"^([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?) *(%|percent|‰|permille)$")
+FRACTION_DIVISORS = {"%": 100, "percent": 100, "‰": 1000, "permille": 1000}
+
+
+def _dimensionless(si_unit: str) -> bool:
+    return si_unit in ("", "1", "dimensionless")
+
+
+def _not_a_fraction(text: str, si_unit: str) -> UnitError:
+    return UnitError(
+        f"{text!r} is a fraction (a ratio such as a friction coefficient), not a quantity in {si_unit}: "
+        f"the rule is a number and a unit convertible to {si_unit}"
+    )
+
+
 @functools.lru_cache(maxsize=4096)
 def _parse_cached(text: str, si_unit: str) -> float:
+    fraction = _FRACTION.match(text)
+    if fraction:
+        if not _dimensionless(si_unit):
+            raise _not_a_fraction(text, si_unit)
+        try:  # decimal: "0.9 %" is the float nearest to 0.009, as "0.009" would be
+            return float(Decimal(fraction.group(1)) / FRACTION_DIVISORS[fraction.group(2)])
+        except (InvalidOperation, OverflowError):
+            raise UnitError(f"{text!r} is not a finite number") from None
     match = _FAST.match(text)
     if match and FAST_UNITS.get(match.group(2), (0.0, None))[1] == si_unit:
         return float(match.group(1)) * FAST_UNITS[match.group(2)][0]
@@ -86,9 +115,18 @@ def _parse_pint(text: str, si_unit: str) -> float:
         raise UnitError(
             f"cannot read {text!r} as a quantity ({what}); the rule is a number and a unit, e.g. '5 m/s'"
         ) from None
-    target = ureg.Unit(si_unit) if si_unit not in ("", "1") else ureg.dimensionless
-    if not isinstance(quantity, ureg.Quantity) or quantity.unitless:  # a plain number written as a string
+    target = ureg.dimensionless if _dimensionless(si_unit) else ureg.Unit(si_unit)
+    if not isinstance(quantity, ureg.Quantity) or quantity.units == ureg.dimensionless:  # a plain number as text
         return float(quantity.magnitude if isinstance(quantity, ureg.Quantity) else quantity)
+    # pint counts angles as dimensionless: compare the root units, so that "4 %" is no angle, "5 deg" no ratio
+    root = quantity.to_root_units().units
+    if root == ureg.dimensionless and target != ureg.dimensionless:
+        raise _not_a_fraction(text, si_unit)
+    if target == ureg.dimensionless and root != ureg.dimensionless:
+        raise UnitError(
+            f"{text!r} has units of {root} but this value is a ratio: the rule is a plain number or a fraction "
+            "in % or permille (e.g. '4 %' = 0.04)"
+        )
     try:
         value = quantity.to(target).magnitude
     except Exception:

@@ -1,0 +1,176 @@
+"""Scenario rules beyond one value's type and bounds: angle ranges, the deck outline's shape, and the
+keys a scenario gives that its chosen law or mode does not use (warnings, not refusals).
+
+The schema (:mod:`decktow.scenario.schema`) calls the validators; :func:`unused_keys` reads a validated
+scenario (the keys it was given: pydantic's ``model_fields_set``).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+__all__ = [
+    "within_a_turn",
+    "wrap_angle_ok",
+    "polygon_crossing",
+    "unused_keys",
+    "drive_speed_ok",
+    "reel_in_speed_ok",
+]
+
+ONE_TURN = 2.0 * math.pi
+MAX_WRAP_TURNS = 10  # a capstan's wrap angle: at most this many turns
+
+
+def _deg(v: float) -> str:
+    return f"{math.degrees(v):.6g} deg"
+
+
+def within_a_turn(v: float) -> float:
+    """A direction or a phase: within one turn either way, -360 deg .. 360 deg (370 deg is 10 deg: write
+    that; a value beyond a turn is a typing or a unit slip, 1e300 deg has no direction left in a float)."""
+    if not -ONE_TURN - 1e-12 <= v <= ONE_TURN + 1e-12:
+        raise ValueError(
+            f"{_deg(v)}: the rule is a direction or phase within -360 deg .. 360 deg (one turn either way; "
+            "an angle beyond it is the same direction as its remainder, write that)"
+        )
+    return v
+
+
+def wrap_angle_ok(v: float) -> float:
+    """A capstan's wrap angle: more than zero, at most MAX_WRAP_TURNS turns."""
+    if v > MAX_WRAP_TURNS * ONE_TURN + 1e-9:
+        raise ValueError(
+            f"{_deg(v)} ({v / ONE_TURN:.4g} turns): the rule is a wrap angle of at most {MAX_WRAP_TURNS} turns "
+            f"({MAX_WRAP_TURNS * 360} deg)"
+        )
+    return v
+
+
+def _orient(ax, ay, bx, by, cx, cy):
+    """The sign of the turn a -> b -> c (1 left, -1 right, 0 on a line), elementwise."""
+    return np.sign((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
+
+
+def _on_segment(ax, ay, bx, by, px, py):
+    """p (on the line through a and b) lies within the segment's box, elementwise."""
+    inside_x = (np.minimum(ax, bx) <= px) & (px <= np.maximum(ax, bx))
+    return inside_x & (np.minimum(ay, by) <= py) & (py <= np.maximum(ay, by))
+
+
+def polygon_crossing(points: list) -> tuple[int, int] | None:
+    """The first pair of edges ``(i, j)`` (edge i joins point i to point i + 1, the last edge closes the
+    polygon) that cross or touch although they are not neighbours, or neighbours that fold back onto each
+    other; ``(i, i)`` for an edge of zero length (points i and i + 1 coincide); None for a simple polygon.
+    Exact for the given floats (orientation signs); O(n^2), vectorised, and cached: a study validates the
+    same outline once per case."""
+    return _crossing(tuple((float(x), float(y)) for x, y in points))
+
+
+@functools.lru_cache(maxsize=256)
+def _crossing(points: tuple) -> tuple[int, int] | None:
+    p = np.asarray(points, dtype=float)
+    n = len(p)
+    q = np.roll(p, -1, axis=0)
+    same = np.flatnonzero((p == q).all(axis=1))
+    if same.size:
+        return (int(same[0]), int(same[0]))
+    for i in range(n):
+        ax, ay, bx, by = p[i, 0], p[i, 1], q[i, 0], q[i, 1]
+        j = np.arange(i + 1, n)
+        cx, cy, dx, dy = p[j, 0], p[j, 1], q[j, 0], q[j, 1]
+        o1, o2 = _orient(ax, ay, bx, by, cx, cy), _orient(ax, ay, bx, by, dx, dy)
+        o3, o4 = _orient(cx, cy, dx, dy, ax, ay), _orient(cx, cy, dx, dy, bx, by)
+        hit = (o1 * o2 < 0) & (o3 * o4 < 0)  # a proper crossing
+        hit |= (o1 == 0) & _on_segment(ax, ay, bx, by, cx, cy)
+        hit |= (o2 == 0) & _on_segment(ax, ay, bx, by, dx, dy)
+        hit |= (o3 == 0) & _on_segment(cx, cy, dx, dy, ax, ay)
+        hit |= (o4 == 0) & _on_segment(cx, cy, dx, dy, bx, by)
+        # neighbours share one point: that touch is no crossing, unless they lie on one line and overlap
+        # (the outline folds back on itself)
+        fold_next = (o2 == 0) & (_on_segment(ax, ay, bx, by, dx, dy) | _on_segment(cx, cy, dx, dy, ax, ay))
+        fold_last = (o1 == 0) & (_on_segment(ax, ay, bx, by, cx, cy) | _on_segment(cx, cy, dx, dy, bx, by))
+        hit &= ~((j == i + 1) & ~fold_next) & ~((i == 0) & (j == n - 1) & ~fold_last)
+        if hit.any():
+            return (i, int(j[np.argmax(hit)]))
+    return None
+
+
+def _given(model, key: str) -> bool:
+    return key in model.model_fields_set
+
+
+def unused_keys(sc) -> list[str]:
+    """Warnings for the keys a scenario gives (in its file, its parents or an override) that the law or
+    mode it chose does not use: each names the key, the law and what uses the key."""
+    out = []
+    law = sc.wind.law
+    if law == "winch-paper":
+        users = 'only law = "drag" uses it (F = 1/2 rho Cd S V^2)'
+        if _given(sc.wind, "air_density"):
+            out.append(f'wind.air_density is not used by wind.law = "winch-paper" (Q = 1676 S (V/100)^2): {users}')
+        for where, body in [("aircraft", sc.aircraft), *((f"tractors.{t.name}", t) for t in sc.tractors)]:
+            if _given(body, "drag_coefficient"):
+                out.append(
+                    f'{where}.drag_coefficient is not used by wind.law = "winch-paper" (Q = 1676 S (V/100)^2): {users}'
+                )
+    for w in sc.winches:
+        c = w.control
+        unused = ("kp", "ki", "kd", "derivative_filter", "speed") if c.mode == "tension" else ("tension",)
+        for key in unused:
+            if _given(c, key):
+                other = "speed" if c.mode == "tension" else "tension"
+                out.append(
+                    f'winches.{w.name}.control.{key} is not used by control.mode = "{c.mode}": only mode = "{other}" '
+                    "uses it"
+                )
+    if sc.sea is not None:
+        out.extend(_unused_sea_keys(sc.sea))
+    return out
+
+
+_SPECTRUM_KEYS = ("spectrum", "gamma", "spreading", "components", "seed", "random_amplitudes")
+_PERIOD_OF = {"jonswap": "tp", "pierson-moskowitz": "tp", "bretschneider": "tp", "ittc": "t1", "table": None}
+
+
+def _unused_sea_keys(sea) -> list[str]:
+    if sea.motion is not None:
+        return [
+            f"sea.{k} is not used with sea.motion (a measured motion file): only a spectrum uses it"
+            for k in _SPECTRUM_KEYS
+            if _given(sea, k)
+        ]
+    out = []
+    if _given(sea, "gamma") and sea.spectrum != "jonswap":
+        out.append(f'sea.gamma is not used by sea.spectrum = "{sea.spectrum}": only spectrum = "jonswap" uses it')
+    for period in ("tp", "t1"):
+        if getattr(sea, period) is not None and _PERIOD_OF[sea.spectrum] != period:
+            uses = " and ".join(f'"{s}"' for s, k in _PERIOD_OF.items() if k == period)
+            out.append(f'sea.{period} is not used by sea.spectrum = "{sea.spectrum}": only spectrum = {uses} uses it')
+    return out
+
+
+MAX_DRIVE_SPEED = 10.0  # [m/s] a deck tractor's travel speed set point: at most 36 km/h
+
+
+def drive_speed_ok(v: float) -> float:
+    """A tractor's travel speed set point: forward (the path steering and the stop at the path's end
+    work forward only), at most MAX_DRIVE_SPEED."""
+    if not 0.0 <= v <= MAX_DRIVE_SPEED:
+        raise ValueError(
+            f"{v * 3.6:.6g} km/h: the rule is 0 km/h .. {MAX_DRIVE_SPEED * 3.6:g} km/h (a forward travel speed "
+            "set point; the path steering and the stop at the path's end work forward only)"
+        )
+    return v
+
+
+def reel_in_speed_ok(v: float) -> float:
+    """A winch's reel-in speed set point: not negative (the winch hauls rope in or holds it, 0)."""
+    if v < 0.0:
+        raise ValueError(
+            f"{v:.6g} m/s: the rule is >= 0 m/s (a reel-in speed; the winch hauls its rope in, or holds it at 0)"
+        )
+    return v
