@@ -74,13 +74,18 @@ def _refuse(exc, what: str = "the scenario was refused; nothing was simulated or
     return typer.Exit(EXIT_BAD_INPUT)
 
 
-def _load(scenario: str, overrides: list[str] | None):
+def _load(scenario: str, overrides: list[str] | None, warn: bool = True):
+    """The scenario, refused with exit 2; the keys it gives that its laws do not use warned on stderr."""
     from .scenario.load import ScenarioError, load_scenario
+    from .scenario.rules import unused_keys
 
     try:
-        return load_scenario(scenario, overrides or [])
+        sc = load_scenario(scenario, overrides or [])
     except ScenarioError as exc:
         raise _refuse(exc) from None
+    if warn:
+        _print_warnings(unused_keys(sc))
+    return sc
 
 
 def _open_out(out: Path, overwrite: bool, command: str):
@@ -243,9 +248,10 @@ def _write_run(result, folder, figures: bool) -> dict:
 
 
 def _print_warnings(warnings) -> None:
-    """What of a run lies off the ship's deck (summary.json ``warnings``), on stderr, also with --quiet."""
+    """Warnings on stderr, also with --quiet: what of a run lies off the ship's deck (summary.json
+    ``warnings``), keys a scenario's laws do not use, a study's cases that are the same scenario."""
     for w in warnings:
-        err_console.print(f"[bold yellow]warning:[/] {escape(w)}")
+        err_console.print(f"[bold yellow]warning:[/] {escape(w)}", soft_wrap=True)
 
 
 def _exit_code(result) -> int:
@@ -375,6 +381,7 @@ def study(
         raise _refuse(exc, "the study was refused; no case was run") from None
     except KeyboardInterrupt:
         raise _study_interrupted(name, None) from None
+    _print_warnings(st.warnings)
     out = out or Path(f"decktow-study-{st.name}")
     if workers is not None and workers < 1:
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
@@ -630,7 +637,8 @@ def validate_mujoco(
     loaded = [_load(s, set_) for s in names]  # refuse an unknown scenario before anything runs
     if duration is not None:  # the scenario's own rules apply to the new duration (output steps...)
         loaded = [
-            _load(s, list(set_ or []) + _duration_overrides(sc, duration)) for s, sc in zip(names, loaded, strict=True)
+            _load(s, list(set_ or []) + _duration_overrides(sc, duration), warn=False)
+            for s, sc in zip(names, loaded, strict=True)
         ]
     folder = _open_out(out, overwrite, "validate mujoco")
     t0 = time.perf_counter()

@@ -25,16 +25,12 @@ ONE_TURN = 2.0 * math.pi
 MAX_WRAP_TURNS = 10  # a capstan's wrap angle: at most this many turns
 
 
-def _deg(v: float) -> str:
-    return f"{math.degrees(v):.6g} deg"
-
-
 def within_a_turn(v: float) -> float:
     """A direction or a phase: within one turn either way, -360 deg .. 360 deg (370 deg is 10 deg: write
     that; a value beyond a turn is a typing or a unit slip, 1e300 deg has no direction left in a float)."""
     if not -ONE_TURN - 1e-12 <= v <= ONE_TURN + 1e-12:
         raise ValueError(
-            f"{_deg(v)}: the rule is a direction or phase within -360 deg .. 360 deg (one turn either way; "
+            "the rule is a direction or phase within -360 deg .. 360 deg (one turn either way; "
             "an angle beyond it is the same direction as its remainder, write that)"
         )
     return v
@@ -44,7 +40,7 @@ def wrap_angle_ok(v: float) -> float:
     """A capstan's wrap angle: more than zero, at most MAX_WRAP_TURNS turns."""
     if v > MAX_WRAP_TURNS * ONE_TURN + 1e-9:
         raise ValueError(
-            f"{_deg(v)} ({v / ONE_TURN:.4g} turns): the rule is a wrap angle of at most {MAX_WRAP_TURNS} turns "
+            f"{v / ONE_TURN:.4g} turns: the rule is a wrap angle of at most {MAX_WRAP_TURNS} turns "
             f"({MAX_WRAP_TURNS * 360} deg)"
         )
     return v
@@ -97,6 +93,29 @@ def _crossing(points: tuple) -> tuple[int, int] | None:
         if hit.any():
             return (i, int(j[np.argmax(hit)]))
     return None
+
+
+def on_one_line(points: list) -> bool:
+    """All points on one line (or one point), to a micrometre."""
+    p = np.asarray(points, dtype=float)
+    far = p[np.argmax(np.hypot(*(p - p[0]).T))] - p[0]
+    length = math.hypot(*far)
+    d = p - p[0]
+    return length < 1e-6 or bool(np.abs(far[0] * d[:, 1] - far[1] * d[:, 0]).max() / length < 1e-6)
+
+
+def crossing_message(crossing: tuple[int, int], n: int) -> str:
+    """The refusal of a deck outline that is not a simple polygon (:func:`polygon_crossing`'s pair)."""
+    i, j = crossing
+    if i == j:
+        return (
+            f"points {i + 1} and {(i + 1) % n + 1} coincide: the rule is a simple polygon (distinct corners, edges "
+            "that meet only at their shared corners)"
+        )
+    return (
+        f"edge {i + 1} (points {i + 1}-{(i + 1) % n + 1}) and edge {j + 1} (points {j + 1}-{(j + 1) % n + 1}) cross "
+        "or touch: the rule is a simple polygon (edges meet only at their shared corners, in order around the deck)"
+    )
 
 
 def _given(model, key: str) -> bool:
@@ -161,7 +180,7 @@ def drive_speed_ok(v: float) -> float:
     work forward only), at most MAX_DRIVE_SPEED."""
     if not 0.0 <= v <= MAX_DRIVE_SPEED:
         raise ValueError(
-            f"{v * 3.6:.6g} km/h: the rule is 0 km/h .. {MAX_DRIVE_SPEED * 3.6:g} km/h (a forward travel speed "
+            f"the rule is 0 km/h .. {MAX_DRIVE_SPEED * 3.6:g} km/h (a forward travel speed "
             "set point; the path steering and the stop at the path's end work forward only)"
         )
     return v
@@ -170,7 +189,5 @@ def drive_speed_ok(v: float) -> float:
 def reel_in_speed_ok(v: float) -> float:
     """A winch's reel-in speed set point: not negative (the winch hauls rope in or holds it, 0)."""
     if v < 0.0:
-        raise ValueError(
-            f"{v:.6g} m/s: the rule is >= 0 m/s (a reel-in speed; the winch hauls its rope in, or holds it at 0)"
-        )
+        raise ValueError("the rule is >= 0 m/s (a reel-in speed; the winch hauls its rope in, or holds it at 0)")
     return v

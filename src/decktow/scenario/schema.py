@@ -20,7 +20,15 @@ from annotated_types import Ge, Gt, Le, Lt
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 from . import units as _units
-from .rules import drive_speed_ok, polygon_crossing, reel_in_speed_ok, within_a_turn, wrap_angle_ok
+from .rules import (
+    crossing_message,
+    drive_speed_ok,
+    on_one_line,
+    polygon_crossing,
+    reel_in_speed_ok,
+    within_a_turn,
+    wrap_angle_ok,
+)
 from .sea_states import SEA_STATES, sea_state_motion
 from .units import UnitError, to_si
 
@@ -221,26 +229,15 @@ class Ship(_Model):
                 f"point {far[0]} m is farther than 1000 m from the deck origin; the rule is a polygon of [x, y] "
                 "points in deck axes within 1000 m"
             )
+        crossing = polygon_crossing(pts)
         area = 0.5 * sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(pts, pts[1:] + pts[:1], strict=True))
-        if abs(area) < 1e-6:
+        if abs(area) < 1e-6 and (crossing is None or on_one_line(pts)):
             raise ValueError(
                 "the points enclose no area (they coincide or lie on one line); the rule is a polygon of at "
                 "least 3 [x, y] points in deck axes"
             )
-        crossing = polygon_crossing(pts)
         if crossing is not None:
-            i, j = crossing
-            n = len(pts)
-            if i == j:
-                raise ValueError(
-                    f"points {i + 1} and {(i + 1) % n + 1} coincide: the rule is a simple polygon (distinct corners, "
-                    "edges that meet only at their shared corners)"
-                )
-            raise ValueError(
-                f"edge {i + 1} (points {i + 1}-{(i + 1) % n + 1}) and edge {j + 1} (points {j + 1}-{(j + 1) % n + 1}) "
-                "cross or touch: the rule is a simple polygon (edges meet only at their shared corners, in order "
-                "around the deck)"
-            )
+            raise ValueError(crossing_message(crossing, len(pts)))
         return pts
 
     @model_validator(mode="after")

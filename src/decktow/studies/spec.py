@@ -184,6 +184,8 @@ class Study(BaseModel):
     figure: list[FigureSpec]
     builtin: bool = False
     extra: list[str] = Field(default_factory=list)  # the --set overrides, last in every case's overrides
+    # what the study runs to no use: cases that are one scenario, keys the scenarios' laws do not use
+    warnings: list[str] = Field(default_factory=list)
 
     def manifest(self) -> dict:
         """What identifies the study's cases (written to ``study.json``; checked on --resume)."""
@@ -395,6 +397,73 @@ def _check_cases(source: tuple, named: list, workers: int | None, progress) -> l
     return out
 
 
+_SAME = frozenset({"name", "notes", "description"})  # what two cases may differ in and still be one scenario
+
+
+def _rounded(value):
+    """TOML-like data with its floats to 12 significant digits: "18 km/h" (5.000000000000001 m/s) is 5 m/s."""
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_rounded(v) for v in value]
+    return float(f"{value:.12g}") if isinstance(value, float) else value
+
+
+def _fingerprint(sc: Scenario) -> str:
+    """What the simulation of ``sc`` depends on, in SI to 12 significant digits (not its name nor notes)."""
+    return json.dumps(_rounded(sc.model_dump(exclude=_SAME)), sort_keys=True)
+
+
+def _same_scenarios(cases: list) -> list[str]:
+    """Kept cases that are one scenario in SI (e.g. "1 m/s" and "3.6 km/h"): one warning per group."""
+    groups: dict[str, list[str]] = {}
+    for case in cases:
+        groups.setdefault(_fingerprint(case.scenario), []).append(case.name)
+    return [
+        f"cases {', '.join(names[:_SHOWN_PROBLEMS])}{' ...' if len(names) > _SHOWN_PROBLEMS else ''} are the same "
+        f"scenario in SI units ({len(names)} cases): each runs the same simulation; give values that differ"
+        for names in groups.values()
+        if len(names) > 1
+    ]
+
+
+def _same_grid_values(spec: StudyFile, source: tuple, common: list, extra: list) -> list[str]:
+    """A large grid (its scenarios not kept): values of one key that give the same scenario in SI, each
+    checked on the base alone (a value refused alone is not compared)."""
+    out = []
+    others = math.prod(len(v) for v in spec.grid.values())
+    for key, values in spec.grid.items():
+        seen: dict[str, list[str]] = {}
+        for value in values:
+            text = toml_value(value)
+            try:
+                sc = scenario_from_raw(source[0], [*common, f"{key}={text}", *extra], source[1])
+            except ScenarioError:
+                continue
+            seen.setdefault(_fingerprint(sc), []).append(text)
+        for texts in seen.values():
+            if len(texts) > 1:
+                twice = (len(texts) - 1) * others // len(values)
+                out.append(
+                    f"grid.{key}: the values {', '.join(texts)} are the same in SI units: {twice:,} case(s) run a "
+                    "simulation another case runs too; give values that differ"
+                )
+    return out
+
+
+def study_warnings(spec: StudyFile, source: tuple, common: list, extra: list, cases: list) -> list[str]:
+    """The study's warnings: cases that are one scenario; the keys its scenarios give that their laws do
+    not use (:func:`decktow.scenario.rules.unused_keys`, each once)."""
+    from ..scenario.rules import unused_keys
+
+    kept = [c for c in cases if c._kept is not None]
+    out = _same_scenarios(kept) if len(kept) == len(cases) else []
+    if spec.grid and len(kept) != len(cases):
+        out += _same_grid_values(spec, source, common, extra)
+    unused = dict.fromkeys(w for c in kept for w in unused_keys(c.scenario))
+    return out + list(unused)[:_SHOWN_PROBLEMS]
+
+
 MAX_CASES = 100_000  # default ceiling of a study's number of cases (load_study's max_cases, --max-cases)
 _SHOWN_PROBLEMS = 20  # a refusal prints at most these, then the count of the rest
 
@@ -521,6 +590,7 @@ def load_study(
         tail = f"... and {rest:,} more problem(s) ({len(cases):,} of {total:,} cases valid)"
         raise ScenarioError(problems[:_SHOWN_PROBLEMS], count=len(problems), summary=tail)
     return Study(
+        warnings=study_warnings(spec, source, common, extra, cases),
         name=spec.name,
         description=spec.description,
         base=str(spec.base),
