@@ -128,7 +128,7 @@ def test_drag_coefficient_with_the_winch_paper_law_warns_naming_the_law(tmp_path
     f = tmp_path / "law.toml"
     f.write_text('extends = "rod-traction"\n[wind]\nlaw = "winch-paper"\n', encoding="utf-8")
     warnings = unused_keys(load_scenario(f))
-    assert any(w.startswith("aircraft.drag_coefficient is not used by wind.law = \"winch-paper\"") for w in warnings)
+    assert any(w.startswith('aircraft.drag_coefficient is not used by wind.law = "winch-paper"') for w in warnings)
     assert any(w.startswith("tractors.tractor.drag_coefficient") for w in warnings)
     assert any(w.startswith("wind.air_density") for w in warnings)
     assert unused_keys(load_scenario("rod-traction")) == []  # the drag law uses them
@@ -138,9 +138,13 @@ def test_drag_coefficient_with_the_winch_paper_law_warns_naming_the_law(tmp_path
 
 def test_other_laws_and_modes_warn_about_their_unused_keys():
     warnings = unused_keys(load_scenario("three-winch", ['winches.rear_1.control.kp="1 N*s/m"']))
-    assert warnings == ['winches.rear_1.control.kp is not used by control.mode = "tension": only mode = "speed" uses it']
+    assert warnings == [
+        'winches.rear_1.control.kp is not used by control.mode = "tension": only mode = "speed" uses it'
+    ]
     warnings = unused_keys(load_scenario("three-winch-irregular", ['sea.spectrum="pierson-moskowitz"']))
-    assert warnings == ['sea.gamma is not used by sea.spectrum = "pierson-moskowitz": only spectrum = "jonswap" uses it']
+    assert warnings == [
+        'sea.gamma is not used by sea.spectrum = "pierson-moskowitz": only spectrum = "jonswap" uses it'
+    ]
 
 
 def test_unused_key_warnings_reach_show_and_run_on_stderr_without_changing_the_exit_code(tmp_path, monkeypatch):

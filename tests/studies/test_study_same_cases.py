@@ -46,7 +46,7 @@ def test_a_large_grid_checks_each_keys_values(tmp_path, monkeypatch):
     st = load_study(_study(tmp_path, grid))
     assert len(st.cases) == 6
     assert st.warnings == [
-        "grid.wind.speed: the values \"1 m/s\", \"3.6 km/h\" are the same in SI units: 2 case(s) run a simulation "
+        'grid.wind.speed: the values "1 m/s", "3.6 km/h" are the same in SI units: 2 case(s) run a simulation '
         "another case runs too; give values that differ"
     ]
 

@@ -124,8 +124,8 @@ def _parse_pint(text: str, si_unit: str) -> float:
         raise _not_a_fraction(text, si_unit)
     if target == ureg.dimensionless and root != ureg.dimensionless:
         raise UnitError(
-            f"{text!r} has units of {root} but this value is a ratio (dimensionless): the rule is a plain number or a fraction "
-            "in % or permille (e.g. '4 %' = 0.04)"
+            f"{text!r} has units of {root} but this value is a ratio (dimensionless): the rule is a plain number "
+            "or a fraction in % or permille (e.g. '4 %' = 0.04)"
         )
     try:
         value = quantity.to(target).magnitude
