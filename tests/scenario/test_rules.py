@@ -147,6 +147,15 @@ def test_other_laws_and_modes_warn_about_their_unused_keys():
     ]
 
 
+def test_a_ship_rao_without_an_irregular_sea_warns(tmp_path):
+    warnings = unused_keys(load_scenario("three-winch", ['ship.rao="supply"']))
+    assert warnings == [
+        "ship.rao is not used by the papers' harmonic motion (sea_state, ship.roll/pitch/heave): only an irregular "
+        "sea (a [sea] spectrum) uses it"
+    ]
+    assert unused_keys(load_scenario("three-winch-irregular", ['ship.rao="s175"'])) == []
+
+
 def test_unused_key_warnings_reach_show_and_run_on_stderr_without_changing_the_exit_code(tmp_path, monkeypatch):
     args = ["--set", 'aircraft.drag_coefficient="0.9"']
     result = invoke(["show", "three-winch", *args], tmp_path, monkeypatch)

@@ -148,10 +148,15 @@ def unused_keys(sc) -> list[str]:
                 )
     if sc.sea is not None:
         out.extend(_unused_sea_keys(sc.sea))
+    if sc.sea is None or sc.sea.motion is not None:
+        motion = "the papers' harmonic motion (sea_state, ship.roll/pitch/heave)" if sc.sea is None else "sea.motion"
+        for key in ("rao", "particulars"):
+            if _given(sc.ship, key):
+                out.append(f"ship.{key} is not used by {motion}: only an irregular sea (a [sea] spectrum) uses it")
     return out
 
 
-_SPECTRUM_KEYS = ("spectrum", "gamma", "spreading", "components", "seed", "random_amplitudes")
+_SPECTRUM_KEYS = ("spectrum", "gamma", "heading", "spreading", "components", "seed", "random_amplitudes")
 _PERIOD_OF = {"jonswap": "tp", "pierson-moskowitz": "tp", "bretschneider": "tp", "ittc": "t1", "table": None}
 
 
