@@ -58,3 +58,15 @@ def test_the_study_command_prints_the_warning_on_stderr(tmp_path, monkeypatch):
     result = invoke(["study", str(f), "--out", "out", "-q"], tmp_path, monkeypatch)
     assert result.exit_code == 2
     assert "warning: cases wind.speed=1-m-s, wind.speed=3.6-km-h are the same scenario" in flat(result.stderr)
+
+
+def test_a_percentage_in_a_grid_names_its_case_as_a_percentage(tmp_path):
+    # before: "4 %" gave the case name friction_lateral=4, the name of the bare value 4 (a ratio of 4)
+    key = "aircraft.gears.gear_2.tire.friction_lateral"
+    st = load_study(_study(tmp_path, f'[grid]\n"{key}" = ["4 %", "4", "0.5 ‰"]\n'))
+    assert [c.name for c in st.cases] == [
+        "tire.friction_lateral=4-pct",
+        "tire.friction_lateral=4",
+        "tire.friction_lateral=0.5-permille",
+    ]
+    assert [c.scenario.aircraft.gears[1].tire.friction_lateral for c in st.cases] == [0.04, 4.0, 0.0005]

@@ -227,10 +227,11 @@ def study_descriptions() -> dict[str, str]:
 
 def _slug(value: Any) -> str:
     """A value as part of a file name: "5 deg" -> "5-deg", "-90 deg" -> "-90-deg" (the sign kept),
-    "5 m/s" -> "5-m-s", a list -> its items joined by "_"."""
+    "5 m/s" -> "5-m-s", "4 %" -> "4-pct", a list -> its items joined by "_"."""
     if isinstance(value, list):
         return "_".join(_slug(v) for v in value)
-    return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", str(value)).rstrip("-") or "x"
+    text = str(value).replace("%", " pct").replace("‰", " permille")  # "4 %" -> "4-pct", not "4" (a ratio of 4)
+    return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", text).rstrip("-") or "x"
 
 
 _COMPILED: OrderedDict[str, list[str]] = OrderedDict()  # check_key -> compile_model's refusal ([]: accepted)
