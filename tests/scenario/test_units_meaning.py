@@ -51,8 +51,8 @@ def schema_floats(model=Scenario, prefix=""):
 
 
 FLOATS = schema_floats()
-RATIOS = [(k, i, u) for k, i, u in FLOATS if u is not None and u.si == "" and u.fraction]
-PLAIN = [(k, i, u) for k, i, u in FLOATS if u is not None and u.si == "" and not u.fraction]
+RATIOS = [(k, i, u) for k, i, u in FLOATS if u is not None and u.si == "" and getattr(u, "fraction", True)]
+PLAIN = [(k, i, u) for k, i, u in FLOATS if u is not None and u.si == "" and not getattr(u, "fraction", True)]
 DIMENSIONED = [(k, i, u) for k, i, u in FLOATS if u is not None and u.si != ""]
 
 
