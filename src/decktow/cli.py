@@ -33,12 +33,24 @@ from .tables import (  # noqa: F401 (the summary helpers' old home: importable f
     validation_tables,
 )
 
+# plain help (rich_markup_mode=None): "[all cores]" and other bracketed defaults shown literally, flags without
+# a type, the help wrapped between words at any width instead of cut in a narrow column
 app = typer.Typer(
     add_completion=False,
+    rich_markup_mode=None,
     pretty_exceptions_show_locals=False,
     no_args_is_help=False,
     help="decktow: shipboard aircraft traction on a moving deck. `decktow run` simulates the winch paper's baseline.",
 )
+with contextlib.suppress(ImportError, AttributeError):  # the help wrapped between words, never inside --no-x or a name
+    from typer._click import _textwrap
+
+    class _HelpWrapper(_textwrap.TextWrapper):
+        def __init__(self, *args, **kw):
+            super().__init__(*args, **kw)
+            self.break_on_hyphens = False
+
+    _textwrap.TextWrapper = _HelpWrapper
 console = Console(highlight=False)
 err_console = Console(stderr=True, highlight=False)
 
@@ -255,18 +267,26 @@ def _exit_code(result) -> int:
     return EXIT_OVERTURNED if result.status in ("overturned", "deck_penetration") else EXIT_DIVERGED
 
 
-@app.command()
+@app.command(short_help="Simulate a scenario; its results and figures into --out.")
 def run(
-    scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
-    out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-out"),
-    set_: Annotated[list[str] | None, typer.Option("--set", help='override: ship.roll.amplitude="9.1 deg"')] = None,
+    scenario: Annotated[str, typer.Argument(metavar="SCENARIO", help="preset name or TOML file")] = "three-winch",
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="FOLDER", help="output folder")] = Path("decktow-out"),
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help='override: ship.roll.amplitude="9.1 deg"')
+    ] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no summary table")] = False,
     overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
     max_memory: Annotated[
-        str | None, typer.Option(help="memory limit: a size (8 GB) or a share of the available memory (80%) [50%]")
+        str | None,
+        typer.Option(
+            metavar="SIZE",
+            help="memory limit: a size (8 GB) or a share of the available memory (80%)  [default: 50%]",
+        ),
     ] = None,
-    max_steps: Annotated[str | None, typer.Option(help="limit on the RK4 steps of the run [1e8]")] = None,
+    max_steps: Annotated[
+        str | None, typer.Option(metavar="N", help="limit on the RK4 steps of the run  [default: 1e8]")
+    ] = None,
     report: Annotated[bool, typer.Option("--report", help="also write report.html (one offline page)")] = False,
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
@@ -319,10 +339,10 @@ def presets():
     _print_listing("preset", preset_descriptions())
 
 
-@app.command()
+@app.command(short_help="Print the resolved scenario as TOML, with units and notes.")
 def show(
-    scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "three-winch",
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override, as for run")] = None,
+    scenario: Annotated[str, typer.Argument(metavar="SCENARIO", help="preset name or TOML file")] = "three-winch",
+    set_: Annotated[list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override, as for run")] = None,
 ):
     """Print the fully resolved scenario as TOML, with units and the source/assumption notes."""
     from .scenario.load import to_toml
@@ -331,28 +351,40 @@ def show(
     sys.stdout.write(to_toml(sc))
 
 
-@app.command()
+@app.command(short_help="Run a parameter study, its cases in parallel.")
 def study(
-    name: Annotated[str, typer.Argument(help="built-in study name (see `decktow studies`) or a study TOML file")],
-    out: Annotated[Path | None, typer.Option("--out", "-o", help="output folder [./decktow-study-NAME]")] = None,
-    workers: Annotated[int | None, typer.Option("--workers", "-j", help="local worker processes [all cores]")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="address of a dask.distributed scheduler")] = None,
+    name: Annotated[
+        str, typer.Argument(metavar="NAME", help="built-in study name (see `decktow studies`) or a study TOML file")
+    ],
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", metavar="FOLDER", help="output folder  [default: ./decktow-study-NAME]"),
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: all cores]")
+    ] = None,
+    scheduler: Annotated[
+        str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")
+    ] = None,
     scheduler_timeout: Annotated[
-        float, typer.Option(help="seconds to wait for --scheduler to answer before giving up (exit 2)")
+        float,
+        typer.Option(metavar="SECONDS", help="seconds to wait for --scheduler to answer before giving up (exit 2)"),
     ] = 10.0,
     resume: Annotated[bool, typer.Option(help="finish a study: run only the cases without a result")] = False,
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override for every case, as for run")] = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override for every case, as for run")
+    ] = None,
     figures: Annotated[bool, typer.Option(help="write the comparison figures")] = True,
     timeseries: Annotated[
         bool,
         typer.Option(
-            help="write each case's results/<case>.nc; --no-timeseries keeps "
-            "only the summaries (faster for large sweeps, no figures)"
+            help="write each case's results/<case>.nc (without: only the summaries, faster for large sweeps, "
+            "no figures)"
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
     overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
-    max_cases: Annotated[int, typer.Option(help="refuse a study with more cases than this")] = 100_000,
+    max_cases: Annotated[int, typer.Option(metavar="N", help="refuse a study with more cases than this")] = 100_000,
     report: Annotated[
         bool, typer.Option("--report", help="also write report.html and reports/<case>.html (offline pages)")
     ] = False,
@@ -463,17 +495,30 @@ def _study_interrupted(name: str, out: Path | None, finished: int = 0, total: in
     return typer.Exit(EXIT_INTERRUPTED)
 
 
-@app.command()
+@app.command(short_help="P(violation) per sea condition and the go / no-go envelope.")
 def operability(
-    file: Annotated[Path, typer.Argument(help="operability study TOML file (docs/operability.md)")],
-    out: Annotated[Path | None, typer.Option("--out", "-o", help="output folder [./decktow-operability-NAME]")] = None,
-    workers: Annotated[int | None, typer.Option("--workers", "-j", help="local worker processes [all cores]")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="address of a dask.distributed scheduler")] = None,
+    file: Annotated[Path, typer.Argument(metavar="FILE", help="operability study TOML file (docs/operability.md)")],
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", metavar="FOLDER", help="output folder  [default: ./decktow-operability-NAME]"),
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: all cores]")
+    ] = None,
+    scheduler: Annotated[
+        str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")
+    ] = None,
     resume: Annotated[bool, typer.Option(help="continue: run only the realisations without a result")] = False,
     keep_timeseries: Annotated[
-        int, typer.Option("--keep-timeseries", help="write the Dataset of the first N realisations per condition")
+        int,
+        typer.Option(
+            "--keep-timeseries", metavar="N", help="write the Dataset of the first N realisations per condition"
+        ),
     ] = 0,
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override for every realisation, as for run")] = None,
+    set_: Annotated[
+        list[str] | None,
+        typer.Option("--set", metavar="KEY=VALUE", help="override for every realisation, as for run"),
+    ] = None,
     figures: Annotated[bool, typer.Option(help="write the figures")] = True,
     report: Annotated[
         bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
@@ -554,11 +599,11 @@ def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
     return path
 
 
-@app.command("report")
+@app.command("report", short_help="Write FOLDER/report.html, one page that opens offline.")
 def report_cmd(
-    folder: Annotated[Path, typer.Argument(help="a run's --out folder, a study's or an operability study's")] = Path(
-        "decktow-out"
-    ),
+    folder: Annotated[
+        Path, typer.Argument(metavar="FOLDER", help="a run's --out folder, a study's or an operability study's")
+    ] = Path("decktow-out"),
     cases: Annotated[
         bool,
         typer.Option(
@@ -583,7 +628,7 @@ def studies():
 
 
 validate_app = typer.Typer(
-    add_completion=False, no_args_is_help=True, help="Independent checks of decktow against other codes."
+    add_completion=False, rich_markup_mode=None, no_args_is_help=True, help="Independent checks of decktow against other codes."
 )
 app.add_typer(validate_app, name="validate")
 
@@ -601,14 +646,22 @@ def _duration_overrides(sc, duration: float) -> list[str]:
     return items
 
 
-@validate_app.command("mujoco")
+@validate_app.command("mujoco", short_help="Compare decktow with MuJoCo on the same scenarios.")
 def validate_mujoco(
     scenarios: Annotated[
-        list[str] | None, typer.Argument(help="presets or TOML files (default: three-winch rod-traction)")
+        list[str] | None,
+        typer.Argument(metavar="SCENARIO", help="presets or TOML files  [default: three-winch rod-traction]"),
     ] = None,
-    out: Annotated[Path, typer.Option("--out", "-o", help="output folder")] = Path("decktow-validation"),
-    duration: Annotated[float | None, typer.Option(help="simulated time in s (default: each scenario's)")] = None,
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override for every scenario, as for run")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="FOLDER", help="output folder")] = Path(
+        "decktow-validation"
+    ),
+    duration: Annotated[
+        float | None,
+        typer.Option(metavar="SECONDS", help="simulated time in s  [default: each scenario's]"),
+    ] = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override for every scenario, as for run")
+    ] = None,
     fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
     figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
     overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
