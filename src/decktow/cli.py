@@ -628,7 +628,10 @@ def studies():
 
 
 validate_app = typer.Typer(
-    add_completion=False, rich_markup_mode=None, no_args_is_help=True, help="Independent checks of decktow against other codes."
+    add_completion=False,
+    rich_markup_mode=None,
+    no_args_is_help=True,
+    help="Independent checks of decktow against other codes.",
 )
 app.add_typer(validate_app, name="validate")
 
