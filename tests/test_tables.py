@@ -154,3 +154,15 @@ def test_operability_table_fits_80_columns():
     first = "".join(line.split("│")[1].strip() for line in lines if line.startswith("│"))
     assert first == "".join(r["condition"] for r in rows)  # folded, not cut with an ellipsis
     assert "[43.9, 100.0]" in "\n".join(lines) and "n/a" in "\n".join(lines)
+
+
+def test_operability_condition_names_wrap_after_a_separator():
+    """At 80 columns a condition's name breaks after its "__", each key=value whole on its line."""
+    parts = ["sea.hs=3-m", "sea.heading=90-deg", "wind.speed=12-m/s"]
+    row = {"realisations": 30, "diverged": 0, "probability": 0.1, "ci_low": 0.01, "ci_high": 0.3, "decision": "go"}
+    table = operability_table("t: P(any violation) in 6 s (judged, diverged)", [{**row, "condition": "__".join(parts)}])
+    cells = [line.split("│")[1].strip() for line in render(table) if line.startswith("│")]
+    assert cells == ["sea.hs=3-m__", "sea.heading=90-deg__", "wind.speed=12-m/s"], cells
+    wide = Console(width=120, record=True, file=open("/dev/null", "w"))  # noqa: SIM115
+    wide.print(table)
+    assert "│ sea.hs=3-m__sea.heading=90-deg__wind.speed=12-m/s │" in wide.export_text()  # one line when it fits

@@ -156,12 +156,13 @@ def _kernel_progress(sc, quiet: bool):
 class _Counter:
     """A rich progress bar of a count (cases checked or run, realisations) for ``progress(done, total,
     *_)`` callbacks: the task is added on the first call; no refresh thread (``auto_refresh=False``,
-    drawn on each call), because study and operability workers are forked. ``quiet``: draws nothing.
+    drawn on each call), because study and operability workers are forked. ``quiet``, or stdout no
+    terminal (a file, a pipe): draws nothing, so no bar's last state ends up in a redirected output.
     A context manager: the bar shows inside the ``with`` and is gone before an exception is handled."""
 
     def __init__(self, label: str, unit: str, *, quiet: bool = False, eta: bool = True, rate: str | None = None, **kw):
         self.bar, self.task = None, None
-        if quiet:
+        if quiet or not console.is_terminal:
             return
         from rich.progress import (
             BarColumn,
@@ -254,6 +255,16 @@ def _write_run(result, folder, figures: bool) -> dict:
         ) from None
 
 
+def _kernel_speed(result) -> str:
+    """How fast the kernel ran; the time numba spent compiling it named only when it compiled in this process
+    (loading it from numba's cache is counted in, but too short to name)."""
+    run_s = result.wall_time_s - result.kernel_load_s
+    speed = f"{result.scenario.duration / run_s:,.0f}x real time" if run_s > 0 else "no step"
+    if result.kernel_compiled:
+        return f"{result.kernel_load_s:.1f} s of it compiling the numba kernel, cached for the next runs; {speed}"
+    return speed
+
+
 def _print_warnings(warnings) -> None:
     """What of a run lies off the ship's deck (summary.json ``warnings``), on stderr, also with --quiet."""
     for w in warnings:
@@ -301,11 +312,7 @@ def run(
     wall = time.perf_counter() - t0
     if not quiet:
         console.print(_summary_table(result.summary))
-        if result.kernel_first_call and result.wall_time_s > 1.0:
-            speed = "most of it compiling the numba kernel, cached for the next runs"
-        else:
-            speed = f"{sc.duration / result.wall_time_s:,.0f}x real time"
-        console.print(f"kernel {result.wall_time_s:.3f} s ({speed}); total {wall:.2f} s")
+        console.print(f"kernel {result.wall_time_s:.3f} s ({_kernel_speed(result)}); total {wall:.2f} s")
         console.print(
             f"wrote {paths['results']}, {paths['summary'].name}, {paths['scenario'].name}"
             + (", figures/" if figures else "")
@@ -469,8 +476,7 @@ def _load_study(name: str, overrides: list[str], max_cases: int, quiet: bool, wo
         nonlocal bar
         if bar is None and checked == 0 and total >= 100 and not quiet:
             console.print(f"checking {total:,} cases ...")
-            if console.is_terminal:
-                bar = _Counter("checking", "cases", eta=False).__enter__()  # the checkers of a large study are forked
+            bar = _Counter("checking", "cases", eta=False).__enter__()  # on a terminal; the checkers are forked
         if bar is not None:
             bar(checked, total)
 

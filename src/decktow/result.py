@@ -106,6 +106,8 @@ class Result:
     message: str
     wall_time_s: float = float("nan")
     kernel_first_call: bool = False  # wall_time_s includes compiling (or loading) the numba kernel
+    kernel_compiled: bool = False  # numba compiled the kernel in this call (not loaded from its cache)
+    kernel_load_s: float = 0.0  # of wall_time_s: compiling or loading the kernel [s]
     status: str = "complete"  # complete, overturned, deck_penetration or diverged
     _summary: dict | None = field(default=None, repr=False)
 

@@ -172,14 +172,17 @@ def _sigint_stops():
         signal.signal(signal.SIGINT, previous)
 
 
-def _warm(model: Model) -> None:
-    """Compile the kernel, or load it from numba's cache (a span of no step)."""
+def _warm(model: Model) -> bool:
+    """Compile the kernel, or load it from numba's cache (a span of no step). True when numba compiled it
+    (its own count of cache misses grew), False when it was loaded from the cache."""
     from .physics.integrate import rk4_span
 
+    misses = sum(rk4_span.stats.cache_misses.values())
     work, out, rec, rec_state = allocate_for(
         {kind: model.count(kind) for kind in model.names}, nstate=model.nstate, nsamples=1
     )
     rk4_span(model.arrays, model.y0, 0.0, model.dt, max(model.nsteps, 1), model.stride, work, out, rec, rec_state, 0, 0)
+    return sum(rk4_span.stats.cache_misses.values()) > misses
 
 
 def simulate(
@@ -217,13 +220,17 @@ def simulate(
 
     first_call = len(rk4_span.overloads) == 0  # this call compiles the kernel or loads it from numba's cache
     t0 = time.perf_counter()
+    compiled, warm_s = False, 0.0
     with _sigint_stops() if interruptible else contextlib.nullcontext(({}, None)) as (state, stop):
         if first_call:
-            _warm(model)  # compile or load: Ctrl-C here raises KeyboardInterrupt
+            compiled = _warm(model)  # compile or load: Ctrl-C here raises KeyboardInterrupt
+            warm_s = time.perf_counter() - t0
         state["running"] = True
         rec, rec_state, ns, status, element, t_stop = run_kernel(model, progress=progress, stop=stop)
     wall = time.perf_counter() - t0
-    return _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call)
+    result = _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call)
+    result.kernel_compiled, result.kernel_load_s = compiled, warm_s
+    return result
 
 
 def run_outcome(model: Model, status: int, element: int, t_stop: float) -> tuple[bool, str, dict]:

@@ -191,9 +191,36 @@ def validation_tables(rows: list[dict]) -> list[Table]:
     return list(tables.values())
 
 
+class Separated:
+    """A name made of parts joined by ``sep`` (an operability condition, ``sea.hs=3-m__sea.heading=90-deg``)
+    for a table cell: it wraps after a separator, never inside a part (a part wider than the cell folds)."""
+
+    def __init__(self, text: str, sep: str = "__", style: str = ""):
+        self.text, self.style = text, style
+        pieces = text.split(sep)
+        self.parts = [p + sep for p in pieces[:-1]] + pieces[-1:]
+
+    def __rich_measure__(self, console, options):
+        from rich.measure import Measurement
+
+        return Measurement(max(len(p) for p in self.parts), len(self.text))
+
+    def __rich_console__(self, console, options):
+        from rich.text import Text
+
+        width, lines = options.max_width, [""]
+        for part in self.parts:
+            if lines[-1] and len(lines[-1]) + len(part) > width:
+                lines.append("")
+            lines[-1] += part
+        for line in lines:  # a part wider than the cell: folded, as rich would
+            yield from Text(line, style=self.style, overflow="fold", no_wrap=False).wrap(console, width)
+
+
 def operability_table(title: str, rows: list[dict]) -> Table:
     """``decktow operability``'s table at 80 columns: one row per condition (its ``any`` row); the
-    condition's name folds (it can be long), every number and decision stays on one line."""
+    condition's name wraps after a ``__`` between its keys (a key=value too wide folds), every number and
+    decision stays on one line."""
     table = Table(title=title)
     table.add_column("condition", min_width=20, overflow="fold")
     for col in ("judged", "div.", "P [%]", "95 % CI [%]", "decision"):
@@ -203,7 +230,7 @@ def operability_table(title: str, rows: list[dict]) -> Table:
         p = "n/a" if not r["realisations"] else f"{100 * r['probability']:.1f}"
         ci = "n/a" if not r["realisations"] else f"[{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}]"
         table.add_row(
-            escape(str(r["condition"])),
+            Separated(str(r["condition"])),
             str(r["realisations"]),
             str(r["diverged"]),
             p,
