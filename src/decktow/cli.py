@@ -594,11 +594,14 @@ def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
     try:
         path = write_report(folder, case_reports=case_reports)
         add_to_manifest(folder, [path, *Path(folder).glob("reports/**/*.html")])  # decktow's, for the next run
-    except ReportError as exc:
-        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+    except ReportError as exc:  # not an output folder, or a file of it that cannot be read: named, no traceback
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)  # a path never cut
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:
-        err_console.print(f"[bold red]error:[/] cannot write the report into {escape(str(folder))}: {escape(str(exc))}")
+        err_console.print(
+            f"[bold red]error:[/] cannot write the report into {escape(str(folder))}: {escape(str(exc))}",
+            soft_wrap=True,
+        )
         raise typer.Exit(EXIT_DIVERGED) from None
     if not quiet:
         console.print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB, one file, opens offline)")

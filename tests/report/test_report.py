@@ -291,3 +291,48 @@ def test_run_report_shows_points_off_the_deck():
     body = verdict_section({"verdict": {"safe": True, "violations": []}, "warnings": ["winches.a <off> the ship"]}).body
     assert 'id="domain-warnings"' in body and "<li>winches.a &lt;off&gt; the ship</li>" in body
     assert "domain-warnings" not in verdict_section({"verdict": {"safe": True, "violations": []}}).body
+
+
+def _copy_run(out: Path, to: Path) -> Path:
+    to.mkdir()
+    for name in ("results.nc", "summary.json", "scenario.toml", ".decktow-manifest.json"):
+        (to / name).write_bytes((out / name).read_bytes())
+    return to
+
+
+@pytest.mark.parametrize(
+    "name, damage, reason",
+    [
+        ("summary.json", b'{"status": "complete", "verd', "Unterminated string"),
+        ("summary.json", "état".encode("latin-1"), "can't decode byte 0xe9"),
+        ("summary.json", b"[1, 2]", "a JSON list, not an object"),
+        ("results.nc", b"CDF\x01 truncated", "file signature not found"),
+    ],
+)
+def test_report_of_a_damaged_run_folder_exits_2_naming_the_file(short_run, tmp_path, monkeypatch, name, damage, reason):
+    folder = _copy_run(short_run[0], tmp_path / "run")
+    (folder / name).write_bytes(damage)
+    res = invoke(["report", str(folder)], tmp_path, monkeypatch)  # an exception would propagate: no traceback
+    assert res.exit_code == 2, res.output
+    text = flat(res.output)
+    assert f"{folder / name}: cannot be read (" in text and reason in text, text
+    assert not (folder / "report.html").exists()
+
+
+def test_report_of_a_damaged_study_or_operability_folder_names_the_file(short_run, tmp_path, monkeypatch):
+    study = tmp_path / "study"
+    (study / "results").mkdir(parents=True)
+    (study / "study.json").write_text(json.dumps({"name": "mini", "base": "three-winch", "cases": {"a": []}}))
+    (study / "results" / "a.json").write_text('{"case": "a", "summ')
+    res = invoke(["report", str(study), "--no-cases"], tmp_path, monkeypatch)
+    assert res.exit_code == 2 and f"{study / 'results' / 'a.json'}: cannot be read" in flat(res.output), res.output
+    oper = tmp_path / "oper"
+    oper.mkdir()
+    (oper / "operability.json").write_text(json.dumps({"name": "files", "identity": {"base": "x", "seed": 3}}))
+    head = "condition,sea_hs,criterion,violations,realisations,diverged,probability,ci_low,ci_high,decision\n"
+    (oper / "conditions.csv").write_text(head + "a,2.0,any,0,forty,0,0.0,0.0,0.0876,undecided\n")
+    res = invoke(["report", str(oper)], tmp_path, monkeypatch)
+    assert res.exit_code == 2 and f"{oper / 'conditions.csv'}: cannot be read" in flat(res.output), res.output
+    (oper / "operability.json").write_bytes(b"\xff\xfe{}")
+    res = invoke(["report", str(oper)], tmp_path, monkeypatch)
+    assert res.exit_code == 2 and f"{oper / 'operability.json'}: cannot be read" in flat(res.output), res.output

@@ -123,12 +123,26 @@ def write_report(folder: str | Path, *, case_reports: bool = True) -> Path:
         raise ReportError(f"{folder}: not a folder")
     for kind, detect, build in _KINDS:
         if detect(folder):
-            if kind == "study":
-                title, subtitle, sections = _build_study(folder, case_reports)
-            elif kind == "operability":
-                title, subtitle, sections = _build_operability(folder, case_reports)
-            else:
-                title, subtitle, sections = build(folder)
+            try:
+                if kind == "study":
+                    title, subtitle, sections = _build_study(folder, case_reports)
+                elif kind == "operability":
+                    title, subtitle, sections = _build_operability(folder, case_reports)
+                else:
+                    title, subtitle, sections = build(folder)
+            except ReportError:
+                raise
+            except (
+                ValueError,
+                KeyError,
+                TypeError,
+                AttributeError,
+            ) as exc:  # a file read without its own check (files.py)
+                reason = " ".join(f"{type(exc).__name__}: {exc}".split())
+                raise ReportError(
+                    f"{folder}: a file of this {kind}'s output cannot be read ({reason}); the rule is the files as "
+                    "decktow wrote them: write the folder again with the command that wrote it"
+                ) from None
             path = folder / REPORT_NAME
             atomic_write_text(path, render_page(title, sections, subtitle=subtitle))
             return path

@@ -11,12 +11,12 @@ Everything is read from the study's output folder (``operability.json``, ``condi
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from pathlib import Path
 
 from ..io import atomic_write_text
+from .files import load_dataset, read_csv, read_json, reading
 from .page import Section, esc, figure_html, table_html
 
 __all__ = ["is_operability", "operability_sections", "build_operability", "write_realisation_reports"]
@@ -45,15 +45,15 @@ def is_operability(folder: Path) -> bool:
 def _read_csv(path: Path) -> list[dict]:
     if not path.is_file():
         return []
-    with path.open(encoding="utf-8", newline="") as f:
-        rows = list(csv.DictReader(f))
-    for r in rows:
-        for k in INTS:
-            if k in r:
-                r[k] = int(r[k]) if r[k] != "" else 0
-        for k in FLOATS:
-            if k in r:
-                r[k] = float(r[k]) if r[k] != "" else math.nan
+    rows = read_csv(path)
+    with reading(path):  # a number that does not parse: the file named
+        for r in rows:
+            for k in INTS:
+                if k in r:
+                    r[k] = int(r[k]) if r[k] != "" else 0
+            for k in FLOATS:
+                if k in r:
+                    r[k] = float(r[k]) if r[k] != "" else math.nan
     return rows
 
 
@@ -77,7 +77,7 @@ def _envelope_attrs(folder: Path) -> dict:
         return {}
     import xarray as xr
 
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
+    with reading(path), xr.open_dataset(path, engine="h5netcdf") as ds:
         return dict(ds.attrs)
 
 
@@ -139,21 +139,19 @@ def _scenario_of(manifest: dict, condition: str, seed):
 def write_realisation_reports(folder: Path) -> dict[str, list[tuple[str, Path]]]:
     """Write ``reports/<condition>/r<i>.html`` for every kept ``timeseries/<condition>/r<i>.nc``;
     return {condition: [(realisation, path), ...]}."""
-    import xarray as xr
 
     from ..analysis import summary as run_summary
     from .run import run_report_html
 
     folder = Path(folder)
     ts = folder / "timeseries"
-    manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
+    manifest = read_json(folder / "operability.json")
     out: dict[str, list[tuple[str, Path]]] = {}
     if not ts.is_dir():
         return out
     for cdir in sorted(p for p in ts.iterdir() if p.is_dir()):
         for nc in sorted(cdir.glob("r*.nc")):
-            with xr.open_dataset(nc, engine="h5netcdf") as ds:
-                ds = ds.load()
+            ds = load_dataset(nc)
             summ = run_summary(ds)
             summ.setdefault("status", str(ds.attrs.get("run_status", "complete")))
             sc = _scenario_of(manifest, cdir.name, ds.attrs.get("sea_seed"))
@@ -179,7 +177,7 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
     from ..operability.statistics import realisations_to_go
 
     folder = Path(folder)
-    manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
+    manifest = read_json(folder / "operability.json")
     attrs = _envelope_attrs(folder)
     rows = _read_csv(folder / "conditions.csv")
     by = _by_condition(rows)
@@ -386,7 +384,7 @@ def build_operability(folder: Path, case_reports: bool = True):
     """(title, subtitle, sections) of an operability study's folder; ``case_reports``: also write the
     kept realisations' reports."""
     folder = Path(folder)
-    manifest = json.loads((folder / "operability.json").read_text(encoding="utf-8"))
+    manifest = read_json(folder / "operability.json")
     links = write_realisation_reports(folder) if case_reports else {}
     name = manifest.get("name", folder.name)
     n = len(manifest.get("conditions", {}))

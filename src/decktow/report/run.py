@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import tempfile
@@ -364,10 +363,10 @@ def figures_section(ds: xr.Dataset, figures_dir: Path | None) -> Section:
 def load_run(folder: Path):
     """(Dataset, summary, scenario or None) of a run's output folder."""
     from ..scenario.load import ScenarioError, load_scenario
+    from .files import load_dataset, read_json
 
-    with xr.open_dataset(folder / "results.nc", engine="h5netcdf") as ds:
-        ds = ds.load()
-    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    ds = load_dataset(folder / "results.nc")
+    summary = read_json(folder / "summary.json")
     sc = None
     if (folder / "scenario.toml").is_file():
         try:

@@ -3,11 +3,10 @@ links to each case's own report (``reports/<case>.html``, for cases whose time s
 
 from __future__ import annotations
 
-import csv
-import json
 from pathlib import Path
 
 from ..io import atomic_write_text
+from .files import load_dataset, read_csv, read_json, reading
 from .page import Section, esc, figure_html, render_page, table_html
 
 __all__ = ["study_sections", "study_report_html", "write_case_reports"]
@@ -15,7 +14,7 @@ __all__ = ["study_sections", "study_report_html", "write_case_reports"]
 
 def _manifest(folder: Path) -> dict:
     p = folder / "study.json"
-    return json.loads(p.read_text(encoding="utf-8")) if p.is_file() else {}
+    return read_json(p) if p.is_file() else {}
 
 
 def _case_scenario(manifest: dict, case: str):
@@ -35,7 +34,6 @@ def _case_scenario(manifest: dict, case: str):
 
 def write_case_reports(folder: Path, cases: list[str] | None = None) -> dict[str, Path]:
     """Write ``reports/<case>.html`` for every case with a results/<case>.nc; return {case: path}."""
-    import xarray as xr
 
     from .run import run_report_html
 
@@ -47,10 +45,9 @@ def write_case_reports(folder: Path, cases: list[str] | None = None) -> dict[str
         nc, js = folder / "results" / f"{case}.nc", folder / "results" / f"{case}.json"
         if not (nc.is_file() and js.is_file()):
             continue
-        rec = json.loads(js.read_text(encoding="utf-8"))
-        with xr.open_dataset(nc, engine="h5netcdf") as ds:
-            ds = ds.load()
-        html = run_report_html(ds, rec["summary"], _case_scenario(manifest, case), None)
+        rec, ds = read_json(js), load_dataset(nc)
+        with reading(js):
+            html = run_report_html(ds, rec["summary"], _case_scenario(manifest, case), None)
         path = folder / "reports" / f"{case}.html"
         atomic_write_text(path, html)
         written[case] = path
@@ -67,7 +64,7 @@ def _case_rows(folder: Path, names: list[str], links: dict[str, Path]) -> list[l
             f'<a href="{esc(links[case].relative_to(folder).as_posix())}">report</a>' if case in links else "none kept"
         )
         if js.is_file():
-            rec = json.loads(js.read_text(encoding="utf-8"))
+            rec = read_json(js)
             s = rec.get("summary", {})
             v = s.get("verdict", {})
             viol = v.get("violations", [])
@@ -77,7 +74,7 @@ def _case_rows(folder: Path, names: list[str], links: dict[str, Path]) -> list[l
             )
             rows.append([esc(case), esc(overrides), esc(s.get("status", "")), verdict, str(len(viol)), esc(crit), link])
         elif err.is_file():
-            rec = json.loads(err.read_text(encoding="utf-8"))
+            rec = read_json(err)
             msg = str(rec.get("error", "error")).splitlines()[0]
             failed = '<span class="unsafe-cell">failed</span>'
             rows.append([esc(case), esc(overrides), "error", failed, "", esc(msg), ""])
@@ -90,8 +87,7 @@ def _comparison(folder: Path) -> str:
     p = folder / "paper_comparison.csv"
     if not p.is_file():
         return ""
-    with p.open(encoding="utf-8", newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = read_csv(p)
     out = []
     for r in rows:
         if r["kind"] == "value":
