@@ -43,6 +43,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, make_interp_spline
 
+from .files import load_netcdf, utf8_text
+
 __all__ = [
     "MeasuredMotion",
     "read_measured",
@@ -133,10 +135,7 @@ def read_measured(path) -> MeasuredMotion:
     path = Path(path)
     src = str(path)
     if path.suffix.lower() == ".nc":
-        import xarray as xr
-
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            ds = ds.load()
+        ds = load_netcdf(path, f"a measured record: a NetCDF file with a {TIME!r} coordinate (docs/sea.md)")
         if TIME not in ds.coords and TIME not in ds:
             raise ValueError(f"{src}: no coordinate {TIME!r}")
         header = [TIME] + [str(v) for v in ds.data_vars]
@@ -149,7 +148,7 @@ def read_measured(path) -> MeasuredMotion:
 
         rows = list(range(ds.sizes[TIME]))  # NetCDF rows count from 0 (index along time_s)
         return _from_columns(src, header, get, rows)
-    with path.open(newline="", encoding="utf-8") as fh:
+    with utf8_text(path) as fh:
         lines = [(i + 1, ln) for i, ln in enumerate(fh) if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
         raise ValueError(f"{src}: empty file")

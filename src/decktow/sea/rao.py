@@ -53,6 +53,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .files import load_netcdf, utf8_text
+
 __all__ = [
     "DOFS",
     "RAO",
@@ -409,11 +411,9 @@ def read_rao_netcdf(path) -> RAO:
     ``ship_lpp_m``, ...), and ``heading_symmetry = "port-starboard"`` when only one side's
     headings are stored (the mirror ``360 - beta`` is added on reading).
     """
-    import xarray as xr
 
     path = Path(path)
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        ds = ds.load()
+    ds = load_netcdf(path, "a RAO NetCDF file as RAO.to_netcdf writes it (docs/sea.md)")
     for v in ("rao_real", "rao_imag"):
         if v not in ds:
             raise ValueError(f"{path}: no variable {v!r} (expected rao_real, rao_imag over speed, heading, omega, dof)")
@@ -463,7 +463,7 @@ def read_rao_csv(path) -> RAO:
     meta: dict = {}
     rows: list[tuple[int, list[str]]] = []
     header = None
-    with path.open(newline="", encoding="utf-8") as fh:
+    with utf8_text(path) as fh:
         for lineno, line in enumerate(fh, start=1):
             if not line.strip():
                 continue

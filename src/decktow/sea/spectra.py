@@ -239,7 +239,9 @@ def read_spectrum_csv(path) -> TableSpectrum:
     """
     path = Path(path)
     src = str(path)
-    with path.open(newline="", encoding="utf-8") as fh:
+    from .files import utf8_text
+
+    with utf8_text(path) as fh:
         lines = [(i + 1, line) for i, line in enumerate(fh) if line.strip() and not line.lstrip().startswith("#")]
     if not lines:
         raise ValueError(f"{src}: empty file; expected a header omega_rad_per_s,s_m2_s and rows")

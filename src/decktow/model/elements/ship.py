@@ -121,6 +121,24 @@ def stage_grid(sc) -> tuple[float, int]:
     return 0.5 * sc.time_step, 2 * int(round(sc.duration / sc.time_step)) + 1
 
 
+def _data_file(key: str, value, read):
+    """``read()`` of the data file that scenario key ``key`` names; its refusal (a ValueError or OSError
+    naming the file) becomes a ScenarioError ``key = 'file': why; the rule ...``."""
+    from ...scenario.load import ScenarioError
+
+    try:
+        return read()
+    except ScenarioError:
+        raise
+    except (ValueError, OSError) as exc:
+        text, name = " ".join(str(exc).split()), str(value)
+        for prefix in (f"{name}: ", f"RAO file {name!r}: "):
+            text = text.removeprefix(prefix)
+        if isinstance(exc, OSError) and exc.strerror:  # not found, no permission: the OS's reason, the file named
+            text = f"cannot be read ({exc.strerror})"
+        raise ScenarioError([f"{key} = {name!r}: {text}"]) from None
+
+
 def _spectrum(sea):
     """S(omega) [m^2 s] of the scenario's ``[sea]`` (decktow.sea.spectra) and its description."""
     from ...sea import spectra as SP
@@ -131,7 +149,8 @@ def _spectrum(sea):
         return (lambda w: SP.pierson_moskowitz(w, sea.hs, sea.tp)), {"sea_tp_s": sea.tp}
     if sea.spectrum == "ittc":
         return (lambda w: SP.ittc(w, sea.hs, sea.t1)), {"sea_t1_s": sea.t1}
-    table = SP.read_spectrum_csv(sea.table)  # used as given: its Hs is 4 sqrt(m0)
+    # used as given: its Hs is 4 sqrt(m0)
+    table = _data_file("sea.table", sea.table, lambda: SP.read_spectrum_csv(sea.table))
     hs = 4.0 * float(np.sqrt(SP.spectral_moment(table.omega, table.s)))
     return table, {"sea_table": str(sea.table), "sea_hs_m": hs}
 
@@ -143,7 +162,7 @@ def ship_rao(sc):
     from ...sea.rao import load_rao
 
     if sc.ship.rao is not None:
-        return load_rao(sc.ship.rao), str(sc.ship.rao)
+        return _data_file("ship.rao", sc.ship.rao, lambda: load_rao(sc.ship.rao)), str(sc.ship.rao)
     p = sc.ship.particulars
     rao = parametric_rao(
         p.length,
@@ -268,7 +287,7 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
     _table_budget(sc, n)
     try:
         if sea.motion is not None:
-            table = measured_table(sea.motion, 0.0, dt, n)
+            table = _data_file("sea.motion", sea.motion, lambda: measured_table(sea.motion, 0.0, dt, n))
             meta = {"sea_kind": "measured", "sea_motion_file": str(sea.motion)}
         else:
             sea_plan_, meta, source = sea_plan(sc, rao) if plan is None else plan
@@ -289,6 +308,8 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
                 "ship_rao": source,
                 **ship_plan_of(sea_plan_.rao),  # Lpp, beam, reference point: where the deck is (model.geometry)
             }
+    except ScenarioError:
+        raise  # a data file's refusal, its key named (_data_file)
     except (ValueError, OSError) as exc:
         raise ScenarioError([f"[sea]: {exc}"]) from None
     table = np.ascontiguousarray(table, dtype=np.float64)
