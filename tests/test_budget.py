@@ -65,7 +65,8 @@ def test_a_run_of_too_many_steps_is_refused_before_it_starts():
     with pytest.raises(ScenarioError) as exc:
         check_budget(model)
     text = " ".join(exc.value.messages)
-    assert "4.5e+10 RK4 steps" in text and "limit 1e+08 steps" in text and "--max-steps" in text
+    assert "45,000,000,000 RK4 steps (time_step = 1e-06 ms)" in text and "--max-steps" in text
+    assert "limit 100,000,000 steps" in text  # counts as read, not 4.5e+10 and 1e+08
 
 
 def test_a_run_too_large_for_memory_is_refused_before_it_allocates():
@@ -83,8 +84,8 @@ def test_cli_refuses_a_run_over_its_step_limit(tmp_path, monkeypatch):
     result = invoke(["run", "--out", "out", "--max-steps", "1000"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
     text = flat(result.stderr)
-    assert "11,250" in text or "1.125e+04 RK4 steps" in text
-    assert "limit 1000 steps (--max-steps)" in text
+    assert "11,250 RK4 steps (time_step = 4 ms)" in text
+    assert "limit 1,000 steps (--max-steps)" in text
     assert "nothing was simulated or written" in text
     assert not (tmp_path / "out").exists()
     assert "simulating" not in result.stdout

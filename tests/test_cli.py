@@ -143,12 +143,12 @@ def test_show_with_override(tmp_path, monkeypatch):
 # --- refused input: exit 2, nothing written --------------------------------------------------
 
 BAD = {
-    "negative mass": (["--set", 'aircraft.mass="-5 kg"'], ["aircraft.mass", "-5 kg", "greater than 0"]),
+    "negative mass": (["--set", 'aircraft.mass="-5 kg"'], ["aircraft.mass", "-5 kg", "the rule is > 0 kg"]),
     "misspelt key": (["--set", "wind.sped=3"], ["wind.sped", "3", "unknown key"]),
     "wrong unit": (["--set", 'ship.pitch.amplitude="5 kg"'], ["ship.pitch.amplitude", "5 kg", "convertible to rad"]),
     "winch value": (
         ["--set", 'winches.rear_1.rope.axial_stiffness="-1 N"'],
-        ["winches.rear_1.rope.axial_stiffness", "-1 N", "greater than 0"],
+        ["winches.rear_1.rope.axial_stiffness", "-1 N", "the rule is > 0 N"],
     ),
     "step too large": (
         ["--set", 'time_step="8 ms"', "--set", 'output_step="40 ms"'],
@@ -157,7 +157,7 @@ BAD = {
     "no equals": (["--set", "duration"], ["duration", "key=value"]),
     "negative limit": (
         ["--set", 'limits.rope_safe_working_load="-3 kN"'],
-        ["limits.rope_safe_working_load", "-3 kN", "greater than 0"],
+        ["limits.rope_safe_working_load", "-3 kN", "the rule is > 0 kN"],
     ),
     "unknown limit": (["--set", "limits.max_speed=3"], ["limits.max_speed", "unknown key"]),
 }

@@ -112,10 +112,10 @@ def test_ss4_preset_runs(tmp_path, monkeypatch):
 # --- refused input: exit 2, nothing written --------------------------------------------------
 
 BAD = {
-    "zero-length bar": (["--set", "tow_bars.tow_bar.length=0"], ["tow_bars.tow_bar.length", "greater than 0"]),
+    "zero-length bar": (["--set", "tow_bars.tow_bar.length=0"], ["tow_bars.tow_bar.length", "the rule is > 0 mm"]),
     "negative tractor mass": (
         ["--set", "tractors.tractor.mass=-4000"],
-        ["tractors.tractor.mass", "-4000", "greater than 0"],
+        ["tractors.tractor.mass", "-4000", "the rule is > 0 kg"],
     ),
     "unknown sea state": (["--set", "sea_state=7"], ["sea_state", "unknown sea state 7"]),
     "tractor off its bar": (

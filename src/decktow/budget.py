@@ -137,6 +137,11 @@ def max_scenario_bytes() -> int:
 _HOW = "a shorter duration, a longer time_step or output_step, or a higher limit"
 
 
+def _count(n: float) -> str:
+    """A step count as read: 11,250 or 250,000,000 (whole numbers with separators), 1.5e+12 beyond."""
+    return f"{n:,.0f}" if abs(n) < 1e12 and float(n).is_integer() else f"{n:.4g}"
+
+
 def run_problems(
     *, nsteps: int, nsamples: int, sample_bytes: int, dt: float, max_memory=None, max_steps=None, fixed_bytes: int = 0
 ) -> list[str]:
@@ -170,7 +175,7 @@ def run_problems(
         )
     if nsteps > steps:
         problems.append(
-            f"work: the run needs {nsteps:.4g} RK4 steps (time_step = {dt:g} s), more than the limit "
-            f"{steps:.4g} steps ({steps_source}); the rule is {_HOW} (--max-steps N or {ENV_STEPS})"
+            f"work: the run needs {_count(nsteps)} RK4 steps (time_step = {dt * 1e3:.4g} ms), more than the limit "
+            f"{_count(steps)} steps ({steps_source}); the rule is {_HOW} (--max-steps N or {ENV_STEPS})"
         )
     return problems

@@ -211,15 +211,15 @@ def test_override_below_a_value_refused():
     [
         (
             'winches.rear_1.rope.axial_stiffness="-1.2e7 N"',
-            ["winches.rear_1.rope.axial_stiffness", "-1.2e7 N", "greater than 0"],
+            ["winches.rear_1.rope.axial_stiffness", "-1.2e7 N", "the rule is > 0 N"],
         ),
-        ('aircraft.mass="-5 kg"', ["aircraft.mass", "-5 kg", "greater than 0"]),
+        ('aircraft.mass="-5 kg"', ["aircraft.mass", "-5 kg", "the rule is > 0 kg"]),
         ('ship.pitch.amplitude="5 kg"', ["ship.pitch.amplitude", "5 kg", "rad"]),
         (
             "aircraft.gears.gear_3.tire.friction_lateral=7",
-            ["aircraft.gears.gear_3.tire.friction_lateral", "7", "less than or equal to 5"],
+            ["aircraft.gears.gear_3.tire.friction_lateral", "7", "the rule is <= 5"],
         ),
-        ('ship.roll.period="0 s"', ["ship.roll.period", "0", "greater than 0"]),
+        ('ship.roll.period="0 s"', ["ship.roll.period", "0", "the rule is > 0 s"]),
         ('output_step="30 ms"', ["output_step", "0.03", "multiple of time_step"]),
         ('path.steer_gear="gear_9"', ["steer_gear", "gear_9", "gear_1"]),
     ],

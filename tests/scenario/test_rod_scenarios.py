@@ -45,12 +45,15 @@ def _bar_gap(sc, bar=None):
 # --- refused input ----------------------------------------------------------------------------
 
 BAD = {
-    "zero-length bar": (["tow_bars.tow_bar.length=0"], ["tow_bars.tow_bar.length", "greater than 0"]),
-    "negative tractor mass": (["tractors.tractor.mass=-4000"], ["tractors.tractor.mass", "-4000", "greater than 0"]),
+    "zero-length bar": (["tow_bars.tow_bar.length=0"], ["tow_bars.tow_bar.length", "the rule is > 0 mm"]),
+    "negative tractor mass": (
+        ["tractors.tractor.mass=-4000"],
+        ["tractors.tractor.mass", "-4000", "the rule is > 0 kg"],
+    ),
     "unknown sea state": (["sea_state=7"], ["sea_state", "unknown sea state 7", "integer 0-5"]),
     "negative bar stiffness": (
         ['tow_bars.tow_bar.stiffness="-1 N/mm"'],
-        ["tow_bars.tow_bar.stiffness", "greater than 0"],
+        ["tow_bars.tow_bar.stiffness", "the rule is > 0 N/mm"],
     ),
     "bar to itself": (['tow_bars.tow_bar.body="tractor"'], ["tow_bars.tow_bar.body", "another body"]),
     "unknown drive gear": (['tractors.tractor.drive.gears=["gear_1"]'], ["drive.gears", "'gear_1'", "not one of"]),

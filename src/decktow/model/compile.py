@@ -196,7 +196,7 @@ def _initial_and_modes(sc: Scenario, build: Build, initial: tuple) -> tuple[Buil
     for blk in initial:
         blk.initial(build, y0)
     modes = [m for blk in _MODES for m in blk.modes(build, y0)]
-    check_time_step(sc.time_step, modes)
+    check_time_step(sc.time_step, modes, sc)
     return build, y0, modes
 
 
@@ -315,19 +315,53 @@ def check_key(sc: Scenario) -> str:
     return sc.model_dump_json(exclude=CHECK_FREE_FIELDS)
 
 
-def check_time_step(dt: float, modes: list) -> None:
+MIN_RESOLVABLE_STEP = 1e-6  # [s] a mode that needs a finer step is degenerate input, not a step to choose
+BODY_MASS_RANGE = (1.0, 1e6)  # [kg] 1 kg to 1000 t: a deck tractor's wheel to over the heaviest aircraft (640 t)
+
+
+def _fmt_step(seconds: float) -> str:
+    """A time step in ms with 3 significant digits (0.163 ms, 0.00412 ms), never a rounded 0.00."""
+    return f"{seconds * 1e3:.3g} ms"
+
+
+def _masses_out_of_range(sc: Scenario | None) -> list[str]:
+    """``aircraft.mass = 1e+12 kg`` for every body whose mass lies outside BODY_MASS_RANGE."""
+    if sc is None:
+        return []
+    lo, hi = BODY_MASS_RANGE
+    keys = [("aircraft", sc.aircraft)] + [(f"tractors.{t.name}", t) for t in sc.tractors]
+    return [f"{key}.mass = {b.mass:.4g} kg" for key, b in keys if not lo <= b.mass <= hi]
+
+
+def check_time_step(dt: float, modes: list, sc: Scenario | None = None) -> None:
     """Refuse a time step that makes fixed-step RK4 unstable on the model's fastest mode.
 
     ``modes``: ``(|lambda| [1/s], description)`` of every element's stiff modes (the blocks' ``modes``).
+    A mode no practical step resolves (|lambda| not finite, or a step under MIN_RESOLVABLE_STEP needed)
+    is refused as degenerate input, naming the bodies' masses outside BODY_MASS_RANGE (``sc``) when any.
     """
     from ..scenario.load import ScenarioError
 
-    rate, what = max(modes)
+    rate, what = max(modes, key=lambda m: m[0] if np.isfinite(m[0]) else np.inf)
+    if not np.isfinite(rate) or RK4_STABILITY / rate < MIN_RESOLVABLE_STEP:
+        masses = _masses_out_of_range(sc)
+        cause = (
+            f"{', '.join(masses)}: the rule is a body mass between 1 kg and 1000 t"
+            if masses
+            else "the rule is masses, inertias, stiffnesses and dampings in a physical range"
+        )
+        needs = "" if not np.isfinite(rate) else f" (it needs time_step <= {_fmt_step(RK4_STABILITY / rate)})"
+        raise ScenarioError(
+            [
+                f"the model is degenerate, not its time step: its fastest mode ({what}) has |lambda| = {rate:.3g} "
+                f"1/s, which no practical step resolves{needs}; {cause}"
+            ]
+        )
     if rate * dt > RK4_STABILITY:
         raise ScenarioError(
             [
-                f"time_step = {dt * 1e3:g} ms: RK4 is unstable for the fastest mode "
-                f"({what}, |lambda| = {rate:.0f} 1/s); "
-                f"the rule is time_step <= {RK4_STABILITY:g} / |lambda| = {RK4_STABILITY / rate * 1e3:.2f} ms"
+                f"time_step = {_fmt_step(dt)}: RK4 is unstable for the fastest mode "
+                f"({what}, |lambda| = {rate:.4g} 1/s); "
+                f"the rule is time_step <= {RK4_STABILITY:g} / |lambda| = {_fmt_step(RK4_STABILITY / rate)}"
             ]
         )

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from pydantic import BaseModel, ValidationError
 
+from .limits import comparison_rule, unit_at
 from .schema import Scenario, Unit
 from .units import format_quantity
 
@@ -418,9 +419,13 @@ def _without_internals(raw: dict, errors: list[dict]) -> list[tuple[tuple, dict]
     return out
 
 
-def plain_message(err: dict) -> str:
-    """A pydantic error's message in decktow's words: the rule, not pydantic's types and class names."""
+def plain_message(err: dict, unit: Unit | None = None) -> str:
+    """A pydantic error's message in decktow's words: the rule, not pydantic's types and class names;
+    a bound in ``unit``'s display unit (the key's, scenario.limits)."""
     kind, msg, ctx = err["type"], err["msg"], err.get("ctx") or {}
+    rule = comparison_rule(err, unit)
+    if rule is not None:
+        return rule
     if kind in ("value_error", "assertion_error", "union"):
         return msg.removeprefix("Value error, ").removeprefix("Assertion failed, ")
     if kind in ("model_type", "dict_type", "model_attributes_type"):
@@ -456,7 +461,7 @@ def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
     errors = exc.errors(include_url=False)[: 20 * (MAX_PROBLEMS + 1)]
     for loc, err in _without_internals(raw, errors)[: MAX_PROBLEMS + 1]:
         key = _loc_to_key(raw, loc) or "(top level)"
-        msg = plain_message(err)
+        msg = plain_message(err, unit_at(Scenario, loc))
         if key == "(top level)":  # a cross-field rule: its message starts with the key it is about
             m = re.match(r"([a-z_][\w]*(?:\.[\w]+)*)( = |: | )", msg)
             if m and (m.group(1).split(".")[0] in Scenario.model_fields):
