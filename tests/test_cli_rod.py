@@ -137,10 +137,15 @@ def test_rod_run_refused(extra, parts, tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_rod_run_duration_before_steady_start_is_refused(tmp_path, monkeypatch):
-    # the preset's steady_start is 20 s: shortening only the duration below it is refused (exit 2),
-    # naming steady_start and the rule, rather than silently dropping the steady-stage metrics
-    result = invoke(["run", "rod-traction", "--out", "out", "--set", 'duration="10 s"'], tmp_path, monkeypatch)
+def test_a_shortened_rod_run_moves_steady_start_and_says_so(tmp_path, monkeypatch):
+    # the preset's steady_start is 20 s: a 10 s run moves it halfway between traction_start (2 s) and the
+    # end, with a warning and a note in scenario.toml; a steady_start given outside the run is refused
+    result = invoke(["show", "rod-traction", "--set", 'duration="10 s"'], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert 'steady_start = "6 s"' in result.stdout and "# steady_start: moved from 20 s" in result.stdout
+    assert "warning: steady_start = 6 s: moved from 20 s" in flat(result.stderr)
+    args = ["run", "rod-traction", "--out", "out", "--set", 'duration="10 s"', "--set", 'steady_start="12 s"']
+    result = invoke(args, tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
     text = flat(result.stderr)
     assert "steady_start" in text and "traction_start <= steady_start < duration" in text

@@ -88,11 +88,17 @@ def _refuse(exc, what: str = "the scenario was refused; nothing was simulated or
 
 def _load(scenario: str, overrides: list[str] | None):
     from .scenario.load import ScenarioError, load_scenario
+    from .scenario.window import MOVED, moved_by
 
     try:
-        return load_scenario(scenario, overrides or [])
+        sc = load_scenario(scenario, overrides or [])
     except ScenarioError as exc:
         raise _refuse(exc) from None
+    note = sc.notes.get("steady_start", "")
+    if moved_by(overrides or []) and note.startswith(MOVED) and f"duration = {sc.duration:g} s (" in note:
+        note = escape(note)  # moved by this run's --set (not an older note of a scenario.toml): stated
+        err_console.print(f"[bold yellow]warning:[/] steady_start = {sc.steady_start:g} s: {note}", soft_wrap=True)
+    return sc
 
 
 def _open_out(out: Path, overwrite: bool, command: str):

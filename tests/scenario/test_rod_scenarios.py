@@ -229,9 +229,13 @@ def test_to_toml_reloads_to_an_equal_scenario(name, tmp_path):
     assert again.tractors[0].initial_position == sc.tractors[0].initial_position
 
 
-def test_a_shorter_rod_run_is_told_which_steady_start_to_set():
-    with pytest.raises(ScenarioError) as err:
-        load_scenario("rod-traction", ["duration=10 s"])
+def test_a_shorter_rod_run_moves_its_steady_start_inside_it():
+    sc = load_scenario("rod-traction", ["duration=10 s"])
+    assert sc.steady_start == 6.0  # halfway between traction_start = 2 s and duration = 10 s
+    assert sc.notes["steady_start"].startswith("moved from 20 s, outside this run's traction_start = 2 s")
+    assert load_scenario("rod-traction", ["duration=30 s"]).steady_start == 20.0  # it fits: kept
+    assert load_scenario("rod-traction", ["traction_start=25 s"]).steady_start == 42.5  # traction moved past it
+    with pytest.raises(ScenarioError) as err:  # one the user gives is the user's: refused when outside
+        load_scenario("rod-traction", ["duration=10 s", "steady_start=12 s"])
     text = str(err.value)
-    assert "steady_start = 20 s" in text and "duration = 10 s" in text and 'steady_start="6 s"' in text
-    assert load_scenario("rod-traction", ["duration=10 s", "steady_start=6 s"]).steady_start == 6.0
+    assert "steady_start = 12 s" in text and "duration = 10 s" in text and 'steady_start="6 s"' in text

@@ -38,12 +38,16 @@ def test_studies_lists_the_five(tmp_path, monkeypatch):
     assert "Winch paper section 3.1" in text
 
 
-def test_study_refused_when_steady_start_not_before_duration(tmp_path, monkeypatch):
-    # the rod presets have steady_start = 20 s: a 10 s study needs an earlier steady_start too
+def test_shortened_study_moves_steady_start_and_a_given_one_is_kept(tmp_path, monkeypatch):
+    # the rod presets have steady_start = 20 s: a 10 s study's cases move it to 6 s (noted); a steady_start
+    # given with --set is the user's: outside the run it is refused
+    st = load_study("rod-sea-state", ['duration="10 s"'])
+    for case in st.cases:
+        assert case.scenario.steady_start == 6.0
+        assert case.scenario.notes["steady_start"].startswith("moved from 20 s")
     out = tmp_path / "D"
-    result = invoke(
-        ["study", "rod-sea-state", "--out", str(out), "--set", 'duration="10 s"', "--quiet"], tmp_path, monkeypatch
-    )
+    args = ["study", "rod-sea-state", "--out", str(out), "--set", 'duration="10 s"', "--set", 'steady_start="12 s"']
+    result = invoke([*args, "--quiet"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
     text = flat(result.output)
     assert "steady_start" in text and "case ss2" in text

@@ -17,6 +17,7 @@ from pydantic import BaseModel, ValidationError
 from .limits import comparison_rule, unit_at
 from .schema import Scenario, Unit
 from .units import format_quantity
+from .window import fit_steady_start
 
 __all__ = [
     "ScenarioError",
@@ -554,6 +555,7 @@ def scenario_from_raw(raw: dict, overrides: list[str], label: str) -> Scenario:
     for assignment in overrides:
         apply_override(raw, assignment, copy_path=True)
         _note_override(raw, assignment)
+    fit_steady_start(raw, overrides)  # a shortened run: its steady window moved inside it, noted
     try:
         return Scenario.model_validate(raw)
     except ValidationError as exc:
