@@ -24,15 +24,12 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..io import atomic_write_text
+from .files import ReportError
 from .page import Section, render_page
 
 __all__ = ["Section", "render_page", "register_report", "write_report", "report_kind", "ReportError"]
 
 REPORT_NAME = "report.html"
-
-
-class ReportError(ValueError):
-    """The folder is not a run's, a study's or another registered kind's output."""
 
 
 Builder = Callable[[Path], tuple[str, str, list[Section]]]

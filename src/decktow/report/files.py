@@ -10,10 +10,13 @@ from collections.abc import Iterator
 from pathlib import Path
 
 
-def damaged(path: Path, exc: BaseException) -> Exception:
-    """The ReportError of a file of the folder that cannot be read, the reader's reason in one line."""
-    from . import ReportError
+class ReportError(ValueError):
+    """The folder is not a run's, a study's or another registered kind's output, or a file of it cannot be
+    read (decktow.report re-exports it)."""
 
+
+def damaged(path: Path, exc: BaseException) -> ReportError:
+    """The ReportError of a file of the folder that cannot be read, the reader's reason in one line."""
     reason = " ".join(str(exc).split()) or type(exc).__name__
     return ReportError(
         f"{path}: cannot be read ({reason}); the rule is the file as decktow wrote it: write the folder again "
