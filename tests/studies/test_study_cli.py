@@ -186,6 +186,7 @@ def test_no_timeseries_study_writes_summaries_only(rear_winch, tmp_path, monkeyp
     )
     assert result.exit_code == 0, result.output
     assert "no figures" in flat(result.output)
+    assert "3/3" not in result.output and "study rear-winch-position" not in result.output  # no bar off a terminal
     assert not list((out / "results").glob("*.nc")) and not (out / "figures").exists()
     assert sorted(p.name for p in (out / "results").glob("*.json")) == ["A.json", "B.json", "C.json"]
     lean_rows = [r for r in _read_csv(out / "cases.csv") if r["value"] != ""]
