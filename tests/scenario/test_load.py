@@ -220,7 +220,7 @@ def test_override_below_a_value_refused():
             ["aircraft.gears.gear_3.tire.friction_lateral", "7", "the rule is <= 5"],
         ),
         ('ship.roll.period="0 s"', ["ship.roll.period", "0", "the rule is > 0 s"]),
-        ('output_step="30 ms"', ["output_step", "0.03", "multiple of time_step"]),
+        ('output_step="30 ms"', ["output_step = 30 ms", "the rule is a whole multiple of time_step"]),
         ('path.steer_gear="gear_9"', ["steer_gear", "gear_9", "gear_1"]),
     ],
 )
@@ -387,7 +387,9 @@ def test_a_scenario_changed_after_loading_is_validated_again():
 
     sc = load_scenario("three-winch")
     sc.duration = 2.0  # before traction_start
-    with pytest.raises(ScenarioError, match="scenario 'three-winch': traction_start 10.0 s must be before"):
+    with pytest.raises(
+        ScenarioError, match="scenario 'three-winch': traction_start = 10 s: the rule is traction_start < duration"
+    ):
         simulate(sc)
     sc = load_scenario("three-winch")
     sc.aircraft.mass = -5.0

@@ -767,16 +767,22 @@ class Scenario(_Model):
         for p in self.paths:
             if p.max_steer > math.radians(90.0) + 1e-12:
                 raise ValueError(f"path.max_steer {math.degrees(p.max_steer):.4g} deg: the rule is <= 90 deg")
+        out, dt = f"{self.output_step * 1e3:.6g} ms", f"{self.time_step * 1e3:.6g} ms"  # their display unit
         if self.output_step < self.time_step:
-            raise ValueError(f"output_step {self.output_step} s must be >= time_step {self.time_step} s")
+            raise ValueError(f"output_step = {out}: the rule is output_step >= time_step (time_step = {dt})")
         ratio = self.output_step / self.time_step
         if abs(ratio - round(ratio)) > 1e-6:
-            raise ValueError(f"output_step {self.output_step} s must be a whole multiple of time_step")
+            raise ValueError(f"output_step = {out}: the rule is a whole multiple of time_step (time_step = {dt})")
         nout = self.duration / self.output_step
         if abs(nout - round(nout)) > 1e-6:
-            raise ValueError(f"duration {self.duration} s must be a whole multiple of output_step {self.output_step} s")
+            raise ValueError(
+                f"duration = {self.duration:.6g} s: the rule is a whole multiple of output_step (output_step = {out})"
+            )
         if self.traction_start >= self.duration:
-            raise ValueError(f"traction_start {self.traction_start} s must be before duration {self.duration} s")
+            raise ValueError(
+                f"traction_start = {self.traction_start:.6g} s: the rule is traction_start < duration "
+                f"(duration = {self.duration:.6g} s)"
+            )
         if self.steady_start is not None and not self.traction_start <= self.steady_start < self.duration:
             mid = 0.5 * (self.traction_start + self.duration)
             raise ValueError(
