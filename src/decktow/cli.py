@@ -262,8 +262,8 @@ def _write_run(result, folder, figures: bool) -> dict:
 
 
 def _kernel_speed(result) -> str:
-    """How fast the kernel ran; the time numba spent compiling it named only when it compiled in this process
-    (loading it from numba's cache is counted in, but too short to name)."""
+    """How fast the kernel's steps ran (without compiling or loading it); the time numba spent compiling it
+    named only when it compiled in this process (a kernel loaded from numba's cache is not)."""
     run_s = result.wall_time_s - result.kernel_load_s
     speed = f"{result.scenario.duration / run_s:,.0f}x real time" if run_s > 0 else "no step"
     if result.kernel_compiled:
