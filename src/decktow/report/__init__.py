@@ -24,15 +24,12 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..io import atomic_write_text
+from .files import ReportError
 from .page import Section, render_page
 
 __all__ = ["Section", "render_page", "register_report", "write_report", "report_kind", "ReportError"]
 
 REPORT_NAME = "report.html"
-
-
-class ReportError(ValueError):
-    """The folder is not a run's, a study's or another registered kind's output."""
 
 
 Builder = Callable[[Path], tuple[str, str, list[Section]]]
@@ -123,17 +120,26 @@ def write_report(folder: str | Path, *, case_reports: bool = True) -> Path:
         raise ReportError(f"{folder}: not a folder")
     for kind, detect, build in _KINDS:
         if detect(folder):
-            from ..io import writing
+            from ..io import OutFolderError, writing
 
             # decktow's folder rule: the pages join the folder's manifest; a file of that name that decktow
             # did not write is never replaced
             with writing(folder, command="report", expect=[REPORT_NAME], add=True):
-                if kind == "study":
-                    title, subtitle, sections = _build_study(folder, case_reports)
-                elif kind == "operability":
-                    title, subtitle, sections = _build_operability(folder, case_reports)
-                else:
-                    title, subtitle, sections = build(folder)
+                try:
+                    if kind == "study":
+                        title, subtitle, sections = _build_study(folder, case_reports)
+                    elif kind == "operability":
+                        title, subtitle, sections = _build_operability(folder, case_reports)
+                    else:
+                        title, subtitle, sections = build(folder)
+                except (ReportError, OutFolderError):
+                    raise
+                except (ValueError, KeyError, TypeError, AttributeError) as exc:  # read without a check (files.py)
+                    reason = " ".join(f"{type(exc).__name__}: {exc}".split())
+                    raise ReportError(
+                        f"{folder}: a file of this {kind}'s output cannot be read ({reason}); the rule is the files "
+                        "as decktow wrote them: write the folder again with the command that wrote it"
+                    ) from None
                 path = folder / REPORT_NAME
                 atomic_write_text(path, render_page(title, sections, subtitle=subtitle))
             return path

@@ -156,6 +156,24 @@ def stage_grid(sc) -> tuple[float, int]:
     return 0.5 * sc.time_step, 2 * int(round(sc.duration / sc.time_step)) + 1
 
 
+def _data_file(key: str, value, read):
+    """``read()`` of the data file that scenario key ``key`` names; its refusal (a ValueError or OSError
+    naming the file) becomes a ScenarioError ``key = 'file': why; the rule ...``."""
+    from ...scenario.load import ScenarioError
+
+    try:
+        return read()
+    except ScenarioError:
+        raise
+    except (ValueError, OSError) as exc:
+        text, name = " ".join(str(exc).split()), str(value)
+        for prefix in (f"{name}: ", f"RAO file {name!r}: "):
+            text = text.removeprefix(prefix)
+        if isinstance(exc, OSError) and exc.strerror:  # not found, no permission: the OS's reason, the file named
+            text = f"cannot be read ({exc.strerror})"
+        raise ScenarioError([f"{key} = {name!r}: {text}"]) from None
+
+
 def _spectrum(sea):
     """S(omega) [m^2 s] of the scenario's ``[sea]`` (decktow.sea.spectra) and its description."""
     from ...sea import spectra as SP
@@ -166,7 +184,8 @@ def _spectrum(sea):
         return (lambda w: SP.pierson_moskowitz(w, sea.hs, sea.tp)), {"sea_tp_s": sea.tp}
     if sea.spectrum == "ittc":
         return (lambda w: SP.ittc(w, sea.hs, sea.t1)), {"sea_t1_s": sea.t1}
-    table = SP.read_spectrum_csv(sea.table)  # used as given: its Hs is 4 sqrt(m0)
+    # used as given: its Hs is 4 sqrt(m0)
+    table = _data_file("sea.table", sea.table, lambda: SP.read_spectrum_csv(sea.table))
     hs = 4.0 * float(np.sqrt(SP.spectral_moment(table.omega, table.s)))
     return table, {"sea_table": str(sea.table), "sea_hs_m": hs}
 
@@ -178,7 +197,7 @@ def ship_rao(sc):
     from ...sea.rao import load_rao
 
     if sc.ship.rao is not None:
-        return load_rao(sc.ship.rao), str(sc.ship.rao)
+        return _data_file("ship.rao", sc.ship.rao, lambda: load_rao(sc.ship.rao)), str(sc.ship.rao)
     p = sc.ship.particulars
     rao = parametric_rao(
         p.length,
@@ -324,6 +343,8 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
                 "ship_rao": source,
                 **ship_plan_of(sea_plan_.rao),  # Lpp, beam, reference point: where the deck is (model.geometry)
             }
+    except ScenarioError:
+        raise  # a data file's refusal, its key named (_data_file)
     except (ValueError, OSError) as exc:
         raise ScenarioError([f"[sea]: {exc}"]) from None
     table = np.ascontiguousarray(table, dtype=np.float64)
@@ -381,7 +402,7 @@ def _measured(sc, dt: float, n: int):
     from ...sea.measured import measured_table
 
     report: dict = {}
-    table = measured_table(sc.sea.motion, 0.0, dt, n, report)
+    table = _data_file("sea.motion", sc.sea.motion, lambda: measured_table(sc.sea.motion, 0.0, dt, n, report))
     meta = {"sea_kind": "measured", "sea_motion_file": str(sc.sea.motion)}
     if np.isfinite(report["shortest_period_s"]):  # not for a record without motion
         meta["sea_shortest_period_s"] = report["shortest_period_s"]
