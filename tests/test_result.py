@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -281,3 +282,30 @@ def test_deck_series_one_unit_each(ds):
     ):
         assert ds[name].attrs["units"] == unit
         np.testing.assert_array_equal(ds[name].values, ds.deck_motion.sel(dof=column).values)
+
+
+def test_simulate_runs_a_compiled_model_as_its_scenario():
+    from decktow.model.compile import compile_model
+
+    sc = load_scenario("three-winch", ['duration="1 s"', 'traction_start="0.5 s"'])
+    model = compile_model(sc)
+    assert model.scenario is sc
+    by_model, by_scenario = decktow.simulate(model), decktow.simulate(sc)
+    assert by_model.summary == by_scenario.summary
+    xr.testing.assert_identical(by_model.data.drop_attrs(), by_scenario.data.drop_attrs())
+    with pytest.raises(ValueError, match="takes no overrides"):
+        decktow.simulate(model, ['duration="2 s"'])
+
+
+def test_decktow_run_compiles_the_model_once(tmp_path, monkeypatch):
+    import decktow.model.compile as C
+    from cli_helpers import invoke
+
+    calls = []
+    real = C.compile_model
+    monkeypatch.setattr(C, "compile_model", lambda sc: calls.append(sc.name) or real(sc))
+    monkeypatch.setattr(sys.modules["decktow.simulate"], "compile_model", C.compile_model)
+    args = ["run", "--out", "o", "--no-figures", "-q", "--set", 'duration="1 s"', "--set", 'traction_start="0.5 s"']
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert calls == ["three-winch"]

@@ -122,16 +122,19 @@ def _open_out(out: Path, overwrite: bool, command: str, expect=(), report: bool 
     return folder
 
 
-def _check_budget(sc, max_memory: str | None, max_steps: str | None) -> None:
-    """The model's numeric checks and the run's work and memory budget, before anything is written."""
+def _check_budget(sc, max_memory: str | None, max_steps: str | None):
+    """The model's numeric checks and the run's work and memory budget, before anything is written;
+    returns the compiled model (the run uses it: compiled once)."""
     from .model.compile import compile_model
     from .scenario.load import ScenarioError
     from .simulate import check_budget
 
     try:  # the RK4 stability of the step, then the budget: refused before any step is taken
-        check_budget(compile_model(sc), max_memory, max_steps)
+        model = compile_model(sc)
+        check_budget(model, max_memory, max_steps)
     except ScenarioError as exc:
         raise _refuse(exc) from None
+    return model
 
 
 @contextlib.contextmanager
@@ -233,7 +236,7 @@ def _interrupted(what: str) -> typer.Exit:
     return typer.Exit(EXIT_INTERRUPTED)
 
 
-def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, folder):
+def _simulate(model, quiet: bool, max_memory: str | None, max_steps: str | None, folder):
     """simulate with progress and Ctrl-C: an interrupted run returns its partial Result; Ctrl-C before
     the first step (numba compiling or loading the kernel) or after the kernel, while the Dataset is
     built, ends with exit 130, nothing written (an --out folder made for the run removed again)."""
@@ -241,8 +244,8 @@ def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, fo
     from .simulate import simulate
 
     try:
-        with _kernel_progress(sc, quiet) as progress:
-            return simulate(sc, progress=progress, interruptible=True, max_memory=max_memory, max_steps=max_steps)
+        with _kernel_progress(model.scenario, quiet) as progress:
+            return simulate(model, progress=progress, interruptible=True, max_memory=max_memory, max_steps=max_steps)
     except ScenarioError as exc:
         folder.discard_if_empty()
         raise _refuse(exc) from None
@@ -332,14 +335,14 @@ def run(
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
-    _check_budget(sc, max_memory, max_steps)
+    model = _check_budget(sc, max_memory, max_steps)
     from .result import RUN_FILES
 
     folder = _open_out(out, overwrite, "run", RUN_FILES, report)
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
-    result = _simulate(sc, quiet, max_memory, max_steps, folder)
+    result = _simulate(model, quiet, max_memory, max_steps, folder)
     paths = _write_run(result, folder, figures, report)
     wall = time.perf_counter() - t0
     if not quiet:

@@ -186,7 +186,7 @@ def _warm(model: Model) -> bool:
 
 
 def simulate(
-    scenario: Scenario | str | Path = "three-winch",
+    scenario: Scenario | Model | str | Path = "three-winch",
     overrides: list[str] | None = None,
     *,
     progress: Callable[[int, int], None] | None = None,
@@ -194,10 +194,13 @@ def simulate(
     max_memory: str | None = None,
     max_steps: int | str | None = None,
 ) -> Result:
-    """Simulate a scenario (a Scenario, a preset name or a TOML path).
+    """Simulate a scenario (a Scenario, a preset name or a TOML path), or a compiled Model.
 
     Parameters
     ----------
+    scenario : Scenario, Model, str or Path
+        A Model (:func:`decktow.model.compile.compile_model`) is run as compiled: a caller that checked
+        it first (``decktow run``'s budget check) compiles once. ``overrides`` do not apply to it.
     progress : callable, optional
         ``progress(steps done, steps in all)``, called about every 0.1 s of kernel time.
     interruptible : bool
@@ -213,8 +216,15 @@ def simulate(
     Result
         ``.data`` (xarray.Dataset with units), ``.summary`` (dict), ``.complete``, ``.message``.
     """
-    sc = load_scenario(scenario, overrides)
-    model = compile_model(sc)
+    if isinstance(scenario, Model):
+        if overrides:
+            raise ValueError(
+                "simulate(model, overrides): a compiled Model takes no overrides; apply them to its scenario"
+            )
+        model, sc = scenario, scenario.scenario
+    else:
+        sc = load_scenario(scenario, overrides)
+        model = compile_model(sc)
     check_budget(model, max_memory, max_steps)
     from .physics.integrate import rk4_span
 

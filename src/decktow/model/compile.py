@@ -81,6 +81,7 @@ class Model:
     sea: dict = field(default_factory=dict)  # the irregular or measured sea's description (results.nc attributes)
     deck_plan: tuple = ()  # (polygon in deck axes [m], its description) or (): model.geometry.deck_plan
     warnings: tuple = ()  # deck points off the ship's deck (model.geometry.off_deck_points): flagged in every output
+    scenario: Scenario | None = field(default=None, repr=False, compare=False)  # the one it was compiled from
 
     @property
     def nstate(self) -> int:
@@ -218,6 +219,7 @@ def compile_model(sc: Scenario) -> Model:
         sea=build.info.get("sea", {}),
         deck_plan=deck_plan(sc, build.info.get("sea")) or (),
         warnings=tuple(off_deck_points(sc, build.info.get("sea"))),
+        scenario=sc,
     )
 
 
