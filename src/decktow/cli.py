@@ -740,7 +740,7 @@ def validate_mujoco(
     Exit 0: every row within its target (1 % on extremes, 2 % normalised RMS on histories); 1: a row
     fails; 2: mujoco is not installed, or a scenario / option was refused.
     """
-    from .validation.mujoco_check import mujoco_available, validate
+    from .validation.mujoco import mujoco_available, validate
 
     if not mujoco_available():
         err_console.print(f"[bold red]error:[/] {escape(MUJOCO_INSTALL_HINT)}.")

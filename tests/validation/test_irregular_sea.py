@@ -184,11 +184,11 @@ def test_mujoco_reads_the_same_table_and_agrees():
     """The MuJoCo check re-derives the six-DOF kinematics (A_z A_x A_y, its angular velocity) from the
     same motion table. It validates integration and kinematics, not the sea (the table is decktow's)
     nor the force laws (the check re-implements the same ones)."""
-    from decktow.validation import mujoco_check
+    from decktow.validation import mujoco as check
 
-    if not mujoco_check.mujoco_available():
+    if not check.mujoco_available():
         pytest.skip("mujoco is not installed (the [mujoco] extra)")
-    rows = mujoco_check.compare("rod-traction-irregular", duration=6.0, fine=False)
+    rows = check.compare("rod-traction-irregular", duration=6.0, fine=False)
     assert rows and all(r["pass"] for r in rows), [r for r in rows if not r["pass"]]
     worst = max(float(r["relative_difference"]) for r in rows)
     assert worst < 1e-8

@@ -1,4 +1,4 @@
-"""decktow against MuJoCo on the same model (issue 5): a short version of ``decktow validate mujoco``.
+"""decktow against MuJoCo on the same model: a short version of ``decktow validate mujoco``.
 
 The whole comparison (45 s winch baseline, 60 s rod baseline, plus MuJoCo at dt/4) takes a few
 minutes; here 5 s of each baseline, at the scenario's time step only, with the same targets
@@ -22,7 +22,8 @@ from typer.testing import CliRunner
 
 import decktow
 from decktow.cli import app
-from decktow.validation import mujoco_check
+from decktow.validation import mujoco as check
+from decktow.validation.mujoco import comparison, mjcf, plant
 
 WINCH_5S = ["traction_start=1 s"]
 # a winch case where the nose tire side-slips and the front capstan slips (the baselines never do)
@@ -46,7 +47,7 @@ def _check_rows(rows):
         if r["quantity"] == "run_complete":
             assert r["mujoco"] == 1.0 and r["decktow"] == 1.0
             continue
-        target = mujoco_check.NRMS_TARGET if r["quantity"].endswith("_history") else mujoco_check.EXTREME_TARGET
+        target = check.NRMS_TARGET if r["quantity"].endswith("_history") else check.EXTREME_TARGET
         assert r["target"] == target
         assert r["relative_difference"] <= target
 
@@ -57,13 +58,13 @@ def _mujoco():
 
 
 def test_mujoco_behaves_as_the_check_assumes(_mujoco):
-    checks = mujoco_check.mujoco_self_check()
+    checks = check.mujoco_self_check()
     assert all(checks.values()), checks
 
 
 def test_mjcf_maps_elements(_mujoco):
     sc = decktow.load_scenario("rod-traction")
-    xml = mujoco_check.build_mjcf(sc)
+    xml = check.build_mjcf(sc)
     m = _mujoco.MjModel.from_xml_string(xml)
     assert m.nbody == 1 + 1 + 2 + 7  # world, deck, aircraft + tractor, 7 wheels
     assert m.njnt == 2 + 7 and m.ntendon == 1
@@ -71,7 +72,7 @@ def test_mjcf_maps_elements(_mujoco):
     assert m.ngeom > 0 and not m.geom_contype.any() and not m.geom_conaffinity.any()
     assert m.opt.gravity[2] == pytest.approx(-9.80665)
     sc = decktow.load_scenario("secured-helicopter")
-    m = _mujoco.MjModel.from_xml_string(mujoco_check.build_mjcf(sc))
+    m = _mujoco.MjModel.from_xml_string(check.build_mjcf(sc))
     assert m.nsite == 4 and m.ntendon == 0  # a site per chain fitting; chains are forces, not tendons
 
 
@@ -80,7 +81,7 @@ def test_mjcf_maps_elements(_mujoco):
 def test_five_seconds_agree(_mujoco, name, overrides):
     sc = decktow.load_scenario(name, overrides)
     runs = {}
-    rows = mujoco_check.compare(sc, duration=5.0, fine=False, _runs=runs)
+    rows = check.compare(sc, duration=5.0, fine=False, _runs=runs)
     _check_rows(rows)
     # the compared window is not trivial
     extremes = {(r["quantity"], r["element"]): r["decktow"] for r in rows}
@@ -106,7 +107,7 @@ def test_sliding_slipping_and_lift_off_agree(_mujoco, name, overrides, duration,
     """The stick-slip switch, capstan slip and contact loss, compared over runs in which they happen."""
     sc = decktow.load_scenario(name, overrides)
     runs = {}
-    rows = mujoco_check.compare(sc, duration=duration, fine=False, _runs=runs)
+    rows = check.compare(sc, duration=duration, fine=False, _runs=runs)
     for flag in flags:  # the events really happen in the compared window
         assert int(runs["decktow"][flag].sum()) > 0, flag
     _check_rows(rows)
@@ -118,7 +119,7 @@ def test_secured_helicopter_agrees(_mujoco):
     parking brakes, over 15 s of sea state 4 in which every chain goes slack and taut again."""
     sc = decktow.load_scenario("secured-helicopter")
     runs = {}
-    rows = mujoco_check.compare(sc, duration=15.0, fine=False, _runs=runs)
+    rows = check.compare(sc, duration=15.0, fine=False, _runs=runs)
     _check_rows(rows)
     chains = [c.name for c in sc.tie_downs]
     extremes = {(r["quantity"], r["element"]): r["decktow"] for r in rows}
@@ -135,7 +136,7 @@ def test_secured_helicopter_agrees(_mujoco):
 
 def test_every_preset_is_modelled():
     for name in decktow.scenario.load.preset_names():
-        assert mujoco_check.unmodelled(decktow.load_scenario(name)) == [], name
+        assert check.unmodelled(decktow.load_scenario(name)) == [], name
 
 
 @pytest.mark.parametrize(
@@ -152,9 +153,9 @@ def test_an_element_the_check_does_not_model_is_refused(monkeypatch, tmp_path, n
     from decktow.scenario.load import ScenarioError
 
     if len(patch) == 2:
-        monkeypatch.setitem(mujoco_check._MODELLED, patch[0], mujoco_check._MODELLED[patch[0]] - {patch[1]})
+        monkeypatch.setitem(mjcf._MODELLED, patch[0], mjcf._MODELLED[patch[0]] - {patch[1]})
     else:
-        monkeypatch.setitem(mujoco_check._MODELLED_VALUES, patch[:2], patch[2])
+        monkeypatch.setitem(mjcf._MODELLED_VALUES, patch[:2], patch[2])
     sc = decktow.load_scenario(name)
 
     def no_run(*a, **k):
@@ -162,9 +163,9 @@ def test_an_element_the_check_does_not_model_is_refused(monkeypatch, tmp_path, n
 
     monkeypatch.setattr(importlib.import_module("decktow.simulate"), "simulate", no_run)
     for call in (
-        lambda: mujoco_check.compare(sc),
-        lambda: mujoco_check.build_mjcf(sc),
-        lambda: mujoco_check.validate(["rod-traction", name], out_dir=tmp_path / "v"),
+        lambda: check.compare(sc),
+        lambda: check.build_mjcf(sc),
+        lambda: check.validate(["rod-traction", name], out_dir=tmp_path / "v"),
     ):
         with pytest.raises(ScenarioError) as info:
             call()
@@ -174,7 +175,7 @@ def test_an_element_the_check_does_not_model_is_refused(monkeypatch, tmp_path, n
         assert "MuJoCo check" in text
     assert not (tmp_path / "v").exists()
     result = CliRunner().invoke(app, ["validate", "mujoco", name, "--out", str(tmp_path / "c")], catch_exceptions=False)
-    if mujoco_check.mujoco_available():
+    if check.mujoco_available():
         assert result.exit_code == 2, result.output
         assert expected[0] in result.output and "nothing was simulated" in result.output
     assert not (tmp_path / "c").exists()
@@ -182,7 +183,7 @@ def test_an_element_the_check_does_not_model_is_refused(monkeypatch, tmp_path, n
 
 @pytest.mark.slow  # runs the scenario in MuJoCo
 def test_a_run_that_stops_early_fails_the_comparison(_mujoco, monkeypatch):
-    real = mujoco_check.run_mujoco
+    real = comparison.run_mujoco
 
     def stopped(sc, duration=None, time_step=None):
         ds = real(sc, duration, time_step)
@@ -190,8 +191,8 @@ def test_a_run_that_stops_early_fails_the_comparison(_mujoco, monkeypatch):
         ds.attrs["complete"] = 0
         return ds
 
-    monkeypatch.setattr(mujoco_check, "run_mujoco", stopped)
-    rows = mujoco_check.compare(decktow.load_scenario("rod-traction"), duration=3.0, fine=False)
+    monkeypatch.setattr(comparison, "run_mujoco", stopped)
+    rows = check.compare(decktow.load_scenario("rod-traction"), duration=3.0, fine=False)
     failed = [r for r in rows if not r["pass"]]
     assert [(r["quantity"], r["element"]) for r in failed] == [("run_complete", "mujoco")]
 
@@ -209,7 +210,7 @@ def test_duration_keeps_the_scenario_rules(_mujoco, tmp_path):
 
 
 def test_cli_without_mujoco_exits_2(monkeypatch, tmp_path):
-    monkeypatch.setattr(mujoco_check, "mujoco_available", lambda: False)
+    monkeypatch.setattr(check, "mujoco_available", lambda: False)
     result = CliRunner().invoke(app, ["validate", "mujoco", "--out", str(tmp_path / "v")], catch_exceptions=False)
     assert result.exit_code == 2
     assert "pip install" in result.output and "validation" in result.output
@@ -264,7 +265,7 @@ END_OF_TRAVEL = [
 def test_end_of_travel_agrees(_mujoco, name, overrides, duration, monkeypatch):
     sc = decktow.load_scenario(name, overrides)
     runs = {}
-    rows = mujoco_check.compare(sc, duration=duration, fine=False, _runs=runs)
+    rows = check.compare(sc, duration=duration, fine=False, _runs=runs)
     ds = runs["decktow"]
     if name == "three-winch":  # the end of travel is reached in the compared window
         assert ds.winch_end_of_travel.sel(winch="front").values.any()
@@ -274,7 +275,7 @@ def test_end_of_travel_agrees(_mujoco, name, overrides, duration, monkeypatch):
         assert ds.tractor_speed_setpoint.values[ds.time.values > 3.0].min() == 0.0
     _check_rows(rows)
     # the comparison sees the law: without it in the check, it fails
-    monkeypatch.setattr(mujoco_check, "drum_with_end_stop", lambda dacc, *args: (dacc, 0.0))
-    monkeypatch.setattr(mujoco_check, "arc_length_to_end", lambda pts, u: 1e9)
-    rows = mujoco_check.compare(sc, duration=duration, fine=False)
+    monkeypatch.setattr(plant, "drum_with_end_stop", lambda dacc, *args: (dacc, 0.0))
+    monkeypatch.setattr(plant, "arc_length_to_end", lambda pts, u: 1e9)
+    rows = check.compare(sc, duration=duration, fine=False)
     assert not all(r["pass"] for r in rows)

@@ -44,7 +44,7 @@ def test_committed_document_matches_its_table_and_figures():
     assert all(r["pass"] for r in rows), "a committed row fails its target"
     assert {r["element"] for r in rows if r["quantity"] == "run_complete"} == {"decktow", "mujoco", "mujoco_fine"}
     # the document's MuJoCo table is the csv, number for number (nothing typed in by hand)
-    from decktow.validation.mujoco_check import markdown  # imports without mujoco (mujoco is lazy)
+    from decktow.validation.mujoco import markdown  # imports without mujoco (mujoco is lazy)
 
     assert markdown(rows, "validation/figures") in text
     for link in [line for line in text.splitlines() if line.startswith("![")]:
