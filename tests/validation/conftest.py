@@ -7,6 +7,8 @@ ropes and the path, and switches off the sea, the wind and the ship's speed unle
 from __future__ import annotations
 
 import dataclasses
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +17,12 @@ import decktow
 from decktow.model.compile import compile_model
 from decktow.result import build_dataset
 from decktow.simulate import run_kernel
+
+# the checkout's doc generators (tools/validation_*.py: they import decktow, decktow never imports them);
+# some of these tests run them or share their cases
+TOOLS = Path(__file__).resolve().parents[2] / "tools"
+if str(TOOLS) not in sys.path:
+    sys.path.append(str(TOOLS))
 
 G = 9.80665  # the kernel's gravity [m/s^2]
 

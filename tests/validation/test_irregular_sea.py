@@ -13,12 +13,12 @@ import sys
 
 import numpy as np
 import pytest
+from validation_sea_model import harmonic_record
 
 import decktow
 from decktow.physics import ship as S
 from decktow.scenario.load import ScenarioError
 from decktow.sea.measured import write_measured_csv
-from decktow.validation.sea_model import harmonic_record
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
 

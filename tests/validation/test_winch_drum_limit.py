@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from validation_report import WINCH_STRESS
 
 import decktow
 from decktow.model.compile import compile_model
 from decktow.scenario.load import ScenarioError
 from decktow.simulate import run_kernel
-from decktow.validation.report import WINCH_STRESS
 
 WINCHES = ("front", "rear_1", "rear_2")
 

@@ -1,6 +1,6 @@
-"""The sea through the whole model: checks for docs/sea.md, "Through the model" (issue 14).
+"""The sea through the whole model: checks for docs/sea.md, "Through the model".
 
-``python -m decktow.validation.sea_model [--doc docs/sea.md]`` regenerates every measured table of
+``python tools/validation_sea_model.py [--doc docs/sea.md]`` regenerates every measured table of
 docs/sea.md: the sea package's own (``decktow.sea.report``: RAO verification, parametric RAO,
 synthesis statistics) and this module's ``model`` table, measured here on the kernel:
 
@@ -41,9 +41,9 @@ def harmonic_record(sc, t):
 def measured_reproduces_harmonic() -> float:
     """Largest relative difference, over every float output, of the measured-motion run against the
     harmonic run it was written from (rod-traction-ss4, 12 s)."""
-    from ..scenario.load import load_scenario
-    from ..sea.measured import write_measured_csv
-    from ..simulate import simulate
+    from decktow.scenario.load import load_scenario
+    from decktow.sea.measured import write_measured_csv
+    from decktow.simulate import simulate
 
     base = load_scenario("rod-traction-ss4", ["duration=12 s", "steady_start=6 s"])
     with tempfile.TemporaryDirectory() as tmp:
@@ -67,10 +67,10 @@ def measured_reproduces_harmonic() -> float:
 def table_and_spot() -> tuple[float, float]:
     """(largest |ship_motion - table row| [SI], largest |deck_motion - (x + R spot - spot)| [m]) on
     rod-traction-irregular, 20 s."""
-    from ..model.compile import compile_model
-    from ..physics import frames as F
-    from ..scenario.load import load_scenario
-    from ..simulate import simulate
+    from decktow.model.compile import compile_model
+    from decktow.physics import frames as F
+    from decktow.scenario.load import load_scenario
+    from decktow.simulate import simulate
 
     sc = load_scenario("rod-traction-irregular", ["duration=20 s", "steady_start=10 s"])
     model = compile_model(sc)
@@ -92,11 +92,11 @@ def table_and_spot() -> tuple[float, float]:
 
 def mujoco_agreement() -> float | None:
     """Largest relative difference of the MuJoCo check's rows on rod-traction-irregular (6 s), or None."""
-    from . import mujoco_check
+    from decktow.validation import mujoco as check
 
-    if not mujoco_check.mujoco_available():
+    if not check.mujoco_available():
         return None
-    rows = mujoco_check.compare("rod-traction-irregular", duration=6.0, fine=False)
+    rows = check.compare("rod-traction-irregular", duration=6.0, fine=False)
     return max(float(r["relative_difference"]) for r in rows)
 
 
@@ -129,7 +129,7 @@ def update(doc: Path) -> None:
 
 
 def main(argv=None) -> None:
-    from ..sea import report
+    from decktow.sea import report
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--doc", default="docs/sea.md")
