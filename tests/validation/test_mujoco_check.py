@@ -134,6 +134,16 @@ def test_secured_helicopter_agrees(_mujoco):
     assert (runs["mujoco"].tie_down_slack.sum("time").values == slack.values).all()
 
 
+def test_every_modelled_element_has_its_twin():
+    """A schema class the check declares modelled is an element with its MuJoCo twin in plant.py (or a
+    declared non-element): declaring a new element modelled without a twin would compare it without its
+    forces."""
+    assert set(mjcf._MODELLED) == set(plant.TWINS) | plant.NOT_ELEMENTS
+    assert not set(plant.TWINS) & plant.NOT_ELEMENTS
+    for twin in set(plant.TWINS.values()):
+        assert callable(getattr(twin, "stage", None)), twin
+
+
 def test_every_preset_is_modelled():
     for name in decktow.scenario.load.preset_names():
         assert check.unmodelled(decktow.load_scenario(name)) == [], name

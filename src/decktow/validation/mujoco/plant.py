@@ -442,6 +442,41 @@ class DriveTwin:
         s.adot[a0], s.adot[a1], s.adot[a2] = u, dint, dvf
 
 
+# The MuJoCo twin of every schema class of an element kind the check models (with the parameter tables
+# that are part of one: a gear's tire, a winch's rope, capstan, drum and control; the wind acts on the bodies)
+TWINS = {
+    "Aircraft": BodyTwin,
+    "Tractor": BodyTwin,
+    "Wind": BodyTwin,
+    "Gear": GearTwin,
+    "Tire": GearTwin,
+    "TowBar": TowBarTwin,
+    "Winch": WinchTwin,
+    "Rope": WinchTwin,
+    "Capstan": WinchTwin,
+    "Drum": WinchTwin,
+    "WinchControl": WinchTwin,
+    "TieDown": TieDownTwin,
+    "Drive": DriveTwin,
+    "Path": PathTwin,
+}
+# the schema classes the check reads that are no element: the scenario and its limits (they judge outputs),
+# the ship and its sea (the deck motion, :func:`ship_motion`), hard points (outputs and stops, no force)
+NOT_ELEMENTS = frozenset(
+    {
+        "Scenario",
+        "Limits",
+        "Ship",
+        "Sea",
+        "ShipParticulars",
+        "AngularHarmonic",
+        "LinearHarmonic",
+        "Harmonic",
+        "HardPoint",
+    }
+)
+
+
 class Plant:
     """The callbacks' state: the element twins, the aux derivatives and the output records."""
 
