@@ -469,6 +469,9 @@ def operability(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="output folder [./decktow-operability-NAME]")] = None,
     workers: Annotated[int | None, typer.Option("--workers", "-j", help="local worker processes [all cores]")] = None,
     scheduler: Annotated[str | None, typer.Option(help="address of a dask.distributed scheduler")] = None,
+    scheduler_timeout: Annotated[
+        float, typer.Option(help="seconds to wait for --scheduler to answer before giving up (exit 2)")
+    ] = 10.0,
     resume: Annotated[bool, typer.Option(help="continue: run only the realisations without a result")] = False,
     keep_timeseries: Annotated[
         int, typer.Option("--keep-timeseries", help="write the Dataset of the first N realisations per condition")
@@ -479,23 +482,36 @@ def operability(
         bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
+    max_cases: Annotated[
+        int, typer.Option(help="refuse a study with more realisations than this (conditions x realisations)")
+    ] = 100_000,
 ):
     """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
     from .operability import OperabilityError, load_operability, run_operability
     from .scenario.load import ScenarioError
 
+    for opt, v, low in (
+        ("--workers", workers, 1),
+        ("--keep-timeseries", keep_timeseries, 0),
+        ("--max-cases", max_cases, 1),
+    ):
+        if v is not None and v < low:  # the options first: nothing read, expanded or run
+            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {low}.")
+            raise typer.Exit(EXIT_BAD_INPUT)
+    if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
+        err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
+        raise typer.Exit(EXIT_BAD_INPUT)
     try:
-        st = load_operability(file, set_ or [])
+        st = load_operability(file, set_ or [], max_cases=max_cases)
     except ScenarioError as exc:
         raise _refuse(exc, "the operability study was refused; nothing was run") from None
+    except KeyboardInterrupt:
+        err_console.print("interrupted while the conditions were checked; nothing was run or written")
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     out = out or Path(f"decktow-operability-{st.name}")
     if out.exists() and not out.is_dir():
         err_console.print(f"[bold red]error:[/] --out {escape(str(out))}: exists and is not a folder.")
         raise typer.Exit(EXIT_BAD_INPUT)
-    for opt, v in (("--workers", workers), ("--keep-timeseries", keep_timeseries)):
-        if v is not None and v < (1 if opt == "--workers" else 0):
-            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {1 if opt == '--workers' else 0}.")
-            raise typer.Exit(EXIT_BAD_INPUT)
     t0 = time.perf_counter()
     try:
         with _Counter(
@@ -510,9 +526,10 @@ def operability(
                 keep_timeseries=keep_timeseries,
                 progress=progress,
                 figures=figures,
+                connect_timeout=scheduler_timeout,
             )
     except OperabilityError as exc:
-        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except KeyboardInterrupt:
         err_console.print(f"interrupted: the finished realisations are in {escape(str(out))}/; --resume continues.")

@@ -11,15 +11,15 @@ Definitions (docs/operability.md):
   when ``ci_low`` > acceptance, undecided otherwise.
 
 Percentage of time operable: a scatter table gives the probability of each (Hs, Tp) cell, a heading
-distribution that of each heading; each (cell, heading) takes the decision of the grid condition with
-the nearest Tp and heading and the smallest Hs at or above the cell's (a cell above the grid's
-largest Hs is no-go: not shown to be safe). The weights of go, undecided and no-go sum to 1 for each
-combination of the other condition keys (wind, speed).
+distribution that of each heading (both checked when the study is loaded: :mod:`.scatter`); each
+(cell, heading) takes the decision of the grid condition with the nearest Tp and heading and the
+smallest Hs at or above the cell's (a cell above the grid's largest Hs is no-go: not shown to be safe).
+The weights of go, undecided and no-go sum to 1 for each combination of the other condition keys (wind,
+speed).
 """
 
 from __future__ import annotations
 
-import csv
 import itertools
 import json
 import math
@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from .realisation import ANY, LOAD_METRICS
+from .scatter import heading_weights, read_scatter
 from .statistics import decide, fit_extremes, wilson_interval
 
 __all__ = ["condition_rows", "extreme_rows", "read_scatter", "heading_weights", "operability"]
@@ -98,49 +99,18 @@ def extreme_rows(study, records, method: str = "mle") -> list[dict]:
     return rows
 
 
-def read_scatter(path: str | Path):
-    """A wave scatter table (CSV): the first row ``hs_m\\tp_s, Tp_1, Tp_2, ...`` [s], then one row per Hs:
-    ``Hs_i, p_i1, p_i2, ...`` (probabilities or occurrence counts; normalised to sum 1). Hs in m is the
-    upper edge of the row's class (docs/operability.md). Returns (hs, tp, P)."""
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
-    if len(rows) < 2 or len(rows[0]) < 2:
-        raise ValueError(f"{path}: the rule is a header row of Tp values and one row per Hs")
-    tp = np.array([float(v) for v in rows[0][1:]])
-    hs = np.array([float(r[0]) for r in rows[1:]])
-    p = np.array([[float(v) if v.strip() else 0.0 for v in r[1:]] for r in rows[1:]])
-    if p.shape != (hs.size, tp.size):
-        raise ValueError(f"{path}: every row must have {tp.size} probabilities")
-    if (p < 0).any() or p.sum() <= 0:
-        raise ValueError(f"{path}: probabilities must be >= 0 with a positive sum")
-    return hs, tp, p / p.sum()
-
-
-def heading_weights(spec, grid: list[float]) -> dict[float, float]:
-    """The heading distribution on the grid's headings [rad]: ``"uniform"``, or {"90 deg": w, ...}
-    (normalised; each heading mapped to the nearest grid heading)."""
-    from ..scenario.units import to_si
-
-    if spec == "uniform":
-        return {h: 1.0 / len(grid) for h in grid}
-    out = dict.fromkeys(grid, 0.0)
-    total = sum(spec.values())
-    for text, w in spec.items():
-        h = to_si(text, "rad")
-        nearest = min(grid, key=lambda g: abs(math.remainder(g - h, 2 * math.pi)))
-        out[nearest] += w / total
-    return out
-
-
 def operability(study, rows) -> list[dict]:
     """Percentage of time operable per combination of the condition keys other than sea.hs, sea.tp,
     sea.heading: the scatter-weighted share of go, undecided and no-go."""
     if study.scatter is None:
         return []
-    table = Path(study.scatter.table)
-    if not table.is_absolute() and study.folder is not None:
-        table = Path(study.folder) / table
-    hs_cells, tp_cells, p = read_scatter(table)
+    table = study.scatter_table  # checked when the study file was loaded
+    if table is None:  # a study built otherwise: read and checked now
+        path = Path(study.scatter.table)
+        if not path.is_absolute() and study.folder is not None:
+            path = Path(study.folder) / path
+        table = read_scatter(path, study.scatter.cells)
+    hs_cells, tp_cells, p = table.hs, table.tp, table.p
     decision = {r["condition"]: r["decision"] for r in rows if r["criterion"] == ANY}
     sea_keys = {"sea.hs", "sea.tp", "sea.heading"}
     others = [k for k in study.keys if k not in sea_keys]

@@ -318,6 +318,7 @@ def run_operability(
     progress: Callable[[int, int], None] | None = None,
     write: bool = True,
     figures: bool = True,
+    connect_timeout: float = 10.0,
 ) -> dict:
     """Run every realisation of ``study`` that ``out`` does not hold yet, then write the outputs.
 
@@ -326,7 +327,8 @@ def run_operability(
     workers : int, optional
         Local worker processes (default: all cores; 1 runs in this process). Ignored with a scheduler.
     scheduler, client :
-        A dask.distributed scheduler address, or a Client.
+        A dask.distributed scheduler address, or a Client. The scheduler is connected to (within
+        ``connect_timeout`` s) before anything is written: OperabilityError when it does not answer.
     resume : bool
         Keep the finished realisations in ``out`` and run the rest.
     keep_timeseries : int
@@ -343,6 +345,22 @@ def run_operability(
         (realisations run now), ``wall_s``, and ``paths`` of the files written with ``warnings`` (what of
         the study's scenarios lies off the ship's deck: operability.report.study_warnings).
     """
+    own_client = client is None and scheduler is not None
+    if own_client:  # before anything is written or run
+        from ..studies.run import connect_scheduler
+
+        client = connect_scheduler(
+            scheduler, connect_timeout, OperabilityError, "no realisation was run and nothing was written"
+        )
+    try:
+        return _run(study, out, workers, client, resume, keep_timeseries, batch, progress, write, figures)
+    finally:
+        if own_client:
+            client.close()
+
+
+def _run(study, out, workers, client, resume, keep_timeseries, batch, progress, write, figures) -> dict:
+    scheduler = None  # connected: the client
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     for stale in out.rglob(".*.tmp"):  # a write cut short by a kill: never a finished result

@@ -19,10 +19,14 @@ An operability study is TOML, validated like a scenario (unknown keys refused)::
 
     [scatter]                        # optional: percentage of time operable
     table = "scatter.csv"            # Hs x Tp probabilities (docs/operability.md), relative to this file
+    cells = "probabilities"          # or "counts" (occurrences)
     headings = { "90 deg" = 0.25, "135 deg" = 0.5, "180 deg" = 0.25 }   # or "uniform"
 
-Every condition is expanded and validated (scenario rules, model compiler checks) before anything
-runs. A condition's identity is its canonical key: the condition keys with their values in SI
+The whole file is checked before anything runs: its size and encoding (as a scenario file's), its
+keys, the number of realisations it asks for (conditions x realisations, the adaptive budget included:
+at most ``max_cases``, before any condition is expanded), the scatter table and heading distribution
+(:mod:`decktow.operability.scatter`), then every condition is expanded and validated (scenario rules,
+model compiler checks). A condition's identity is its canonical key: the condition keys with their values in SI
 (:func:`condition_key`), which also seeds its realisations (:mod:`decktow.operability.seeds`).
 """
 
@@ -30,18 +34,28 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import re
-import tomllib
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..scenario.load import ScenarioError, load_scenario, preset_names
+from ..scenario.load import ScenarioError, load_scenario, parse_toml, preset_names, read_toml_text
 from ..scenario.schema import Scenario
-from ..studies.spec import _slug, _study_errors, toml_value
+from ..studies.spec import MAX_CASES, slug, study_errors, toml_value
+from .scatter import ScatterTable, check_headings, read_scatter
 
-__all__ = ["OperabilityStudy", "Condition", "load_operability", "si_value", "condition_key", "short_key", "si_unit"]
+__all__ = [
+    "OperabilityStudy",
+    "Condition",
+    "load_operability",
+    "si_value",
+    "condition_key",
+    "short_key",
+    "si_unit",
+    "realisation_count",
+]
 
 
 class _Model(BaseModel):
@@ -49,13 +63,14 @@ class _Model(BaseModel):
 
 
 class Adaptive(_Model):
-    batch: int = Field(25, ge=1)
-    max_realisations: int = Field(ge=1)
+    batch: int = Field(25, ge=1, strict=True)
+    max_realisations: int = Field(ge=1, strict=True)
 
 
 class ScatterSpec(_Model):
     table: str
-    headings: dict[str, float] | str = "uniform"
+    cells: Literal["probabilities", "counts"] = "probabilities"
+    headings: dict[str, Any] | str = "uniform"  # checked by check_headings (key, weight and rule named)
 
 
 class OperabilityFile(_Model):
@@ -63,15 +78,27 @@ class OperabilityFile(_Model):
     description: str = ""
     base: str
     set: dict[str, Any] = Field(default_factory=dict)
-    realisations: int = Field(ge=1, le=1_000_000)
-    seed: int = Field(ge=0)
+    realisations: int = Field(ge=1, le=1_000_000, strict=True)
+    seed: int = Field(ge=0, strict=True)
     acceptance: float = Field(0.05, gt=0.0, lt=1.0)
-    conditions: dict[str, list[Any]] = Field(default_factory=dict)
+    conditions: dict[str, list[Any]] | None = None
     adaptive: Adaptive | None = None
     scatter: ScatterSpec | None = None
 
     @model_validator(mode="after")
     def _check(self):
+        if not self.name.strip() or any(c in "/\\" or ord(c) < 32 for c in self.name):
+            raise ValueError(
+                f"name = {self.name!r}: the rule is a name without / or \\ or control characters (it names the "
+                "default --out folder, decktow-operability-NAME)"
+            )
+        if self.conditions is None:
+            raise ValueError(
+                "[conditions] is missing; the rule is a [conditions] table: the grid, at least one scenario key "
+                'with a list of values (e.g. "sea.hs" = ["2 m", "3 m"])'
+            )
+        if not self.conditions:
+            raise ValueError("[conditions] is empty; the rule is at least one key with a list of values")
         for key, values in self.conditions.items():
             if not values:
                 raise ValueError(f"conditions.{key}: the rule is a non-empty list of values")
@@ -109,6 +136,7 @@ class OperabilityStudy(BaseModel):
     conditions: list[Condition]
     adaptive: Adaptive | None = None
     scatter: ScatterSpec | None = None
+    scatter_table: ScatterTable | None = None  # the checked table (read when the study file was loaded)
     folder: str | None = None  # the study file's folder (the scatter table is relative to it)
     extra: list[str] = Field(default_factory=list)
 
@@ -147,33 +175,93 @@ def condition_key(pairs: list[tuple[str, Any]]) -> str:
     return json.dumps([[k, v] for k, v in pairs], separators=(",", ":"))
 
 
-def load_operability(source: str | Path, extra: list[str] | None = None, *, compile_check: bool = True):
-    """Read an operability study file, expand its conditions and validate every one.
+def load_operability(
+    source: str | Path,
+    extra: list[str] | None = None,
+    *,
+    compile_check: bool = True,
+    max_cases: int = MAX_CASES,
+):
+    """Read an operability study file, check it, expand its conditions and validate every one.
 
     ``extra``: ``key=value`` overrides for every realisation after the file's own. ``compile_check``:
     also run the model compiler's numeric checks on every condition (as ``decktow study`` does).
+    ``max_cases``: a study asking for more realisations (conditions x realisations, or x
+    ``adaptive.max_realisations``) is refused with its count before any condition is expanded
+    (``decktow operability --max-cases``).
 
     Raises
     ------
     ScenarioError
-        The file or a condition is refused (the message names the condition, the key and the rule).
+        The file or a condition is refused (the message names the file or condition, the key and the rule).
     """
     path = Path(source)
     if not path.is_file():
         raise ScenarioError([f"operability study {str(source)!r}: not a file"])
     where, folder = str(path), path.parent
-    try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError([f"{where}: not valid TOML: {exc}"]) from None
+    raw = parse_toml(read_toml_text(path, where), where)  # at most the file size limit read; UTF-8
     try:
         spec = OperabilityFile.model_validate(raw)
     except ValidationError as exc:
-        raise ScenarioError(_study_errors(exc, where)) from None
-    return expand(spec, folder, where, extra=extra, compile_check=compile_check)
+        raise ScenarioError(study_errors(exc, where)) from None
+    check_count(spec, where, max_cases)
+    table = check_file(spec, folder, where)
+    return expand(spec, folder, where, extra=extra, compile_check=compile_check, scatter_table=table)
 
 
-def expand(spec: OperabilityFile, folder: Path | None, where: str, *, extra=None, compile_check=True):
+def realisation_count(spec: OperabilityFile) -> tuple[int, int, int]:
+    """(conditions, realisations per condition at most, their product) of a study file, not expanded."""
+    conditions = math.prod(len(v) for v in spec.conditions.values())
+    per = max(spec.realisations, spec.adaptive.max_realisations if spec.adaptive is not None else 0)
+    return conditions, per, conditions * per
+
+
+def check_count(spec: OperabilityFile, where: str, max_cases: int = MAX_CASES) -> None:
+    """Refuse a study asking for more than ``max_cases`` realisations (the rule of ``decktow study
+    --max-cases``, over conditions x realisations)."""
+    if isinstance(max_cases, bool) or not isinstance(max_cases, int) or max_cases < 1:
+        raise ScenarioError([f"max_cases = {max_cases!r}: the rule is an integer >= 1"])
+    conditions, per, total = realisation_count(spec)
+    if total <= max_cases:
+        return
+    sizes = " x ".join(f"{len(v)} {k}" for k, v in spec.conditions.items())
+    budget = "adaptive.max_realisations" if per > spec.realisations else "realisations"
+    raise ScenarioError(
+        [
+            f"{where}: {total:,} realisations: {conditions:,} conditions ({sizes}) x {per:,} realisations each "
+            f"({budget} = {per:,}); the rule is at most {max_cases:,} realisations in one study (--max-cases, or "
+            "load_operability(..., max_cases=N)); split the study or give fewer values or realisations"
+        ]
+    )
+
+
+def check_file(spec: OperabilityFile, folder: Path | None, where: str) -> ScatterTable | None:
+    """The study file's own rules beyond its schema (condition keys, the scatter table and the heading
+    distribution), before any condition is expanded; returns the checked scatter table."""
+    keys = list(spec.conditions)
+    problems = []
+    if "sea.seed" in keys:
+        problems.append(f"{where}: conditions: sea.seed is set per realisation from the master seed")
+    table = None
+    if spec.scatter is not None:
+        if "sea.hs" not in keys:
+            problems.append(f"{where}: scatter: the rule is a condition grid over sea.hs (the table's rows)")
+        problems.extend(check_headings(spec.scatter.headings, where, keys))
+        path = Path(spec.scatter.table)
+        if not path.is_absolute() and folder is not None:
+            path = folder / path
+        try:
+            table = read_scatter(path, spec.scatter.cells, where=f"{where}: scatter.table {str(path)!r}")
+        except ScenarioError as exc:
+            problems.extend(exc.messages)
+    if problems:
+        raise ScenarioError(problems)
+    return table
+
+
+def expand(
+    spec: OperabilityFile, folder: Path | None, where: str, *, extra=None, compile_check=True, scatter_table=None
+):
     base: str | Path = spec.base
     if folder is not None and spec.base not in preset_names() and (folder / spec.base).is_file():
         base = folder / spec.base
@@ -184,7 +272,7 @@ def expand(spec: OperabilityFile, folder: Path | None, where: str, *, extra=None
     seen: dict[str, str] = {}
     for index, values in enumerate(itertools.product(*(spec.conditions[k] for k in keys))):
         pairs = list(zip(keys, values, strict=True))
-        name = "__".join(f"{'.'.join(k.split('.')[-2:])}={_slug(v)}" for k, v in pairs) or "base"
+        name = "__".join(f"{'.'.join(k.split('.')[-2:])}={slug(v)}" for k, v in pairs) or "base"
         overrides = common + [f"{k}={toml_value(v)}" for k, v in pairs]
         try:
             sc = load_scenario(base, overrides)
@@ -223,10 +311,6 @@ def expand(spec: OperabilityFile, folder: Path | None, where: str, *, extra=None
                 scenario=sc,
             )
         )
-    if "sea.seed" in keys:
-        problems.append(f"{where}: conditions: sea.seed is set per realisation from the master seed")
-    if spec.scatter is not None and "sea.hs" not in keys:
-        problems.append(f"{where}: scatter: the rule is a condition grid over sea.hs (the table's rows)")
     if problems:
         raise ScenarioError(problems)
     return OperabilityStudy(
@@ -241,6 +325,7 @@ def expand(spec: OperabilityFile, folder: Path | None, where: str, *, extra=None
         conditions=conditions,
         adaptive=spec.adaptive,
         scatter=spec.scatter,
+        scatter_table=scatter_table,
         folder=None if folder is None else str(folder),
         extra=list(extra or []),
     )

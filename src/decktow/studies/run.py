@@ -25,7 +25,15 @@ from .procs import local_pool, sigint_blocked, stop_workers, warm_kernel
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
-__all__ = ["run_case", "run_study", "StudyOutcome", "StudyError", "StudyInterrupted", "code_fingerprint"]
+__all__ = [
+    "run_case",
+    "run_study",
+    "StudyOutcome",
+    "StudyError",
+    "StudyInterrupted",
+    "code_fingerprint",
+    "connect_scheduler",
+]
 
 
 class StudyError(ValueError):
@@ -166,7 +174,7 @@ def run_study(
     have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
     own_client = client is None and scheduler is not None
     if own_client:
-        client = _connect(scheduler, connect_timeout)  # before anything is written
+        client = connect_scheduler(scheduler, connect_timeout)  # before anything is written
     try:
         (out / "results").mkdir(parents=True, exist_ok=True)
         for stale in (out / "results").glob(".*.tmp"):  # a write cut short by a kill: never a finished result
@@ -245,17 +253,26 @@ def _differences(old: dict, new: dict, shown: int = 3) -> list[str]:
     return out
 
 
-def _connect(scheduler: str, timeout: float):
-    """A dask client of the scheduler at ``scheduler``, or a StudyError saying why not (in ``timeout`` s)."""
+def connect_scheduler(
+    scheduler: str, timeout: float, error: type[Exception] = StudyError, what: str = "nothing was written"
+):
+    """A dask client of the scheduler at ``scheduler``, or ``error`` saying why not (in ``timeout`` s), one
+    line ending with ``what`` (``decktow study`` and ``decktow operability``)."""
     from dask.distributed import Client
 
+    if not (isinstance(scheduler, str) and scheduler.strip()):
+        raise error(
+            f"--scheduler {scheduler!r}: the rule is the address of a running dask scheduler, e.g. "
+            f"tcp://host:8786; {what}"
+        )
     try:
         return Client(scheduler, timeout=timeout)
     except Exception as exc:  # a bad address (ValueError), no answer (OSError), anything else dask raises
-        raise StudyError(
-            f"--scheduler {scheduler}: cannot connect ({type(exc).__name__}: {exc}); the rule is the address "
+        reason = " ".join(str(exc).split())
+        raise error(
+            f"--scheduler {scheduler}: cannot connect ({type(exc).__name__}: {reason}); the rule is the address "
             f"of a running dask scheduler, e.g. tcp://host:8786, answering within --scheduler-timeout "
-            f"({timeout:g} s); nothing was written"
+            f"({timeout:g} s); {what}"
         ) from None
 
 

@@ -55,7 +55,17 @@ from ..scenario.load import (
 )
 from ..scenario.schema import Scenario
 
-__all__ = ["Study", "Case", "load_study", "study_names", "study_descriptions", "toml_value"]
+__all__ = [
+    "Study",
+    "Case",
+    "load_study",
+    "study_names",
+    "study_descriptions",
+    "toml_value",
+    "slug",
+    "study_errors",
+    "MAX_CASES",
+]
 
 _BUILTIN = "decktow.studies.builtin"
 CASE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.=+-]*$")
@@ -133,8 +143,9 @@ class StudyFile(_Model):
         return self
 
 
-def _study_errors(exc: ValidationError, where: str) -> list[str]:
-    """A study file's validation errors as decktow's lines (key, value, rule), no pydantic wording."""
+def study_errors(exc: ValidationError, where: str) -> list[str]:
+    """A study file's validation errors as decktow's lines (key, value, rule), no pydantic wording (also
+    an operability study file's: :mod:`decktow.operability.spec`)."""
     lines = []
     for err in exc.errors():
         key = ".".join(str(p) for p in err["loc"]) or "(top level)"
@@ -223,11 +234,11 @@ def study_descriptions() -> dict[str, str]:
     return out
 
 
-def _slug(value: Any) -> str:
-    """A value as part of a file name: "5 deg" -> "5-deg", "-90 deg" -> "-90-deg" (the sign kept),
-    "5 m/s" -> "5-m-s", a list -> its items joined by "_"."""
+def slug(value: Any) -> str:
+    """A value as part of a case or condition name (a file name): "5 deg" -> "5-deg", "-90 deg" -> "-90-deg"
+    (the sign kept), "5 m/s" -> "5-m-s", a list -> its items joined by "_"."""
     if isinstance(value, list):
-        return "_".join(_slug(v) for v in value)
+        return "_".join(slug(v) for v in value)
     return re.sub(r"[^A-Za-z0-9_.=+-]+", "-", str(value)).rstrip("-") or "x"
 
 
@@ -449,7 +460,7 @@ def load_study(
     try:
         spec = StudyFile.model_validate(raw)
     except ValidationError as exc:
-        raise ScenarioError(_study_errors(exc, where)) from None
+        raise ScenarioError(study_errors(exc, where)) from None
     total = case_count(spec)
     if total > max_cases:
         sizes = " x ".join(f"{len(v)} ({k})" for k, v in spec.grid.items()) if spec.grid else "named cases"
@@ -471,7 +482,7 @@ def load_study(
         named = [(c.name, [f"{k}={toml_value(v)}" for k, v in c.set.items()]) for c in spec.cases]
     else:
         keys = list(spec.grid)
-        texts = [[(_slug(v), f"{k}={toml_value(v)}") for v in spec.grid[k]] for k in keys]
+        texts = [[(slug(v), f"{k}={toml_value(v)}") for v in spec.grid[k]] for k in keys]
         short = [".".join(k.split(".")[-2:]) for k in keys]
         named = [
             # "ship.roll.amplitude" = "5 deg" -> roll.amplitude=5-deg; several keys joined by "__"
