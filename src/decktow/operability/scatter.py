@@ -28,7 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scenario.load import ScenarioError, read_text_file
+from ..scenario.load import ScenarioError
+from ..scenario.textfile import TextFileError, read_text_file
 
 __all__ = ["SUM_TOLERANCE", "ScatterTable", "read_scatter", "check_headings", "heading_weights"]
 
@@ -94,7 +95,10 @@ def read_scatter(path: str | Path, cells: str = "probabilities", where: str | No
         raise ScenarioError([f"{where}: cells = {cells!r}: the rule is one of {', '.join(CELLS)}"])
     if not path.is_file():
         raise ScenarioError([f"{where}: not a file; the rule is a CSV scatter table (relative to the study file)"])
-    text = read_text_file(path, where, "a scatter table (a few kB)", "a CSV text file in UTF-8")
+    try:
+        text = read_text_file(path, where, "a scatter table (a few kB)", "a CSV text file in UTF-8")
+    except TextFileError as exc:
+        raise ScenarioError([str(exc)]) from None
     rows = _rows(text, where)
     if len(rows) < 2 or len(rows[0][1]) < 2:
         raise ScenarioError([f"{where}: the rule is a header row of Tp values and at least one row per Hs class"])

@@ -92,46 +92,14 @@ def _read_raw(source: str | Path, seen: tuple = (), what: str = "scenario") -> d
 
 def read_toml_text(path: Path, where: str) -> str:
     """The text of a scenario or study file, refused (ScenarioError) when larger than the limit
-    (``DECKTOW_MAX_SCENARIO_SIZE``, default 10 MB; at most that much is read) or not UTF-8."""
-    return read_text_file(path, where)
-
-
-def read_text_file(
-    path: Path,
-    where: str,
-    what: str = "a scenario or study file (a scenario has a few kB)",
-    rule: str = "a TOML text file in UTF-8",
-) -> str:
-    """The text of a small input file (``what``, e.g. a scenario, study or scatter table), refused
-    (ScenarioError) when larger than ``DECKTOW_MAX_SCENARIO_SIZE`` (default 10 MB; at most that much is
-    read) or not UTF-8 (the first bad byte named: its value, offset, line and column)."""
-    from ..budget import ENV_FILE, format_bytes, max_scenario_bytes
+    (``DECKTOW_MAX_SCENARIO_SIZE``, default 10 MB; at most that much is read) or not UTF-8
+    (:func:`decktow.scenario.textfile.read_text_file`)."""
+    from .textfile import TextFileError, read_text_file
 
     try:
-        limit = max_scenario_bytes()
-    except ValueError as exc:
+        return read_text_file(path, where)
+    except TextFileError as exc:
         raise ScenarioError([str(exc)]) from None
-    with open(path, "rb") as f:  # read at most limit + 1 bytes: a huge or endless file is not read whole
-        data = f.read(limit + 1)
-    if len(data) > limit:
-        size = max(path.stat().st_size, len(data))
-        raise ScenarioError(
-            [
-                f"{where}: {format_bytes(size)}, more than the limit of {format_bytes(limit)} for {what}; "
-                f"the rule is a smaller file, or a higher limit with {ENV_FILE} (e.g. 50 MB)"
-            ]
-        )
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise ScenarioError(
-            [
-                f"{where}: not a UTF-8 text file (byte 0x{data[exc.start]:02x} at offset {exc.start}, line {line} "
-                f"column {column}: {exc.reason}); the rule is {rule}"
-            ]
-        ) from None
 
 
 def parse_toml(text: str, where: str) -> dict:
