@@ -190,9 +190,19 @@ HEAD = 'name = "t"\nbase = "three-winch-irregular"\nrealisations = 2\nseed = 1\n
         (HEAD + '[conditions]\n"sea.hs" = []\n', "conditions.sea.hs: the rule is a non-empty list of values"),
         (HEAD.replace("seed = 1", "seed = true") + '[conditions]\n"sea.hs" = ["3 m"]\n', "seed:"),
         (HEAD.replace("= 2", "= 2.5") + '[conditions]\n"sea.hs" = ["3 m"]\n', "realisations:"),
-        (HEAD + 'acceptance = nan\n[conditions]\n"sea.hs" = ["3 m"]\n', "acceptance:"),
+        (HEAD + 'acceptance = nan\n[conditions]\n"sea.hs" = ["3 m"]\n', "acceptance: nan: the rule is a finite number"),
         (HEAD.replace('"t"', '"a/b"') + '[conditions]\n"sea.hs" = ["3 m"]\n', "name = 'a/b': the rule is a name"),
         (HEAD + '[conditions]\n"sea.seed" = [1, 2]\n', "sea.seed is set per realisation"),
+    ],
+    ids=[
+        "no-conditions",
+        "empty-conditions",
+        "empty-list",
+        "bool-seed",
+        "float-count",
+        "nan-acceptance",
+        "name",
+        "seed",
     ],
 )
 def test_study_file_refused_at_load(text, message, tmp_path, monkeypatch, counted):

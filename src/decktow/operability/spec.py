@@ -39,7 +39,7 @@ import re
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..scenario.load import ScenarioError, load_scenario, parse_toml, preset_names, read_toml_text
 from ..scenario.schema import Scenario
@@ -84,6 +84,13 @@ class OperabilityFile(_Model):
     conditions: dict[str, list[Any]] | None = None
     adaptive: Adaptive | None = None
     scatter: ScatterSpec | None = None
+
+    @field_validator("acceptance", mode="before")
+    @classmethod
+    def _finite(cls, value):
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f"{value}: the rule is a finite number, 0 < acceptance < 1")
+        return value
 
     @model_validator(mode="after")
     def _check(self):
