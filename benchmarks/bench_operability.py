@@ -132,8 +132,9 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         study = tmp / "bench.toml"
-        study.write_text(
-            f'name = "bench"\nbase = "{args.scenario}"\nrealisations = {args.realisations}\nseed = 1\n[conditions]\n'
+        study.write_text(  # one condition: the base's own Hs (a study has a [conditions] grid)
+            f'name = "bench"\nbase = "{args.scenario}"\nrealisations = {args.realisations}\nseed = 1\n'
+            f'[conditions]\n"sea.hs" = ["{sc.sea.hs!r} m"]\n'
         )
         st = load_operability(study)
         t0 = time.perf_counter()
