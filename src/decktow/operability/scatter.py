@@ -122,7 +122,11 @@ def read_scatter(path: str | Path, cells: str = "probabilities", where: str | No
             if v is None:
                 problems.append(f"{cell}: the rule is a number in every cell (0 for none)")
             elif not math.isfinite(v) or v < 0 or (cells == "probabilities" and v > 1):
-                hint = '; a table of occurrence counts: cells = "counts" in [scatter]' if v == v and v > 1 else ""
+                hint = (
+                    '; a table of occurrence counts: cells = "counts" in [scatter]'
+                    if cells == "probabilities" and 1 < v < math.inf
+                    else ""
+                )
                 problems.append(f"{cell}: the rule is {rule}{hint}")
             else:
                 p[i, j] = v
