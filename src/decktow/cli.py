@@ -562,6 +562,9 @@ def operability(
     scheduler: Annotated[
         str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")
     ] = None,
+    scheduler_timeout: Annotated[
+        float, typer.Option(metavar="S", help="seconds to wait for --scheduler to answer before giving up (exit 2)")
+    ] = 10.0,
     resume: Annotated[bool, typer.Option(help="continue: run only the realisations without a result")] = False,
     keep_timeseries: Annotated[
         int,
@@ -579,20 +582,33 @@ def operability(
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
     overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    max_cases: Annotated[
+        int, typer.Option(metavar="N", help="refuse more realisations than this (conditions x realisations)")
+    ] = 100_000,
 ):
     """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
     from .operability import OperabilityError, load_operability, run_operability
     from .scenario.load import ScenarioError
 
+    for opt, v, low in (
+        ("--workers", workers, 1),
+        ("--keep-timeseries", keep_timeseries, 0),
+        ("--max-cases", max_cases, 1),
+    ):
+        if v is not None and v < low:  # the options first: nothing read, expanded or run
+            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {low}.")
+            raise typer.Exit(EXIT_BAD_INPUT)
+    if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
+        err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
+        raise typer.Exit(EXIT_BAD_INPUT)
     try:
-        st = load_operability(file, set_ or [])
+        st = load_operability(file, set_ or [], max_cases=max_cases)
     except ScenarioError as exc:
         raise _refuse(exc, "the operability study was refused; nothing was run") from None
+    except KeyboardInterrupt:
+        err_console.print("interrupted while the conditions were checked; nothing was run or written")
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     out = out or Path(f"decktow-operability-{st.name}")
-    for opt, v in (("--workers", workers), ("--keep-timeseries", keep_timeseries)):
-        if v is not None and v < (1 if opt == "--workers" else 0):
-            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {1 if opt == '--workers' else 0}.")
-            raise typer.Exit(EXIT_BAD_INPUT)
     from .operability.runner import OPERABILITY_FILES
 
     folder = _open_out(out, overwrite, "operability", OPERABILITY_FILES, report)
@@ -612,11 +628,13 @@ def operability(
                 keep_timeseries=keep_timeseries,
                 progress=progress,
                 figures=figures,
+                connect_timeout=scheduler_timeout,
             )
     except OutFolderError as exc:
         raise _refuse(exc, "a file in the output folder was refused; it was not touched") from None
     except OperabilityError as exc:
-        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        folder.discard_if_empty()  # refused before anything was written (a scheduler that does not answer)
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:  # a full disk: the finished realisations stay, --resume continues
         raise _write_failed(out, exc) from None

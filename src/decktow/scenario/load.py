@@ -93,30 +93,14 @@ def _read_raw(source: str | Path, seen: tuple = (), what: str = "scenario") -> d
 
 def read_toml_text(path: Path, where: str) -> str:
     """The text of a scenario or study file, refused (ScenarioError) when larger than the limit
-    (``DECKTOW_MAX_SCENARIO_SIZE``, default 10 MB; at most that much is read) or not UTF-8."""
-    from ..budget import ENV_FILE, format_bytes, max_scenario_bytes
+    (``DECKTOW_MAX_SCENARIO_SIZE``, default 10 MB; at most that much is read) or not UTF-8
+    (:func:`decktow.scenario.textfile.read_text_file`)."""
+    from .textfile import TextFileError, read_text_file
 
     try:
-        limit = max_scenario_bytes()
-    except ValueError as exc:
+        return read_text_file(path, where)
+    except TextFileError as exc:
         raise ScenarioError([str(exc)]) from None
-    with open(path, "rb") as f:  # read at most limit + 1 bytes: a huge or endless file is not read whole
-        data = f.read(limit + 1)
-    if len(data) > limit:
-        size = max(path.stat().st_size, len(data))
-        raise ScenarioError(
-            [
-                f"{where}: {format_bytes(size)}, more than the limit of {format_bytes(limit)} for a scenario or "
-                f"study file (a scenario has a few kB); the rule is a smaller file, or a higher limit with "
-                f"{ENV_FILE} (e.g. 50 MB)"
-            ]
-        )
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ScenarioError(
-            [f"{where}: not a UTF-8 text file (byte {exc.start}: {exc.reason}); a scenario is a TOML text file"]
-        ) from None
 
 
 def parse_toml(text: str, where: str) -> dict:
