@@ -320,7 +320,12 @@ def run(
     ] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no summary table")] = False,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
     max_memory: Annotated[
         str | None,
         typer.Option(
@@ -425,7 +430,12 @@ def study(
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
     max_cases: Annotated[int, typer.Option(metavar="N", help="refuse a study with more cases than this")] = 100_000,
     report: Annotated[
         bool, typer.Option("--report", help="also write report.html and reports/<case>.html (offline pages)")
@@ -581,7 +591,12 @@ def operability(
         bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
     max_cases: Annotated[
         int, typer.Option(metavar="N", help="refuse more realisations than this (conditions x realisations)")
     ] = 100_000,
@@ -754,7 +769,12 @@ def validate_mujoco(
     ] = None,
     fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
     figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
 ):
     """Build each scenario in MuJoCo, run it and decktow, write validation.csv + figures/ into --out.
 
