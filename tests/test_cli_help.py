@@ -12,7 +12,7 @@ from decktow.cli import app
 COMMANDS = [[], ["run"], ["show"], ["presets"], ["study"], ["studies"], ["operability"], ["report"], ["validate"]]
 COMMANDS.append(["validate", "mujoco"])
 FLAGS = {  # a command's on/off options: shown as flags, never with a value type
-    "run": ["--figures / --no-figures", "-q, --quiet", "--overwrite / --no-overwrite", "--report"],
+    "run": ["--figures / --no-figures", "-q, --quiet", "--overwrite", "--report"],
     "study": ["--resume / --no-resume", "--timeseries / --no-timeseries", "-q, --quiet", "--report"],
     "operability": ["--resume / --no-resume", "--figures / --no-figures", "-q, --quiet", "--report"],
     "report": ["--cases / --no-cases", "-q, --quiet"],
