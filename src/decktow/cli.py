@@ -444,7 +444,6 @@ def study(
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
     from .studies import StudyError, StudyFailed, StudyInterrupted, run_study
-    from .studies.compare import study_figures, write_paper_comparison
 
     if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
         err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
@@ -482,6 +481,7 @@ def study(
                     progress=progress,
                     timeseries=timeseries,
                     connect_timeout=scheduler_timeout,
+                    figures=figures,
                 )
         except OutFolderError as exc:
             raise _refuse(exc, "a file in the output folder was refused; no case was run") from None
@@ -496,19 +496,9 @@ def study(
             raise typer.Exit(EXIT_DIVERGED) from None
         except OSError as exc:
             raise _write_failed(out, exc) from None
-        written = ["cases.parquet", "cases.csv", "results/"]
-        try:
-            if figures and timeseries:
-                study_figures(st, out)
-                written.append("figures/")
-            elif figures and not quiet:
-                console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
-            rows = []
-            if st.paper or st.trend:
-                rows = write_paper_comparison(st, out)
-                written.append("paper_comparison.csv")
-        except OSError as exc:
-            raise _write_failed(out, exc) from None
+        written, rows = outcome["written"], outcome["comparison"]
+        if figures and not timeseries and not quiet:
+            console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
         if report:
             _write_report(out, quiet)
     if not quiet:

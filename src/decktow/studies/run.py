@@ -142,7 +142,8 @@ def code_fingerprint() -> str:
 
 
 class StudyOutcome(dict):
-    """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float}``."""
+    """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float, "written": [files
+    and folders written], "comparison": [rows of paper_comparison.csv]}``."""
 
 
 def _local_executor(workers: int, study: Study):
@@ -163,6 +164,7 @@ def run_study(
     timeseries: bool = True,
     connect_timeout: float = 10.0,
     overwrite: bool = False,
+    figures: bool = True,
 ) -> StudyOutcome:
     """Run every case of ``study`` that has no finished result in ``out``.
 
@@ -184,6 +186,10 @@ def run_study(
         write is most of a case's time. Part of the study's identity: --resume keeps the choice.
     connect_timeout : float
         Seconds to wait for ``scheduler`` to answer.
+    figures : bool
+        Draw the study's overlay figures (``figures/``, from the cases' time series: only with
+        ``timeseries``). The paper comparison (``paper_comparison.csv``) is written for a study with
+        paper values or trends. The folder is then the one ``decktow study`` writes.
     overwrite : bool
         Write into a folder holding files decktow did not write, or another command's results (the
         folder rule of :mod:`decktow.io`: none of them is replaced or deleted). ``out`` may also be an
@@ -209,10 +215,27 @@ def run_study(
             claim(p for c in study.cases for p in result_paths(out, c.name))
             (out / "results").mkdir(parents=True, exist_ok=True)
             atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
-            return _run_cases(study, out, have, workers, client, progress, timeseries)
+            outcome = _run_cases(study, out, have, workers, client, progress, timeseries)
         finally:
             if own_client:
                 client.close()
+        _write_study_outputs(study, out, outcome, figures and timeseries)
+        return outcome
+
+
+def _write_study_outputs(study: Study, out: Path, outcome: StudyOutcome, figures: bool) -> None:
+    """After the cases: the figures (from the cases' time series) and the paper comparison; the files
+    written are listed in ``outcome["written"]``, the comparison's rows in ``outcome["comparison"]``."""
+    from .compare import study_figures, write_paper_comparison
+
+    outcome["written"] = ["cases.parquet", "cases.csv", "results/"]
+    if figures:
+        study_figures(study, out)
+        outcome["written"].append("figures/")
+    outcome["comparison"] = []
+    if study.paper or study.trend:
+        outcome["comparison"] = write_paper_comparison(study, out)
+        outcome["written"].append("paper_comparison.csv")
 
 
 def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tuple[set, set]:
