@@ -374,3 +374,30 @@ def test_report_never_replaces_a_report_decktow_did_not_write(tmp_path, monkeypa
     assert manifest["command"] == "run" and "report.html" in manifest["files"]
     result = invoke(["report", "out", "-q"], tmp_path, monkeypatch)  # its own report: replaced
     assert result.exit_code == 0, result.output
+
+
+def test_the_file_writers_of_the_api_replace_no_file_unless_told(tmp_path):
+    import numpy as np
+
+    from decktow.sea import rao as R
+    from decktow.sea.measured import write_measured_csv
+
+    t = np.linspace(0.0, 1.0, 11)
+    mine = tmp_path / "record.csv"
+    mine.write_text("mine")
+    with pytest.raises(FileExistsError, match="overwrite=True"):
+        write_measured_csv(mine, t, np.zeros((t.size, 6)))
+    assert mine.read_text() == "mine"
+    write_measured_csv(mine, t, np.zeros((t.size, 6)), overwrite=True)
+    assert mine.read_text().startswith("time_s,")
+    rao = R.load_rao(R.packaged("s175"))
+    for path, write in (
+        (tmp_path / "r.nc", lambda p, **kw: rao.to_netcdf(p, **kw)),
+        (tmp_path / "r.csv", lambda p, **kw: R.write_rao_csv(rao, p, **kw)),
+    ):
+        path.write_text("mine")
+        with pytest.raises(FileExistsError):
+            write(path)
+        assert path.read_text() == "mine"
+        write(path, overwrite=True)
+        assert path.stat().st_size > 100

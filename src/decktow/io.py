@@ -47,6 +47,7 @@ __all__ = [
     "active",
     "claim",
     "discard_temporaries",
+    "refuse_existing",
     "MANIFEST_NAME",
 ]
 
@@ -101,6 +102,16 @@ def discard_temporaries(path: str | os.PathLike) -> None:
     for tmp in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
         if _TEMPORARY.match(tmp.name) and len(tmp.name) == len(path.name) + 14 and not tmp.is_symlink():
             tmp.unlink(missing_ok=True)
+
+
+def refuse_existing(path: str | os.PathLike, overwrite: bool) -> None:
+    """A writer of a file the caller names (a RAO or a record converted to decktow's layout) never
+    replaces a file unless told to: FileExistsError unless ``overwrite``."""
+    if not overwrite and (os.path.exists(path) or os.path.islink(path)):
+        raise FileExistsError(
+            f"{path}: exists; the rule is a new file, or overwrite=True to replace it (decktow replaces no file "
+            "it was not told to)"
+        )
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:

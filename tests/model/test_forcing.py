@@ -149,7 +149,7 @@ def _flat_rao(path, top=1000.0):
     heading = np.arange(0.0, 360.0, 30.0)
     values = np.zeros((1, heading.size, omega.size, 6), dtype=complex)
     values[..., 2] = 1.0
-    write_rao_csv(RAO(omega, heading, np.array([0.0]), values, particulars={"name": "flat"}), path)
+    write_rao_csv(RAO(omega, heading, np.array([0.0]), values, particulars={"name": "flat"}), path, overwrite=True)
 
 
 def _short_sea(tmp_path, tp):

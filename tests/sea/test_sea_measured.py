@@ -100,7 +100,7 @@ def test_refuses_missing_columns_and_partial_rates(tmp_path):
         M.read_measured(p)
     t = np.arange(0.0, 2.0, 0.1)
     x, v = harmonic(t)
-    M.write_measured_csv(p, t, x, v)
+    M.write_measured_csv(p, t, x, v, overwrite=True)  # replaces the broken file above
     lines = p.read_text().splitlines()
     lines[0] = lines[0].replace("yaw_deg_per_s", "yaw_dps")
     p.write_text("\n".join(lines) + "\n")

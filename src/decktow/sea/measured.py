@@ -254,8 +254,12 @@ def measured_table(path, t0: float, dt: float, n: int, report: dict | None = Non
     return resample(read_measured(path), t0, dt, n, report)
 
 
-def write_measured_csv(path, time, values, rates=None) -> None:
-    """Write a record in the CSV layout (angles in deg); ``values``, ``rates`` (N, 6) SI [m, rad]."""
+def write_measured_csv(path, time, values, rates=None, *, overwrite: bool = False) -> None:
+    """Write a record in the CSV layout (angles in deg), atomically; ``values``, ``rates`` (N, 6) SI [m,
+    rad]. An existing ``path`` is replaced only with ``overwrite``."""
+    from ..io import atomic_write_text, refuse_existing
+
+    refuse_existing(path, overwrite)
     t = np.asarray(time, dtype=float)
     v = np.asarray(values, dtype=float)
     cols = [TIME] + [f"{d}_{u}" for d, u in zip(DOFS, _UNIT, strict=True)]
@@ -266,4 +270,4 @@ def write_measured_csv(path, time, values, rates=None) -> None:
         data.append(np.asarray(rates, dtype=float) * f)
     arr = np.concatenate(data, axis=1)
     lines = [",".join(cols)] + [",".join(repr(float(x)) for x in row) for row in arr]
-    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    atomic_write_text(path, "\n".join(lines) + "\n")

@@ -281,11 +281,16 @@ class RAO:
         )
         return ds
 
-    def to_netcdf(self, path, half: bool = True) -> None:
-        """Write the NetCDF layout of :func:`read_rao_netcdf` (h5netcdf, zlib-compressed float64)."""
+    def to_netcdf(self, path, half: bool = True, *, overwrite: bool = False) -> None:
+        """Write the NetCDF layout of :func:`read_rao_netcdf` (h5netcdf, zlib-compressed float64),
+        atomically; an existing ``path`` is replaced only with ``overwrite``."""
+        from ..io import atomic_path, refuse_existing
+
+        refuse_existing(path, overwrite)
         ds = self.to_dataset(half=half)
         enc = {v: {"zlib": True, "complevel": 9, "shuffle": True} for v in ("rao_real", "rao_imag")}
-        ds.to_netcdf(path, engine="h5netcdf", encoding=enc)
+        with atomic_path(path) as tmp:
+            ds.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
 
     def with_values(self, values) -> RAO:
         return replace(self, values=values)
@@ -538,8 +543,12 @@ def read_rao_csv(path) -> RAO:
     return RAO(om, hd, sp, vals, ref, particulars, {"source": f"user CSV {path.name}", "file": src})
 
 
-def write_rao_csv(rao: RAO, path) -> None:
-    """Write ``rao`` in the CSV layout of :func:`read_rao_csv` (all headings, repr precision)."""
+def write_rao_csv(rao: RAO, path, *, overwrite: bool = False) -> None:
+    """Write ``rao`` in the CSV layout of :func:`read_rao_csv` (all headings, repr precision), atomically;
+    an existing ``path`` is replaced only with ``overwrite``."""
+    from ..io import atomic_write_text, refuse_existing
+
+    refuse_existing(path, overwrite)
     lines = [f"# name = {rao.name}", "# reference_point_m = " + " ".join(repr(x) for x in rao.reference_point)]
     for k, v in rao.particulars.items():
         if k != "name" and isinstance(v, int | float):
@@ -553,7 +562,7 @@ def write_rao_csv(rao: RAO, path) -> None:
                 for x in v:
                     cells += [repr(float(x.real)), repr(float(x.imag))]
                 lines.append(",".join(cells))
-    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    atomic_write_text(path, "\n".join(lines) + "\n")
 
 
 def packaged(name: str) -> Path:
@@ -581,8 +590,9 @@ def load_rao(name_or_path) -> RAO:
     raise ValueError(f"RAO file {key!r}: unknown extension {ext!r}; use .nc, .csv or .re1")
 
 
-def convert_re1(src, dst, license_path=None, name: str | None = None) -> RAO:
-    """Convert a VERES .re1 file to decktow's NetCDF layout (headings 180..360 stored, mirrored on reading).
+def convert_re1(src, dst, license_path=None, name: str | None = None, *, overwrite: bool = False) -> RAO:
+    """Convert a VERES .re1 file to decktow's NetCDF layout (headings 180..360 stored, mirrored on reading);
+    an existing ``dst`` is replaced only with ``overwrite``.
 
     ``license_path``: a licence file whose text goes into the ``license`` attribute (the packaged
     files carry the MSS toolbox's MIT licence, also shipped as ``data/LICENSE-MSS.txt``).
@@ -594,7 +604,7 @@ def convert_re1(src, dst, license_path=None, name: str | None = None) -> RAO:
         attrs["license_name"] = "MIT"
     attrs["history"] = f"converted from {Path(src).name} by decktow.sea.rao.convert_re1"
     rao = replace(rao, attrs=attrs)
-    rao.to_netcdf(dst, half=True)
+    rao.to_netcdf(dst, half=True, overwrite=overwrite)
     return rao
 
 
