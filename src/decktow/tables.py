@@ -126,7 +126,10 @@ def _declared_rows(table: Table, summary: dict) -> None:
 
     for blk in BLOCKS:
         for o in blk.OUTPUTS:
-            for reduction, key, label in o.summaries:
+            for declared in o.summaries:
+                reduction, key, label = declared.reduction, declared.key, declared.label
+                if label is None:
+                    continue  # no declared row: one of the rows above, or none
                 for element, value in summary.get(key, {}).items():
                     if reduction == "significant_amplitude" and value == 0.0:
                         continue  # a motion the run does not have (the papers' surge, sway, yaw)

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-__all__ = ["FORMAT_VERSION", "intervals", "summary"]
+__all__ = ["FORMAT_VERSION", "REDUCTIONS", "intervals", "summary"]
 
 #: Version of the output contract (README.md, "Output contract"), in the Dataset's ``format_version``
 #: attribute and in the summary. 2: element dimensions are present even for one element.
@@ -94,28 +94,6 @@ def _finite_or_none(value: float) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def _element_dim(da: xr.DataArray) -> str:
-    """Name of the single non-time dimension of `da`."""
-    others = [d for d in da.dims if d != TIME]
-    if len(others) != 1:
-        raise ValueError(f"{da.name!r}: expected exactly one dimension besides time, got {da.dims}")
-    return others[0]
-
-
-def _labels(da: xr.DataArray, dim: str) -> list[str]:
-    """Coordinate values of `dim` as strings (indices when the dimension has no coordinate)."""
-    return [str(v) for v in da[dim].values]
-
-
-def _per_element(da: xr.DataArray):
-    """Yield ``(label, samples along time)`` for each element of a (time, element) array."""
-    dim = _element_dim(da)
-    da = da.transpose(TIME, dim)
-    values = np.asarray(da.values, dtype=float)
-    for j, label in enumerate(_labels(da, dim)):
-        yield label, values[:, j]
-
-
 def _nanmax(x: np.ndarray) -> float | None:
     """Largest finite-comparable value, ignoring NaN; None when empty or all NaN."""
     if x.size == 0 or np.all(np.isnan(x)):
@@ -123,13 +101,49 @@ def _nanmax(x: np.ndarray) -> float | None:
     return _finite_or_none(np.nanmax(x))
 
 
-def _component(ds: xr.Dataset, name: str, direction: str) -> xr.DataArray | None:
-    """``ds[name].sel(direction=direction)`` or None when the variable or direction is missing."""
-    if name not in ds.data_vars or "direction" not in ds[name].dims:
-        return None
-    if "direction" not in ds[name].coords or direction not in ds[name]["direction"].values:
-        return None
-    return ds[name].sel(direction=direction, drop=True)
+def _nanmin(x: np.ndarray) -> float | None:
+    """Smallest value, ignoring NaN; None when empty or all NaN."""
+    return None if _nanmax(-x) is None else -_nanmax(-x)
+
+
+def _time_of(time: np.ndarray, x: np.ndarray, arg) -> float | None:
+    """Time of the sample ``arg`` (np.nanargmax, np.nanargmin) picks, the first on ties; None when empty or all NaN."""
+    return None if x.size == 0 or np.all(np.isnan(x)) else float(time[int(arg(x))])
+
+
+def _range(x: np.ndarray) -> list[float | None]:
+    """``[min, max]`` ignoring NaN; ``[None, None]`` when empty or all NaN."""
+    if x.size == 0 or np.all(np.isnan(x)):
+        return [None, None]
+    return [_finite_or_none(np.nanmin(x)), _finite_or_none(np.nanmax(x))]
+
+
+def _first_flag_time(time: np.ndarray, flag: np.ndarray) -> float | None:
+    """Time of the first flagged sample [s], or None when no sample is flagged."""
+    on = np.flatnonzero(np.asarray(flag) > 0)
+    return float(time[on[0]]) if on.size else None
+
+
+#: the reductions a :class:`decktow.model.elements.Summary` names: f(time, samples, output interval)
+REDUCTIONS = {
+    "max": lambda time, x, dt: _nanmax(x),
+    "max_abs": lambda time, x, dt: _nanmax(np.abs(x)),
+    "min": lambda time, x, dt: _nanmin(x),
+    "time_of_max": lambda time, x, dt: None if _nanmax(x) is None else _time_of(time, x, np.nanargmax),
+    "time_of_min": lambda time, x, dt: _time_of(time, x, np.nanargmin),
+    "range": lambda time, x, dt: _range(x),
+    "half_range": lambda time, x, dt: (
+        None if np.all(np.isnan(x)) else _finite_or_none(0.5 * (np.nanmax(x) - np.nanmin(x)))
+    ),
+    "significant_amplitude": lambda time, x, dt: None if np.all(np.isnan(x)) else _finite_or_none(2.0 * np.nanstd(x)),
+    "change": lambda time, x, dt: _finite_or_none(x[-1] - x[0]),
+    "any_flag": lambda time, x, dt: bool(np.any(x > 0)),
+    "strikes": lambda time, x, dt: [a for a, _ in intervals(time, x <= 0.0)],  # start of each touch
+    "flag_time": lambda time, x, dt: float(np.count_nonzero(x > 0)) * dt,
+    "flag_intervals": lambda time, x, dt: intervals(time, x),
+    "first_flag_time": lambda time, x, dt: _first_flag_time(time, x),
+}
+_NEEDS_SAMPLES = {"change"}  # reductions whose entry a run without samples omits
 
 
 def _output_interval(time: np.ndarray) -> float:
@@ -139,68 +153,68 @@ def _output_interval(time: np.ndarray) -> float:
     return float(np.median(np.diff(time)))
 
 
-def _steady_mask(ds: xr.Dataset, time: np.ndarray) -> np.ndarray | None:
-    """Samples of the steady stage, ``time >= steady_start_s``; None when the attribute is missing or
-    no sample lies there."""
+def _windows(ds: xr.Dataset, time: np.ndarray) -> dict:
+    """The samples of each summary window (:class:`decktow.model.elements.Summary`): a boolean mask,
+    or None when the window has no sample (its entries are omitted)."""
+    every = np.ones(time.size, dtype=bool)
+    traction = every
+    start = ds.attrs.get("traction_start_s")
+    if start is not None and (time >= float(start)).any():
+        traction = time >= float(start)
+    steady = None
     start = ds.attrs.get("steady_start_s")
-    if start is None or not math.isfinite(float(start)):
-        return None
-    mask = time >= float(start) - 1e-9
-    return mask if mask.any() else None
+    if start is not None and math.isfinite(float(start)) and (time >= float(start) - 1e-9).any():
+        steady = time >= float(start) - 1e-9
+    return {None: every, "traction": traction, "steady": steady}
 
 
-def _towbar_metrics(force: xr.DataArray, steady: np.ndarray | None) -> dict[str, Any]:
-    """Peak |force| and steady-stage amplitude (half the peak-to-peak) per tow bar and component,
-    ``{tow_bar: {component: value}}``."""
-    peaks: dict[str, dict[str, float | None]] = {}
-    amps: dict[str, dict[str, float | None]] = {}
-    for bar in force["tow_bar"].values:
-        p, a = peaks.setdefault(str(bar), {}), amps.setdefault(str(bar), {})
-        for label, x in _per_element(force.sel(tow_bar=bar, drop=True)):
-            p[label] = _nanmax(np.abs(x))
-            if steady is not None:
-                xs = x[steady]
-                a[label] = None if np.all(np.isnan(xs)) else _finite_or_none(0.5 * (np.nanmax(xs) - np.nanmin(xs)))
-    out: dict[str, Any] = {"max_abs_towbar_force_N": peaks}
-    if steady is not None:
-        out["towbar_force_amplitude_N"] = amps
-    return out
+def _selected(da: xr.DataArray, select: tuple) -> xr.DataArray | None:
+    """``da`` at the components of ``select`` ((dimension, label) pairs); None when it lacks one."""
+    for dim, label in select:
+        if dim not in da.dims or dim not in da.coords or label not in da[dim].values:
+            return None
+        da = da.sel({dim: label}, drop=True)
+    return da
 
 
-_REDUCTIONS = {
-    "max": lambda time, x, dt: _nanmax(x),
-    "max_abs": lambda time, x, dt: _nanmax(np.abs(x)),
-    "min": lambda time, x, dt: None if _nanmax(-x) is None else -_nanmax(-x),
-    "significant_amplitude": lambda time, x, dt: None if np.all(np.isnan(x)) else _finite_or_none(2.0 * np.nanstd(x)),
-    "time_of_min": lambda time, x, dt: None if np.all(np.isnan(x)) else float(time[int(np.nanargmin(x))]),
-    "strikes": lambda time, x, dt: [a for a, _ in intervals(time, x <= 0.0)],  # start of each touch
-    "flag_time": lambda time, x, dt: float(np.count_nonzero(x > 0)) * dt,
-    "flag_intervals": lambda time, x, dt: intervals(time, x),
-    "first_flag_time": lambda time, x, dt: _first_flag_time(time, x),
-}
+def _reduced(da: xr.DataArray, o, s, time: np.ndarray, mask: np.ndarray, dt: float):
+    """The summary ``s`` of output ``o`` (its DataArray ``da``): {element: value}, nested per further
+    dimension ({element: {component: value}}), or a list in element order (``s.as_list``)."""
+    order = [d for d in (o.dim, o.component) if d in da.dims]
+    dims = order + [d for d in da.dims if d != TIME and d not in order]
+    if not dims:
+        raise ValueError(f"{da.name!r}: expected a dimension besides time, got {da.dims}")
+    da = da.transpose(TIME, *dims)
+    values = np.asarray(da.values, dtype=float)[mask]
+    t, fn = time[mask], REDUCTIONS[s.reduction]
 
+    def per(v: np.ndarray, rest: list):
+        labels = [str(x) for x in da[rest[0]].values]
+        if len(rest) == 1:
+            return {label: fn(t, v[:, j], dt) for j, label in enumerate(labels)}
+        return {label: per(v[:, j], rest[1:]) for j, label in enumerate(labels)}
 
-def _first_flag_time(time: np.ndarray, flag: np.ndarray) -> float | None:
-    """Time of the first flagged sample [s], or None when no sample is flagged."""
-    on = np.flatnonzero(np.asarray(flag) > 0)
-    return float(time[on[0]]) if on.size else None
+    out = per(values, dims)
+    return list(out.values()) if s.as_list else out
 
 
 def declared_summaries(ds: xr.Dataset, time: np.ndarray, dt: float) -> dict[str, Any]:
-    """The summary entries that element blocks declare with their outputs (``Output.summaries``).
-
-    Each is a dict {element: value} over the output's element dimension; an output the run lacks
-    gives no entry.
-    """
+    """The summary entries the element blocks declare with their outputs (``Output.summaries``), in
+    block and declaration order; an output the run lacks, a component it lacks or a window without
+    samples gives no entry."""
     from ..model.elements import BLOCKS
 
+    windows = _windows(ds, time)
     out: dict[str, Any] = {}
     for blk in BLOCKS:
         for o in blk.OUTPUTS:
             if o.name not in ds.data_vars:
                 continue
-            for reduction, key, _ in o.summaries:
-                out[key] = {label: _REDUCTIONS[reduction](time, x, dt) for label, x in _per_element(ds[o.name])}
+            for s in o.summaries:
+                da, mask = _selected(ds[o.name], s.select), windows[s.window]
+                if da is None or mask is None or (s.reduction in _NEEDS_SAMPLES and not time.size):
+                    continue
+                out[s.key] = _reduced(da, o, s, time, mask, dt)
     return out
 
 
@@ -258,49 +272,21 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
     Returns
     -------
     dict
-        Keys (each omitted when its source variable or attribute is absent):
+        ``format_version`` (:data:`FORMAT_VERSION`, always present); the entries the element blocks
+        declare with their outputs (:class:`decktow.model.elements.Summary`, in block order; README.md,
+        "Output contract", lists them), each omitted when its output is absent; and from the attributes:
 
-        - ``max_rope_tension_N`` : {winch: float} peak of ``rope_tension`` [N].
-        - ``time_of_max_rope_tension_s`` : {winch: float} time of that peak (first one on ties) [s].
-        - ``max_abs_lateral_tire_force_N`` : {tire: float} peak of ``|tire_force|`` lateral [N].
-        - ``max_abs_lateral_tire_deflection_m`` : {tire: float} peak of ``|tire_deflection|``
-          lateral [m].
-        - ``gear_force_range_N`` : {gear: [min, max]} of ``gear_force`` over ``time >=
-          traction_start_s``, i.e. after the self-balance (settling) stage; over all samples when the
-          attribute is missing or no sample lies there [N].
-        - ``sideslip_intervals_s``, ``sliding_intervals_s``, ``off_ground_intervals_s`` : {tire: [[t0,
-          t1], ...]} as returned by :func:`intervals` [s] (sideslip: lateral demand above mu_y Fn;
-          sliding: in any direction).
-        - ``sideslip_time_s``, ``sliding_time_s``, ``off_ground_time_s`` : {tire: float} number of flagged samples times
-          the output interval (median sample spacing) [s].
-        - ``cg_displacement_m`` : [dx, dy, dz] last minus first sample of ``cg_position``, in the
-          order of the ``axis`` coordinate [m].
-        - ``max_rope_tension_steady_N`` : {winch: float} peak rope tension over the steady stage
-          (the winch paper's "traction stage" after the start surge) [N].
-        - ``max_abs_cg_velocity_m_s`` : {axis: float} peak |cg_velocity| per deck axis [m/s].
-        - ``max_abs_lateral_tire_force_steady_N`` : {tire: float} the same peak over the steady stage,
-          ``time >= steady_start_s`` (rod paper section 4.3 quotes steady-stage peaks) [N].
+        - ``complete`` : bool; ``status`` : str, ``complete``, ``overturned``, ``deck_penetration`` or
+          ``diverged`` (attribute ``run_status``);
+        - ``overturned`` : {body: float or None} time of the overturn stop [s] (attributes
+          ``overturned_body``, ``overturned_time_s``);
+        - ``final_time_s`` : float, last sample time [s];
         - ``warnings`` : [str] what of the run lies off the ship's deck (:mod:`decktow.model.geometry`):
           winch or tie-down deck fittings (attribute ``geometry_warnings``) and bodies whose CG leaves
           the deck's plan (attribute ``deck_plan``, with when and where): the run is outside the
           model's domain there; and what of the sea's motion is not used as given (attribute
           ``sea_warnings``: a measured record under a ramp, components the step does not resolve).
-          Omitted when there is none.
-        - ``max_abs_towbar_force_N`` : {tow_bar: {component: float}} peak |towbar_force| per tow bar
-          and component (``longitudinal``, ``lateral`` in the towed body's axes, ``axial``) [N].
-        - ``towbar_force_amplitude_N`` : same keys, half the peak-to-peak over the steady stage [N].
-        - ``tractor_speed_steady_range_m_s`` : {drive: [min, max]} of ``tractor_speed`` over the
-          steady stage, per drive (a drive is named after its tractor) [m/s].
-        - ``capstan_slip`` : {winch: bool} whether the rope slipped on the capstan at any sample.
-        - ``complete`` : bool, from the ``complete`` attribute.
-        - ``status`` : str, ``complete``, ``overturned``, ``deck_penetration`` or ``diverged`` (attribute
-          ``run_status``).
-        - ``overturned`` : {body: float or None} time of the overturn stop [s] (attributes
-          ``overturned_body``, ``overturned_time_s``).
-        - ``min_stability_margin``, ``time_of_min_stability_margin_s`` : {body: float} (declared by the body
-          block), ``hard_point_strikes`` : {hard_point: [t, ...]} start of each touch [s] (hard-point block).
-        - ``final_time_s`` : float, last sample time [s].
-        - ``format_version`` : int, :data:`FORMAT_VERSION` (always present).
+          Omitted when there is none;
         - ``verdict`` : the run judged against the limits in the ``limits`` attribute
           (:func:`decktow.analysis.criteria.verdict`): ``safe``, ``violations``, ``not_evaluated``,
           ``limits_source`` (always present).
@@ -310,84 +296,7 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
     """
     out: dict[str, Any] = {"format_version": FORMAT_VERSION}
     time = np.asarray(ds[TIME].values, dtype=float)
-
-    if "rope_tension" in ds.data_vars:
-        peaks: dict[str, float | None] = {}
-        times: dict[str, float | None] = {}
-        for label, x in _per_element(ds["rope_tension"]):
-            peaks[label] = _nanmax(x)
-            times[label] = None if peaks[label] is None else float(time[int(np.nanargmax(x))])
-        out["max_rope_tension_N"] = peaks
-        out["time_of_max_rope_tension_s"] = times
-
-    for name, key in (
-        ("tire_force", "max_abs_lateral_tire_force_N"),
-        ("tire_deflection", "max_abs_lateral_tire_deflection_m"),
-    ):
-        lateral = _component(ds, name, "lateral")
-        if lateral is not None:
-            out[key] = {label: _nanmax(np.abs(x)) for label, x in _per_element(lateral)}
-
-    if "gear_force" in ds.data_vars:
-        gear = ds["gear_force"]
-        start = ds.attrs.get("traction_start_s")
-        if start is not None:
-            after = time >= float(start)
-            if after.any():
-                gear = gear.isel({TIME: np.flatnonzero(after)})
-        ranges: dict[str, list[float | None]] = {}
-        for label, x in _per_element(gear):
-            if x.size == 0 or np.all(np.isnan(x)):
-                ranges[label] = [None, None]
-            else:
-                ranges[label] = [_finite_or_none(np.nanmin(x)), _finite_or_none(np.nanmax(x))]
-        out["gear_force_range_N"] = ranges
-
-    dt = _output_interval(time)
-    for name in ("sideslip", "sliding", "off_ground"):
-        if name in ds.data_vars:
-            runs: dict[str, list[list[float]]] = {}
-            durations: dict[str, float] = {}
-            for label, x in _per_element(ds[name]):
-                runs[label] = intervals(time, x)
-                durations[label] = float(np.count_nonzero(x > 0)) * dt
-            out[f"{name}_intervals_s"] = runs
-            out[f"{name}_time_s"] = durations
-
-    if "cg_position" in ds.data_vars and ds.sizes.get(TIME, 0) > 0:
-        cg = ds["cg_position"]
-        cg = cg.transpose(TIME, _element_dim(cg))
-        out["cg_displacement_m"] = [_finite_or_none(v) for v in (cg.values[-1] - cg.values[0])]
-
-    steady = _steady_mask(ds, time)
-    if "rope_tension" in ds.data_vars and steady is not None:
-        out["max_rope_tension_steady_N"] = {label: _nanmax(x[steady]) for label, x in _per_element(ds["rope_tension"])}
-    if "cg_velocity" in ds.data_vars:
-        out["max_abs_cg_velocity_m_s"] = {label: _nanmax(np.abs(x)) for label, x in _per_element(ds["cg_velocity"])}
-    lateral = _component(ds, "tire_force", "lateral")
-    if lateral is not None and steady is not None:
-        out["max_abs_lateral_tire_force_steady_N"] = {
-            label: _nanmax(np.abs(x[steady])) for label, x in _per_element(lateral)
-        }
-
-    if "towbar_force" in ds.data_vars:
-        out.update(_towbar_metrics(ds["towbar_force"], steady))
-
-    if "tractor_speed" in ds.data_vars and steady is not None:
-        speed_ranges: dict[str, list[float | None]] = {}
-        for label, x in _per_element(ds["tractor_speed"]):
-            v = x[steady]
-            if np.all(np.isnan(v)):
-                speed_ranges[label] = [None, None]
-            else:
-                speed_ranges[label] = [_finite_or_none(np.nanmin(v)), _finite_or_none(np.nanmax(v))]
-        out["tractor_speed_steady_range_m_s"] = speed_ranges
-
-    if "capstan_slip" in ds.data_vars:
-        out["capstan_slip"] = {label: bool(np.any(x > 0)) for label, x in _per_element(ds["capstan_slip"])}
-
-    out.update(declared_summaries(ds, time, dt))
-
+    out.update(declared_summaries(ds, time, _output_interval(time)))
     if "complete" in ds.attrs:
         out["complete"] = bool(int(ds.attrs["complete"]))
     if "run_status" in ds.attrs:
@@ -397,7 +306,6 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         out["overturned"] = {
             str(b): (float(ds.attrs["overturned_time_s"]) if str(b) == tipped else None) for b in ds["body"].values
         }
-
     if time.size > 0:
         out["final_time_s"] = float(time[-1])
     warnings = [str(w) for w in json.loads(ds.attrs.get("geometry_warnings") or "[]")] + _off_deck_tracks(ds)

@@ -13,7 +13,8 @@ declares, as module attributes:
 - ``RECORD`` and ``RECORD_COLUMNS``: its field of :class:`decktow.physics.system.Outputs` and that
   field's column count (``RECORD = None`` when the block records nothing);
 - ``OUTPUTS``: :class:`Output` declarations, which ``result.build_dataset`` turns into variables,
-  ``analysis.summary`` into summary entries and ``plots.paper_figures`` into figures;
+  ``analysis.summary`` into summary entries (each output's :class:`Summary` list) and
+  ``plots.paper_figures`` into figures;
 
 and the functions ``compile(build)``, and optionally ``initial(build, y0)`` (its part of the
 initial state), ``modes(build, y0)`` (its stiff modes for the RK4 step check, as ``(|lambda| [1/s],
@@ -31,7 +32,45 @@ from ...physics import frames as F
 from ...physics import layout as L
 from ...physics import ship as S
 
-__all__ = ["Build", "Output", "column_names", "fittings_at_start"]
+__all__ = ["Build", "Output", "Summary", "column_names", "fittings_at_start"]
+
+
+#: the windows of a summary: the samples it reduces (see :class:`Summary`)
+WINDOWS = (None, "traction", "steady")
+
+
+@dataclass(frozen=True)
+class Summary:
+    """One summary.json entry of an output: ``{element: reduction of its samples}``.
+
+    ``reduction``: a name of ``analysis.metrics.REDUCTIONS``: ``"max"`` (largest sample), ``"min"``,
+    ``"max_abs"``, ``"time_of_max"`` / ``"time_of_min"`` (time of the largest / smallest sample [s],
+    the first on ties), ``"range"`` (``[min, max]``), ``"half_range"`` (half the peak-to-peak),
+    ``"significant_amplitude"`` (2 x the standard deviation), ``"change"`` (last minus first sample;
+    the entry is omitted for a run without samples), ``"any_flag"`` (a flag set at any sample, bool),
+    ``"flag_time"`` (flagged samples times the output interval [s]), ``"flag_intervals"`` (``[t0, t1]``
+    runs, ``analysis.metrics.intervals``), ``"first_flag_time"`` (the first flagged sample's time [s],
+    None when never flagged) or ``"strikes"`` (the start of each run of samples <= 0 [s]).
+    ``key``: the summary key. ``label``: the row's label in the terminal's summary table (None: no
+    declared row; ``tables.py`` writes its own row for it, or none). ``select``: ``((dimension,
+    label), ...)``: the output at those components (e.g. ``(("direction", "lateral"),)``; the entry is
+    omitted when the output lacks one). ``window``: the samples reduced: None (all), ``"traction"``
+    (``time >= traction_start_s``, all samples when the attribute is missing or no sample lies there) or
+    ``"steady"`` (``time >= steady_start_s``; the entry is omitted when the attribute is missing or no
+    sample lies there). ``as_list``: the values in element order as a list, not a dict. An output with
+    two element dimensions (element, component) gives ``{element: {component: value}}``.
+    """
+
+    reduction: str
+    key: str
+    label: str | None = None
+    select: tuple = ()
+    window: str | None = None
+    as_list: bool = False
+
+    def __post_init__(self):
+        if self.window not in WINDOWS:
+            raise ValueError(f"summary {self.key}: window {self.window!r} is not one of {WINDOWS}")
 
 
 @dataclass(frozen=True)
@@ -44,13 +83,7 @@ class Output:
     the model that returns the element indices to keep (a list, kept along ``dim``) or one index (an
     int: the element dimension is dropped, e.g. the aircraft's own variables).
 
-    ``summaries``: ``(reduction, summary key, label)`` per element: ``"max"`` (largest sample),
-    ``"min"``, ``"max_abs"``, ``"significant_amplitude"`` (2 x the standard deviation),
-    ``"time_of_min"`` (time of the smallest sample [s]), ``"flag_time"``
-    (flagged samples times the output interval [s]),
-    ``"flag_intervals"`` (``[t0, t1]`` runs, see ``analysis.metrics.intervals``) or ``"first_flag_time"``
-    (the first flagged sample's time [s], None when never flagged); ``label`` names
-    the quantity in the terminal's summary table. ``figure``:
+    ``summaries``: its :class:`Summary` entries, in summary.json's order. ``figure``:
     ``(file name, title)`` of a time-series figure of this variable, one line per element.
     """
 

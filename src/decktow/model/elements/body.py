@@ -14,7 +14,7 @@ from ...physics import layout as L
 from ...physics import ship as S
 from ...physics import tipover as TIP
 from ...physics import wind as WIND
-from .base import Output, column_names
+from .base import Output, Summary, column_names
 
 KIND = "body"
 ORDER = 10
@@ -47,6 +47,7 @@ OUTPUTS = (
         dim="body",
         component="axis",
         rows=_aircraft,
+        summaries=(Summary("change", "cg_displacement_m", as_list=True),),
     ),
     Output(
         "cg_velocity",
@@ -56,6 +57,7 @@ OUTPUTS = (
         dim="body",
         component="axis",
         rows=_aircraft,
+        summaries=(Summary("max_abs", "max_abs_cg_velocity_m_s"),),
     ),
     Output(
         "euler_angles",
@@ -112,8 +114,8 @@ OUTPUTS = (
         dim="body",
         attrs={"definition": "|f_r| min_i(theta_i |d_i|), Papadopoulos and Rey 1996; docs/criteria.md"},
         summaries=(
-            ("min", "min_stability_margin", "min stability margin"),
-            ("time_of_min", "time_of_min_stability_margin_s", "min stability margin at [s]"),
+            Summary("min", "min_stability_margin", "min stability margin"),
+            Summary("time_of_min", "time_of_min_stability_margin_s", "min stability margin at [s]"),
         ),
         figure=("stability_margin.png", "Force-angle stability margin (0: tip-over onset)"),
     ),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, column_names
+from .base import Output, Summary, column_names
 
 KIND = "drive"
 ORDER = 50
@@ -32,7 +32,12 @@ OUTPUTS = (
         "drive_traction_limit", L.DO_AVAILABLE, "N", "traction the driven tires can carry, sum of mu_x Fn", dim="drive"
     ),
     Output(
-        "tractor_speed", L.DO_SPEED, "m/s", "tractor travel speed relative to the deck along its heading", dim="drive"
+        "tractor_speed",
+        L.DO_SPEED,
+        "m/s",
+        "tractor travel speed relative to the deck along its heading",
+        dim="drive",
+        summaries=(Summary("range", "tractor_speed_steady_range_m_s", window="steady"),),
     ),
     Output(
         "tractor_speed_setpoint",

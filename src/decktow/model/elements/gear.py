@@ -10,7 +10,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics.tire import ROLLING_SIGN_SPEED
-from .base import Output, column_names
+from .base import Output, Summary, column_names
 from .stability import mode_rate
 
 KIND = "gear"
@@ -19,9 +19,24 @@ ARRAYS = {"gear_f": L.GF_N, "gear_i": L.GI_N}
 PARAMS = column_names(L, "GF_", "GF_N")
 RECORD, RECORD_COLUMNS = "gear", L.GO_N
 DYNAMIC_LOAD_FACTOR = 2.0  # tire loads in the step check: twice static (sea level 4 reaches about 1.9)
+_LATERAL = (("direction", "lateral"),)
+
+
+def _flag_summaries(name: str) -> tuple:
+    """A tire flag's runs ``<name>_intervals_s`` and accumulated time ``<name>_time_s``."""
+    return (Summary("flag_intervals", f"{name}_intervals_s"), Summary("flag_time", f"{name}_time_s"))
+
 
 OUTPUTS = (
-    Output("gear_force", L.GO_STRUT, "N", "landing-gear strut axial force, compression positive", dim="gear"),
+    Output(
+        "gear_force",
+        L.GO_STRUT,
+        "N",
+        "landing-gear strut axial force, compression positive",
+        dim="gear",
+        # after the self-balance (settling) stage (winch paper Fig. 13a)
+        summaries=(Summary("range", "gear_force_range_N", window="traction"),),
+    ),
     Output(
         "tire_force",
         (L.GO_FX, L.GO_FY, L.GO_FN),
@@ -29,6 +44,11 @@ OUTPUTS = (
         "force of the deck on the tire: along the rolling direction, lateral, normal",
         dim="tire",
         component="direction",
+        summaries=(
+            Summary("max_abs", "max_abs_lateral_tire_force_N", select=_LATERAL),
+            # rod paper section 4.3 quotes steady-stage peaks
+            Summary("max_abs", "max_abs_lateral_tire_force_steady_N", select=_LATERAL, window="steady"),
+        ),
     ),
     Output(
         "tire_deflection",
@@ -37,6 +57,7 @@ OUTPUTS = (
         "tire deflection: longitudinal, lateral, vertical compression",
         dim="tire",
         component="direction",
+        summaries=(Summary("max_abs", "max_abs_lateral_tire_deflection_m", select=_LATERAL),),
     ),
     Output(
         "sideslip",
@@ -45,6 +66,7 @@ OUTPUTS = (
         "tire sliding sideways: lateral deflection demand above Ly_max = mu_y Fn / k_y",
         dim="tire",
         dtype="int8",
+        summaries=_flag_summaries("sideslip"),
     ),
     Output(
         "sliding",
@@ -53,8 +75,17 @@ OUTPUTS = (
         "tire sliding in any direction: resultant at the friction limit",
         dim="tire",
         dtype="int8",
+        summaries=_flag_summaries("sliding"),
     ),
-    Output("off_ground", L.GO_OFFGROUND, "1", "tire off the deck (no normal force)", dim="tire", dtype="int8"),
+    Output(
+        "off_ground",
+        L.GO_OFFGROUND,
+        "1",
+        "tire off the deck (no normal force)",
+        dim="tire",
+        dtype="int8",
+        summaries=_flag_summaries("off_ground"),
+    ),
     Output("steer_angle", L.GO_STEER, "deg", "wheel steering angle about the strut axis", dim="tire", scale="deg"),
 )
 

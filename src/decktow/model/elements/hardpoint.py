@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import hardpoint as H
-from .base import Output, column_names
+from .base import Output, Summary, column_names
 
 KIND = "hard_point"
 ORDER = 12  # after the bodies
@@ -24,7 +24,7 @@ OUTPUTS = (
         "m",
         "hard point height above the deck plane (<= 0: a strike)",
         dim="hard_point",
-        summaries=(("strikes", "hard_point_strikes", "hard point strikes at [s]"),),
+        summaries=(Summary("strikes", "hard_point_strikes", "hard point strikes at [s]"),),
     ),
 )
 

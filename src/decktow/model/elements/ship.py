@@ -6,7 +6,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import ship as S
-from .base import Output
+from .base import Output, Summary
 from .stability import FORCING_STEPS, TAIL_FRACTION, format_time
 
 KIND = "ship"
@@ -38,7 +38,7 @@ OUTPUTS = (
         },
         # 2 x the standard deviation over the run (DNV-RP-C205 3.3: significant amplitude of a
         # narrow-band Gaussian process); for a harmonic motion it is sqrt(2) x its amplitude
-        summaries=(("significant_amplitude", "deck_significant_amplitude", "deck significant amplitude"),),
+        summaries=(Summary("significant_amplitude", "deck_significant_amplitude", "deck significant amplitude"),),
     ),
     Output(
         "ship_motion",

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import tiedown as T
-from .base import Output, column_names, fittings_at_start
+from .base import Output, Summary, column_names, fittings_at_start
 from .body import place_body
 from .stability import mode_rate
 
@@ -33,7 +33,7 @@ OUTPUTS = (
         "N",
         "tie-down chain tension (tension only)",
         dim="tie_down",
-        summaries=(("max", "max_tie_down_tension_N", "max tie-down tension"),),
+        summaries=(Summary("max", "max_tie_down_tension_N", "max tie-down tension"),),
         figure=("tie_down_tension.png", "Tie-down chain tension"),
     ),
     Output("tie_down_length", T.TDO_LENGTH, "m", "distance between the chain's deck and body fittings", dim="tie_down"),
@@ -45,8 +45,8 @@ OUTPUTS = (
         dim="tie_down",
         dtype="int8",
         summaries=(
-            ("flag_time", "tie_down_slack_time_s", "tie-down slack time"),
-            ("flag_intervals", "tie_down_slack_intervals_s", "tie-down slack [s]"),
+            Summary("flag_time", "tie_down_slack_time_s", "tie-down slack time"),
+            Summary("flag_intervals", "tie_down_slack_intervals_s", "tie-down slack [s]"),
         ),
     ),
     Output(
@@ -55,7 +55,7 @@ OUTPUTS = (
         "1",
         "tie-down chain tension over its rated load",
         dim="tie_down",
-        summaries=(("max", "max_tie_down_load_ratio", "max tie-down load / rated"),),
+        summaries=(Summary("max", "max_tie_down_load_ratio", "max tie-down load / rated"),),
     ),
 )
 

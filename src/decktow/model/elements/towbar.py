@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, column_names
+from .base import Output, Summary, column_names
 from .stability import mode_rate
 
 KIND = "tow_bar"
@@ -22,6 +22,10 @@ OUTPUTS = (
         "tow-bar force on the towed body: longitudinal and lateral in the towed body's axes, axial (tension positive)",
         dim="tow_bar",
         component="component",
+        summaries=(
+            Summary("max_abs", "max_abs_towbar_force_N"),
+            Summary("half_range", "towbar_force_amplitude_N", window="steady"),
+        ),
     ),
     Output("towbar_length", L.TO_LENGTH, "m", "tow-bar length between its hinges", dim="tow_bar"),
     Output(

@@ -8,7 +8,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import winch as W
-from .base import Output, column_names, fittings_at_start
+from .base import Output, Summary, column_names, fittings_at_start
 from .stability import mode_rate
 
 KIND = "winch"
@@ -22,9 +22,27 @@ BRAKE_TIME = 0.05  # [s] the end-of-travel brake's tracking time constant tau_b;
 capstan_capacity = W.capstan_capacity.py_func
 
 OUTPUTS = (
-    Output("rope_tension", L.WO_TENSION, "N", "rope tension at the traction point", dim="winch"),
     Output(
-        "capstan_slip", L.WO_SLIP, "1", "rope slipping on the capstan (1) or gripping (0)", dim="winch", dtype="int8"
+        "rope_tension",
+        L.WO_TENSION,
+        "N",
+        "rope tension at the traction point",
+        dim="winch",
+        summaries=(
+            Summary("max", "max_rope_tension_N"),
+            Summary("time_of_max", "time_of_max_rope_tension_s"),
+            # the winch paper's "traction stage" after the start surge
+            Summary("max", "max_rope_tension_steady_N", window="steady"),
+        ),
+    ),
+    Output(
+        "capstan_slip",
+        L.WO_SLIP,
+        "1",
+        "rope slipping on the capstan (1) or gripping (0)",
+        dim="winch",
+        dtype="int8",
+        summaries=(Summary("any_flag", "capstan_slip"),),
     ),
     Output("rope_free_length", L.WO_FREE_LENGTH, "m", "unstretched rope length paid out", dim="winch"),
     Output("drum_speed", L.WO_DRUM_SPEED, "m/s", "capstan drum surface speed, reel-in positive", dim="winch"),
@@ -43,7 +61,7 @@ OUTPUTS = (
         "end-of-travel brake governs the drum (1): it stops the free rope length at min_free_length",
         dim="winch",
         dtype="int8",
-        summaries=(("first_flag_time", "winch_end_of_travel_s", "end-of-travel brake from [s]"),),
+        summaries=(Summary("first_flag_time", "winch_end_of_travel_s", "end-of-travel brake from [s]"),),
     ),
 )
 

@@ -1,0 +1,80 @@
+"""The summary and the verdict come from the element blocks' declarations, with no per-element code."""
+
+from __future__ import annotations
+
+import inspect
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from decktow.analysis import metrics, summary
+from decktow.model.elements import BLOCKS, Output, Summary
+from decktow.model.elements import winch as winch_block
+
+ROOM = 80  # lines of the functions that loop over the declarations
+
+
+def _declared():
+    return [(blk, o, s) for blk in BLOCKS for o in blk.OUTPUTS for s in o.summaries]
+
+
+def test_every_declared_summary_names_a_known_reduction_and_a_unique_key():
+    keys = [s.key for _, _, s in _declared()]
+    assert len(keys) == len(set(keys)), sorted(k for k in keys if keys.count(k) > 1)
+    for blk, o, s in _declared():
+        assert isinstance(s, Summary), (blk.KIND, o.name)
+        assert s.reduction in metrics.REDUCTIONS, (blk.KIND, o.name, s.reduction)
+
+
+def test_an_unknown_window_is_refused():
+    with pytest.raises(ValueError, match="window 'settled'"):
+        Summary("max", "x", window="settled")
+
+
+def test_a_new_declaration_is_summarised_without_code_in_summary(monkeypatch):
+    """A block that declares a summary gets it in summary.json: the loop reads the declaration."""
+    free = Output(
+        "rope_free_length",
+        0,
+        "m",
+        "unstretched rope length",
+        dim="winch",
+        summaries=(
+            Summary("range", "rope_free_length_traction_range_m", window="traction"),
+            Summary("time_of_max", "time_of_max_rope_free_length_s", window="steady"),
+            Summary("change", "rope_free_length_change_m", as_list=True),
+        ),
+    )
+    monkeypatch.setattr(winch_block, "OUTPUTS", winch_block.OUTPUTS + (free,))
+    t = np.arange(6) * 0.5
+    x = np.array([[5.0, 1.0], [4.0, 2.0], [9.0, 3.0], [2.0, 8.0], [3.0, 0.0], [1.0, 4.0]])
+    ds = xr.Dataset(
+        {"rope_free_length": (("time", "winch"), x)},
+        coords={"time": t, "winch": ["a", "b"]},
+        attrs={"traction_start_s": 1.0, "steady_start_s": 1.5},
+    )
+    s = summary(ds)
+    assert s["rope_free_length_traction_range_m"] == {"a": [1.0, 9.0], "b": [0.0, 8.0]}
+    assert s["time_of_max_rope_free_length_s"] == {"a": 2.0, "b": 1.5}
+    assert s["rope_free_length_change_m"] == [-4.0, 3.0]
+    no_steady = ds.assign_attrs(steady_start_s=9.0)  # no sample in the window: no entry
+    assert "time_of_max_rope_free_length_s" not in summary(no_steady)
+
+
+def test_an_output_with_a_component_gives_nested_values():
+    f = np.zeros((4, 2, 3))
+    f[:, 1, 2] = [1.0, -5.0, 2.0, 3.0]
+    ds = xr.Dataset(
+        {"towbar_force": (("time", "tow_bar", "component"), f)},
+        coords={"time": np.arange(4.0), "tow_bar": ["p", "q"], "component": ["longitudinal", "lateral", "axial"]},
+        attrs={"steady_start_s": 2.0},
+    )
+    s = summary(ds)
+    assert s["max_abs_towbar_force_N"]["q"] == {"longitudinal": 0.0, "lateral": 0.0, "axial": 5.0}
+    assert s["towbar_force_amplitude_N"]["q"]["axial"] == 0.5
+
+
+@pytest.mark.parametrize("function", [metrics.summary, metrics.declared_summaries])
+def test_the_loops_over_the_declarations_are_short(function):
+    assert len(inspect.getsource(function).splitlines()) < ROOM
