@@ -78,3 +78,52 @@ def test_an_output_with_a_component_gives_nested_values():
 @pytest.mark.parametrize("function", [metrics.summary, metrics.declared_summaries])
 def test_the_loops_over_the_declarations_are_short(function):
     assert len(inspect.getsource(function).splitlines()) < ROOM
+
+
+# ---------------------------------------------------------------- limits
+
+
+def test_every_limits_key_is_declared_by_an_element_block_and_no_other():
+    from decktow.analysis.criteria import declared_limits
+    from decktow.scenario.schema import Limits
+
+    assert {lim.key for lim in declared_limits()} == set(Limits.model_fields)
+
+
+def test_a_new_declared_limit_is_judged_without_code_in_the_verdict(monkeypatch):
+    """A block's Limit on an output is judged, per element, with the element's rated default."""
+    import json
+
+    from decktow.analysis.criteria import verdict
+    from decktow.model.elements import Limit
+
+    new = Limit("rope_safe_working_load", "rope_free_length", "m", compare="below", transform="neg")
+    monkeypatch.setattr(winch_block, "LIMITS", (new,))
+    x = np.array([[1.0, 2.0], [3.0, 9.0], [2.0, 4.0]])  # -x below -5: winch b at t = 1
+    ds = xr.Dataset(
+        {"rope_free_length": (("time", "winch"), x)},
+        coords={"time": [0.0, 1.0, 2.0], "winch": ["a", "b"]},
+        attrs={"complete": 1, "limits": json.dumps({"aircraft": "ac", "rope_safe_working_load": -5.0})},
+    )
+    v = verdict(ds)
+    assert [(e["criterion"], e["element"], e["time_s"], e["value"], e["unit"]) for e in v["violations"]] == [
+        ("rope_safe_working_load", "b", 1.0, -9.0, "m")
+    ]
+
+
+def test_operability_derives_its_extremes_and_outputs_from_the_limits():
+    from decktow.analysis.criteria import declared_limits
+    from decktow.operability import realisation as R
+
+    limits = declared_limits()
+    assert R.VERDICT_OUTPUTS >= {lim.output for lim in limits}
+    for lim in limits:
+        if lim.metric and lim.fit and lim.compare in ("above", "below"):  # extremes, not flagged times
+            assert R.LOAD_METRICS[lim.metric] == (lim.compare == "below", lim.unit)
+    assert set(R.LOAD_METRICS) <= {lim.metric for lim in limits}
+
+
+def test_the_verdict_loop_is_short():
+    from decktow.analysis.criteria import verdict
+
+    assert len(inspect.getsource(verdict).splitlines()) < ROOM

@@ -31,64 +31,45 @@ import numpy as np
 
 from .arrays import RunArrays
 
-__all__ = ["CRITERIA", "limits_from_scenario", "verdict"]
+__all__ = ["CRITERIA", "declared_limits", "limits_from_scenario", "verdict"]
 
 TIME = "time"
 
-#: Criterion -> (the [limits] key it reads, unit of value and limit in the verdict).
-CRITERIA = {
-    "rope_safe_working_load": ("rope_safe_working_load", "N"),
-    "towbar_tension": ("towbar_tension", "N"),
-    "towbar_compression": ("towbar_compression", "N"),
-    "strut_force": ("strut_force", "N"),
-    "tire_load": ("tire_load", "N"),
-    "tractor_tire_load": ("tractor_tire_load", "N"),
-    "tie_down_load": ("tie_down_load", "N"),
-    "min_stability_margin": ("min_stability_margin", "N m"),  # the force-angle margin's unit (stability_margin)
-    "max_sideslip_time": ("max_sideslip_time", "s"),
-    "max_sliding_time": ("max_sliding_time", "s"),
-    "lift_off": ("lift_off_allowed", "s"),
-    "max_relative_roll": ("max_relative_roll", "deg"),
-    "max_relative_pitch": ("max_relative_pitch", "deg"),
-}
 
-_KEYS = (
-    "rope_safe_working_load",
-    "towbar_tension",
-    "towbar_compression",
-    "strut_force",
-    "tire_load",
-    "tractor_tire_load",
-    "min_stability_margin",
-    "max_sideslip_time",
-    "max_sliding_time",
-    "lift_off_allowed",
-    "max_relative_roll",
-    "max_relative_pitch",
-)
+def declared_limits() -> list:
+    """The element blocks' :class:`~decktow.model.elements.Limit` declarations in the order of the
+    ``[limits]`` table's keys (the verdict's order), each key's in block and declaration order."""
+    from ..model.elements import BLOCKS
+    from ..scenario.schema import Limits
+
+    order = list(Limits.model_fields)
+    found = [lim for blk in BLOCKS for lim in getattr(blk, "LIMITS", ())]
+    return sorted(found, key=lambda lim: order.index(lim.key))
+
+
+#: Criterion -> (the [limits] key it reads, unit of value and limit in the verdict).
+CRITERIA = {lim.criterion: (lim.key, lim.unit) for lim in declared_limits()}
 
 
 def limits_from_scenario(scenario) -> dict[str, Any]:
-    """The scenario's limits resolved to plain JSON values [SI]: ``{key: value}`` for the keys set,
-    ``tie_down_load`` as ``{chain: N}`` (each chain's ``rated_load`` unless ``[limits]`` sets one for
-    all), ``aircraft`` (the body the aircraft criteria apply to) and ``source`` {key: where from}."""
+    """The scenario's limits resolved to plain JSON values [SI]: ``{key: value}`` for the keys set; a
+    key with a rated default (``Limit.rated``, e.g. ``tie_down_load``) as ``{element: value}``, each
+    element's rated value unless ``[limits]`` sets one for all; ``aircraft`` (the body the aircraft
+    criteria apply to) and ``source`` {key: where from}."""
     lim = scenario.limits
     out: dict[str, Any] = {"aircraft": scenario.aircraft.name, "source": {}}
-    for key in _KEYS:
+    rated = {d.key: d.rated for d in declared_limits() if d.rated}
+    for key in type(lim).model_fields:
         v = getattr(lim, key)
-        if v is not None:
+        if key not in rated and v is not None:
             out[key] = bool(v) if isinstance(v, bool) else float(v)
             out["source"][key] = f"limits.{key}"
-    if scenario.tie_downs:
-        if lim.tie_down_load is not None:
-            out["tie_down_load"] = {c.name: float(lim.tie_down_load) for c in scenario.tie_downs}
-            out["source"]["tie_down_load"] = "limits.tie_down_load"
-        else:
-            out["tie_down_load"] = {c.name: float(c.rated_load) for c in scenario.tie_downs}
-            out["source"]["tie_down_load"] = "tie_downs.*.rated_load"
-    elif lim.tie_down_load is not None:
-        out["tie_down_load"] = {}
-        out["source"]["tie_down_load"] = "limits.tie_down_load"
+    for key, where in rated.items():
+        table, field = where.split(".")
+        elements, v = getattr(scenario, table), getattr(lim, key)
+        if elements or v is not None:
+            out[key] = {e.name: float(v if v is not None else getattr(e, field)) for e in elements}
+            out["source"][key] = f"limits.{key}" if v is not None else f"{table}.*.{field}"
     return out
 
 
@@ -102,20 +83,17 @@ def _first_time(time: np.ndarray, over: np.ndarray) -> float | None:
     return float(time[idx[0]]) if idx.size else None
 
 
-def _aircraft_only(ds: RunArrays, dim: str, aircraft: str | None) -> list[str] | None:
-    """Labels of `dim` (gear / tire) that belong to the aircraft; None: all (no body coordinate)."""
+def _bodies_elements(ds: RunArrays, dim: str, bodies: str | None, aircraft: str | None) -> list[str] | None:
+    """Labels of `dim` (gear / tire) of the aircraft (``bodies = "aircraft"``) or of the other bodies
+    (``"others"``), by the ``<dim>_body`` coordinate; None: all (no selection, or no body coordinate
+    to select the aircraft's by)."""
     body = ds.coord(f"{dim}_body")
-    if body is None or aircraft is None:
+    if bodies is None or (bodies == "aircraft" and (body is None or aircraft is None)):
         return None
-    return [e for e, b in zip(ds.labels(dim), body, strict=True) if str(b) == aircraft]
-
-
-def _other_bodies(ds: RunArrays, dim: str, aircraft: str | None) -> list[str]:
-    """Labels of `dim` (gear / tire) that belong to a body other than the aircraft (the tractors')."""
-    body = ds.coord(f"{dim}_body")
     if body is None or aircraft is None or ds.coord(dim) is None:
         return []
-    return [e for e, b in zip(ds.labels(dim), body, strict=True) if str(b) != aircraft]
+    same = bodies == "aircraft"
+    return [e for e, b in zip(ds.labels(dim), body, strict=True) if (str(b) == aircraft) == same]
 
 
 class _Judge:
@@ -164,103 +142,66 @@ class _Judge:
         )
 
 
-def _per_element_limit(j: _Judge, ds, criterion, var, dim, limit, unit, *, only=None, transform=None) -> None:
-    if var not in ds:
-        j.missing(criterion, f"the run has no {var!r} output")
-        return
+_TRANSFORMS = {None: lambda x: x, "abs": np.abs, "neg": np.negative}
+
+
+def _series(ds: RunArrays, lim, aircraft: str | None):
+    """(element dimension or None, [(label, transformed samples)]) of a limit's output: an output
+    without an element dimension is the aircraft's."""
+    select = dict(lim.select)
+    dims = [d for d in ds.var(lim.output).dims if d != TIME and d not in select]
+    f = _TRANSFORMS[lim.transform]
+    if not dims:
+        return None, [(aircraft or "aircraft", f(ds.series(lim.output, **select)))]
+    return dims[0], [(label, f(x)) for label, x in ds.columns(lim.output, dims[0], **select)]
+
+
+def _judge(j: _Judge, ds: RunArrays, lim, limit, aircraft: str | None, dt: float) -> None:
+    """One declared limit (:class:`~decktow.model.elements.Limit`) over the elements of its output."""
+    dim, series = _series(ds, lim, aircraft)
+    only = None if dim is None else _bodies_elements(ds, dim, lim.bodies, aircraft)
     if only is not None and not only:
-        j.missing(criterion, f"no {dim} of the body it applies to in the run")
+        j.missing(lim.criterion, f"no {dim} of the body it applies to in the run")
         return
-    for label, x in ds.columns(var, dim):
-        if only is not None and label not in only:
+    for label, x in series:
+        if (only is not None and label not in only) or (lim.rated and label not in limit):
             continue
-        j.above(criterion, label, x if transform is None else transform(x), limit, unit)
+        value = limit[label] if lim.rated else math.degrees(limit) if lim.in_degrees else limit
+        if lim.compare == "above":
+            j.above(lim.criterion, label, x, value, lim.unit)
+        elif lim.compare == "below":
+            j.below(lim.criterion, label, x, value, lim.unit)
+        elif j.judgeable(lim.criterion, label, x):
+            flag = x > 0
+            if lim.compare == "flag_time":
+                accumulated = np.cumsum(flag) * dt
+                over = accumulated > value + 1e-9
+                if over.any():
+                    j.add(lim.criterion, label, _first_time(j.time, over), float(accumulated[-1]), value, "s")
+            elif flag.any():  # flagged: any flagged sample, its flagged time
+                j.add(lim.criterion, label, _first_time(j.time, flag), float(np.count_nonzero(flag)) * dt, 0.0, "s")
+    for label in sorted(set(limit) - set(ds.labels(dim))) if lim.rated else ():
+        j.missing(lim.criterion, f"{label}: the {dim} has no {lim.output!r} column")
 
 
-def _tire_load(j: _Judge, ds: RunArrays, criterion: str, limit: float, only) -> None:
-    """The normal tire force of the tires in `only` (None: all) against `limit`."""
-    if "tire_force" not in ds:
-        j.missing(criterion, "the run has no 'tire_force' output")
-        return
-    if only is not None and not only:
-        j.missing(criterion, "no tire of the body it applies to in the run")
-        return
-    for label, x in ds.columns("tire_force", "tire", direction="vertical"):
-        if only is None or label in only:
-            j.above(criterion, label, x, limit, "N")
+def _from_summary(j: _Judge, lim, summary: dict, limit: float) -> bool:
+    """A limit judged on the summary's minimum and its time (``Limit.from_summary``) when the Dataset
+    lacks its output; False when the summary has no such entry either."""
+    key, at_key = lim.from_summary
+    values, at = summary.get(key), summary.get(at_key) or {}
+    if not isinstance(values, dict) or not values:
+        return False
+    for element, v in values.items():
+        if v is None or not math.isfinite(float(v)):
+            j.missing(lim.criterion, f"{element}: the summary's minimum is missing (None or not finite)")
+        elif (v < limit) if lim.compare == "below" else (v > limit):
+            j.add(lim.criterion, element, at.get(element), float(v), limit, lim.unit)
+    return True
 
 
-def _stability(j: _Judge, ds: RunArrays, summary: dict, limit: float) -> None:
-    """The stability margin (defined with the overturning outputs, docs/criteria.md) against its minimum."""
-    unit = CRITERIA["min_stability_margin"][1]
-    if "stability_margin" in ds:
-        da = ds.var("stability_margin")
-        unit = str(da.attrs.get("units", unit))
-        dim = next(d for d in da.dims if d != TIME)
-        for label, x in ds.columns("stability_margin", dim):
-            j.below("min_stability_margin", label, x, limit, unit)
-        return
-    mins = summary.get("min_stability_margin")
-    if isinstance(mins, dict) and mins:
-        at = summary.get("time_of_min_stability_margin_s") or {}
-        for body, v in mins.items():
-            if v is None or not math.isfinite(float(v)):
-                j.missing("min_stability_margin", f"{body}: the summary's minimum is missing (None or not finite)")
-            elif v < limit:
-                j.add("min_stability_margin", body, at.get(body), float(v), limit, unit)
-        return
-    j.missing("min_stability_margin", "the run has no stability margin output")
-
-
-def _flag_time(j: _Judge, ds: RunArrays, criterion: str, var: str, dt: float, limit: float, only) -> None:
-    """Accumulated time of a 0/1 tire flag (``sideslip``, ``sliding``) against `limit` [s]."""
-    if var not in ds:
-        j.missing(criterion, f"the run has no {var!r} output")
-        return
-    if only is not None and not only:
-        j.missing(criterion, "no tire of the aircraft in the run")
-        return
-    for label, x in ds.columns(var, "tire"):
-        if only is not None and label not in only:
-            continue
-        if not j.judgeable(criterion, label, x):
-            continue
-        accumulated = np.cumsum(x > 0) * dt
-        over = accumulated > limit + 1e-9
-        if over.any():
-            j.add(criterion, label, _first_time(j.time, over), float(accumulated[-1]), limit, "s")
-
-
-def _lift_off(j: _Judge, ds: RunArrays, dt: float, only) -> None:
-    if "off_ground" not in ds:
-        j.missing("lift_off", "the run has no 'off_ground' output")
-        return
-    if only is not None and not only:
-        j.missing("lift_off", "no tire of the aircraft in the run")
-        return
-    for label, x in ds.columns("off_ground", "tire"):
-        if only is not None and label not in only:
-            continue
-        if not j.judgeable("lift_off", label, x):
-            continue
-        flag = x > 0
-        if flag.any():
-            j.add("lift_off", label, _first_time(j.time, flag), float(np.count_nonzero(flag)) * dt, 0.0, "s")
-
-
-def _attitude(j: _Judge, ds: RunArrays, criterion: str, axis: str, limit_rad: float, aircraft: str) -> None:
-    """|roll| or |pitch| relative to the deck of every body (the Dataset holds the angles in deg)."""
-    limit = math.degrees(limit_rad)
-    found = False
-    if "euler_angles" in ds:
-        found = True
-        j.above(criterion, aircraft, np.abs(ds.series("euler_angles", axis=axis)), limit, "deg")
-    if "tractor_euler_angles" in ds:
-        found = True
-        for label, x in ds.columns("tractor_euler_angles", "tractor", axis=axis):
-            j.above(criterion, label, np.abs(x), limit, "deg")
-    if not found:
-        j.missing(criterion, "the run has no 'euler_angles' output")
+def _on(lim, limits: dict) -> bool:
+    """Whether the run's limits switch the criterion on (a ``flagged`` one: its key false)."""
+    return limits.get(lim.key) is False if lim.compare == "flagged" else lim.key in limits
 
 
 def verdict(ds, summary: dict | None = None) -> dict[str, Any]:
@@ -303,49 +244,16 @@ def verdict(ds, summary: dict | None = None) -> dict[str, Any]:
         status = str(ds.attrs.get("status", "incomplete"))
         j.add("run_incomplete", status, float(time[-1]) if time.size else None, None, None, "")
 
-    gears = _aircraft_only(ds, "gear", aircraft)
-    tires = _aircraft_only(ds, "tire", aircraft)
-    if "rope_safe_working_load" in limits:
-        swl = limits["rope_safe_working_load"]
-        _per_element_limit(j, ds, "rope_safe_working_load", "rope_tension", "winch", swl, "N")
-    for key, sign in (("towbar_tension", 1.0), ("towbar_compression", -1.0)):
-        if key not in limits:
+    declared = [lim for lim in declared_limits() if _on(lim, limits)]
+    for criterion in dict.fromkeys(lim.criterion for lim in declared):
+        group = [lim for lim in declared if lim.criterion == criterion]
+        present, first = [lim for lim in group if lim.output in ds], group[0]
+        for lim in present:
+            _judge(j, ds, lim, limits[lim.key], aircraft, dt)
+        if present or (first.from_summary and _from_summary(j, first, summary, limits[first.key])):
             continue
-        if "towbar_force" not in ds:
-            j.missing(key, "the run has no 'towbar_force' output")
-            continue
-        for label, x in ds.columns("towbar_force", "tow_bar", component="axial"):
-            j.above(key, label, sign * x, limits[key], "N")
-    if "strut_force" in limits:
-        _per_element_limit(
-            j, ds, "strut_force", "gear_force", "gear", limits["strut_force"], "N", only=gears, transform=np.abs
-        )
-    if "tire_load" in limits:
-        _tire_load(j, ds, "tire_load", limits["tire_load"], tires)
-    if "tractor_tire_load" in limits:
-        _tire_load(j, ds, "tractor_tire_load", limits["tractor_tire_load"], _other_bodies(ds, "tire", aircraft))
-    if "tie_down_load" in limits:
-        rated = limits["tie_down_load"]
-        if "tie_down_tension" in ds:
-            present = set(ds.labels("tie_down"))
-            for label, x in ds.columns("tie_down_tension", "tie_down"):
-                if label in rated:
-                    j.above("tie_down_load", label, x, rated[label], "N")
-            for chain in sorted(set(rated) - present):
-                j.missing("tie_down_load", f"{chain}: the chain has no 'tie_down_tension' column")
-        elif rated:
-            j.missing("tie_down_load", "the run has no 'tie_down_tension' output")
-    if "min_stability_margin" in limits:
-        _stability(j, ds, summary, limits["min_stability_margin"])
-    if "max_sideslip_time" in limits:
-        _flag_time(j, ds, "max_sideslip_time", "sideslip", dt, limits["max_sideslip_time"], tires)
-    if "max_sliding_time" in limits:
-        _flag_time(j, ds, "max_sliding_time", "sliding", dt, limits["max_sliding_time"], tires)
-    if limits.get("lift_off_allowed") is False:
-        _lift_off(j, ds, dt, tires)
-    for key, axis in (("max_relative_roll", "x"), ("max_relative_pitch", "y")):
-        if key in limits:
-            _attitude(j, ds, key, axis, limits[key], aircraft or "aircraft")
+        if first.rated is None or limits[first.key]:  # a rated limit with no element: nothing to judge
+            j.missing(criterion, f"the run has no {first.output!r} output")
 
     safe = not j.violations if (judged or j.violations) else None
     return {

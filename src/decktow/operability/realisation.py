@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.criteria import CRITERIA
+from ..analysis.criteria import declared_limits
 
 __all__ = [
     "criteria_of",
@@ -31,22 +31,17 @@ __all__ = [
     "LOAD_METRICS",
 ]
 
-#: verdict criterion -> the [limits] key that switches it on (the verdict's own table, so that a new
-#: limit of analysis.criteria is judged here too)
-_LIMIT_CRITERIA = {criterion: key for criterion, (key, _unit) in CRITERIA.items()}
+_LIMITS = declared_limits()  # the verdict's criteria, declared by the element blocks (model/elements)
 OFF_DECK = "off_deck_time_s"  # metric: when a body's CG first left the deck's plan (decktow.model.geometry)
 OVERTURNING = "overturning"  # the run stopped on a safety event: overturned or a hard point through the deck
 ANY = "any"
 
-#: per-realisation extremes fitted with a Gumbel law: metric prefix -> (minima?, unit)
+#: per-realisation extremes fitted with a Gumbel law: metric prefix -> (minima?, unit), from the
+#: blocks' limits (``Limit.metric`` with ``fit``)
 LOAD_METRICS = {
-    "max_rope_tension_N": (False, "N"),
-    "max_towbar_tension_N": (False, "N"),
-    "max_towbar_compression_N": (False, "N"),
-    "max_tie_down_tension_N": (False, "N"),
-    "max_strut_force_N": (False, "N"),
-    "max_tire_load_N": (False, "N"),
-    "min_stability_margin": (True, "N m"),
+    lim.metric: (lim.compare == "below", lim.unit)
+    for lim in _LIMITS
+    if lim.metric and lim.fit and lim.compare in ("above", "below")
 }
 
 
@@ -56,12 +51,10 @@ def criteria_of(scenario) -> list[str]:
 
     lim = limits_from_scenario(scenario)
     out = []
-    for criterion, key in _LIMIT_CRITERIA.items():
-        if key == "lift_off_allowed":
-            if lim.get(key) is False:
-                out.append(criterion)
-        elif key in lim and (key != "tie_down_load" or lim[key]):
-            out.append(criterion)
+    for d in _LIMITS:
+        on = lim.get(d.key) is False if d.compare == "flagged" else d.key in lim and (not d.rated or lim[d.key])
+        if on and d.criterion not in out:
+            out.append(d.criterion)
     return out + [OVERTURNING, ANY]
 
 
@@ -97,41 +90,33 @@ def _nanmax(x) -> float:
     return float(np.nanmax(x)) if not np.all(np.isnan(x)) else math.nan
 
 
+_TRANSFORMS = {None: lambda x: x, "abs": np.abs, "neg": np.negative}
+
+
 def metrics(ds) -> dict[str, float]:
     """Per-realisation extremes (floats, NaN when not computable), ``<metric>.<element>``, of a run's
-    :class:`~decktow.analysis.arrays.RunArrays` (or its Dataset, read through one)."""
+    :class:`~decktow.analysis.arrays.RunArrays` (or its Dataset, read through one): each declared
+    limit's ``metric`` over every element of its output (an output without an element dimension: the
+    element ``aircraft``), and when each body's CG first left the deck's plan."""
     from ..analysis.arrays import RunArrays
 
     a = ds if isinstance(ds, RunArrays) else RunArrays.from_dataset(ds)
     out: dict[str, float] = {}
-    if "rope_tension" in a:
-        for label, x in a.columns("rope_tension", "winch"):
-            out[f"max_rope_tension_N.{label}"] = _nanmax(x)
-    if "towbar_force" in a:
-        for label, x in a.columns("towbar_force", "tow_bar", component="axial"):
-            out[f"max_towbar_tension_N.{label}"] = _nanmax(x)
-            out[f"max_towbar_compression_N.{label}"] = _nanmax(-x)
-    if "tie_down_tension" in a:
-        for label, x in a.columns("tie_down_tension", "tie_down"):
-            out[f"max_tie_down_tension_N.{label}"] = _nanmax(x)
-    if "gear_force" in a:
-        for label, x in a.columns("gear_force", "gear"):
-            out[f"max_strut_force_N.{label}"] = _nanmax(np.abs(x))
-    if "tire_force" in a:
-        for label, x in a.columns("tire_force", "tire", direction="vertical"):
-            out[f"max_tire_load_N.{label}"] = _nanmax(x)
-    if "stability_margin" in a:
-        for label, x in a.columns("stability_margin", "body"):
-            out[f"min_stability_margin.{label}"] = -_nanmax(-x)
     time = a.time
     dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
-    for var in ("sideslip", "off_ground"):
-        if var in a:
-            for label, x in a.columns(var, "tire"):
-                out[f"{var}_time_s.{label}"] = float(np.count_nonzero(x > 0)) * dt
-    if "euler_angles" in a:
-        for axis, name in (("x", "roll"), ("y", "pitch")):
-            out[f"max_abs_relative_{name}_deg.aircraft"] = _nanmax(np.abs(a.series("euler_angles", axis=axis)))
+    for lim in _LIMITS:
+        if not lim.metric or lim.output not in a:
+            continue
+        select, f = dict(lim.select), _TRANSFORMS[lim.transform]
+        dims = [d for d in a.var(lim.output).dims if d != "time" and d not in select]
+        series = a.columns(lim.output, dims[0], **select) if dims else [("aircraft", a.series(lim.output, **select))]
+        for label, x in series:
+            if lim.compare == "above":
+                out[f"{lim.metric}.{label}"] = _nanmax(f(x))
+            elif lim.compare == "below":
+                out[f"{lim.metric}.{label}"] = -_nanmax(-f(x))
+            else:  # a flag: its flagged time
+                out[f"{lim.metric}.{label}"] = float(np.count_nonzero(x > 0)) * dt
     # when a body's CG first left the deck's plan: only for a body that left it (realisations.parquet has
     # NaN for the others), so that a record holds no NaN that a read-back record would not equal
     from ..analysis.metrics import deck_exits
@@ -141,24 +126,9 @@ def metrics(ds) -> dict[str, float]:
     return out
 
 
-#: the outputs the verdict (analysis/criteria.py) and :func:`metrics` read: a realisation builds only these
-VERDICT_OUTPUTS = frozenset(
-    {
-        "rope_tension",
-        "towbar_force",
-        "tie_down_tension",
-        "gear_force",
-        "tire_force",
-        "stability_margin",
-        "sideslip",
-        "sliding",
-        "off_ground",
-        "euler_angles",
-        "tractor_euler_angles",
-        "cg_position",  # the CG tracks, checked against the deck's plan
-        "tractor_position",
-    }
-)
+#: the outputs the verdict (analysis/criteria.py) and :func:`metrics` read: a realisation builds only
+#: these: every declared limit's output, and the CG tracks checked against the deck's plan
+VERDICT_OUTPUTS = frozenset({lim.output for lim in _LIMITS} | {"cg_position", "tractor_position"})
 
 
 def judge(model, scenario, kernel_out, full: bool = False):

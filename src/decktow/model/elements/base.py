@@ -15,6 +15,8 @@ declares, as module attributes:
 - ``OUTPUTS``: :class:`Output` declarations, which ``result.build_dataset`` turns into variables,
   ``analysis.summary`` into summary entries (each output's :class:`Summary` list) and
   ``plots.paper_figures`` into figures;
+- ``LIMITS``: :class:`Limit` declarations, the verdict's criteria for this element
+  (``analysis.criteria``), from which operability derives its per-realisation extremes;
 
 and the functions ``compile(build)``, and optionally ``initial(build, y0)`` (its part of the
 initial state), ``modes(build, y0)`` (its stiff modes for the RK4 step check, as ``(|lambda| [1/s],
@@ -32,7 +34,7 @@ from ...physics import frames as F
 from ...physics import layout as L
 from ...physics import ship as S
 
-__all__ = ["Build", "Output", "Summary", "column_names", "fittings_at_start"]
+__all__ = ["Build", "Limit", "Output", "Summary", "column_names", "fittings_at_start"]
 
 
 #: the windows of a summary: the samples it reduces (see :class:`Summary`)
@@ -71,6 +73,58 @@ class Summary:
     def __post_init__(self):
         if self.window not in WINDOWS:
             raise ValueError(f"summary {self.key}: window {self.window!r} is not one of {WINDOWS}")
+
+
+#: how a :class:`Limit` compares its output with the limit
+COMPARES = ("above", "below", "flag_time", "flagged")
+
+
+@dataclass(frozen=True)
+class Limit:
+    """One verdict criterion of an element kind: an output judged against a ``[limits]`` key.
+
+    ``criterion``: the verdict's name (in ``violations``, ``not_evaluated``); two declarations may share
+    one (one per output, e.g. the aircraft's and the tractors' attitudes: not evaluated only when the
+    run has neither). ``output``, ``unit``: the output judged and the unit of value and limit.
+    ``key``: the ``[limits]`` key that sets it (default: ``criterion``). ``compare``: ``"above"`` (a
+    violation when a sample is above the limit; value: the largest sample), ``"below"`` (below it; the
+    smallest), ``"flag_time"`` (the accumulated time of a 0/1 flag above the limit [s]) or ``"flagged"``
+    (a flagged sample; the key is a bool and ``false`` switches it on; value: the flagged time [s]).
+    ``select``: ``((dimension, label), ...)``, the output's components judged; ``transform``:
+    ``"abs"`` or ``"neg"`` of the samples first. ``bodies``: ``"aircraft"`` (only the elements of the
+    aircraft, by the output's ``<dimension>_body`` coordinate), ``"others"`` (of the other bodies) or
+    None (all). ``rated``: ``"<scenario list>.<field>"`` when each element's own rated value is the
+    default limit (``"tie_downs.rated_load"``; ``[limits]`` then sets one value for all). ``in_degrees``:
+    the limit is an angle in SI (rad) and the output in deg. ``from_summary``: (minimum key, its time
+    key) of the summary, judged when the Dataset lacks the output. An output without an element
+    dimension is the aircraft's (its element: the aircraft's name).
+
+    ``metric``: operability's per-realisation extreme ``<metric>.<element>`` of this output, over every
+    element (the largest transformed sample for ``above``, the smallest for ``below``, the flagged time
+    for the flags); ``fit``: whether operability fits the extreme (``above``, ``below``) with a Gumbel law.
+    """
+
+    criterion: str
+    output: str
+    unit: str
+    key: str | None = None
+    compare: str = "above"
+    select: tuple = ()
+    transform: str | None = None
+    bodies: str | None = None
+    rated: str | None = None
+    in_degrees: bool = False
+    from_summary: tuple | None = None
+    metric: str | None = None
+    fit: bool = True
+
+    def __post_init__(self):
+        if self.key is None:
+            object.__setattr__(self, "key", self.criterion)
+        if self.compare not in COMPARES or self.transform not in (None, "abs", "neg"):
+            raise ValueError(f"limit {self.criterion}: compare {self.compare!r}, transform {self.transform!r}")
+        if self.bodies not in (None, "aircraft", "others"):
+            raise ValueError(f"limit {self.criterion}: bodies {self.bodies!r}")
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from ...physics import layout as L
 from ...physics import ship as S
 from ...physics import tipover as TIP
 from ...physics import wind as WIND
-from .base import Output, Summary, column_names
+from .base import Limit, Output, Summary, column_names
 
 KIND = "body"
 ORDER = 10
@@ -135,6 +135,22 @@ OUTPUTS = (
         dim="body",
         component="tip_axis",
     ),
+)
+
+# the force-angle margin's minimum (docs/criteria.md); read from the summary when the Dataset lacks it
+LIMITS = (
+    Limit(
+        "min_stability_margin",
+        "stability_margin",
+        "N m",
+        compare="below",
+        from_summary=("min_stability_margin", "time_of_min_stability_margin_s"),
+        metric="min_stability_margin",
+    ),
+) + tuple(
+    Limit(criterion, output, "deg", select=(("axis", axis),), transform="abs", in_degrees=True, metric=m, fit=False)
+    for criterion, axis, name in (("max_relative_roll", "x", "roll"), ("max_relative_pitch", "y", "pitch"))
+    for output, m in (("euler_angles", f"max_abs_relative_{name}_deg"), ("tractor_euler_angles", None))
 )
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics.tire import ROLLING_SIGN_SPEED
-from .base import Output, Summary, column_names
+from .base import Limit, Output, Summary, column_names
 from .stability import mode_rate
 
 KIND = "gear"
@@ -87,6 +87,25 @@ OUTPUTS = (
         summaries=_flag_summaries("off_ground"),
     ),
     Output("steer_angle", L.GO_STEER, "deg", "wheel steering angle about the strut axis", dim="tire", scale="deg"),
+)
+
+_VERTICAL = (("direction", "vertical"),)
+_OFF = "off_ground_time_s"
+LIMITS = (
+    Limit("strut_force", "gear_force", "N", transform="abs", bodies="aircraft", metric="max_strut_force_N"),
+    Limit("tire_load", "tire_force", "N", select=_VERTICAL, bodies="aircraft", metric="max_tire_load_N"),
+    Limit("tractor_tire_load", "tire_force", "N", select=_VERTICAL, bodies="others"),
+    Limit("max_sideslip_time", "sideslip", "s", compare="flag_time", bodies="aircraft", metric="sideslip_time_s"),
+    Limit("max_sliding_time", "sliding", "s", compare="flag_time", bodies="aircraft"),
+    Limit(
+        "lift_off",
+        "off_ground",
+        "s",
+        key="lift_off_allowed",
+        compare="flagged",
+        bodies="aircraft",
+        metric="off_ground_time_s",
+    ),
 )
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import tiedown as T
-from .base import Output, Summary, column_names, fittings_at_start
+from .base import Limit, Output, Summary, column_names, fittings_at_start
 from .body import place_body
 from .stability import mode_rate
 
@@ -57,6 +57,11 @@ OUTPUTS = (
         dim="tie_down",
         summaries=(Summary("max", "max_tie_down_load_ratio", "max tie-down load / rated"),),
     ),
+)
+
+# each chain's own rated_load unless [limits] sets one for all
+LIMITS = (
+    Limit("tie_down_load", "tie_down_tension", "N", rated="tie_downs.rated_load", metric="max_tie_down_tension_N"),
 )
 
 

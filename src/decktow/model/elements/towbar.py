@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, Summary, column_names
+from .base import Limit, Output, Summary, column_names
 from .stability import mode_rate
 
 KIND = "tow_bar"
@@ -36,6 +36,12 @@ OUTPUTS = (
         dim="tow_bar",
         scale="deg",
     ),
+)
+
+_AXIAL = (("component", "axial"),)
+LIMITS = (
+    Limit("towbar_tension", "towbar_force", "N", select=_AXIAL, metric="max_towbar_tension_N"),
+    Limit("towbar_compression", "towbar_force", "N", select=_AXIAL, transform="neg", metric="max_towbar_compression_N"),
 )
 
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import winch as W
-from .base import Output, Summary, column_names, fittings_at_start
+from .base import Limit, Output, Summary, column_names, fittings_at_start
 from .stability import mode_rate
 
 KIND = "winch"
@@ -64,6 +64,8 @@ OUTPUTS = (
         summaries=(Summary("first_flag_time", "winch_end_of_travel_s", "end-of-travel brake from [s]"),),
     ),
 )
+
+LIMITS = (Limit("rope_safe_working_load", "rope_tension", "N", metric="max_rope_tension_N"),)
 
 
 def compile(build) -> None:
