@@ -9,8 +9,11 @@ drift (this development VM's speed changes up to 3.5x within an hour) hits all v
 per-round ratio to the first variant is far steadier than timings from separate processes: an A/A
 control of identical copies gave a median ratio within 1-2 % and an interquartile range of about
 +-3 % over 30-40 rounds. Pin to one CPU (``taskset -c 1``) as well. The variants must keep the
-physics' array layout (layout.py) compatible with the installed model compiler; each variant's final
-state is compared with the first's (``final_state_max_rel_diff``).
+physics' array layout (layout.py) compatible with the installed model compiler: the model, its scratch
+arrays and its buffers are the installed decktow's (``decktow.simulate.allocate``), each variant takes
+the fields its own contract declares, and a variant whose layout sizes (``*_N``) differ from the
+installed one's, or whose ``Work`` has a field the installed decktow does not allocate, is refused. Each
+variant's final state is compared with the first's (``final_state_max_rel_diff``).
 """
 
 from __future__ import annotations
@@ -42,6 +45,21 @@ def _load(path: str, name: str):
         importlib.import_module(name + ".layout"),
         importlib.import_module(name + ".system"),
     )
+
+
+def _compatible(path: str, layout, system, work) -> None:
+    """Refuse a variant whose layout sizes differ from the installed decktow's or whose Work the installed
+    decktow does not allocate in full: its buffers would not fit its kernel."""
+    from decktow.physics import layout as installed
+
+    sizes = {k: v for k, v in vars(layout).items() if k.endswith("_N") and isinstance(v, int)}
+    changed = sorted(k for k, v in sizes.items() if getattr(installed, k, v) != v)
+    missing = sorted(set(getattr(getattr(system, "Work", None), "_fields", ())) - set(work._fields))
+    why = ([f"layout sizes {changed} differ from the installed decktow's"] if changed else []) + (
+        [f"Work fields {missing} are not allocated by the installed decktow"] if missing else []
+    )
+    if why:
+        raise SystemExit(f"ab_kernel: {path}: {'; '.join(why)}: compare whole trees with benchmarks/ab_trees.py")
 
 
 def _arguments(model, system, bufs):
@@ -79,7 +97,9 @@ def main():
     variants = []
     for k, d in enumerate(args.dirs):
         integrate, layout, system = _load(os.path.abspath(d), f"decktow._ab_variant{k}")
-        variants.append((integrate.rk4, _arguments(model, system, allocate(model, layout))))
+        bufs = allocate(model)  # the installed decktow's buffers, each variant its own
+        _compatible(d, layout, system, bufs[0])
+        variants.append((integrate.rk4, _arguments(model, system, bufs)))
 
     def run(rk4, args):
         arrays, work, out, rec, states = args

@@ -44,37 +44,27 @@ SPAN_S = 0.1  # target wall time of one kernel span [s]: the reaction time to Ct
 FIRST_SPAN = 16384
 
 
-def allocate(model: Model, layout=L):
-    """Scratch (work), per-evaluation outputs (out) and sample buffers (rec, rec_state) for one run.
-
-    ``layout``: the kernel's layout module (benchmarks/ab_kernel.py passes a kernel copy's own).
-    """
+def allocate(model: Model):
+    """Scratch (work), per-evaluation outputs (out) and sample buffers (rec, rec_state) for one run."""
     counts = {kind: model.count(kind) for kind in model.names}
-    return allocate_for(counts, nstate=model.nstate, nsamples=model.nsteps // model.stride + 1, layout=layout)
+    return allocate_for(counts, nstate=model.nstate, nsamples=model.nsteps // model.stride + 1)
 
 
-def allocate_for(counts: dict, *, nstate: int, nsamples: int, layout=L):
+def allocate_for(counts: dict, *, nstate: int, nsamples: int):
     """The kernel's work, out, rec and rec_state for the element ``counts`` by kind (absent: none).
 
-    Each element block's record has one row per element and its block's ``RECORD_COLUMNS`` columns.
+    Each element block's scratch arrays (its ``WORK``) have one row per element (or none, for the whole
+    run), its record one row per element and its ``RECORD_COLUMNS`` columns; RK4's stages are the
+    integrator's own.
     """
     from .model.elements import BLOCKS
     from .physics.system import Outputs, Work
 
-    L = layout  # this call's layout module
-    nbody, ngear = counts.get("body", 0), counts.get("gear", 0)
-    fields = dict(
-        body_matrix=np.zeros((nbody, 6, 6)),
-        body_rhs=np.zeros((nbody, 6)),
-        gear_h=np.zeros((ngear, L.GW_N)),
-        pose=np.zeros((nbody, L.POSE_N)),
-        ship_cache=np.full(L.SHIP_CACHE_N, np.nan),
-        tow_dir=np.zeros((counts.get("tow_bar", 0), L.TW_N)),
-        drive_sum=np.zeros((counts.get("drive", 0), L.DW_N)),
-        rk4_stages=np.zeros((6, nstate)),
-        gear_contact=np.zeros((ngear, getattr(L, "GC_N", 8))),
-    )
-    work = Work(**{f: fields[f] for f in Work._fields})  # a kernel copy's Work may lack later fields
+    fields = {"rk4_stages": np.zeros((6, nstate))}  # RK4's state, its four slopes and the trial state
+    for blk in BLOCKS:
+        for name, s in getattr(blk, "WORK", {}).items():
+            fields[name] = np.full(((counts.get(blk.KIND, 0),) if s.per_element else ()) + s.shape, s.fill)
+    work = Work(**fields)
     rows = {
         blk.RECORD: (1 if blk.KIND == "ship" else counts.get(blk.KIND, 0), blk.RECORD_COLUMNS)
         for blk in BLOCKS

@@ -127,3 +127,35 @@ def test_the_verdict_loop_is_short():
     from decktow.analysis.criteria import verdict
 
     assert len(inspect.getsource(verdict).splitlines()) < ROOM
+
+
+# ---------------------------------------------------------------- scratch arrays
+
+
+def test_the_blocks_declare_every_scratch_array_of_the_kernel_but_the_integrators():
+    from decktow.physics.system import Work
+
+    declared = [name for blk in BLOCKS for name in getattr(blk, "WORK", {})]
+    assert len(declared) == len(set(declared))
+    assert set(declared) | {"rk4_stages"} == set(Work._fields)
+
+
+def test_allocate_for_sizes_each_scratch_array_by_its_blocks_elements():
+    import math
+
+    from decktow.physics import layout as L
+    from decktow.simulate import allocate_for
+
+    work, _, _, _ = allocate_for({"body": 2, "gear": 3, "tow_bar": 1}, nstate=5, nsamples=2)
+    assert work.body_matrix.shape == (2, 6, 6) and work.pose.shape == (2, L.POSE_N)
+    assert work.gear_contact.shape == (3, L.GC_N) and work.gear_h.shape == (3, L.GW_N)
+    assert work.tow_dir.shape == (1, L.TW_N) and work.drive_sum.shape == (0, L.DW_N)
+    assert work.ship_cache.shape == (L.SHIP_CACHE_N,) and all(math.isnan(v) for v in work.ship_cache)
+    assert work.rk4_stages.shape == (6, 5) and not work.body_rhs.any()
+
+
+def test_allocate_has_no_layout_hook():
+    from decktow.simulate import allocate, allocate_for
+
+    assert list(inspect.signature(allocate).parameters) == ["model"]
+    assert "layout" not in inspect.signature(allocate_for).parameters

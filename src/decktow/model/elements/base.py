@@ -15,6 +15,7 @@ declares, as module attributes:
 - ``OUTPUTS``: :class:`Output` declarations, which ``result.build_dataset`` turns into variables,
   ``analysis.summary`` into summary entries (each output's :class:`Summary` list) and
   ``plots.paper_figures`` into figures;
+- ``WORK``: ``{physics.system.Work field: Scratch}``, its scratch arrays (``simulate.allocate_for``);
 - ``LIMITS``: :class:`Limit` declarations, the verdict's criteria for this element
   (``analysis.criteria``), from which operability derives its per-realisation extremes;
 
@@ -34,7 +35,7 @@ from ...physics import frames as F
 from ...physics import layout as L
 from ...physics import ship as S
 
-__all__ = ["Build", "Limit", "Output", "Summary", "column_names", "fittings_at_start"]
+__all__ = ["Build", "Limit", "Output", "Scratch", "Summary", "column_names", "fittings_at_start"]
 
 
 #: the windows of a summary: the samples it reduces (see :class:`Summary`)
@@ -73,6 +74,17 @@ class Summary:
     def __post_init__(self):
         if self.window not in WINDOWS:
             raise ValueError(f"summary {self.key}: window {self.window!r} is not one of {WINDOWS}")
+
+
+@dataclass(frozen=True)
+class Scratch:
+    """One scratch array of the kernel's ``Work``: ``shape`` per element (one row per element of the
+    block), or of the whole run with ``per_element = False``; ``fill``: its value before the first
+    evaluation (NaN: nothing computed yet)."""
+
+    shape: tuple
+    fill: float = 0.0
+    per_element: bool = True
 
 
 #: how a :class:`Limit` compares its output with the limit

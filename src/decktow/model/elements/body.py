@@ -14,13 +14,18 @@ from ...physics import layout as L
 from ...physics import ship as S
 from ...physics import tipover as TIP
 from ...physics import wind as WIND
-from .base import Limit, Output, Summary, column_names
+from .base import Limit, Output, Scratch, Summary, column_names
 
 KIND = "body"
 ORDER = 10
 ARRAYS = {"body_f": L.B_NF, "body_i": L.B_NI, "support_f": TIP.SF_N, "support_i": TIP.SI_N}
 PARAMS = column_names(L, "B_", "B_NF")
 RECORD, RECORD_COLUMNS = "body", L.BO_N
+WORK = {
+    "body_matrix": Scratch((6, 6)),  # the Newton-Euler system (lower triangle)
+    "body_rhs": Scratch((6,)),  # its right-hand side; after the solve (a, alpha) in body axes
+    "pose": Scratch((L.POSE_N,)),  # the pose and deck quantities its elements share
+}
 
 # The kernel's own element functions, run here as plain Python (``py_func``): the same equations,
 # without compiling a second, writable-array signature of each at model-build time.

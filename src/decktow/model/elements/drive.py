@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, Summary, column_names
+from .base import Output, Scratch, Summary, column_names
 
 KIND = "drive"
 ORDER = 50
 ARRAYS = {"drive_f": L.DF_N, "drive_i": L.DI_N}
 PARAMS = column_names(L, "DF_", "DF_N")
 RECORD, RECORD_COLUMNS = "drive", L.DO_N
+WORK = {"drive_sum": Scratch((L.DW_N,))}  # the available traction of its wheels and the applied drive force
 
 OUTPUTS = (
     Output(

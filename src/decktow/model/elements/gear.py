@@ -10,7 +10,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics.tire import ROLLING_SIGN_SPEED
-from .base import Limit, Output, Summary, column_names
+from .base import Limit, Output, Scratch, Summary, column_names
 from .stability import mode_rate
 
 KIND = "gear"
@@ -18,6 +18,8 @@ ORDER = 20
 ARRAYS = {"gear_f": L.GF_N, "gear_i": L.GI_N}
 PARAMS = column_names(L, "GF_", "GF_N")
 RECORD, RECORD_COLUMNS = "gear", L.GO_N
+# the wheel's axial right-hand side h_j; the contact point and tire force in body axes (physics/tipover.py)
+WORK = {"gear_h": Scratch((L.GW_N,)), "gear_contact": Scratch((L.GC_N,))}
 DYNAMIC_LOAD_FACTOR = 2.0  # tire loads in the step check: twice static (sea level 4 reaches about 1.9)
 _LATERAL = (("direction", "lateral"),)
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import ship as S
-from .base import Output, Summary
+from .base import Output, Scratch, Summary
 from .stability import FORCING_STEPS, TAIL_FRACTION, format_time
 
 KIND = "ship"
@@ -14,6 +14,8 @@ ORDER = 0
 ARRAYS = {}  # glob and ship have fixed sizes (layout.G_NPARAM, ship.SHIP_NPARAM)
 PARAMS = None
 RECORD, RECORD_COLUMNS = "ship", L.SO_N
+# the ship's kinematics at the last time evaluated (NaN: none yet)
+WORK = {"ship_cache": Scratch((L.SHIP_CACHE_N,), fill=float("nan"), per_element=False)}
 GRAVITY = 9.80665  # [m/s^2] standard gravity
 
 _ROW = 0  # the one ship: its variables have no element dimension

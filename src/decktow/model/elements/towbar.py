@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Limit, Output, Summary, column_names
+from .base import Limit, Output, Scratch, Summary, column_names
 from .stability import mode_rate
 
 KIND = "tow_bar"
@@ -13,6 +13,7 @@ ORDER = 40
 ARRAYS = {"tow_f": L.TF_N, "tow_i": L.TI_N}
 PARAMS = column_names(L, "TF_", "TF_N")
 RECORD, RECORD_COLUMNS = "tow", L.TO_N
+WORK = {"tow_dir": Scratch((L.TW_N,))}  # the bar's unit vector (frame) and axial force
 
 OUTPUTS = (
     Output(
