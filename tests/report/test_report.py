@@ -67,8 +67,8 @@ def test_run_report_content(short_run):
     assert "fig12_front_rope_force.png" in html and "Rope tension of each winch" in html  # caption
     data = json.loads(re.search(r'<script id="anim-data" type="application/json">(.*?)</script>', html, re.S)[1])
     assert data["t"][-1] == pytest.approx(summary["final_time_s"])
-    assert [w["name"] for w in data["winches"]] == ["front", "rear_1", "rear_2"]
-    assert len(data["bodies"][0]["gears"]) == 3 and len(data["tires"]) == 3
+    assert [w["name"] for w in data["links"] if w["group"] == "winches"] == ["front", "rear_1", "rear_2"]
+    assert {w["kind"] for w in data["links"]} == {"deck"} and len(data["points"]) == 3
     assert len(data["t"]) <= 600 and all(len(p["lines"][0]["y"]) == len(data["t"]) for p in data["plots"])
 
 
@@ -217,6 +217,34 @@ def test_deck_outline_in_the_animation(short_run):
     page = render_page("t", [section])
     assert _anim_data(page)["deck_outline"] == outline
     assert "D.deck_outline" in page  # the script draws it
+
+
+def test_the_animation_draws_what_the_blocks_declare(short_run, monkeypatch):
+    """Points take their flags from the outputs the block declares (a tire off the deck: "lifted"),
+    links their force; a block's new primitive is drawn with no code in animation_data."""
+    from decktow.model.elements import Draw
+    from decktow.model.elements import winch as winch_block
+    from decktow.report.animation import animation_data
+    from decktow.report.run import load_run
+
+    out, _ = short_run
+    ds, summary, sc = load_run(out)
+    lifted = ds["off_ground"].copy()
+    lifted.loc[{"tire": "tire_2"}] = 1
+    data = animation_data(ds.assign(off_ground=lifted), sc, summary)
+    flags = {p["name"]: p["flags"] for p in data["points"]}
+    assert set(flags["tire_2"]["lifted"]) == {"1"} and set(flags["tire_1"]["lifted"]) == {"0"}
+    assert all(set(f["warn"]) <= {"0", "1"} for f in flags.values())
+    front = next(link for link in data["links"] if link["name"] == "front")
+    assert max(front["f"]) == pytest.approx(ds["rope_tension"].sel(winch="front").max(), abs=0.5)
+    assert data["force_max"] == pytest.approx(float(ds["rope_tension"].max()))
+    new = Draw(
+        "path",
+        "rope_lines",
+        lambda scenario: [{"body": w.body, "points": [w.deck_point[:2], [0.0, 0.0]]} for w in scenario.winches],
+    )
+    monkeypatch.setattr(winch_block, "DRAW", winch_block.DRAW + (new,), raising=True)
+    assert len(animation_data(ds, sc, summary)["paths"]) == len(data["paths"]) + 3
 
 
 def test_operability_report_from_files_alone(tmp_path):

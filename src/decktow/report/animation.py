@@ -11,6 +11,7 @@ the animation shows what the results alone give: the CG tracks and the deck.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -140,13 +141,7 @@ def _series(ds: xr.Dataset, idx: np.ndarray) -> list[dict]:
                 }
             )
 
-    limits = {}
-    try:
-        import json
-
-        limits = json.loads(ds.attrs.get("limits", "{}"))
-    except (TypeError, ValueError):
-        limits = {}
+    limits = _limits(ds)
     k = 1e-3
     if "rope_tension" in ds:
         rt = ds["rope_tension"]
@@ -191,6 +186,60 @@ def _series(ds: xr.Dataset, idx: np.ndarray) -> list[dict]:
     return plots
 
 
+def _limits(ds: xr.Dataset) -> dict:
+    """The run's resolved limits (attribute ``limits``), {} when it has none or they cannot be read."""
+    try:
+        return json.loads(ds.attrs.get("limits", "{}"))
+    except (TypeError, ValueError):
+        return {}
+
+
+def _element(ds: xr.Dataset, output: str | None, dim: str, name: str, select: tuple = ()):
+    """The samples of element ``name`` of ``output`` at ``select``'s components; None when the run lacks it."""
+    if output is None or output not in ds or name not in ds[output].coords.get(dim, xr.DataArray([])).values:
+        return None
+    return np.asarray(ds[output].sel({dim: name, **dict(select)}).values, dtype=float)
+
+
+def _primitives(ds: xr.Dataset, scenario, idx: np.ndarray, data: dict, xs: list, ys: list) -> None:
+    """What the element blocks draw (their ``DRAW``): links coloured by their force, points by their
+    flags, paths; bodies by their index in ``data["bodies"]`` (the scenario's order)."""
+    from ..model.elements import BLOCKS
+
+    n, index = ds.sizes.get("time", 0), {nm: i for i, nm in enumerate(b.name for b in scenario.bodies)}
+    keys, force_max = [], 0.0
+    for blk in BLOCKS:
+        dim = {o.name: o.dim for o in blk.OUTPUTS}  # each output's element dimension
+        for d in getattr(blk, "DRAW", ()):
+            keys += [d.limit] if d.limit else []
+            for item in d.geometry(scenario):
+                entry = {"group": d.group, **item}
+                if d.kind == "path":
+                    data["paths"].append({"body": item["body"], "points": _bezier(item["points"])})
+                    continue
+                entry["body"] = index[item["body"]]
+                if d.kind == "point":
+                    entry["at"] = [round(float(v), 3) for v in item["at"]]
+                    flags = {role: _element(ds, out, dim[out], item["name"]) for out, role in d.flags}
+                    entry["flags"] = {role: _flags(v, idx) for role, v in flags.items() if v is not None}
+                    data["points"].append(entry)
+                    continue
+                f = _element(ds, d.force, dim.get(d.force), item["name"], d.select)
+                f = np.zeros(n) if f is None else f
+                force_max = max(force_max, float(np.nanmax(np.abs(f))) if n else 0.0)
+                entry.update(att=_r(item["att"]), f=_r(_peaks(f, idx) if d.peaks else f[idx], 0))
+                if d.kind == "deck_link":
+                    entry["deck"] = _r(item["deck"])
+                    xs.append(item["deck"][0])
+                    ys.append(item["deck"][1])
+                else:
+                    entry.update({"from": index[item["from"]], "from_att": _r(item["from_att"])})
+                data["links"].append({"kind": "deck" if d.kind == "deck_link" else "body", **entry})
+    limits = _limits(ds)
+    data["force_max"] = force_max
+    data["force_limit"] = next((limits[k] for k in keys if limits.get(k)), None)
+
+
 def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -> dict:
     """The JSON-able data of the top-view animation of one run.
 
@@ -199,8 +248,8 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
     ds : xarray.Dataset
         The run's results (``results.nc``).
     scenario : decktow.scenario.schema.Scenario, optional
-        The resolved scenario (``scenario.toml``): body geometry, winch deck points, tow-bar and
-        tie-down fittings, paths. Without it only the CG tracks are drawn.
+        The resolved scenario (``scenario.toml``): body geometry and what each element block draws
+        (its ``DRAW``: ropes, chains, tow bars, tires, paths). Without it only the CG tracks are drawn.
     summary : dict, optional
         ``summary.json``: the status and final time of a run that stopped.
     """
@@ -217,20 +266,19 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
         "status": status if not complete else "complete",
         "message": "" if complete else str(ds.attrs.get("status", status)),
         "bodies": [],
-        "winches": [],
-        "tow_bars": [],
-        "tie_downs": [],
-        "tires": [],
+        "links": [],  # deck-to-body ("deck") and body-to-body ("body") links
+        "points": [],
         "paths": [],
         "deck_outline": None,  # [[x, y], ...] in deck axes [m] when the scenario gives ship.deck_outline
         "plots": _series(ds, idx),
         "output_step": float(t[1] - t[0]) if n > 1 else 0.0,
         "frame_step": float(t[idx[1]] - t[idx[0]]) if len(idx) > 1 else 0.0,
+        "force_max": 0.0,
+        "force_limit": None,
     }
-    bodies = [scenario.aircraft, *scenario.tractors] if scenario is not None else None
+    bodies = scenario.bodies if scenario is not None else None
     tractors = [str(x) for x in ds["tractor"].values] if "tractor" in ds.coords else []
     names = [b.name for b in bodies] if bodies else ["aircraft", *tractors]
-    body_index = {nm: i for i, nm in enumerate(names)}
     xs, ys = [], []
     for b, name in enumerate(names):
         pose = _pose(ds, b, name, idx)
@@ -239,92 +287,17 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
         entry = {"name": name, "kind": "aircraft" if b == 0 else "tractor", "pose": [_r(p, 4) for p in pose.T]}
         radius = 1.0
         if bodies is not None:
-            body = bodies[b]
-            entry["outline"] = _outline(body)
-            entry["gears"] = [
-                [g.name, round(g.position[0], 3), round(g.position[1], 3), round(-body.cg_height + g.tire.radius, 3)]
-                for g in body.gears
-            ]
+            entry["outline"] = _outline(bodies[b])
             radius = max(math.hypot(p[0], p[1]) for p in entry["outline"])
         xs += [float(np.nanmin(pose[:, 0])) - radius, float(np.nanmax(pose[:, 0])) + radius]
         ys += [float(np.nanmin(pose[:, 1])) - radius, float(np.nanmax(pose[:, 1])) + radius]
         data["bodies"].append(entry)
-
-    force_max = 0.0
     if scenario is not None:
-        for w in scenario.winches:
-            b = body_index[w.body]
-            tension = ds["rope_tension"].sel(winch=w.name).values if "rope_tension" in ds else np.zeros(n)
-            force_max = max(force_max, float(np.nanmax(tension)) if n else 0.0)
-            att = [w.attachment[0], w.attachment[1], w.attachment[2] - bodies[b].cg_height]
-            data["winches"].append(
-                {
-                    "name": w.name,
-                    "deck": _r(w.deck_point[:2]),
-                    "body": b,
-                    "att": _r(att),
-                    "f": _r(_peaks(tension, idx), 0),
-                }
-            )
-            xs.append(w.deck_point[0])
-            ys.append(w.deck_point[1])
-        for c in scenario.tie_downs:
-            b = body_index[c.body]
-            tension = ds["tie_down_tension"].sel(tie_down=c.name).values if "tie_down_tension" in ds else np.zeros(n)
-            force_max = max(force_max, float(np.nanmax(tension)) if n else 0.0)
-            att = [c.attachment[0], c.attachment[1], c.attachment[2] - bodies[b].cg_height]
-            data["tie_downs"].append(
-                {"name": c.name, "deck": _r(c.deck_point[:2]), "body": b, "att": _r(att), "f": _r(tension[idx], 0)}
-            )
-            xs.append(c.deck_point[0])
-            ys.append(c.deck_point[1])
-        for bar in scenario.tow_bars:
-            tr, b = body_index[bar.tractor], body_index[bar.body]
-            axial = (
-                ds["towbar_force"].sel(tow_bar=bar.name, component="axial").values
-                if "towbar_force" in ds
-                else np.zeros(n)
-            )
-            force_max = max(force_max, float(np.nanmax(np.abs(axial))) if n else 0.0)
-            data["tow_bars"].append(
-                {
-                    "name": bar.name,
-                    "tractor": tr,
-                    "hitch": _r([bar.hitch[0], bar.hitch[1], bar.hitch[2] - bodies[tr].cg_height]),
-                    "body": b,
-                    "att": _r([bar.attachment[0], bar.attachment[1], bar.attachment[2] - bodies[b].cg_height]),
-                    "f": _r(axial[idx], 0),
-                }
-            )
-        outline = scenario.ship.deck_outline
-        if outline:  # the deck's edges (ship.deck_outline): drawn, and the view holds them
-            data["deck_outline"] = [_r(q) for q in outline]
-            xs += [q[0] for q in outline]
-            ys += [q[1] for q in outline]
-        for p in scenario.paths:
-            curve = _bezier(p.control_points)
-            data["paths"].append({"body": p.body, "points": curve})  # drawn; the deck shown is where bodies went
-        if "tire" in ds.coords:
-            tires = [str(x) for x in ds["tire"].values]
-            gears = [(b, g.name) for b, body in enumerate(bodies) for g in body.gears]
-            for k, tire in enumerate(tires):
-                if k >= len(gears):
-                    break
-                b, gear = gears[k]
-                entry = {"name": tire, "body": b, "gear": gear}
-                for var in ("sideslip", "off_ground"):
-                    if var in ds:
-                        entry[var] = _flags(ds[var].sel(tire=tire).values, idx)
-                data["tires"].append(entry)
-    data["force_max"] = force_max
-    limits = {}
-    try:
-        import json
-
-        limits = json.loads(ds.attrs.get("limits", "{}"))
-    except (TypeError, ValueError):
-        pass
-    data["force_limit"] = limits.get("rope_safe_working_load") or limits.get("towbar_tension")
+        _primitives(ds, scenario, idx, data, xs, ys)
+        if scenario.ship.deck_outline:  # the deck's edges (ship.deck_outline): drawn, and the view holds them
+            data["deck_outline"] = [_r(q) for q in scenario.ship.deck_outline]
+            xs += [q[0] for q in scenario.ship.deck_outline]
+            ys += [q[1] for q in scenario.ship.deck_outline]
     if not xs:
         xs, ys = [-10.0, 10.0], [-10.0, 10.0]
     m = DECK_MARGIN_M

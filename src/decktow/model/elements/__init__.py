@@ -11,9 +11,9 @@ from __future__ import annotations
 import importlib
 import pkgutil
 
-from .base import Build, Limit, Output, Scratch, Summary, column_names
+from .base import Build, Draw, Limit, Output, Scratch, Summary, column_names
 
-__all__ = ["BLOCKS", "Build", "Limit", "Output", "Scratch", "Summary", "block", "column_names"]
+__all__ = ["BLOCKS", "Build", "Draw", "Limit", "Output", "Scratch", "Summary", "block", "column_names"]
 
 
 def _discover() -> tuple:

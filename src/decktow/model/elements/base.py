@@ -15,6 +15,8 @@ declares, as module attributes:
 - ``OUTPUTS``: :class:`Output` declarations, which ``result.build_dataset`` turns into variables,
   ``analysis.summary`` into summary entries (each output's :class:`Summary` list) and
   ``plots.paper_figures`` into figures;
+- ``DRAW``: :class:`Draw` declarations, what the report's top-view animation draws for it
+  (``report.animation``);
 - ``WORK``: ``{physics.system.Work field: Scratch}``, its scratch arrays (``simulate.allocate_for``);
 - ``LIMITS``: :class:`Limit` declarations, the verdict's criteria for this element
   (``analysis.criteria``), from which operability derives its per-realisation extremes;
@@ -35,7 +37,7 @@ from ...physics import frames as F
 from ...physics import layout as L
 from ...physics import ship as S
 
-__all__ = ["Build", "Limit", "Output", "Scratch", "Summary", "column_names", "fittings_at_start"]
+__all__ = ["Build", "Draw", "Limit", "Output", "Scratch", "Summary", "column_names", "fittings_at_start"]
 
 
 #: the windows of a summary: the samples it reduces (see :class:`Summary`)
@@ -74,6 +76,47 @@ class Summary:
     def __post_init__(self):
         if self.window not in WINDOWS:
             raise ValueError(f"summary {self.key}: window {self.window!r} is not one of {WINDOWS}")
+
+
+#: the primitives of the report's top view
+DRAW_KINDS = ("deck_link", "body_link", "point", "path")
+
+
+@dataclass(frozen=True)
+class Draw:
+    """One kind of primitive the report's top-view animation draws for each element of a block.
+
+    ``kind``: ``"deck_link"`` (a line from a deck point to a body fitting, coloured and widened by its
+    force: a rope, a chain), ``"body_link"`` (between two bodies' fittings, dashed while its force is
+    negative: a tow bar), ``"point"`` (a body point whose flags colour it: a tire) or ``"path"`` (a
+    curve on the deck). ``group``: the elements' name in the animation's data. ``geometry(scenario)``:
+    one dict per element: ``deck_link`` {name, deck (x, y), body, att}, ``body_link`` {name, from,
+    from_att, body, att}, ``point`` {name, body, at}, ``path`` {body, points (control points)}; bodies
+    by name, fittings in body axes from the CG [m] (:func:`fitting`). ``force``: the output a link
+    shows, per element (``select``: its components; ``peaks``: each frame shows the sample of largest
+    magnitude since the previous frame, so that a short snatch is not lost); ``limit``: the ``[limits]``
+    key marked on the force scale. ``flags``: a point's ``(output, role)`` pairs, role ``"warn"``
+    (drawn red) or ``"lifted"`` (a hollow ring).
+    """
+
+    kind: str
+    group: str
+    geometry: Callable
+    force: str | None = None
+    select: tuple = ()
+    peaks: bool = False
+    limit: str | None = None
+    flags: tuple = ()
+
+    def __post_init__(self):
+        if self.kind not in DRAW_KINDS:
+            raise ValueError(f"draw {self.group}: kind {self.kind!r} is not one of {DRAW_KINDS}")
+
+
+def fitting(scenario, body: str, point) -> list[float]:
+    """A fitting given as x, y from the CG in body axes and z above the deck (parked), in body axes [m]."""
+    b = next(x for x in scenario.bodies if x.name == body)
+    return [point[0], point[1], point[2] - b.cg_height]
 
 
 @dataclass(frozen=True)

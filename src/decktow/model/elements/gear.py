@@ -10,7 +10,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics.tire import ROLLING_SIGN_SPEED
-from .base import Limit, Output, Scratch, Summary, column_names
+from .base import Draw, Limit, Output, Scratch, Summary, column_names
 from .stability import mode_rate
 
 KIND = "gear"
@@ -109,6 +109,19 @@ LIMITS = (
         metric="off_ground_time_s",
     ),
 )
+
+
+def _wheels(sc) -> list[dict]:
+    """Each wheel's centre in its body's axes (parked), named after its tire."""
+    return [
+        {"name": tire_name(g.name), "body": b.name, "at": [g.position[0], g.position[1], g.tire.radius - b.cg_height]}
+        for b in sc.bodies
+        for g in b.gears
+    ]
+
+
+# each wheel, red while sliding sideways, a ring while off the deck
+DRAW = (Draw("point", "tires", _wheels, flags=(("sideslip", "warn"), ("off_ground", "lifted"))),)
 
 
 def tire_name(gear_name: str) -> str:

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, column_names
+from .base import Draw, Output, column_names
 
 KIND = "path"
 ORDER = 60
@@ -28,6 +28,8 @@ OUTPUTS = (
     ),
     Output("steer_command", L.PO_STEER_CMD, "deg", "pure-pursuit steering command", dim="path", scale="deg"),
 )
+
+DRAW = (Draw("path", "paths", lambda sc: [{"body": p.body, "points": p.control_points} for p in sc.paths]),)
 
 
 def compile(build) -> None:

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import tiedown as T
-from .base import Limit, Output, Summary, column_names, fittings_at_start
+from .base import Draw, Limit, Output, Summary, column_names, fitting, fittings_at_start
 from .body import place_body
 from .stability import mode_rate
 
@@ -62,6 +62,17 @@ OUTPUTS = (
 # each chain's own rated_load unless [limits] sets one for all
 LIMITS = (
     Limit("tie_down_load", "tie_down_tension", "N", rated="tie_downs.rated_load", metric="max_tie_down_tension_N"),
+)
+DRAW = (
+    Draw(
+        "deck_link",
+        "tie_downs",
+        lambda sc: [
+            {"name": c.name, "deck": c.deck_point[:2], "body": c.body, "att": fitting(sc, c.body, c.attachment)}
+            for c in sc.tie_downs
+        ],
+        force="tie_down_tension",
+    ),
 )
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Limit, Output, Scratch, Summary, column_names
+from .base import Draw, Limit, Output, Scratch, Summary, column_names, fitting
 from .stability import mode_rate
 
 KIND = "tow_bar"
@@ -43,6 +43,25 @@ _AXIAL = (("component", "axial"),)
 LIMITS = (
     Limit("towbar_tension", "towbar_force", "N", select=_AXIAL, metric="max_towbar_tension_N"),
     Limit("towbar_compression", "towbar_force", "N", select=_AXIAL, transform="neg", metric="max_towbar_compression_N"),
+)
+DRAW = (
+    Draw(
+        "body_link",
+        "tow_bars",
+        lambda sc: [
+            {
+                "name": t.name,
+                "from": t.tractor,
+                "from_att": fitting(sc, t.tractor, t.hitch),
+                "body": t.body,
+                "att": fitting(sc, t.body, t.attachment),
+            }
+            for t in sc.tow_bars
+        ],
+        force="towbar_force",
+        select=_AXIAL,
+        limit="towbar_tension",
+    ),
 )
 
 

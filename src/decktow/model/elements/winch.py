@@ -8,7 +8,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import winch as W
-from .base import Limit, Output, Summary, column_names, fittings_at_start
+from .base import Draw, Limit, Output, Summary, column_names, fitting, fittings_at_start
 from .stability import mode_rate
 
 KIND = "winch"
@@ -66,6 +66,19 @@ OUTPUTS = (
 )
 
 LIMITS = (Limit("rope_safe_working_load", "rope_tension", "N", metric="max_rope_tension_N"),)
+DRAW = (
+    Draw(
+        "deck_link",
+        "winches",
+        lambda sc: [
+            {"name": w.name, "deck": w.deck_point[:2], "body": w.body, "att": fitting(sc, w.body, w.attachment)}
+            for w in sc.winches
+        ],
+        force="rope_tension",
+        peaks=True,  # the snatch at the start
+        limit="rope_safe_working_load",
+    ),
+)
 
 
 def compile(build) -> None:

@@ -169,30 +169,30 @@
       ctx.fill();
       ctx.fillText(body.name, c[0] + 5, c[1] - 5);
     });
-    // ropes, tie-downs and tow bars, coloured and widened by their force
-    D.winches.concat(D.tie_downs).forEach(function (w) {
-      var body = D.bodies[w.body];
-      if (!body) return;
-      var a = px(w.deck[0], w.deck[1]), b = px.apply(null, toDeck(body.pose, k, w.att));
-      line(ctx, a, b, forceColor(w.f[k]), forceWidth(w.f[k]));
+    // the elements' links (ropes, chains: deck to body; tow bars: body to body), coloured and widened
+    // by their force, a body link dashed while its force is negative (compression)
+    D.links.forEach(function (l) {
+      var body = D.bodies[l.body], from = l.kind === "body" ? D.bodies[l.from] : null;
+      if (!body || (l.kind === "body" && !from)) return;
+      var q = px.apply(null, toDeck(body.pose, k, l.att));
+      if (l.kind === "body") {
+        var p = px.apply(null, toDeck(from.pose, k, l.from_att));
+        line(ctx, p, q, forceColor(l.f[k]), forceWidth(l.f[k]), l.f[k] < 0 ? [4, 3] : null);
+        return;
+      }
+      var a = px(l.deck[0], l.deck[1]);
+      line(ctx, a, q, forceColor(l.f[k]), forceWidth(l.f[k]));
       ctx.fillStyle = "#000";
       ctx.fillRect(a[0] - 4, a[1] - 4, 8, 8);
-      ctx.fillText(w.name, a[0] + 6, a[1] + 12);
+      ctx.fillText(l.name, a[0] + 6, a[1] + 12);
     });
-    D.tow_bars.forEach(function (bar) {
-      var t = D.bodies[bar.tractor], b = D.bodies[bar.body];
-      if (!t || !b) return;
-      var p = px.apply(null, toDeck(t.pose, k, bar.hitch)), q = px.apply(null, toDeck(b.pose, k, bar.att));
-      line(ctx, p, q, forceColor(bar.f[k]), forceWidth(bar.f[k]), bar.f[k] < 0 ? [4, 3] : null);
-    });
-    // tires: filled dark while rolling, red while sliding sideways, hollow orange while off the deck
-    D.tires.forEach(function (tire) {
-      var body = D.bodies[tire.body];
-      if (!body || !body.gears) return;
-      var g = body.gears.filter(function (x) { return x[0] === tire.gear; })[0];
-      if (!g) return;
-      var s = px.apply(null, toDeck(body.pose, k, [g[1], g[2], g[3]]));
-      var slide = tire.sideslip && tire.sideslip[k] === "1", lifted = tire.off_ground && tire.off_ground[k] === "1";
+    // points (tires): filled dark, red while flagged "warn" (sliding sideways), a hollow orange ring
+    // while flagged "lifted" (off the deck)
+    D.points.forEach(function (pt) {
+      var body = D.bodies[pt.body];
+      if (!body) return;
+      var s = px.apply(null, toDeck(body.pose, k, pt.at));
+      var slide = pt.flags.warn && pt.flags.warn[k] === "1", lifted = pt.flags.lifted && pt.flags.lifted[k] === "1";
       ctx.beginPath();
       ctx.arc(s[0], s[1], lifted ? 6 : 4.5, 0, 2 * Math.PI);
       if (lifted) {
