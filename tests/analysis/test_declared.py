@@ -159,3 +159,10 @@ def test_allocate_has_no_layout_hook():
 
     assert list(inspect.signature(allocate).parameters) == ["model"]
     assert "layout" not in inspect.signature(allocate_for).parameters
+
+
+def test_each_element_block_is_named_after_its_kind():
+    """One name per element kind: the block module (model/elements/<kind>.py), KIND, the output dimension."""
+    for blk in BLOCKS:
+        assert blk.__name__.rsplit(".", 1)[1] == blk.KIND
+        assert {o.dim for o in blk.OUTPUTS} <= {blk.KIND, "tire", "tractor"}, blk.KIND  # a gear's tire, a tractor body
