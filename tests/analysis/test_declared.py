@@ -166,3 +166,13 @@ def test_each_element_block_is_named_after_its_kind():
     for blk in BLOCKS:
         assert blk.__name__.rsplit(".", 1)[1] == blk.KIND
         assert {o.dim for o in blk.OUTPUTS} <= {blk.KIND, "tire", "tractor"}, blk.KIND  # a gear's tire, a tractor body
+
+
+def test_a_large_studys_check_reuses_the_tables_the_blocks_name():
+    from decktow.scenario.schema import Scenario
+    from decktow.studies import spec
+
+    tables = [blk.TABLE for blk in BLOCKS if getattr(blk, "TABLE", None)]
+    assert set(tables) == {"winches", "tow_bars", "path", "tie_downs"}
+    assert all(t in Scenario.model_fields for t in tables)
+    assert set(spec._REUSED) == {"aircraft", "wind", "limits", *tables}

@@ -42,6 +42,7 @@ from ..model.compile import (
     check_model,
     compile_model,
 )
+from ..model.elements import BLOCKS
 from ..scenario.load import (
     ScenarioError,
     _override_motion_kind,
@@ -290,8 +291,8 @@ def _check_case_full(source: tuple, name: str, overrides: list[str], keep: bool)
 # nothing in one (its raw table is the base's own object) gets the object validated for an earlier case.
 # No validator of the Scenario changes these objects (its after-validator changes ship: spot and the sea
 # state's motions, a tractor's initial_position on its tow bar, and notes; those are validated per case)
-# and the compiler only reads them.
-_REUSED = ("aircraft", "winches", "tow_bars", "path", "tie_downs", "wind", "limits")
+# and the compiler only reads them. The element blocks name their own (``TABLE``).
+_REUSED = ("aircraft", *(blk.TABLE for blk in BLOCKS if getattr(blk, "TABLE", None)), "wind", "limits")
 
 
 class _Checker:

@@ -15,6 +15,9 @@ declares, as module attributes:
 - ``OUTPUTS``: :class:`Output` declarations, which ``result.build_dataset`` turns into variables,
   ``analysis.summary`` into summary entries (each output's :class:`Summary` list) and
   ``plots.paper_figures`` into figures;
+- ``TABLE``: the scenario list of its elements (``"winches"``) when no validator of the Scenario
+  changes them: the check of a large study validates it once and reuses it (``studies.spec``); left
+  out for elements inside other tables (gears) or changed by the Scenario's validator (tractors);
 - ``DRAW``: :class:`Draw` declarations, what the report's top-view animation draws for it
   (``report.animation``);
 - ``WORK``: ``{physics.system.Work field: Scratch}``, its scratch arrays (``simulate.allocate_for``);

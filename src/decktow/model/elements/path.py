@@ -15,6 +15,7 @@ ORDER = 60
 ARRAYS = {"path_f": L.PF_N, "path_i": L.PI_N, "path_points": (0, 2, 2)}  # names, or empty shapes
 PARAMS = column_names(L, "PF_", "PF_N")
 RECORD, RECORD_COLUMNS = "path", L.PO_N
+TABLE = "path"  # its scenario list (no Scenario validator changes it)
 PROGRESS_GAIN = 5.0  # [1/s] pull of u toward the nearest point; see docs/assumptions.md
 CHECKS_READ_INITIAL = False  # no check reads the paths' initial u (compile.check_model skips it)
 

@@ -24,6 +24,7 @@ ORDER = 15  # after the bodies are placed (its initial state re-places chained b
 ARRAYS = {"tie_f": T.TDF_N, "tie_i": T.TDI_N}
 PARAMS = column_names(T, "TDF_", "TDF_N")
 RECORD, RECORD_COLUMNS = "tie", T.TDO_N
+TABLE = "tie_downs"  # its scenario list (no Scenario validator changes it)
 
 
 OUTPUTS = (

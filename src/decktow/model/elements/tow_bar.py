@@ -13,6 +13,7 @@ ORDER = 40
 ARRAYS = {"tow_f": L.TF_N, "tow_i": L.TI_N}
 PARAMS = column_names(L, "TF_", "TF_N")
 RECORD, RECORD_COLUMNS = "tow", L.TO_N
+TABLE = "tow_bars"  # its scenario list (no Scenario validator changes it)
 WORK = {"tow_dir": Scratch((L.TW_N,))}  # the bar's unit vector (frame) and axial force
 
 OUTPUTS = (

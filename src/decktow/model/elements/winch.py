@@ -16,6 +16,7 @@ ORDER = 30
 ARRAYS = {"winch_f": L.WF_N, "winch_i": L.WI_N}
 PARAMS = column_names(L, "WF_", "WF_N")
 RECORD, RECORD_COLUMNS = "winch", L.WO_N
+TABLE = "winches"  # its scenario list (no Scenario validator changes it)
 
 BRAKE_TIME = 0.05  # [s] the end-of-travel brake's tracking time constant tau_b; see docs/assumptions.md
 
