@@ -19,13 +19,9 @@ import math
 
 from numba import njit
 
+from ._jit import _STAGE
 from .frames import vadd, vcross, vdot, vnorm, vscale, vsub
 from .tire import friction_ellipse, spin_acceleration, stick_slip
-
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-# stages and their helpers are inlined into rhs (numba IR): as calls they made the rod rhs 13-18 % slower
-# (benchmarks/ab_kernel.py, in-process); inlined, it is within 1.2 % of the single-function kernel
-_STAGE = dict(inline="always", **_JIT)
 
 
 @njit(**_STAGE)

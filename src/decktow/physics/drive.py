@@ -11,6 +11,7 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .body import pose_of
 from .control import drive_force_rate
 from .frames import vdot, vnorm, vscale, vsub
@@ -36,11 +37,6 @@ from .layout import (
 )
 from .path import remaining_length
 from .ship import deck_velocity_at
-
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-# stages and their helpers are inlined into rhs (numba IR): as calls they made the rod rhs 13-18 % slower
-# (benchmarks/ab_kernel.py, in-process); inlined, it is within 1.2 % of the single-function kernel
-_STAGE = dict(inline="always", **_JIT)
 
 
 @njit(**_STAGE)

@@ -11,8 +11,7 @@ import math
 
 from numba import njit
 
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
+from ._jit import _JIT
 
 
 @njit(**_JIT)

@@ -6,6 +6,7 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .body import add_load, add_wheel
 from .contact import heading_angle, steered_heading, wheel_contact, wheel_loads
 from .frames import matTvec, vadd, vcross, vdot, vscale, vsub
@@ -52,12 +53,6 @@ from .layout import (
     GO_STRUT,
 )
 from .tire import tire_normal_force
-
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-# stages and their helpers are inlined into rhs (numba IR): as calls they made the rod rhs 13-18 % slower
-# (benchmarks/ab_kernel.py, in-process); inlined, it is within 1.2 % of the single-function kernel
-_STAGE = dict(inline="always", **_JIT)
 
 
 @njit(**_JIT)

@@ -13,10 +13,8 @@ from __future__ import annotations
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .frames import vdot
-
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-_STAGE = dict(inline="always", **_JIT)
 
 HF_X, HF_Y, HF_Z, HF_MAX_PENETRATION = 0, 1, 2, 3  # point from the CG, body axes [m]; stop depth [m]
 HF_N = 4

@@ -12,6 +12,7 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT
 from .layout import ELEMENT_STATE, STATUS_NONFINITE, STATUS_OK
 from .system import rhs
 
@@ -20,7 +21,6 @@ from .system import rhs
 # the kernel contract (about 30) as separate arguments, four times a step; inlined, the kernel ran
 # 10-15 % faster than with the calls (benchmarks/ab_kernel.py, both baselines, bit-identical), and
 # one call site keeps the compile time at that of a separate rhs (12 s against 54 s for four sites).
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
 
 
 @njit(**_JIT)

@@ -6,6 +6,7 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .body import pose_of
 from .frames import matTvec, vsub
 from .layout import (
@@ -22,12 +23,6 @@ from .layout import (
     PO_U,
 )
 from .ship import deck_velocity_at
-
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-# stages and their helpers are inlined into rhs (numba IR): as calls they made the rod rhs 13-18 % slower
-# (benchmarks/ab_kernel.py, in-process); inlined, it is within 1.2 % of the single-function kernel
-_STAGE = dict(inline="always", **_JIT)
 
 
 @njit(**_JIT)

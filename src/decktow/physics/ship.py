@@ -14,11 +14,9 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT
 from .frames import matmul, matvec, rot_x, rot_y, rot_z, vadd, vcross, vsub
 from .layout import SO_DECK_VX, SO_DECK_X, SO_SURGE
-
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
 
 # layout of the ship parameter block (model.compile writes it)
 SHIP_ROLL_AMP, SHIP_ROLL_PERIOD, SHIP_ROLL_PHASE = 0, 1, 2

@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from ._jit import _JIT
 from .body import body_stage, solve_stage
 from .drive import drive_reset, drive_stage
 from .gear import gear_stage, strut_stage
@@ -103,10 +104,6 @@ class Outputs(NamedTuple):
     drive: np.ndarray  # (ndrive, DO_N)
     tie: np.ndarray  # (ntie, tiedown.TDO_N)
     hard: np.ndarray  # (nhard, hardpoint.HO_N)
-
-
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
 
 
 @njit(inline="always", **_JIT)  # inlined at rk4's one call site (physics/integrate.py)

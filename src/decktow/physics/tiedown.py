@@ -20,12 +20,10 @@ from __future__ import annotations
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .body import add_load, pose_of
 from .frames import matTvec, matvec, vadd, vcross, vdot, vnorm, vscale, vsub
 from .ship import deck_point
-
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-_STAGE = dict(inline="always", **_JIT)  # inlined into rhs, as every stage (physics/system.py)
 
 # model arrays: float columns (tie_f) and integer columns (tie_i)
 (TDF_DX, TDF_DY, TDF_DZ, TDF_AX, TDF_AY, TDF_AZ, TDF_SLACK_LENGTH, TDF_K, TDF_C, TDF_RATED) = range(10)

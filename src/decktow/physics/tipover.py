@@ -26,6 +26,7 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .frames import vcross, vdot, vnorm, vscale, vsub
 from .layout import (
     B_MASS,
@@ -36,9 +37,6 @@ from .layout import (
     GF_MW,
     GI_BODY,
 )
-
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-_STAGE = dict(inline="always", **_JIT)
 
 # support polygon per body: float columns (support_f) and the hull's gear indices (support_i)
 SF_HALF_TRACK, SF_LEVER_LON, SF_CG_HEIGHT = 0, 1, 2  # [m]: static tip ratios' d_lat, d_lon and h

@@ -13,8 +13,7 @@ import math
 
 from numba import njit
 
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
+from ._jit import _JIT
 
 # Rolling resistance fades to zero below this rolling speed [m/s] (sign regularisation). It makes a
 # standstill damping mu_r Fn / v0 on the wheel spin, a fast mode that model.compile's step check

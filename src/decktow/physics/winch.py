@@ -6,6 +6,7 @@ import math
 
 from numba import njit
 
+from ._jit import _JIT, _STAGE
 from .body import add_load, pose_of
 from .control import pid
 from .frames import matTvec, matvec, vadd, vcross, vdot, vnorm, vscale, vsub
@@ -46,12 +47,6 @@ from .layout import (
 )
 from .rope import rope_tension
 from .ship import deck_point
-
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
-# stages and their helpers are inlined into rhs (numba IR): as calls they made the rod rhs 13-18 % slower
-# (benchmarks/ab_kernel.py, in-process); inlined, it is within 1.2 % of the single-function kernel
-_STAGE = dict(inline="always", **_JIT)
 
 
 @njit(**_JIT)

@@ -6,8 +6,7 @@ import math
 
 from numba import njit
 
-# no allocation inside the kernel: without NRT there are no reference-count operations
-_JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
+from ._jit import _JIT
 
 WIND_LAW_WINCH_PAPER = 0
 WIND_LAW_DRAG = 1
