@@ -176,3 +176,26 @@ def test_a_large_studys_check_reuses_the_tables_the_blocks_name():
     assert set(tables) == {"winches", "tow_bars", "path", "tie_downs"}
     assert all(t in Scenario.model_fields for t in tables)
     assert set(spec._REUSED) == {"aircraft", "wind", "limits", *tables}
+
+
+def test_a_studys_table_splits_any_declared_range_and_counts_any_strikes(monkeypatch):
+    from decktow.studies.store import summary_rows
+
+    free = Output(
+        "rope_free_length",
+        0,
+        "m",
+        "unstretched rope length",
+        dim="winch",
+        summaries=(Summary("range", "rope_free_length_range_m"), Summary("strikes", "rope_free_length_slack")),
+    )
+    monkeypatch.setattr(winch_block, "OUTPUTS", winch_block.OUTPUTS + (free,))
+    rows = summary_rows(
+        "c", {"rope_free_length_range_m": {"a": [1.0, 2.5]}, "rope_free_length_slack": {"a": [0.1, 3.0]}}
+    )
+    got = {(r["metric"], r["element"]): (r["value"], r["unit"]) for r in rows}
+    assert got == {
+        ("rope_free_length_min_m", "a"): (1.0, "m"),
+        ("rope_free_length_max_m", "a"): (2.5, "m"),
+        ("rope_free_length_slack", "a"): (2.0, "1"),
+    }

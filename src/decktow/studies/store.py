@@ -53,6 +53,9 @@ def summary_rows(case: str, summary: dict[str, Any]) -> list[dict[str, Any]]:
             {"case": case, "metric": metric, "element": element, "value": _num(value), "unit": unit or _unit(metric)}
         )
 
+    from ..model.elements import BLOCKS
+
+    reduction = {s.key: s.reduction for blk in BLOCKS for o in blk.OUTPUTS for s in o.summaries}
     for metric, value in summary.items():
         if metric.endswith("_intervals_s") or metric in ("final_time_s", "format_version"):
             continue  # intervals: as sideslip_time_s / off_ground_time_s; the version is no metric
@@ -62,19 +65,15 @@ def summary_rows(case: str, summary: dict[str, Any]) -> list[dict[str, Any]]:
             safe = value.get("safe")
             add("safe", "", None if safe is None else bool(safe), "1")
             add("violations", "", len(value.get("violations", [])), "1")
-        elif metric == "gear_force_range_N":
-            for gear, (lo, hi) in value.items():
-                add("gear_force_min_N", gear, lo)
-                add("gear_force_max_N", gear, hi)
-        elif metric == "tractor_speed_steady_range_m_s":
-            for drive, (lo, hi) in value.items():
-                add("tractor_speed_steady_min_m_s", drive, lo)
-                add("tractor_speed_steady_max_m_s", drive, hi)
+        elif reduction.get(metric) == "range":  # {element: [min, max]}: gear_force_min_N, gear_force_max_N
+            for element, (lo, hi) in value.items():
+                add(metric.replace("_range", "_min", 1), element, lo)
+                add(metric.replace("_range", "_max", 1), element, hi)
         elif metric == "warnings":  # what lies off the ship's deck (decktow.model.geometry): their number
             add("warnings", "", len(value), "1")
-        elif metric == "hard_point_strikes":  # {hard_point: [times]}: the number of strikes
-            for point, times in value.items():
-                add("hard_point_strikes", point, len(times), "1")
+        elif reduction.get(metric) == "strikes":  # {element: [times]}: the number of strikes
+            for element, times in value.items():
+                add(metric, element, len(times), "1")
         elif metric == "status":
             add(
                 "safety_stop", "", value in ("overturned", "deck_penetration"), "1"
