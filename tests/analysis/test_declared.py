@@ -199,3 +199,22 @@ def test_a_studys_table_splits_any_declared_range_and_counts_any_strikes(monkeyp
         ("rope_free_length_max_m", "a"): (2.5, "m"),
         ("rope_free_length_slack", "a"): (2.0, "1"),
     }
+
+
+def test_a_rated_limit_judges_each_element_by_its_own_and_reports_the_missing_ones():
+    import json
+
+    from decktow.analysis.criteria import verdict
+
+    x = np.array([[1.0, 5.0], [2.0, 6.0]])
+    limits = {"aircraft": "ac", "tie_down_load": {"c1": 1.5, "c2": 9.0, "c3": 1.0}}
+    ds = xr.Dataset(
+        {"tie_down_tension": (("time", "tie_down"), x)},
+        coords={"time": [0.0, 1.0], "tie_down": ["c1", "c2"]},
+        attrs={"complete": 1, "limits": json.dumps(limits)},
+    )
+    v = verdict(ds)
+    assert [(e["element"], e["time_s"], e["limit"]) for e in v["violations"]] == [("c1", 1.0, 1.5)]
+    assert v["not_evaluated"] == [
+        {"criterion": "tie_down_load", "reason": "c3: the run's 'tie_down_tension' has no tie_down of that name"}
+    ]

@@ -181,7 +181,7 @@ def _judge(j: _Judge, ds: RunArrays, lim, limit, aircraft: str | None, dt: float
             elif flag.any():  # flagged: any flagged sample, its flagged time
                 j.add(lim.criterion, label, _first_time(j.time, flag), float(np.count_nonzero(flag)) * dt, 0.0, "s")
     for label in sorted(set(limit) - set(ds.labels(dim))) if lim.rated else ():
-        j.missing(lim.criterion, f"{label}: the {dim} has no {lim.output!r} column")
+        j.missing(lim.criterion, f"{label}: the run's {lim.output!r} has no {dim} of that name")
 
 
 def _from_summary(j: _Judge, lim, summary: dict, limit: float) -> bool:
