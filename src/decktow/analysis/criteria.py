@@ -3,7 +3,8 @@
 The limits reach the Dataset as the attribute ``limits`` (JSON, SI units, resolved by
 :func:`limits_from_scenario` in ``result.build_dataset``), so that a ``results.nc`` carries what it
 was judged against and :func:`verdict` needs nothing but the Dataset (and its summary). The
-criteria and their definitions: docs/criteria.md, "Limits and the verdict".
+criteria are declared by the element blocks (``LIMITS``, :class:`decktow.model.elements.Limit`);
+their definitions: docs/criteria.md, "Limits and the verdict".
 
 A verdict is data::
 
