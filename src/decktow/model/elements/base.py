@@ -13,7 +13,16 @@ declares, as module attributes:
 - ``RECORD`` and ``RECORD_COLUMNS``: its field of :class:`decktow.physics.system.Outputs` and that
   field's column count (``RECORD = None`` when the block records nothing);
 - ``OUTPUTS``: :class:`Output` declarations, which ``result.build_dataset`` turns into variables,
-  ``analysis.summary`` into summary entries and ``plots.paper_figures`` into figures;
+  ``analysis.summary`` into summary entries (each output's :class:`Summary` list) and
+  ``plots.paper_figures`` into figures;
+- ``TABLE``: the scenario list of its elements (``"winches"``) when no validator of the Scenario
+  changes them: the check of a large study validates it once and reuses it (``studies.spec``); left
+  out for elements inside other tables (gears) or changed by the Scenario's validator (tractors);
+- ``DRAW``: :class:`Draw` declarations, what the report's top-view animation draws for it
+  (``report.animation``);
+- ``WORK``: ``{physics.system.Work field: Scratch}``, its scratch arrays (``simulate.allocate_for``);
+- ``LIMITS``: :class:`Limit` declarations, the verdict's criteria for this element
+  (``analysis.criteria``), from which operability derives its per-realisation extremes;
 
 and the functions ``compile(build)``, and optionally ``initial(build, y0)`` (its part of the
 initial state), ``modes(build, y0)`` (its stiff modes for the RK4 step check, as ``(|lambda| [1/s],
@@ -31,7 +40,149 @@ from ...physics import frames as F
 from ...physics import layout as L
 from ...physics import ship as S
 
-__all__ = ["Build", "Output", "column_names", "fittings_at_start"]
+__all__ = ["Build", "Draw", "Limit", "Output", "Scratch", "Summary", "column_names", "fittings_at_start"]
+
+
+#: the windows of a summary: the samples it reduces (see :class:`Summary`)
+WINDOWS = (None, "traction", "steady")
+
+
+@dataclass(frozen=True)
+class Summary:
+    """One summary.json entry of an output: ``{element: reduction of its samples}``.
+
+    ``reduction``: a name of ``analysis.metrics.REDUCTIONS``: ``"max"`` (largest sample), ``"min"``,
+    ``"max_abs"``, ``"time_of_max"`` / ``"time_of_min"`` (time of the largest / smallest sample [s],
+    the first on ties), ``"range"`` (``[min, max]``), ``"half_range"`` (half the peak-to-peak),
+    ``"significant_amplitude"`` (2 x the standard deviation), ``"change"`` (last minus first sample;
+    the entry is omitted for a run without samples), ``"any_flag"`` (a flag set at any sample, bool),
+    ``"flag_time"`` (flagged samples times the output interval [s]), ``"flag_intervals"`` (``[t0, t1]``
+    runs, ``analysis.metrics.intervals``), ``"first_flag_time"`` (the first flagged sample's time [s],
+    None when never flagged) or ``"strikes"`` (the start of each run of samples <= 0 [s]).
+    ``key``: the summary key. ``label``: the row's label in the terminal's summary table (None: no
+    declared row; ``tables.py`` writes its own row for it, or none). ``select``: ``((dimension,
+    label), ...)``: the output at those components (e.g. ``(("direction", "lateral"),)``; the entry is
+    omitted when the output lacks one). ``window``: the samples reduced: None (all), ``"traction"``
+    (``time >= traction_start_s``, all samples when the attribute is missing or no sample lies there) or
+    ``"steady"`` (``time >= steady_start_s``; the entry is omitted when the attribute is missing or no
+    sample lies there). ``as_list``: the values in element order as a list, not a dict. An output with
+    two element dimensions (element, component) gives ``{element: {component: value}}``.
+    """
+
+    reduction: str
+    key: str
+    label: str | None = None
+    select: tuple = ()
+    window: str | None = None
+    as_list: bool = False
+
+    def __post_init__(self):
+        if self.window not in WINDOWS:
+            raise ValueError(f"summary {self.key}: window {self.window!r} is not one of {WINDOWS}")
+
+
+#: the primitives of the report's top view
+DRAW_KINDS = ("deck_link", "body_link", "point", "path")
+
+
+@dataclass(frozen=True)
+class Draw:
+    """One kind of primitive the report's top-view animation draws for each element of a block.
+
+    ``kind``: ``"deck_link"`` (a line from a deck point to a body fitting, coloured and widened by its
+    force: a rope, a chain), ``"body_link"`` (between two bodies' fittings, dashed while its force is
+    negative: a tow bar), ``"point"`` (a body point whose flags colour it: a tire) or ``"path"`` (a
+    curve on the deck). ``group``: the elements' name in the animation's data. ``geometry(scenario)``:
+    one dict per element: ``deck_link`` {name, deck (x, y), body, att}, ``body_link`` {name, from,
+    from_att, body, att}, ``point`` {name, body, at}, ``path`` {body, points (control points)}; bodies
+    by name, fittings in body axes from the CG [m] (:func:`fitting`). ``force``: the output a link
+    shows, per element (``select``: its components; ``peaks``: each frame shows the sample of largest
+    magnitude since the previous frame, so that a short snatch is not lost); ``limit``: the ``[limits]``
+    key marked on the force scale. ``flags``: a point's ``(output, role)`` pairs, role ``"warn"``
+    (drawn red) or ``"lifted"`` (a hollow ring).
+    """
+
+    kind: str
+    group: str
+    geometry: Callable
+    force: str | None = None
+    select: tuple = ()
+    peaks: bool = False
+    limit: str | None = None
+    flags: tuple = ()
+
+    def __post_init__(self):
+        if self.kind not in DRAW_KINDS:
+            raise ValueError(f"draw {self.group}: kind {self.kind!r} is not one of {DRAW_KINDS}")
+
+
+def fitting(scenario, body: str, point) -> list[float]:
+    """A fitting given as x, y from the CG in body axes and z above the deck (parked), in body axes [m]."""
+    b = next(x for x in scenario.bodies if x.name == body)
+    return [point[0], point[1], point[2] - b.cg_height]
+
+
+@dataclass(frozen=True)
+class Scratch:
+    """One scratch array of the kernel's ``Work``: ``shape`` per element (one row per element of the
+    block), or of the whole run with ``per_element = False``; ``fill``: its value before the first
+    evaluation (NaN: nothing computed yet)."""
+
+    shape: tuple
+    fill: float = 0.0
+    per_element: bool = True
+
+
+#: how a :class:`Limit` compares its output with the limit
+COMPARES = ("above", "below", "flag_time", "flagged")
+
+
+@dataclass(frozen=True)
+class Limit:
+    """One verdict criterion of an element kind: an output judged against a ``[limits]`` key.
+
+    ``criterion``: the verdict's name (in ``violations``, ``not_evaluated``); two declarations may share
+    one (one per output, e.g. the aircraft's and the tractors' attitudes: not evaluated only when the
+    run has neither). ``output``, ``unit``: the output judged and the unit of value and limit.
+    ``key``: the ``[limits]`` key that sets it (default: ``criterion``). ``compare``: ``"above"`` (a
+    violation when a sample is above the limit; value: the largest sample), ``"below"`` (below it; the
+    smallest), ``"flag_time"`` (the accumulated time of a 0/1 flag above the limit [s]) or ``"flagged"``
+    (a flagged sample; the key is a bool and ``false`` switches it on; value: the flagged time [s]).
+    ``select``: ``((dimension, label), ...)``, the output's components judged; ``transform``:
+    ``"abs"`` or ``"neg"`` of the samples first. ``bodies``: ``"aircraft"`` (only the elements of the
+    aircraft, by the output's ``<dimension>_body`` coordinate), ``"others"`` (of the other bodies) or
+    None (all). ``rated``: ``"<scenario list>.<field>"`` when each element's own rated value is the
+    default limit (``"tie_downs.rated_load"``; ``[limits]`` then sets one value for all). ``in_degrees``:
+    the limit is an angle in SI (rad) and the output in deg. ``from_summary``: (minimum key, its time
+    key) of the summary, judged when the Dataset lacks the output. An output without an element
+    dimension is the aircraft's (its element: the aircraft's name).
+
+    ``metric``: operability's per-realisation extreme ``<metric>.<element>`` of this output, over every
+    element (the largest transformed sample for ``above``, the smallest for ``below``, the flagged time
+    for the flags); ``fit``: whether operability fits the extreme (``above``, ``below``) with a Gumbel law.
+    """
+
+    criterion: str
+    output: str
+    unit: str
+    key: str | None = None
+    compare: str = "above"
+    select: tuple = ()
+    transform: str | None = None
+    bodies: str | None = None
+    rated: str | None = None
+    in_degrees: bool = False
+    from_summary: tuple | None = None
+    metric: str | None = None
+    fit: bool = True
+
+    def __post_init__(self):
+        if self.key is None:
+            object.__setattr__(self, "key", self.criterion)
+        if self.compare not in COMPARES or self.transform not in (None, "abs", "neg"):
+            raise ValueError(f"limit {self.criterion}: compare {self.compare!r}, transform {self.transform!r}")
+        if self.bodies not in (None, "aircraft", "others"):
+            raise ValueError(f"limit {self.criterion}: bodies {self.bodies!r}")
 
 
 @dataclass(frozen=True)
@@ -44,13 +195,7 @@ class Output:
     the model that returns the element indices to keep (a list, kept along ``dim``) or one index (an
     int: the element dimension is dropped, e.g. the aircraft's own variables).
 
-    ``summaries``: ``(reduction, summary key, label)`` per element: ``"max"`` (largest sample),
-    ``"min"``, ``"max_abs"``, ``"significant_amplitude"`` (2 x the standard deviation),
-    ``"time_of_min"`` (time of the smallest sample [s]), ``"flag_time"``
-    (flagged samples times the output interval [s]),
-    ``"flag_intervals"`` (``[t0, t1]`` runs, see ``analysis.metrics.intervals``) or ``"first_flag_time"``
-    (the first flagged sample's time [s], None when never flagged); ``label`` names
-    the quantity in the terminal's summary table. ``figure``:
+    ``summaries``: its :class:`Summary` entries, in summary.json's order. ``figure``:
     ``(file name, title)`` of a time-series figure of this variable, one line per element.
     """
 

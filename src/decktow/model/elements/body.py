@@ -14,13 +14,18 @@ from ...physics import layout as L
 from ...physics import ship as S
 from ...physics import tipover as TIP
 from ...physics import wind as WIND
-from .base import Output, column_names
+from .base import Limit, Output, Scratch, Summary, column_names
 
 KIND = "body"
 ORDER = 10
 ARRAYS = {"body_f": L.B_NF, "body_i": L.B_NI, "support_f": TIP.SF_N, "support_i": TIP.SI_N}
 PARAMS = column_names(L, "B_", "B_NF")
 RECORD, RECORD_COLUMNS = "body", L.BO_N
+WORK = {
+    "body_matrix": Scratch((6, 6)),  # the Newton-Euler system (lower triangle)
+    "body_rhs": Scratch((6,)),  # its right-hand side; after the solve (a, alpha) in body axes
+    "pose": Scratch((L.POSE_N,)),  # the pose and deck quantities its elements share
+}
 
 # The kernel's own element functions, run here as plain Python (``py_func``): the same equations,
 # without compiling a second, writable-array signature of each at model-build time.
@@ -47,6 +52,7 @@ OUTPUTS = (
         dim="body",
         component="axis",
         rows=_aircraft,
+        summaries=(Summary("change", "cg_displacement_m", as_list=True),),
     ),
     Output(
         "cg_velocity",
@@ -56,6 +62,7 @@ OUTPUTS = (
         dim="body",
         component="axis",
         rows=_aircraft,
+        summaries=(Summary("max_abs", "max_abs_cg_velocity_m_s"),),
     ),
     Output(
         "euler_angles",
@@ -112,8 +119,8 @@ OUTPUTS = (
         dim="body",
         attrs={"definition": "|f_r| min_i(theta_i |d_i|), Papadopoulos and Rey 1996; docs/criteria.md"},
         summaries=(
-            ("min", "min_stability_margin", "min stability margin"),
-            ("time_of_min", "time_of_min_stability_margin_s", "min stability margin at [s]"),
+            Summary("min", "min_stability_margin", "min stability margin"),
+            Summary("time_of_min", "time_of_min_stability_margin_s", "min stability margin at [s]"),
         ),
         figure=("stability_margin.png", "Force-angle stability margin (0: tip-over onset)"),
     ),
@@ -133,6 +140,22 @@ OUTPUTS = (
         dim="body",
         component="tip_axis",
     ),
+)
+
+# the force-angle margin's minimum (docs/criteria.md); read from the summary when the Dataset lacks it
+LIMITS = (
+    Limit(
+        "min_stability_margin",
+        "stability_margin",
+        "N m",
+        compare="below",
+        from_summary=("min_stability_margin", "time_of_min_stability_margin_s"),
+        metric="min_stability_margin",
+    ),
+) + tuple(
+    Limit(criterion, output, "deg", select=(("axis", axis),), transform="abs", in_degrees=True, metric=m, fit=False)
+    for criterion, axis, name in (("max_relative_roll", "x", "roll"), ("max_relative_pitch", "y", "pitch"))
+    for output, m in (("euler_angles", f"max_abs_relative_{name}_deg"), ("tractor_euler_angles", None))
 )
 
 

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, column_names
+from .base import Output, Scratch, Summary, column_names
 
 KIND = "drive"
 ORDER = 50
 ARRAYS = {"drive_f": L.DF_N, "drive_i": L.DI_N}
 PARAMS = column_names(L, "DF_", "DF_N")
 RECORD, RECORD_COLUMNS = "drive", L.DO_N
+WORK = {"drive_sum": Scratch((L.DW_N,))}  # the available traction of its wheels and the applied drive force
 
 OUTPUTS = (
     Output(
@@ -32,7 +33,12 @@ OUTPUTS = (
         "drive_traction_limit", L.DO_AVAILABLE, "N", "traction the driven tires can carry, sum of mu_x Fn", dim="drive"
     ),
     Output(
-        "tractor_speed", L.DO_SPEED, "m/s", "tractor travel speed relative to the deck along its heading", dim="drive"
+        "tractor_speed",
+        L.DO_SPEED,
+        "m/s",
+        "tractor travel speed relative to the deck along its heading",
+        dim="drive",
+        summaries=(Summary("range", "tractor_speed_steady_range_m_s", window="steady"),),
     ),
     Output(
         "tractor_speed_setpoint",

@@ -10,7 +10,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics.tire import ROLLING_SIGN_SPEED
-from .base import Output, column_names
+from .base import Draw, Limit, Output, Scratch, Summary, column_names
 from .stability import mode_rate
 
 KIND = "gear"
@@ -18,10 +18,27 @@ ORDER = 20
 ARRAYS = {"gear_f": L.GF_N, "gear_i": L.GI_N}
 PARAMS = column_names(L, "GF_", "GF_N")
 RECORD, RECORD_COLUMNS = "gear", L.GO_N
+# the wheel's axial right-hand side h_j; the contact point and tire force in body axes (physics/tipover.py)
+WORK = {"gear_h": Scratch((L.GW_N,)), "gear_contact": Scratch((L.GC_N,))}
 DYNAMIC_LOAD_FACTOR = 2.0  # tire loads in the step check: twice static (sea level 4 reaches about 1.9)
+_LATERAL = (("direction", "lateral"),)
+
+
+def _flag_summaries(name: str) -> tuple:
+    """A tire flag's runs ``<name>_intervals_s`` and accumulated time ``<name>_time_s``."""
+    return (Summary("flag_intervals", f"{name}_intervals_s"), Summary("flag_time", f"{name}_time_s"))
+
 
 OUTPUTS = (
-    Output("gear_force", L.GO_STRUT, "N", "landing-gear strut axial force, compression positive", dim="gear"),
+    Output(
+        "gear_force",
+        L.GO_STRUT,
+        "N",
+        "landing-gear strut axial force, compression positive",
+        dim="gear",
+        # after the self-balance (settling) stage (winch paper Fig. 13a)
+        summaries=(Summary("range", "gear_force_range_N", window="traction"),),
+    ),
     Output(
         "tire_force",
         (L.GO_FX, L.GO_FY, L.GO_FN),
@@ -29,6 +46,11 @@ OUTPUTS = (
         "force of the deck on the tire: along the rolling direction, lateral, normal",
         dim="tire",
         component="direction",
+        summaries=(
+            Summary("max_abs", "max_abs_lateral_tire_force_N", select=_LATERAL),
+            # rod paper section 4.3 quotes steady-stage peaks
+            Summary("max_abs", "max_abs_lateral_tire_force_steady_N", select=_LATERAL, window="steady"),
+        ),
     ),
     Output(
         "tire_deflection",
@@ -37,6 +59,7 @@ OUTPUTS = (
         "tire deflection: longitudinal, lateral, vertical compression",
         dim="tire",
         component="direction",
+        summaries=(Summary("max_abs", "max_abs_lateral_tire_deflection_m", select=_LATERAL),),
     ),
     Output(
         "sideslip",
@@ -45,6 +68,7 @@ OUTPUTS = (
         "tire sliding sideways: lateral deflection demand above Ly_max = mu_y Fn / k_y",
         dim="tire",
         dtype="int8",
+        summaries=_flag_summaries("sideslip"),
     ),
     Output(
         "sliding",
@@ -53,10 +77,51 @@ OUTPUTS = (
         "tire sliding in any direction: resultant at the friction limit",
         dim="tire",
         dtype="int8",
+        summaries=_flag_summaries("sliding"),
     ),
-    Output("off_ground", L.GO_OFFGROUND, "1", "tire off the deck (no normal force)", dim="tire", dtype="int8"),
+    Output(
+        "off_ground",
+        L.GO_OFFGROUND,
+        "1",
+        "tire off the deck (no normal force)",
+        dim="tire",
+        dtype="int8",
+        summaries=_flag_summaries("off_ground"),
+    ),
     Output("steer_angle", L.GO_STEER, "deg", "wheel steering angle about the strut axis", dim="tire", scale="deg"),
 )
+
+_VERTICAL = (("direction", "vertical"),)
+_OFF = "off_ground_time_s"
+LIMITS = (
+    Limit("strut_force", "gear_force", "N", transform="abs", bodies="aircraft", metric="max_strut_force_N"),
+    Limit("tire_load", "tire_force", "N", select=_VERTICAL, bodies="aircraft", metric="max_tire_load_N"),
+    Limit("tractor_tire_load", "tire_force", "N", select=_VERTICAL, bodies="others"),
+    Limit("max_sideslip_time", "sideslip", "s", compare="flag_time", bodies="aircraft", metric="sideslip_time_s"),
+    Limit("max_sliding_time", "sliding", "s", compare="flag_time", bodies="aircraft"),
+    Limit(
+        "lift_off",
+        "off_ground",
+        "s",
+        key="lift_off_allowed",
+        compare="flagged",
+        bodies="aircraft",
+        metric="off_ground_time_s",
+    ),
+)
+
+
+def _wheels(sc) -> list[dict]:
+    """Each wheel's centre in its body's axes (parked), named after its tire."""
+    return [
+        {"name": tire_name(g.name), "body": b.name, "at": [g.position[0], g.position[1], g.tire.radius - b.cg_height]}
+        for b in sc.bodies
+        for g in b.gears
+    ]
+
+
+# each wheel, red while sliding sideways, a ring while off the deck
+DRAW = (Draw("point", "tires", _wheels, flags=(("sideslip", "warn"), ("off_ground", "lifted"))),)
 
 
 def tire_name(gear_name: str) -> str:

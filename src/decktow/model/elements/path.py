@@ -8,13 +8,14 @@ import math
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, column_names
+from .base import Draw, Output, column_names
 
 KIND = "path"
 ORDER = 60
 ARRAYS = {"path_f": L.PF_N, "path_i": L.PI_N, "path_points": (0, 2, 2)}  # names, or empty shapes
 PARAMS = column_names(L, "PF_", "PF_N")
 RECORD, RECORD_COLUMNS = "path", L.PO_N
+TABLE = "path"  # its scenario list (no Scenario validator changes it)
 PROGRESS_GAIN = 5.0  # [1/s] pull of u toward the nearest point; see docs/assumptions.md
 CHECKS_READ_INITIAL = False  # no check reads the paths' initial u (compile.check_model skips it)
 
@@ -28,6 +29,8 @@ OUTPUTS = (
     ),
     Output("steer_command", L.PO_STEER_CMD, "deg", "pure-pursuit steering command", dim="path", scale="deg"),
 )
+
+DRAW = (Draw("path", "paths", lambda sc: [{"body": p.body, "points": p.control_points} for p in sc.paths]),)
 
 
 def compile(build) -> None:

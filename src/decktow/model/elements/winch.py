@@ -8,7 +8,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import winch as W
-from .base import Output, column_names, fittings_at_start
+from .base import Draw, Limit, Output, Summary, column_names, fitting, fittings_at_start
 from .stability import mode_rate
 
 KIND = "winch"
@@ -16,15 +16,34 @@ ORDER = 30
 ARRAYS = {"winch_f": L.WF_N, "winch_i": L.WI_N}
 PARAMS = column_names(L, "WF_", "WF_N")
 RECORD, RECORD_COLUMNS = "winch", L.WO_N
+TABLE = "winches"  # its scenario list (no Scenario validator changes it)
 
 BRAKE_TIME = 0.05  # [s] the end-of-travel brake's tracking time constant tau_b; see docs/assumptions.md
 
 capstan_capacity = W.capstan_capacity.py_func
 
 OUTPUTS = (
-    Output("rope_tension", L.WO_TENSION, "N", "rope tension at the traction point", dim="winch"),
     Output(
-        "capstan_slip", L.WO_SLIP, "1", "rope slipping on the capstan (1) or gripping (0)", dim="winch", dtype="int8"
+        "rope_tension",
+        L.WO_TENSION,
+        "N",
+        "rope tension at the traction point",
+        dim="winch",
+        summaries=(
+            Summary("max", "max_rope_tension_N"),
+            Summary("time_of_max", "time_of_max_rope_tension_s"),
+            # the winch paper's "traction stage" after the start surge
+            Summary("max", "max_rope_tension_steady_N", window="steady"),
+        ),
+    ),
+    Output(
+        "capstan_slip",
+        L.WO_SLIP,
+        "1",
+        "rope slipping on the capstan (1) or gripping (0)",
+        dim="winch",
+        dtype="int8",
+        summaries=(Summary("any_flag", "capstan_slip"),),
     ),
     Output("rope_free_length", L.WO_FREE_LENGTH, "m", "unstretched rope length paid out", dim="winch"),
     Output("drum_speed", L.WO_DRUM_SPEED, "m/s", "capstan drum surface speed, reel-in positive", dim="winch"),
@@ -43,7 +62,22 @@ OUTPUTS = (
         "end-of-travel brake governs the drum (1): it stops the free rope length at min_free_length",
         dim="winch",
         dtype="int8",
-        summaries=(("first_flag_time", "winch_end_of_travel_s", "end-of-travel brake from [s]"),),
+        summaries=(Summary("first_flag_time", "winch_end_of_travel_s", "end-of-travel brake from [s]"),),
+    ),
+)
+
+LIMITS = (Limit("rope_safe_working_load", "rope_tension", "N", metric="max_rope_tension_N"),)
+DRAW = (
+    Draw(
+        "deck_link",
+        "winches",
+        lambda sc: [
+            {"name": w.name, "deck": w.deck_point[:2], "body": w.body, "att": fitting(sc, w.body, w.attachment)}
+            for w in sc.winches
+        ],
+        force="rope_tension",
+        peaks=True,  # the snatch at the start
+        limit="rope_safe_working_load",
     ),
 )
 

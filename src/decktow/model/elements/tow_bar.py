@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...physics import layout as L
-from .base import Output, column_names
+from .base import Draw, Limit, Output, Scratch, Summary, column_names, fitting
 from .stability import mode_rate
 
 KIND = "tow_bar"
@@ -13,6 +13,8 @@ ORDER = 40
 ARRAYS = {"tow_f": L.TF_N, "tow_i": L.TI_N}
 PARAMS = column_names(L, "TF_", "TF_N")
 RECORD, RECORD_COLUMNS = "tow", L.TO_N
+TABLE = "tow_bars"  # its scenario list (no Scenario validator changes it)
+WORK = {"tow_dir": Scratch((L.TW_N,))}  # the bar's unit vector (frame) and axial force
 
 OUTPUTS = (
     Output(
@@ -22,6 +24,10 @@ OUTPUTS = (
         "tow-bar force on the towed body: longitudinal and lateral in the towed body's axes, axial (tension positive)",
         dim="tow_bar",
         component="component",
+        summaries=(
+            Summary("max_abs", "max_abs_towbar_force_N"),
+            Summary("half_range", "towbar_force_amplitude_N", window="steady"),
+        ),
     ),
     Output("towbar_length", L.TO_LENGTH, "m", "tow-bar length between its hinges", dim="tow_bar"),
     Output(
@@ -31,6 +37,31 @@ OUTPUTS = (
         "tow-bar direction from the towed body's x axis in the deck plane, left positive",
         dim="tow_bar",
         scale="deg",
+    ),
+)
+
+_AXIAL = (("component", "axial"),)
+LIMITS = (
+    Limit("towbar_tension", "towbar_force", "N", select=_AXIAL, metric="max_towbar_tension_N"),
+    Limit("towbar_compression", "towbar_force", "N", select=_AXIAL, transform="neg", metric="max_towbar_compression_N"),
+)
+DRAW = (
+    Draw(
+        "body_link",
+        "tow_bars",
+        lambda sc: [
+            {
+                "name": t.name,
+                "from": t.tractor,
+                "from_att": fitting(sc, t.tractor, t.hitch),
+                "body": t.body,
+                "att": fitting(sc, t.body, t.attachment),
+            }
+            for t in sc.tow_bars
+        ],
+        force="towbar_force",
+        select=_AXIAL,
+        limit="towbar_tension",
     ),
 )
 

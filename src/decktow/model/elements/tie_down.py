@@ -15,7 +15,7 @@ import numpy as np
 
 from ...physics import layout as L
 from ...physics import tiedown as T
-from .base import Output, column_names, fittings_at_start
+from .base import Draw, Limit, Output, Summary, column_names, fitting, fittings_at_start
 from .body import place_body
 from .stability import mode_rate
 
@@ -24,6 +24,7 @@ ORDER = 15  # after the bodies are placed (its initial state re-places chained b
 ARRAYS = {"tie_f": T.TDF_N, "tie_i": T.TDI_N}
 PARAMS = column_names(T, "TDF_", "TDF_N")
 RECORD, RECORD_COLUMNS = "tie", T.TDO_N
+TABLE = "tie_downs"  # its scenario list (no Scenario validator changes it)
 
 
 OUTPUTS = (
@@ -33,7 +34,7 @@ OUTPUTS = (
         "N",
         "tie-down chain tension (tension only)",
         dim="tie_down",
-        summaries=(("max", "max_tie_down_tension_N", "max tie-down tension"),),
+        summaries=(Summary("max", "max_tie_down_tension_N", "max tie-down tension"),),
         figure=("tie_down_tension.png", "Tie-down chain tension"),
     ),
     Output("tie_down_length", T.TDO_LENGTH, "m", "distance between the chain's deck and body fittings", dim="tie_down"),
@@ -45,8 +46,8 @@ OUTPUTS = (
         dim="tie_down",
         dtype="int8",
         summaries=(
-            ("flag_time", "tie_down_slack_time_s", "tie-down slack time"),
-            ("flag_intervals", "tie_down_slack_intervals_s", "tie-down slack [s]"),
+            Summary("flag_time", "tie_down_slack_time_s", "tie-down slack time"),
+            Summary("flag_intervals", "tie_down_slack_intervals_s", "tie-down slack [s]"),
         ),
     ),
     Output(
@@ -55,7 +56,23 @@ OUTPUTS = (
         "1",
         "tie-down chain tension over its rated load",
         dim="tie_down",
-        summaries=(("max", "max_tie_down_load_ratio", "max tie-down load / rated"),),
+        summaries=(Summary("max", "max_tie_down_load_ratio", "max tie-down load / rated"),),
+    ),
+)
+
+# each chain's own rated_load unless [limits] sets one for all
+LIMITS = (
+    Limit("tie_down_load", "tie_down_tension", "N", rated="tie_downs.rated_load", metric="max_tie_down_tension_N"),
+)
+DRAW = (
+    Draw(
+        "deck_link",
+        "tie_downs",
+        lambda sc: [
+            {"name": c.name, "deck": c.deck_point[:2], "body": c.body, "att": fitting(sc, c.body, c.attachment)}
+            for c in sc.tie_downs
+        ],
+        force="tie_down_tension",
     ),
 )
 
