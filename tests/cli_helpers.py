@@ -1,7 +1,7 @@
 """Helpers for the command-line tests (plain functions, not a conftest).
 
-Imported as ``from cli_helpers import invoke, flat`` with ``tests/`` on ``sys.path`` (pytest puts it
-there for the modules directly in ``tests/``; the modules below it insert it).
+Imported as ``from cli_helpers import invoke, flat``: ``tests/`` is on ``sys.path`` for every test
+module (``pythonpath`` in pyproject.toml's pytest settings).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Synthetic result Datasets following the decktow output contract, for the tests.
 
 Not a pytest conftest: plain helpers imported by the test modules (``from conftest_data import
-make_dataset``, with ``tests/`` on ``sys.path``).
+make_dataset``; ``tests/`` is on ``sys.path`` through pyproject.toml's pytest ``pythonpath``).
 """
 
 from __future__ import annotations

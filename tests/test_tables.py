@@ -3,17 +3,12 @@ labels may wrap between words, a number never)."""
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 from rich.console import Console
 from rich.text import Text
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from conftest_data import make_dataset  # noqa: E402
-from decktow.analysis import summary as make_summary  # noqa: E402
-from decktow.tables import (  # noqa: E402
+from conftest_data import make_dataset
+from decktow.analysis import summary as make_summary
+from decktow.tables import (
     _fmt_intervals,
     _summary_table,
     comparison_table,

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,10 +10,8 @@ import xarray as xr
 from hypothesis import given
 from hypothesis import strategies as st
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from conftest_data import make_dataset  # noqa: E402
-from decktow.analysis import intervals, summary  # noqa: E402
+from conftest_data import make_dataset
+from decktow.analysis import intervals, summary
 
 ALL_KEYS = {
     "deck_significant_amplitude",

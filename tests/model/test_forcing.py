@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import math
 import re
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import decktow
+from cli_helpers import flat, invoke
 from decktow.model.compile import compile_model
 from decktow.model.elements.ship import sea_motion_table, stage_grid
 from decktow.model.elements.stability import FORCING_STEPS
@@ -21,9 +20,6 @@ from decktow.scenario.load import ScenarioError
 from decktow.sea import measured as M
 from decktow.sea.rao import RAO, write_rao_csv
 from decktow.sea.synthesis import MotionComponents, resolved_components
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
 
 RULE = "the rule is a period >= 40 ms (10 x time_step = 4 ms"
 RULE_2MS = "the rule is a period >= 20 ms (10 x time_step = 2 ms"

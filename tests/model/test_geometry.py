@@ -5,18 +5,14 @@ from __future__ import annotations
 
 import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import decktow
+from cli_helpers import flat, invoke
 from decktow.model.compile import compile_model
 from decktow.model.geometry import deck_plan, distance, first_exit, off_deck_points, outside
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
 
 SQUARE = [(0.0, 0.0), (10.0, 0.0), (10.0, 5.0), (0.0, 5.0)]
 # an L-shaped (concave) deck: the notch x > 4, y > 2 is off it

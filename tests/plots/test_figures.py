@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from conftest_data import make_dataset  # noqa: E402
-from decktow.plots import figures, paper_figures, save_figure, time_series  # noqa: E402
+from conftest_data import make_dataset
+from decktow.plots import figures, paper_figures, save_figure, time_series
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 ALL_FIGURES = [

@@ -5,17 +5,13 @@ legend naming each degree of freedom, and 0/1 flag lines offset so that overlapp
 from __future__ import annotations
 
 import re
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from conftest_data import make_dataset  # noqa: E402
-from decktow.plots import figures  # noqa: E402
+from conftest_data import make_dataset
+from decktow.plots import figures
 
 UNITS = re.compile(r"\[[^\]]+\]$")
 

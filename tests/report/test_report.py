@@ -4,16 +4,13 @@ from __future__ import annotations
 
 import json
 import re
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from cli_helpers import flat, invoke  # noqa: E402
-from decktow.report import Section, register_report, render_page, report_kind, write_report  # noqa: E402
-from decktow.report.animation import _flags, _frames, _hull  # noqa: E402
+from cli_helpers import flat, invoke
+from decktow.report import Section, register_report, render_page, report_kind, write_report
+from decktow.report.animation import _flags, _frames, _hull
 
 EXTERNAL = re.compile(r"""(?:src|href|action|poster|data)\s*=\s*["']?\s*(?:https?:|//|ftp:)""", re.I)
 

@@ -9,18 +9,13 @@ and chromium-driver).
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-import report_browser  # noqa: E402
-
-from cli_helpers import invoke  # noqa: E402
+import report_browser
+from cli_helpers import invoke
 
 pytestmark = [
     pytest.mark.slow,

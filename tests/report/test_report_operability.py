@@ -12,20 +12,14 @@ from __future__ import annotations
 
 import csv
 import re
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plots"))
-
-import report_browser  # noqa: E402
-from test_report import assert_self_contained  # noqa: E402
-
-from cli_helpers import flat, invoke  # noqa: E402
-from decktow.report import report_kind  # noqa: E402
+import report_browser
+from cli_helpers import flat, invoke
+from decktow.report import report_kind
+from test_report import assert_self_contained
 
 pytestmark = pytest.mark.slow  # a real (tiny) operability study: about 30 s on one core
 
@@ -151,13 +145,13 @@ def test_figures_legends_outside(study, monkeypatch):
     """The exceedance and Gumbel figures and the envelope's grid (no heading key): the legend clear of
     the axes and of the data; the grid's axes labelled with the keys and units."""
     import matplotlib.pyplot as plt
-    from test_legends import check_no_legend_over_data
 
     from decktow.operability import load_operability
     from decktow.operability.envelope import condition_rows, extreme_rows
     from decktow.operability.figures import extreme_figures, polar_envelope
     from decktow.operability.runner import read_records
     from decktow.plots import figures as plot_figures
+    from test_legends import check_no_legend_over_data
 
     st = load_operability(study / "study.toml", compile_check=False)
     records = {c.key: read_records(study / "op", c.key) for c in st.conditions}

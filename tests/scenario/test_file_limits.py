@@ -2,16 +2,12 @@
 
 from __future__ import annotations
 
-import sys
 import time
-from pathlib import Path
 
 import pytest
 
+from cli_helpers import flat, invoke
 from decktow.scenario.load import MAX_PROBLEMS, ScenarioError, load_scenario
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
 
 
 def test_a_file_over_the_default_limit_is_refused_unread(tmp_path):

@@ -354,10 +354,6 @@ def test_binary_scenario_file_is_refused(tmp_path):
 
 
 def test_binary_scenario_file_exits_2_in_the_cli(tmp_path, monkeypatch):
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).parents[1]))
     from cli_helpers import flat, invoke
 
     (tmp_path / "binary.toml").write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00")

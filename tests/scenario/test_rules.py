@@ -4,17 +4,14 @@ shape, keys a law does not use (warnings), and a child file's ship motion over i
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import pytest
 
+from cli_helpers import flat, invoke
 from decktow.scenario.load import ScenarioError, load_scenario, to_toml
 from decktow.scenario.rules import polygon_crossing, unused_keys
 from decktow.scenario.sea_states import sea_state_motion
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
 
 
 def _refused(source, overrides) -> str:

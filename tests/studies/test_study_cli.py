@@ -5,15 +5,12 @@ from __future__ import annotations
 import csv
 import json
 import math
-import sys
-from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 import xarray as xr
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
+from cli_helpers import flat, invoke
 from decktow.studies import load_study, study_descriptions
 from decktow.studies.run import code_fingerprint
 

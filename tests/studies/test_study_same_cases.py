@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
+from cli_helpers import flat, invoke
 from decktow.studies import load_study
 from decktow.studies import spec as spec_module
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
 
 SHORT = 'set = { duration = "4 s", traction_start = "1 s", steady_start = "2 s" }'
 

@@ -123,12 +123,9 @@ def test_decktow_run_secured_helicopter_writes_the_chains(tmp_path, monkeypatch)
     """``decktow run secured-helicopter``: chain tensions in results.nc, summary.json, the table and a figure."""
     import json
     import re
-    import sys
-    from pathlib import Path
 
     import xarray as xr
 
-    sys.path.insert(0, str(Path(__file__).parents[1]))
     from cli_helpers import flat, invoke
 
     result = invoke(["run", "secured-helicopter", "--out", "out"], tmp_path, monkeypatch)

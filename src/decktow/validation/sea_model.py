@@ -1,8 +1,8 @@
 """The sea through the whole model: checks for docs/sea.md, "Through the model" (issue 14).
 
-``python -m decktow.validation.sea_model [--doc docs/sea.md]`` regenerates every measured table of
-docs/sea.md: the sea package's own (``decktow.sea.report``: RAO verification, parametric RAO,
-synthesis statistics) and this module's ``model`` table, measured here on the kernel:
+``python -m decktow.validation.sea_model [--doc docs/sea.md]`` regenerates the ``model`` table of
+docs/sea.md (the sea package's own tables, RAO verification, parametric RAO and synthesis statistics, are
+``tools/sea_report.py``'s), measured here on the kernel:
 
 - a measured-motion record written from the harmonic motion of ``rod-traction-ss4`` (12 s, 20 ms
   samples with rates) reproduces the harmonic run: the largest difference over every output variable,
@@ -129,12 +129,9 @@ def update(doc: Path) -> None:
 
 
 def main(argv=None) -> None:
-    from ..sea import report
-
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--doc", default="docs/sea.md")
     a = ap.parse_args(argv)
-    report.update(Path(a.doc))
     update(Path(a.doc))
 
 

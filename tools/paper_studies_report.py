@@ -1,6 +1,6 @@
 """Regenerate the tables of docs/paper-comparison.md: run every built-in study, full length.
 
-    python -m decktow.studies.report [--out decktow-paper-studies] [--doc docs/paper-comparison.md]
+    python tools/paper_studies_report.py [--out decktow-paper-studies] [--doc docs/paper-comparison.md]
 
 The tables go between the ``<!-- tables:start -->`` and ``<!-- tables:end -->`` markers of the
 document; the hand-written discussion around them is kept.
@@ -12,10 +12,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..io import OutFolderError, atomic_write_text, writing
-from .compare import comparison_markdown, study_figures, write_paper_comparison
-from .run import STUDY_FILES, StudyError, run_study
-from .spec import load_study, study_names
+from decktow.io import OutFolderError, atomic_write_text, writing
+from decktow.studies.compare import comparison_markdown, study_figures, write_paper_comparison
+from decktow.studies.run import STUDY_FILES, StudyError, run_study
+from decktow.studies.spec import load_study, study_names
 
 START, END = "<!-- tables:start -->", "<!-- tables:end -->"
 

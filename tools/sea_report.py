@@ -1,9 +1,10 @@
-"""Regenerate the measured tables of docs/sea.md: ``python -m decktow.sea.report [--doc docs/sea.md]``.
+"""Regenerate the sea package's tables of docs/sea.md: ``python tools/sea_report.py [--doc docs/sea.md]``.
 
 Each table sits between ``<!-- sea:NAME -->`` and ``<!-- /sea:NAME -->`` in the document and is
 replaced in place; the prose around it is not touched. Tables: ``rao-verification`` (long-wave
 limits of the packaged VERES data), ``parametric`` (the parametric RAO against VERES for the
-S-175), ``synthesis`` (3-hour records against the spectral std and Tz).
+S-175), ``synthesis`` (3-hour records against the spectral std and Tz). The ``model`` table, measured
+on the kernel, is ``python -m decktow.validation.sea_model``'s.
 """
 
 from __future__ import annotations
@@ -16,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .parametric import parametric_rao
-from .rao import load_rao
-from .spectra import jonswap
-from .synthesis import motion_table, spectral_stats
+from decktow.sea.parametric import parametric_rao
+from decktow.sea.rao import load_rao
+from decktow.sea.spectra import jonswap
+from decktow.sea.synthesis import motion_table, spectral_stats
 
 S175_PARTICULARS = dict(length=175.0, beam=25.4, draught=9.5, block_coefficient=0.572, gm=0.98)
 
