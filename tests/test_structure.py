@@ -1,4 +1,4 @@
-"""The package's structure: no import circle between decktow's modules.
+"""The package's structure: no import circle between decktow's modules, and the layers in one direction.
 
 The import graph is read from the source (``ast``), nothing is imported. Rules:
 
@@ -13,16 +13,40 @@ The import graph is read from the source (``ast``), nothing is imported. Rules:
 - Loading ``decktow.a.b`` also runs the package ``__init__`` files ``decktow`` and ``decktow.a``; these
   implied parent edges do not count (every submodule would otherwise be in a circle with any
   ``__init__`` that imports a sibling). An explicit import of a package (``from .. import x``) does.
+
+Layers (``LAYERS``, the list in CONTRIBUTING.md): every top-level module or package of decktow sits in
+one layer and imports only from the layers below it; the members of one layer do not import each other.
+Nothing in ``src/decktow`` imports the checkout's ``tools/`` or ``benchmarks/`` scripts.
 """
 
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import decktow
 
 SRC = Path(decktow.__file__).parent
+CHECKOUT = Path(__file__).resolve().parents[1]
+
+#: decktow's layers, lowest first: a module imports from its own package and from the layers below
+#: (``decktow`` is the package's own ``__init__``, the public API: load_scenario, simulate, Result)
+LAYERS = (
+    ("io", "budget", "sea"),  # file writing, the work and memory limits, the sea (numpy/scipy only)
+    ("physics", "scenario"),  # the numba kernel; the scenario schema, units, loading and presets
+    ("model",),  # Scenario -> frozen named arrays, one compile block per element
+    ("analysis",),  # the summary and the verdict of a run
+    ("plots", "tables"),  # figures; the terminal tables
+    ("result",),  # the Result: xarray Dataset, summary, files
+    ("simulate",),  # simulate(): compile, the kernel in spans, the Result
+    ("decktow",),  # the public API
+    ("studies", "validation"),  # parameter studies; the MuJoCo check and the analytic set
+    ("operability",),  # Monte Carlo operability studies
+    ("report",),  # the HTML reports of runs, studies and operability studies
+    ("cli",),  # the typer commands
+    ("__main__",),  # python -m decktow
+)
 
 
 def _modules(package_dir: Path) -> dict[str, tuple[Path, bool]]:
@@ -67,6 +91,12 @@ def import_graph(package_dir: Path) -> dict[str, dict[str, list[str]]]:
     return graph
 
 
+@functools.cache
+def decktow_graph() -> dict[str, dict[str, list[str]]]:
+    """decktow's own import graph, read once for this module's tests (not to be modified)."""
+    return import_graph(SRC)
+
+
 def find_cycle(graph: dict[str, dict[str, list[str]]]) -> list[str] | None:
     """One import circle as ``[a, b, ..., a]``, or None."""
     state: dict[str, int] = {}  # 1: on the current path, 2: done
@@ -95,13 +125,13 @@ def _describe(graph, cycle: list[str]) -> str:
 
 
 def test_no_import_circle_in_decktow():
-    graph = import_graph(SRC)
+    graph = decktow_graph()
     cycle = find_cycle(graph)
     assert cycle is None, "import circle:\n" + _describe(graph, cycle)
 
 
 def test_the_graph_sees_relative_absolute_and_function_level_imports():
-    graph = import_graph(SRC)
+    graph = decktow_graph()
     assert "decktow.io" in graph["decktow.result"]  # module level, relative
     assert "decktow.io" in graph["decktow.plots.figures"]  # inside save_figure, absolute
     assert "decktow.physics.layout" in graph["decktow.simulate"]  # from .physics import layout: the submodule
@@ -136,3 +166,127 @@ def test_kernel_functions_are_short():
                 if lines >= KERNEL_MAX_LINES:
                     long.append(f"{path.name}:{node.lineno} {node.name}: {lines} lines")
     assert not long, "kernel functions of 80 lines or more:\n" + "\n".join(long)
+
+
+def _part(module: str) -> str:
+    """The top-level part of decktow a module belongs to: ``decktow.model.compile`` -> ``model``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else parts[0]
+
+
+def layer_violations(graph, layers=LAYERS) -> list[str]:
+    """Imports that run against ``layers`` (a sibling of the same layer, or a layer above), as text."""
+    rank = {name: k for k, layer in enumerate(layers) for name in layer}
+    bad = []
+    for mod, deps in sorted(graph.items()):
+        a = _part(mod)
+        for target, where in sorted(deps.items()):
+            b = _part(target)
+            if a != b and rank[b] >= rank[a]:
+                kind = "a sibling in its layer" if rank[b] == rank[a] else "a layer above"
+                bad.append(f"  {mod} -> {target} ({kind}: {', '.join(where)})")
+    return bad
+
+
+def test_every_part_of_decktow_has_a_layer():
+    parts = {_part(m) for m in decktow_graph()}
+    placed = {name for layer in LAYERS for name in layer}
+    assert parts - placed == set(), f"put these in LAYERS (and CONTRIBUTING.md): {sorted(parts - placed)}"
+    assert placed - parts == set(), f"LAYERS names parts decktow does not have: {sorted(placed - parts)}"
+
+
+def test_the_layers_import_downward_only():
+    bad = layer_violations(decktow_graph())
+    assert not bad, "imports against the layer order (tests/test_structure.py LAYERS):\n" + "\n".join(bad)
+
+
+def test_physics_model_and_analysis_stay_below_the_applications():
+    """The rules the layer list must keep, stated directly: reordering LAYERS cannot drop them."""
+    rank = {name: k for k, layer in enumerate(LAYERS) for name in layer}
+    above_physics = ("model", "scenario", "analysis", "result", "simulate", "studies", "operability", "report", "cli")
+    assert all(rank[p] >= rank["physics"] for p in above_physics)
+    assert all(rank[p] > rank["model"] for p in ("analysis", "studies", "operability", "report", "cli"))
+    assert all(rank[p] > rank["analysis"] for p in ("studies", "operability", "report", "cli"))
+
+
+def test_a_layer_violation_is_found(tmp_path):
+    pkg = tmp_path / "pkg"
+    for sub in ("physics", "model", "analysis"):
+        (pkg / sub).mkdir(parents=True)
+        (pkg / sub / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "model" / "compile.py").write_text("from ..physics import __name__ as _\n")
+    (pkg / "physics" / "kernel.py").write_text("def f():\n    from ..analysis import metrics\n")
+    (pkg / "analysis" / "metrics.py").write_text("from pkg.model import compile\n")
+    layers = (("physics",), ("model",), ("analysis",), ("pkg",))
+    graph = import_graph(pkg)
+    assert find_cycle(graph) is None  # no circle, and still the wrong way
+    bad = layer_violations(graph, layers)
+    assert (
+        len(bad) == 1
+        and "pkg.physics.kernel -> pkg.analysis.metrics (a layer above: pkg/physics/kernel.py:2)" in bad[0]
+    )
+    (pkg / "physics" / "kernel.py").write_text("def f():\n    return 1\n")
+    (pkg / "model" / "compile.py").write_text("from .. import analysis\n")  # the package's __init__ counts
+    assert "pkg.model.compile -> pkg.analysis (a layer above" in layer_violations(import_graph(pkg), layers)[0]
+    layers = (("physics", "model"), ("analysis",), ("pkg",))
+    (pkg / "model" / "compile.py").write_text("from ..physics import kernel\n")
+    assert "a sibling in its layer" in layer_violations(import_graph(pkg), layers)[0]
+
+
+def _script_names() -> set[str]:
+    """The module names a script of the checkout's tools/ or benchmarks/ is importable as, and the folders'."""
+    names = {"tools", "benchmarks"}
+    for folder in ("tools", "benchmarks"):
+        names |= {f.stem for f in (CHECKOUT / folder).glob("*.py")}
+    return names
+
+
+def script_imports(package_dir: Path, names: set[str]) -> list[str]:
+    """``file:line name`` of every import (statement, ``importlib.import_module``, ``__import__``,
+    ``runpy``, ``spec_from_file_location``) of one of ``names`` or of a path into tools/ or benchmarks/."""
+    found = []
+    for path in sorted(package_dir.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
+            targets = []
+            if isinstance(node, ast.Import):
+                targets = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and not node.level:
+                targets = [node.module or ""]
+            elif isinstance(node, ast.Call) and node.args and isinstance(node.args[0], ast.Constant):
+                fn = ast.unparse(node.func)
+                arg = node.args[-1] if "spec_from_file_location" in fn else node.args[0]
+                value = arg.value if isinstance(arg, ast.Constant) and isinstance(arg.value, str) else ""
+                if fn.endswith(("import_module", "__import__", "run_module")):
+                    targets = [value]
+                elif fn.endswith(("run_path", "spec_from_file_location")) and (
+                    "tools/" in value or "benchmarks/" in value
+                ):
+                    targets = [value]
+            for name in targets:
+                if name.split(".")[0] in names or "/" in name:
+                    found.append(f"{path.relative_to(package_dir.parent)}:{node.lineno} {name}")
+    return found
+
+
+def test_decktow_imports_no_tool_and_no_benchmark():
+    names = _script_names()
+    assert {"sea_report", "paper_studies_report", "bench_run", "ab_kernel"} <= names
+    found = script_imports(SRC, names)
+    assert not found, "decktow imports the checkout's scripts (they import decktow, never the reverse):\n" + (
+        "\n".join(found)
+    )
+
+
+def test_a_tool_import_is_found(tmp_path):
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    (pkg / "a.py").write_text("import json\n\ndef f():\n    import sea_report\n")
+    (pkg / "b.py").write_text("import importlib\nimportlib.import_module('benchmarks.bench_run')\n")
+    (pkg / "c.py").write_text("import runpy\nrunpy.run_path('../tools/sea_report.py')\n")
+    found = script_imports(pkg, {"sea_report", "benchmarks"})
+    assert found == [
+        "pkg/a.py:4 sea_report",
+        "pkg/b.py:2 benchmarks.bench_run",
+        "pkg/c.py:2 ../tools/sea_report.py",
+    ]
