@@ -1,6 +1,6 @@
 """Benchmark of sweeps: prints JSON.
 
-    python benchmarks/bench_sweep.py [--cases 200] [--workers 2]
+    python benchmarks/bench_sweep.py [--cases 200] [--workers 2] [--skip-cold] [--study sea-wind]
 
 Measures, on this machine:
 - sweep_1_worker / sweep_N_workers: a sweep of --cases runs of the winch baseline with the roll
@@ -12,6 +12,7 @@ Measures, on this machine:
   per-case NetCDF); no_timeseries_speedup = its rate over sweep_N_workers'.
 - study_sea_wind_s: wall time of `decktow study sea-wind` in a fresh process (warm numba cache).
 - study_sea_wind_cold_s: the same with an empty numba cache (compilation included).
+  ``--study NAME_OR_FILE`` times that study instead (the keys then say its name: ``study_<name>_s``).
 """
 
 from __future__ import annotations
@@ -60,7 +61,9 @@ def main():
     ap.add_argument("--cases", type=int, default=200)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--skip-cold", action="store_true")
+    ap.add_argument("--study", default="sea-wind", help="the study run by `decktow study` (a name or a file)")
     args = ap.parse_args()
+    key = "study_" + Path(args.study).stem.replace("-", "_")
     out: dict = {"cpu_count": os.cpu_count()}
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -73,17 +76,17 @@ def main():
         lean = _run_sweep(sweep, tmp / "lean", args.workers, timeseries=False)
         out[f"sweep_{args.workers}_workers_no_timeseries"] = lean
         out["no_timeseries_speedup"] = lean["cases_per_s"] / many["cases_per_s"]
-        cmd = [sys.executable, "-m", "decktow", "study", "sea-wind", "--out", str(tmp / "sw"), "--quiet"]
+        cmd = [sys.executable, "-m", "decktow", "study", args.study, "--out", str(tmp / "sw"), "--quiet"]
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        out["study_sea_wind_s"] = time.perf_counter() - t0
+        out[f"{key}_s"] = time.perf_counter() - t0
         if not args.skip_cold:
             with tempfile.TemporaryDirectory() as cache:
                 env = dict(os.environ, NUMBA_CACHE_DIR=cache)
                 cmd[cmd.index(str(tmp / "sw"))] = str(tmp / "sw-cold")
                 t0 = time.perf_counter()
                 subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
-                out["study_sea_wind_cold_s"] = time.perf_counter() - t0
+                out[f"{key}_cold_s"] = time.perf_counter() - t0
     print(json.dumps(out, indent=2))
 
 

@@ -1,9 +1,10 @@
 """Bit-identity of two source trees: every preset's every data variable, compared with np.array_equal.
 
-    python benchmarks/bit_identical.py SRC_A SRC_B [--duration 25] [--presets a,b]
+    python benchmarks/bit_identical.py SRC_A SRC_B [--duration 25] [--presets a,b] [--reuse-cache]
 
 Runs each preset (``duration=`` shortened) in a subprocess per tree with ``PYTHONPATH=SRC_x`` and its
-own NUMBA_CACHE_DIR, saves every data variable of ``Result.data`` to an .npz and compares the two.
+own empty NUMBA_CACHE_DIR (``--reuse-cache``: each tree's own numba cache beside its sources, no
+compilation when it is warm), saves every data variable of ``Result.data`` to an .npz and compares the two.
 Prints one line per preset and exits 1 on any difference. Kernel changes meant as pure speed-ups
 (benchmarks/ab_kernel.py) must pass this against main.
 """
@@ -59,6 +60,7 @@ def main():
     ap.add_argument("src_b")
     ap.add_argument("--duration", default="25")
     ap.add_argument("--presets", default="", help="comma-separated (default: every preset)")
+    ap.add_argument("--reuse-cache", action="store_true", help="each tree's own numba cache, not an empty one")
     args = ap.parse_args()
     names = args.presets.split(",") if args.presets else _presets(args.src_a)
     if not names:
@@ -70,6 +72,8 @@ def main():
             for k, src in enumerate((args.src_a, args.src_b)):
                 dst = os.path.join(tmp, f"{name}-{k}.npz")
                 env = dict(os.environ, PYTHONPATH=src, NUMBA_CACHE_DIR=os.path.join(tmp, f"cache{k}"))
+                if args.reuse_cache:
+                    env.pop("NUMBA_CACHE_DIR")
                 res = subprocess.run(
                     [sys.executable, "-c", RUN, name, args.duration, dst], env=env, capture_output=True, text=True
                 )

@@ -4,7 +4,8 @@
         [--evals 200000] [--best-of 15]
 
 numba code has no line profiler, so this measures by removing parts: it copies the package (the
-decktow this Python imports) to a temporary folder once per step, switches off one more section of
+decktow this Python imports; the complete kernel is timed in place) to a temporary folder once per
+step, switches off one more section of
 ``physics/system.py`` in each copy (the stage calls of ``rhs``: path followers, winches, drives, tow
 bars, tie-downs, hard points, tip-over margins, gears, strut accelerations, body solves, ship, bodies,
 in that order, each on top of the previous), and times the kernel as a run runs it: the copy's own
@@ -130,8 +131,11 @@ def _texts() -> list[tuple[str, str]]:
 
 
 def _copies(root: Path, steps: int) -> list[tuple[str, Path]]:
-    out = []
-    for k, (name, text) in enumerate(_texts()[: steps + 1]):
+    """(step name, folder holding its decktow): the complete kernel is ``SRC`` itself (its own numba
+    cache: the same source compiles to the same code), each step a copy with its system.py."""
+    texts = _texts()[: steps + 1]
+    out = [(texts[0][0], SRC)]
+    for k, (name, text) in enumerate(texts[1:], start=1):
         dst = root / f"step{k}"
         shutil.copytree(SRC / "decktow", dst / "decktow", ignore=shutil.ignore_patterns("__pycache__", "*.nb?"))
         (dst / "decktow" / "physics" / "system.py").write_text(text)
@@ -148,12 +152,14 @@ def _state(scenario: str, root: Path) -> tuple[Path, int]:
     return dst, int(res.stdout.split()[-1])
 
 
-def _time(path: Path, scenario: str, cpu: int | None, cache: Path, state: tuple[Path, int], args) -> tuple:
-    """(ns per rhs, steps per span, status) of the copy at ``path`` (its own numba cache ``cache``)."""
+def _time(path: Path, scenario: str, cpu: int | None, cache: Path | None, state: tuple[Path, int], args) -> tuple:
+    """(ns per rhs, steps per span, status) of the copy at ``path`` (numba cache ``cache``, None: its own)."""
     cmd = [sys.executable, "-c", HARNESS, scenario, str(state[0]), str(state[1]), str(args.evals), str(args.best_of)]
     if cpu is not None and shutil.which("taskset"):
         cmd = ["taskset", "-c", str(cpu)] + cmd
-    env = dict(os.environ, PYTHONPATH=str(path), NUMBA_CACHE_DIR=str(cache))
+    env = dict(os.environ, PYTHONPATH=str(path))
+    if cache is not None:
+        env["NUMBA_CACHE_DIR"] = str(cache)
     res = subprocess.run(cmd, env=env, capture_output=True, text=True)
     if res.returncode:
         raise SystemExit(f"profile_rhs: the copy {path.name} failed:\n{res.stderr[-2000:]}")
@@ -177,7 +183,10 @@ def main():
         rounds = []
         for _ in range(args.rounds):
             rounds.append(
-                [_time(p, args.scenario, cpu, Path(tmp) / f"cache{k}", state, args) for k, (_, p) in enumerate(copies)]
+                [
+                    _time(p, args.scenario, cpu, Path(tmp) / f"cache{k}" if k else None, state, args)
+                    for k, (_, p) in enumerate(copies)
+                ]
             )
     best = [min(r[k][0] for r in rounds) for k in range(len(copies))]
     rows = [

@@ -28,14 +28,17 @@ from decktow.model.compile import compile_model
 from decktow.physics.ship import deck_point, ship_state
 
 
-def deck_acceleration(ship: np.ndarray, t: np.ndarray, points: np.ndarray, h: float = 1e-3) -> np.ndarray:
+def deck_acceleration(
+    ship: np.ndarray, table: np.ndarray, t: np.ndarray, points: np.ndarray, h: float = 1e-3
+) -> np.ndarray:
     """Inertial acceleration [m/s^2] of the deck points ``points`` (deck axes, one per time) at times ``t``:
-    central difference of the deck's rigid-body velocity at the fixed deck point."""
+    central difference of the deck's rigid-body velocity at the fixed deck point. ``ship``, ``table``: the
+    model's ship parameters and motion table (``ModelArrays.ship``, ``.ship_table``)."""
     out = np.empty((t.size, 3))
     for i, (ti, p) in enumerate(zip(t, points, strict=True)):
         v = []
         for tt in (ti - h, ti + h):
-            R, O, V, w, _ = ship_state(ship, tt)
+            R, O, V, w, _ = ship_state(ship, table, tt)
             v.append(np.array(deck_point(ship, R, O, w, V, tuple(p))[1]))
         out[i] = (v[1] - v[0]) / (2 * h)
     return out
@@ -59,7 +62,8 @@ def main() -> None:
     ap.add_argument("--from-time", type=float, default=20.0, help="first trough window start [s]")
     args = ap.parse_args()
     sc = decktow.load_scenario("rod-traction-ss4")
-    ship = np.asarray(compile_model(sc).arrays.ship)
+    arrays = compile_model(sc).arrays
+    ship, table = np.asarray(arrays.ship), np.asarray(arrays.ship_table)
     pitch_amp, pitch_w = sc.ship.pitch.amplitude, 2 * math.pi / sc.ship.pitch.period
     roll_period = sc.ship.roll.period
     rows = []
@@ -68,7 +72,7 @@ def main() -> None:
         t = ds.time.values
         cg = ds.cg_position.transpose("time", "axis").values
         points = np.column_stack([cg[:, 0], cg[:, 1], np.zeros(t.size)])
-        acc = deck_acceleration(ship, t, points)
+        acc = deck_acceleration(ship, table, t, points)
         margin = ds.stability_margin.sel(body="aircraft").values
         lat = ds.tip_ratio.sel(body="aircraft", tip_axis="lateral").values
         roll = ds.deck_roll.values if "deck_roll" in ds else ds.deck_motion.sel(dof="roll").values
