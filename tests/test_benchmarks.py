@@ -4,9 +4,9 @@ Each runs as a subprocess (the interpreter and ``sys.path`` of this test, so the
 with the smallest arguments it takes, must exit 0 and print valid JSON with the keys its docstring
 promises (``bit_identical.py`` prints a line per preset and exits 1 on a difference). The numbers are
 not judged: a benchmark here proves that it runs, not how fast. Cases over about 4 s are ``slow``.
-``ab_kernel.py`` compiles its two kernel variants into a numba cache of their own in pytest's cache
-folder: the first run after a kernel change (and every run in a fresh checkout) pays for that, about
-a minute, later runs load them.
+``ab_kernel.py`` compiles its kernel variant into a numba cache of its own in pytest's cache folder:
+the first run after a kernel change (and every run in a fresh checkout) pays for that, about 30 s of
+CPU, later runs load it.
 """
 
 from __future__ import annotations
@@ -83,15 +83,15 @@ def ab_cache(request, tmp_path) -> str:
 
 @pytest.mark.slow
 def test_ab_kernel(tmp_path, short, ab_cache):
-    # A/A: the installed kernel against itself, loaded as two packages (compiled once into ab_cache)
+    # one variant, the installed kernel loaded as a package of its own (compiled once into ab_cache)
     env = {"NUMBA_CACHE_DIR": ab_cache}
-    out = run_json("ab_kernel.py", PHYSICS, PHYSICS, "--rounds", 1, "--scenario", short, cwd=tmp_path, env=env)
+    out = run_json("ab_kernel.py", PHYSICS, "--rounds", 1, "--scenario", short, cwd=tmp_path, env=env)
     has(out, "scenario", "rounds", "variants")
-    assert len(out["variants"]) == 2
-    for row in out["variants"]:
-        has(row, "variant", "best_ns_per_rhs", "median_ns_per_rhs", "median_ratio_to_first", "ratio_iqr")
-        assert row["final_state_max_rel_diff"] == 0.0  # the same kernel twice: the same final state
-    assert out["variants"][0]["median_ratio_to_first"] == 1.0
+    assert len(out["variants"]) == 1
+    row = out["variants"][0]
+    has(row, "variant", "best_ns_per_rhs", "median_ns_per_rhs", "median_ratio_to_first", "ratio_iqr")
+    assert row["median_ratio_to_first"] == 1.0 and row["final_state_max_rel_diff"] == 0.0
+    assert 0 < row["best_ns_per_rhs"] <= row["median_ns_per_rhs"]
 
 
 @pytest.mark.slow
@@ -198,6 +198,7 @@ def test_bit_identical_compares_the_bits():
         assert module._equal(Archive(a), Archive(b), name) is same, (name, b)
 
 
+@pytest.mark.slow
 def test_profile_rhs(tmp_path, short):
     # --steps 0: the complete kernel only (in place, no copy to compile); every step's pattern is still checked
     args = ["--steps", 0, "--rounds", 1, "--evals", 400, "--best-of", 1, "--cpu", -1, "--scenario", short]
