@@ -232,6 +232,7 @@ def test_spike_lanes(tmp_path):
     has(out, "scalar_ns", "lanes2_ns", "lanes16_ns", "ratio_2", "ratio_4", "ratio_8", "ratio_16", "machine")
 
 
+@pytest.mark.slow
 def test_step_study(tmp_path, short):
     md = tmp_path / "steps.md"
     out = run_json("step_study.py", short, "--steps", "2,4", "--markdown", md, cwd=tmp_path)
