@@ -122,16 +122,19 @@ def _open_out(out: Path, overwrite: bool, command: str, expect=(), report: bool 
     return folder
 
 
-def _check_budget(sc, max_memory: str | None, max_steps: str | None) -> None:
-    """The model's numeric checks and the run's work and memory budget, before anything is written."""
+def _check_budget(sc, max_memory: str | None, max_steps: str | None):
+    """The model's numeric checks and the run's work and memory budget, before anything is written;
+    returns the compiled model (the run uses it: compiled once)."""
     from .model.compile import compile_model
     from .scenario.load import ScenarioError
     from .simulate import check_budget
 
     try:  # the RK4 stability of the step, then the budget: refused before any step is taken
-        check_budget(compile_model(sc), max_memory, max_steps)
+        model = compile_model(sc)
+        check_budget(model, max_memory, max_steps)
     except ScenarioError as exc:
         raise _refuse(exc) from None
+    return model
 
 
 @contextlib.contextmanager
@@ -233,7 +236,7 @@ def _interrupted(what: str) -> typer.Exit:
     return typer.Exit(EXIT_INTERRUPTED)
 
 
-def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, folder):
+def _simulate(model, quiet: bool, max_memory: str | None, max_steps: str | None, folder):
     """simulate with progress and Ctrl-C: an interrupted run returns its partial Result; Ctrl-C before
     the first step (numba compiling or loading the kernel) or after the kernel, while the Dataset is
     built, ends with exit 130, nothing written (an --out folder made for the run removed again)."""
@@ -241,8 +244,8 @@ def _simulate(sc, quiet: bool, max_memory: str | None, max_steps: str | None, fo
     from .simulate import simulate
 
     try:
-        with _kernel_progress(sc, quiet) as progress:
-            return simulate(sc, progress=progress, interruptible=True, max_memory=max_memory, max_steps=max_steps)
+        with _kernel_progress(model.scenario, quiet) as progress:
+            return simulate(model, progress=progress, interruptible=True, max_memory=max_memory, max_steps=max_steps)
     except ScenarioError as exc:
         folder.discard_if_empty()
         raise _refuse(exc) from None
@@ -317,7 +320,12 @@ def run(
     ] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no summary table")] = False,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
     max_memory: Annotated[
         str | None,
         typer.Option(
@@ -332,14 +340,14 @@ def run(
 ):
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
-    _check_budget(sc, max_memory, max_steps)
+    model = _check_budget(sc, max_memory, max_steps)
     from .result import RUN_FILES
 
     folder = _open_out(out, overwrite, "run", RUN_FILES, report)
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
-    result = _simulate(sc, quiet, max_memory, max_steps, folder)
+    result = _simulate(model, quiet, max_memory, max_steps, folder)
     paths = _write_run(result, folder, figures, report)
     wall = time.perf_counter() - t0
     if not quiet:
@@ -422,7 +430,12 @@ def study(
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
     max_cases: Annotated[int, typer.Option(metavar="N", help="refuse a study with more cases than this")] = 100_000,
     report: Annotated[
         bool, typer.Option("--report", help="also write report.html and reports/<case>.html (offline pages)")
@@ -431,7 +444,6 @@ def study(
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
     from .scenario.load import ScenarioError
     from .studies import StudyError, StudyFailed, StudyInterrupted, run_study
-    from .studies.compare import study_figures, write_paper_comparison
 
     if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
         err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
@@ -469,6 +481,7 @@ def study(
                     progress=progress,
                     timeseries=timeseries,
                     connect_timeout=scheduler_timeout,
+                    figures=figures,
                 )
         except OutFolderError as exc:
             raise _refuse(exc, "a file in the output folder was refused; no case was run") from None
@@ -483,19 +496,9 @@ def study(
             raise typer.Exit(EXIT_DIVERGED) from None
         except OSError as exc:
             raise _write_failed(out, exc) from None
-        written = ["cases.parquet", "cases.csv", "results/"]
-        try:
-            if figures and timeseries:
-                study_figures(st, out)
-                written.append("figures/")
-            elif figures and not quiet:
-                console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
-            rows = []
-            if st.paper or st.trend:
-                rows = write_paper_comparison(st, out)
-                written.append("paper_comparison.csv")
-        except OSError as exc:
-            raise _write_failed(out, exc) from None
+        written, rows = outcome["written"], outcome["comparison"]
+        if figures and not timeseries and not quiet:
+            console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
         if report:
             _write_report(out, quiet)
     if not quiet:
@@ -559,6 +562,9 @@ def operability(
     scheduler: Annotated[
         str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")
     ] = None,
+    scheduler_timeout: Annotated[
+        float, typer.Option(metavar="S", help="seconds to wait for --scheduler to answer before giving up (exit 2)")
+    ] = 10.0,
     resume: Annotated[bool, typer.Option(help="continue: run only the realisations without a result")] = False,
     keep_timeseries: Annotated[
         int,
@@ -575,21 +581,39 @@ def operability(
         bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
+    max_cases: Annotated[
+        int, typer.Option(metavar="N", help="refuse more realisations than this (conditions x realisations)")
+    ] = 100_000,
 ):
     """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
     from .operability import OperabilityError, load_operability, run_operability
     from .scenario.load import ScenarioError
 
+    for opt, v, low in (
+        ("--workers", workers, 1),
+        ("--keep-timeseries", keep_timeseries, 0),
+        ("--max-cases", max_cases, 1),
+    ):
+        if v is not None and v < low:  # the options first: nothing read, expanded or run
+            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {low}.")
+            raise typer.Exit(EXIT_BAD_INPUT)
+    if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
+        err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
+        raise typer.Exit(EXIT_BAD_INPUT)
     try:
-        st = load_operability(file, set_ or [])
+        st = load_operability(file, set_ or [], max_cases=max_cases)
     except ScenarioError as exc:
         raise _refuse(exc, "the operability study was refused; nothing was run") from None
+    except KeyboardInterrupt:
+        err_console.print("interrupted while the conditions were checked; nothing was run or written")
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     out = out or Path(f"decktow-operability-{st.name}")
-    for opt, v in (("--workers", workers), ("--keep-timeseries", keep_timeseries)):
-        if v is not None and v < (1 if opt == "--workers" else 0):
-            err_console.print(f"[bold red]error:[/] {opt} = {v}: the rule is >= {1 if opt == '--workers' else 0}.")
-            raise typer.Exit(EXIT_BAD_INPUT)
     from .operability.runner import OPERABILITY_FILES
 
     folder = _open_out(out, overwrite, "operability", OPERABILITY_FILES, report)
@@ -609,11 +633,13 @@ def operability(
                 keep_timeseries=keep_timeseries,
                 progress=progress,
                 figures=figures,
+                connect_timeout=scheduler_timeout,
             )
     except OutFolderError as exc:
         raise _refuse(exc, "a file in the output folder was refused; it was not touched") from None
     except OperabilityError as exc:
-        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        folder.discard_if_empty()  # refused before anything was written (a scheduler that does not answer)
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:  # a full disk: the finished realisations stay, --resume continues
         raise _write_failed(out, exc) from None
@@ -733,14 +759,19 @@ def validate_mujoco(
     ] = None,
     fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
     figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
-    overwrite: Annotated[bool, typer.Option(help="write into an --out that holds files decktow did not write")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
+        ),
+    ] = False,
 ):
     """Build each scenario in MuJoCo, run it and decktow, write validation.csv + figures/ into --out.
 
     Exit 0: every row within its target (1 % on extremes, 2 % normalised RMS on histories); 1: a row
     fails; 2: mujoco is not installed, or a scenario / option was refused.
     """
-    from .validation.mujoco_check import mujoco_available, validate
+    from .validation.mujoco import mujoco_available, validate
 
     if not mujoco_available():
         err_console.print(f"[bold red]error:[/] {escape(MUJOCO_INSTALL_HINT)}.")

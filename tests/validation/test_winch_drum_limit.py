@@ -10,7 +10,7 @@ import decktow
 from decktow.model.compile import compile_model
 from decktow.scenario.load import ScenarioError
 from decktow.simulate import run_kernel
-from decktow.validation.report import WINCH_STRESS
+from validation_report import WINCH_STRESS
 
 WINCHES = ("front", "rear_1", "rear_2")
 

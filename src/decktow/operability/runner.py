@@ -331,6 +331,7 @@ def run_operability(
     write: bool = True,
     figures: bool = True,
     overwrite: bool = False,
+    connect_timeout: float = 10.0,
 ) -> dict:
     """Run every realisation of ``study`` that ``out`` does not hold yet, then write the outputs.
 
@@ -339,7 +340,8 @@ def run_operability(
     workers : int, optional
         Local worker processes (default: all cores; 1 runs in this process). Ignored with a scheduler.
     scheduler, client :
-        A dask.distributed scheduler address, or a Client.
+        A dask.distributed scheduler address, or a Client. The scheduler is connected to (within
+        ``connect_timeout`` s) before anything is written: OperabilityError when it does not answer.
     resume : bool
         Keep the finished realisations in ``out`` and run the rest.
     keep_timeseries : int
@@ -360,24 +362,26 @@ def run_operability(
         (realisations run now), ``wall_s``, and ``paths`` of the files written with ``warnings`` (what of
         the study's scenarios lies off the ship's deck: operability.report.study_warnings).
     """
-    with writing(out, command="operability", overwrite=overwrite, expect=OPERABILITY_FILES) as folder:
-        return _run_in(
-            study,
-            Path(folder.path),
-            workers,
-            scheduler,
-            client,
-            resume,
-            keep_timeseries,
-            batch,
-            progress,
-            write,
-            figures,
+    own_client = client is None and scheduler is not None
+    if own_client:  # before anything is written or run
+        from ..studies.run import connect_scheduler
+
+        client = connect_scheduler(
+            scheduler, connect_timeout, OperabilityError, "no realisation was run and nothing was written"
         )
+    try:
+        with writing(out, command="operability", overwrite=overwrite, expect=OPERABILITY_FILES) as folder:
+            return _run(
+                study, Path(folder.path), workers, client, resume, keep_timeseries, batch, progress, write, figures
+            )
+    finally:
+        if own_client:
+            client.close()
 
 
-def _run_in(study, out, workers, scheduler, client, resume, keep_timeseries, batch, progress, write, figures) -> dict:
-    """run_operability in its opened --out (decktow.io.writing)."""
+def _run(study, out, workers, client, resume, keep_timeseries, batch, progress, write, figures) -> dict:
+    """run_operability in its opened --out (decktow.io.writing), with the scheduler's client connected."""
+    scheduler = None  # connected: the client
     _check_out(out, study, resume, keep_timeseries)
     t0 = time.perf_counter()
     records = {c.key: read_records(out, c.key) for c in study.conditions}

@@ -34,6 +34,7 @@ __all__ = [
     "StudyFailed",
     "StudyInterrupted",
     "code_fingerprint",
+    "connect_scheduler",
 ]
 
 
@@ -141,7 +142,8 @@ def code_fingerprint() -> str:
 
 
 class StudyOutcome(dict):
-    """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float}``."""
+    """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float, "written": [files
+    and folders written], "comparison": [rows of paper_comparison.csv]}``."""
 
 
 def _local_executor(workers: int, study: Study):
@@ -162,6 +164,7 @@ def run_study(
     timeseries: bool = True,
     connect_timeout: float = 10.0,
     overwrite: bool = False,
+    figures: bool = True,
 ) -> StudyOutcome:
     """Run every case of ``study`` that has no finished result in ``out``.
 
@@ -183,6 +186,10 @@ def run_study(
         write is most of a case's time. Part of the study's identity: --resume keeps the choice.
     connect_timeout : float
         Seconds to wait for ``scheduler`` to answer.
+    figures : bool
+        Draw the study's overlay figures (``figures/``, from the cases' time series: only with
+        ``timeseries``). The paper comparison (``paper_comparison.csv``) is written for a study with
+        paper values or trends. The folder is then the one ``decktow study`` writes.
     overwrite : bool
         Write into a folder holding files decktow did not write, or another command's results (the
         folder rule of :mod:`decktow.io`: none of them is replaced or deleted). ``out`` may also be an
@@ -202,16 +209,33 @@ def run_study(
         have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
         own_client = client is None and scheduler is not None
         if own_client:
-            client = _connect(scheduler, connect_timeout)  # before anything is written
+            client = connect_scheduler(scheduler, connect_timeout)  # before anything is written
         try:
             # --out's manifest (the workers write them); refused here if one is a file decktow did not write
             claim(p for c in study.cases for p in result_paths(out, c.name))
             (out / "results").mkdir(parents=True, exist_ok=True)
             atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
-            return _run_cases(study, out, have, workers, client, progress, timeseries)
+            outcome = _run_cases(study, out, have, workers, client, progress, timeseries)
         finally:
             if own_client:
                 client.close()
+        _write_study_outputs(study, out, outcome, figures and timeseries)
+        return outcome
+
+
+def _write_study_outputs(study: Study, out: Path, outcome: StudyOutcome, figures: bool) -> None:
+    """After the cases: the figures (from the cases' time series) and the paper comparison; the files
+    written are listed in ``outcome["written"]``, the comparison's rows in ``outcome["comparison"]``."""
+    from .compare import study_figures, write_paper_comparison
+
+    outcome["written"] = ["cases.parquet", "cases.csv", "results/"]
+    if figures:
+        study_figures(study, out)
+        outcome["written"].append("figures/")
+    outcome["comparison"] = []
+    if study.paper or study.trend:
+        outcome["comparison"] = write_paper_comparison(study, out)
+        outcome["written"].append("paper_comparison.csv")
 
 
 def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tuple[set, set]:
@@ -280,17 +304,26 @@ def _differences(old: dict, new: dict, shown: int = 3) -> list[str]:
     return out
 
 
-def _connect(scheduler: str, timeout: float):
-    """A dask client of the scheduler at ``scheduler``, or a StudyError saying why not (in ``timeout`` s)."""
+def connect_scheduler(
+    scheduler: str, timeout: float, error: type[Exception] = StudyError, what: str = "nothing was written"
+):
+    """A dask client of the scheduler at ``scheduler``, or ``error`` saying why not (in ``timeout`` s), one
+    line ending with ``what`` (``decktow study`` and ``decktow operability``)."""
     from dask.distributed import Client
 
+    if not (isinstance(scheduler, str) and scheduler.strip()):
+        raise error(
+            f"--scheduler {scheduler!r}: the rule is the address of a running dask scheduler, e.g. "
+            f"tcp://host:8786; {what}"
+        )
     try:
         return Client(scheduler, timeout=timeout)
     except Exception as exc:  # a bad address (ValueError), no answer (OSError), anything else dask raises
-        raise StudyError(
-            f"--scheduler {scheduler}: cannot connect ({type(exc).__name__}: {exc}); the rule is the address "
+        reason = " ".join(str(exc).split())
+        raise error(
+            f"--scheduler {scheduler}: cannot connect ({type(exc).__name__}: {reason}); the rule is the address "
             f"of a running dask scheduler, e.g. tcp://host:8786, answering within --scheduler-timeout "
-            f"({timeout:g} s); nothing was written"
+            f"({timeout:g} s); {what}"
         ) from None
 
 
