@@ -290,3 +290,24 @@ def test_a_tool_import_is_found(tmp_path):
         "pkg/b.py:2 benchmarks.bench_run",
         "pkg/c.py:2 ../tools/sea_report.py",
     ]
+
+
+def sys_path_edits(folder: Path) -> list[str]:
+    """``file:line`` of every ``sys.path`` change (insert, append, extend, assignment) in ``folder``'s modules."""
+    found = []
+    for path in sorted(folder.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
+            call = isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            if call and node.func.attr in ("insert", "append", "extend") and ast.unparse(node.func.value) == "sys.path":
+                found.append(f"{path.relative_to(folder)}:{node.lineno}")
+            elif isinstance(node, ast.Assign | ast.AugAssign) and "sys.path" in ast.unparse(node).split("=")[0]:
+                found.append(f"{path.relative_to(folder)}:{node.lineno}")
+    return found
+
+
+def test_tests_find_their_helpers_without_sys_path_edits(tmp_path):
+    """The helpers' folders are pytest's ``pythonpath`` (pyproject.toml), not edits in the test modules."""
+    found = sys_path_edits(CHECKOUT / "tests")
+    assert not found, "sys.path edited (add the folder to pythonpath in pyproject.toml instead):\n" + "\n".join(found)
+    (tmp_path / "t.py").write_text("import sys\nsys.path.insert(0, 'x')\nsys.path += ['y']\nenv = sys.path[:]\n")
+    assert sorted(sys_path_edits(tmp_path)) == ["t.py:2", "t.py:3"]

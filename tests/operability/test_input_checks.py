@@ -4,15 +4,12 @@ scheduler. "Before" is counted, not timed: the realisation function is wrapped w
 --out folder (or its realisation records) must not exist."""
 
 import re
-import sys
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parents[1]))
-from cli_helpers import flat, invoke  # noqa: E402
-from decktow.operability import OperabilityError, load_operability, run_operability  # noqa: E402
-from decktow.scenario.load import ScenarioError  # noqa: E402
+from cli_helpers import flat, invoke
+from decktow.operability import OperabilityError, load_operability, run_operability
+from decktow.scenario.load import ScenarioError
 
 GOOD_TABLE = "hs_m\\tp_s,8,10\n2,0.3,0.2\n4,0.2,0.1\n7,0.1,0.1\n"
 SCATTER = '[scatter]\ntable = "scatter.csv"\n'

@@ -4,11 +4,8 @@ paper comparison, so the command is a thin shell over the Python API."""
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cli_helpers import invoke  # noqa: E402
+from cli_helpers import invoke
 from decktow.io import MANIFEST_NAME
 from decktow.studies import load_study, run_study
 
