@@ -4,7 +4,7 @@ Each table sits between ``<!-- sea:NAME -->`` and ``<!-- /sea:NAME -->`` in the 
 replaced in place; the prose around it is not touched. Tables: ``rao-verification`` (long-wave
 limits of the packaged VERES data), ``parametric`` (the parametric RAO against VERES for the
 S-175), ``synthesis`` (3-hour records against the spectral std and Tz). The ``model`` table, measured
-on the kernel, is ``python -m decktow.validation.sea_model``'s.
+on the kernel, is ``tools/validation_sea_model.py``'s, which also runs these three.
 """
 
 from __future__ import annotations
