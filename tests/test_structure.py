@@ -33,7 +33,8 @@ CHECKOUT = Path(__file__).resolve().parents[1]
 #: decktow's layers, lowest first: a module imports from its own package and from the layers below
 #: (``decktow`` is the package's own ``__init__``, the public API: load_scenario, simulate, Result)
 LAYERS = (
-    ("io", "budget", "sea"),  # file writing, the work and memory limits, the sea (numpy/scipy only)
+    ("io",),  # atomic file writing, the --out manifest: imports nothing of decktow
+    ("budget", "sea"),  # the work and memory limits; the sea (numpy/scipy, its files written through io)
     ("physics", "scenario"),  # the numba kernel; the scenario schema, units, loading and presets
     ("model",),  # Scenario -> frozen named arrays, one compile block per element
     ("analysis",),  # the summary and the verdict of a run
