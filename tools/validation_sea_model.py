@@ -1,7 +1,7 @@
 """The sea through the whole model: checks for docs/sea.md, "Through the model".
 
 ``python tools/validation_sea_model.py [--doc docs/sea.md]`` regenerates every measured table of
-docs/sea.md: the sea package's own (``decktow.sea.report``: RAO verification, parametric RAO,
+docs/sea.md: the sea package's own (``tools/sea_report.py``: RAO verification, parametric RAO,
 synthesis statistics) and this module's ``model`` table, measured here on the kernel:
 
 - a measured-motion record written from the harmonic motion of ``rod-traction-ss4`` (12 s, 20 ms
@@ -129,7 +129,7 @@ def update(doc: Path) -> None:
 
 
 def main(argv=None) -> None:
-    from decktow.sea import report
+    import sea_report as report  # a sibling in tools/: python puts the script's folder on sys.path
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--doc", default="docs/sea.md")

@@ -1,6 +1,6 @@
 """Regenerate the tables of docs/paper-comparison.md: run every built-in study, full length.
 
-    python -m decktow.studies.report [--out decktow-paper-studies] [--doc docs/paper-comparison.md]
+    python tools/paper_studies_report.py [--out decktow-paper-studies] [--doc docs/paper-comparison.md]
 
 The tables go between the ``<!-- tables:start -->`` and ``<!-- tables:end -->`` markers of the
 document; the hand-written discussion around them is kept.
@@ -12,10 +12,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..io import OutFolderError, atomic_write_text, writing
-from .compare import comparison_markdown, study_figures, write_paper_comparison
-from .run import STUDY_FILES, StudyError, run_study
-from .spec import load_study, study_names
+from decktow.io import OutFolderError, atomic_write_text
+from decktow.studies.compare import comparison_markdown
+from decktow.studies.run import StudyError, run_study
+from decktow.studies.spec import load_study, study_names
 
 START, END = "<!-- tables:start -->", "<!-- tables:end -->"
 
@@ -30,11 +30,8 @@ def main(argv: list[str] | None = None) -> None:
     for name in study_names():
         study = load_study(name)
         out = Path(args.out) / name
-        try:
-            with writing(out, command="study", expect=STUDY_FILES) as folder:  # every file in its manifest
-                run_study(study, folder, workers=args.workers, resume=True)
-                study_figures(study, out)
-                rows = write_paper_comparison(study, out)
+        try:  # the folder decktow study writes: cases, figures, paper_comparison.csv
+            rows = run_study(study, out, workers=args.workers, resume=True)["comparison"]
         except (StudyError, OutFolderError) as exc:  # e.g. results of other decktow code in --out: exit 2
             print(f"error: {exc}", file=sys.stderr)
             raise SystemExit(2) from None
