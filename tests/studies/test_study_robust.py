@@ -440,3 +440,15 @@ def test_dask_submits_a_bounded_number_of_cases_at_a_time(tmp_path, monkeypatch)
             outcome = run_study(st, tmp_path / "B", client=client)
     assert sorted(outcome["done"]) == sorted(c.name for c in st.cases) and not outcome["failed"]
     assert len(submitted) == 5 and 1 <= max(submitted) <= 2  # pending futures when one more is submitted
+
+
+def test_a_scheduler_that_cannot_be_reached_leaves_dask_as_it_was():
+    import dask
+
+    from decktow.studies.run import connect_scheduler
+
+    before = dask.config.get("scheduler", None)
+    for address in ("garbage", "tcp://127.0.0.1:1"):
+        with pytest.raises(StudyError, match="cannot connect"):
+            connect_scheduler(address, 0.5)
+        assert dask.config.get("scheduler", None) == before  # a later xarray write must not ask for a client

@@ -316,8 +316,8 @@ def connect_scheduler(
             f"--scheduler {scheduler!r}: the rule is the address of a running dask scheduler, e.g. "
             f"tcp://host:8786; {what}"
         )
-    try:
-        return Client(scheduler, timeout=timeout)
+    try:  # not the process's default scheduler: a failed or closed client leaves dask's config as it was
+        return Client(scheduler, timeout=timeout, set_as_default=False)
     except Exception as exc:  # a bad address (ValueError), no answer (OSError), anything else dask raises
         reason = " ".join(str(exc).split())
         raise error(
