@@ -230,10 +230,15 @@ def test_a_second_process_is_refused_while_the_first_writes(tmp_path, monkeypatc
 def test_the_lock_ends_with_the_recording_and_forked_children_do_not_hold_it(tmp_path):
     out = tmp_path / "out"
     folder = open_out(out)
+    ready, started = os.pipe()
     pid = os.fork()
-    if pid == 0:  # the child: its copy of the lock is closed at fork
+    if pid == 0:  # the child: its copy of the lock was closed at fork, before os.fork returned here
+        os.write(started, b"x")
         time.sleep(3)
         os._exit(0)
+    assert os.read(ready, 1) == b"x"  # the child runs (its fork hooks ran); it lives on for 3 s
+    os.close(ready)
+    os.close(started)
     try:
         _write(folder, ["a.txt"])  # the recording releases the lock at its end
         open_out(out).release()  # while the child still lives
