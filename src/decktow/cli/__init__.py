@@ -24,7 +24,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from .tables import (  # noqa: F401 (the summary helpers' old home: importable from here)
+from ..tables import (  # noqa: F401 (the summary helpers' old home: importable from here)
     _declared_rows,
     _fmt_intervals,
     _fmt_limit_value,
@@ -33,6 +33,7 @@ from .tables import (  # noqa: F401 (the summary helpers' old home: importable f
     comparison_table,
     validation_tables,
 )
+from .progress import Counter, kernel_progress
 
 # plain help (rich_markup_mode=None): "[all cores]" and other bracketed defaults shown literally, flags without
 # a type, the help wrapped between words at any width instead of cut in a narrow column
@@ -61,10 +62,20 @@ EXIT_OVERTURNED = 3  # also a hard point through the deck (deck_penetration)
 EXIT_INTERRUPTED = 130  # Ctrl-C: 128 + SIGINT, as a shell reports it
 PROGRESS_AFTER_S = 1.0  # a run's progress bar appears once its kernel has run this long
 
+# the options several commands share, spelled once
+Overwrite = Annotated[
+    bool,
+    typer.Option("--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"),
+]
+Workers = Annotated[
+    int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: all cores]")
+]
+Scheduler = Annotated[str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")]
+
 
 def _print_version(value: bool) -> None:
     if value:
-        from . import __version__
+        from .. import __version__
 
         console.print(f"decktow {__version__}")
         raise typer.Exit()
@@ -89,9 +100,9 @@ def _refuse(exc, what: str = "the scenario was refused; nothing was simulated or
 
 def _load(scenario: str, overrides: list[str] | None, warn: bool = True):
     """The scenario, refused with exit 2; the keys it gives that its laws do not use warned on stderr."""
-    from .scenario.load import ScenarioError, load_scenario
-    from .scenario.rules import unused_keys
-    from .scenario.window import MOVED, moved_by
+    from ..scenario.load import ScenarioError, load_scenario
+    from ..scenario.rules import unused_keys
+    from ..scenario.window import MOVED, moved_by
 
     try:
         sc = load_scenario(scenario, overrides or [])
@@ -110,7 +121,7 @@ def _open_out(out: Path, overwrite: bool, command: str, expect=(), report: bool 
     """--out checked before anything runs (decktow.io.open_out): exit 2 when refused. ``expect``: the
     files the command writes (a file of that name decktow did not write is refused, even with
     --overwrite); ``report``: with report.html."""
-    from .io import OutFolderError, open_out
+    from ..io import OutFolderError, open_out
 
     try:
         folder = open_out(out, overwrite=overwrite, command=command, expect=[*expect, *(["report.html"] * report)])
@@ -125,9 +136,9 @@ def _open_out(out: Path, overwrite: bool, command: str, expect=(), report: bool 
 def _check_budget(sc, max_memory: str | None, max_steps: str | None):
     """The model's numeric checks and the run's work and memory budget, before anything is written;
     returns the compiled model (the run uses it: compiled once)."""
-    from .model.compile import compile_model
-    from .scenario.load import ScenarioError
-    from .simulate import check_budget
+    from ..model.compile import compile_model
+    from ..scenario.load import ScenarioError
+    from ..simulate import check_budget
 
     try:  # the RK4 stability of the step, then the budget: refused before any step is taken
         model = compile_model(sc)
@@ -137,98 +148,14 @@ def _check_budget(sc, max_memory: str | None, max_steps: str | None):
     return model
 
 
-@contextlib.contextmanager
 def _kernel_progress(sc, quiet: bool):
-    """Yield a ``progress(done, total)`` for simulate: a bar of simulated time on a terminal, shown
-    once the kernel has run PROGRESS_AFTER_S; None with --quiet or when stdout is no terminal."""
-    if quiet or not console.is_terminal:
-        yield None
-        return
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-
-    bar = Progress(
-        TextColumn("simulating"),
-        BarColumn(),
-        TextColumn("{task.completed:,.1f} of {task.total:,g} s"),
-        TimeElapsedColumn(),
-        TimeRemainingColumn(),
-        console=console,
-        transient=True,
-    )
-    state = {"t0": None, "task": None}
-
-    def progress(done: int, total: int) -> None:
-        now = time.perf_counter()
-        state["t0"] = state["t0"] or now
-        if state["task"] is None and now - state["t0"] >= PROGRESS_AFTER_S:
-            bar.start()
-            state["task"] = bar.add_task("run", total=sc.duration)
-        if state["task"] is not None:
-            bar.update(state["task"], completed=sc.duration * done / total)
-
-    try:
-        yield progress
-    finally:
-        if state["task"] is not None:
-            bar.stop()
+    """The run's progress bar of simulated time (:func:`.progress.kernel_progress`) on this module's console."""
+    return kernel_progress(console, sc.duration, quiet, PROGRESS_AFTER_S)
 
 
-class _Counter:
-    """A rich progress bar of a count (cases checked or run, realisations) for ``progress(done, total,
-    *_)`` callbacks: the task is added on the first call; no refresh thread (``auto_refresh=False``,
-    drawn on each call), because study and operability workers are forked. ``quiet``, or stdout no
-    terminal (a file, a pipe): draws nothing, so no bar's last state ends up in a redirected output.
-    A context manager: the bar shows inside the ``with`` and is gone before an exception is handled."""
-
-    def __init__(self, label: str, unit: str, *, quiet: bool = False, eta: bool = True, rate: str | None = None, **kw):
-        self.bar, self.task = None, None
-        if quiet or not console.is_terminal:
-            return
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            ProgressColumn,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
-        columns = [TextColumn(label), BarColumn(), MofNCompleteColumn(), TextColumn(unit)]
-        if rate:
-            from rich.text import Text
-
-            class _Rate(ProgressColumn):
-                def render(self, task):
-                    return Text("" if task.speed is None else f"{task.speed:.2f} {rate}/s")
-
-            columns.append(_Rate())
-        columns.append(TimeElapsedColumn())
-        if eta:
-            columns += [TextColumn("eta"), TimeRemainingColumn()]
-        self.bar = Progress(*columns, console=console, auto_refresh=False, **kw)
-
-    def __call__(self, done: int, total: int, *_) -> None:
-        if self.bar is None:
-            return
-        if self.task is None:
-            self.task = self.bar.add_task("count", total=total, completed=done)
-        else:
-            self.bar.update(self.task, completed=done, total=total)
-        self.bar.refresh()
-
-    def __enter__(self):
-        if self.bar is not None:
-            self.bar.start()
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.stop()
-
-    def stop(self) -> None:
-        if self.bar is not None:
-            self.bar.stop()
-            self.bar = None
+def _Counter(label: str, unit: str, **kw) -> Counter:  # noqa: N802 (a class's name: used as one)
+    """A progress bar of a count (:class:`.progress.Counter`) on this module's console."""
+    return Counter(console, label, unit, **kw)
 
 
 def _interrupted(what: str) -> typer.Exit:
@@ -240,8 +167,8 @@ def _simulate(model, quiet: bool, max_memory: str | None, max_steps: str | None,
     """simulate with progress and Ctrl-C: an interrupted run returns its partial Result; Ctrl-C before
     the first step (numba compiling or loading the kernel) or after the kernel, while the Dataset is
     built, ends with exit 130, nothing written (an --out folder made for the run removed again)."""
-    from .scenario.load import ScenarioError
-    from .simulate import simulate
+    from ..scenario.load import ScenarioError
+    from ..simulate import simulate
 
     try:
         with _kernel_progress(model.scenario, quiet) as progress:
@@ -261,13 +188,13 @@ def _write_run(result, folder, figures: bool, report: bool) -> dict:
     removed). Exit 1 when they cannot be written (no summary.json then, the manifest says incomplete),
     2 when one would replace a file decktow did not write, 130 on Ctrl-C (the files written until then
     stay)."""
-    from .io import OutFolderError, recording
+    from ..io import OutFolderError, recording
 
     try:
         with recording(folder):  # the report too, under the same lock and manifest
             paths = result.to_files(folder, figures=figures, figure_workers=min(2, os.cpu_count() or 1))
             if report:
-                from .report import write_report
+                from ..report import write_report
 
                 paths["report"] = write_report(folder.path)
         return paths
@@ -320,12 +247,7 @@ def run(
     ] = None,
     figures: Annotated[bool, typer.Option(help="write figures/*.png")] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no summary table")] = False,
-    overwrite: Annotated[
-        bool,
-        typer.Option(
-            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
-        ),
-    ] = False,
+    overwrite: Overwrite = False,
     max_memory: Annotated[
         str | None,
         typer.Option(
@@ -341,7 +263,7 @@ def run(
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
     model = _check_budget(sc, max_memory, max_steps)
-    from .result import RUN_FILES
+    from ..result import RUN_FILES
 
     folder = _open_out(out, overwrite, "run", RUN_FILES, report)
     t0 = time.perf_counter()
@@ -381,7 +303,7 @@ def _print_listing(kind: str, descriptions: dict[str, str]) -> None:
 @app.command()
 def presets():
     """List the built-in scenarios."""
-    from .scenario.load import preset_descriptions
+    from ..scenario.load import preset_descriptions
 
     _print_listing("preset", preset_descriptions())
 
@@ -392,7 +314,7 @@ def show(
     set_: Annotated[list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override, as for run")] = None,
 ):
     """Print the fully resolved scenario as TOML, with units and the source/assumption notes."""
-    from .scenario.load import to_toml
+    from ..scenario.load import to_toml
 
     sc = _load(scenario, set_)
     sys.stdout.write(to_toml(sc))
@@ -407,12 +329,8 @@ def study(
         Path | None,
         typer.Option("--out", "-o", metavar="FOLDER", help="output folder  [default: ./decktow-study-NAME]"),
     ] = None,
-    workers: Annotated[
-        int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: all cores]")
-    ] = None,
-    scheduler: Annotated[
-        str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")
-    ] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     scheduler_timeout: Annotated[
         float,
         typer.Option(metavar="SECONDS", help="seconds to wait for --scheduler to answer before giving up (exit 2)"),
@@ -430,20 +348,14 @@ def study(
         ),
     ] = True,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
-    overwrite: Annotated[
-        bool,
-        typer.Option(
-            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
-        ),
-    ] = False,
+    overwrite: Overwrite = False,
     max_cases: Annotated[int, typer.Option(metavar="N", help="refuse a study with more cases than this")] = 100_000,
     report: Annotated[
         bool, typer.Option("--report", help="also write report.html and reports/<case>.html (offline pages)")
     ] = False,
 ):
     """Run a parameter study: every case checked first, then run in parallel, each result saved as it ends."""
-    from .scenario.load import ScenarioError
-    from .studies import StudyError, StudyFailed, StudyInterrupted, run_study
+    from ..scenario.load import ScenarioError
 
     if not (math.isfinite(scheduler_timeout) and scheduler_timeout > 0):
         err_console.print(f"[bold red]error:[/] --scheduler-timeout = {scheduler_timeout:g}: the rule is > 0 s.")
@@ -463,60 +375,76 @@ def study(
     if workers is not None and workers < 1:
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
-    from .studies.run import STUDY_FILES
+    from ..studies.run import STUDY_FILES
 
     folder = _open_out(out, overwrite, "study", STUDY_FILES, report)
-    from .io import OutFolderError, recording
+    from ..io import recording
 
     with recording(folder):  # the study's files in --out's manifest (a --resume keeps its cases)
         t0 = time.perf_counter()
-        try:
-            with _Counter(f"study {st.name}", "cases", quiet=quiet) as progress:
-                outcome = run_study(
-                    st,
-                    folder,
-                    workers=workers,
-                    scheduler=scheduler,
-                    resume=resume,
-                    progress=progress,
-                    timeseries=timeseries,
-                    connect_timeout=scheduler_timeout,
-                    figures=figures,
-                )
-        except OutFolderError as exc:
-            raise _refuse(exc, "a file in the output folder was refused; no case was run") from None
-        except StudyError as exc:
-            err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
-            raise typer.Exit(EXIT_BAD_INPUT) from None
-        except (StudyInterrupted, KeyboardInterrupt) as stop:
-            done = (stop.finished, stop.total) if isinstance(stop, StudyInterrupted) else (0, len(st.cases))
-            raise _study_interrupted(name, out, *done) from None
-        except StudyFailed as exc:
-            err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
-            raise typer.Exit(EXIT_DIVERGED) from None
-        except OSError as exc:
-            raise _write_failed(out, exc) from None
-        written, rows = outcome["written"], outcome["comparison"]
+        outcome = _run_study(
+            st,
+            folder,
+            name,
+            out,
+            quiet,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            timeseries=timeseries,
+            connect_timeout=scheduler_timeout,
+            figures=figures,
+        )
         if figures and not timeseries and not quiet:
             console.print("no figures: they are drawn from the cases' time series (--no-timeseries)")
         if report:
             _write_report(out, quiet)
     if not quiet:
-        if rows:
-            console.print(comparison_table(f"{st.name}: decktow against the paper", rows))
-        console.print(
-            f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
-            f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: " + ", ".join(written)
-        )
+        _print_study_done(st, outcome, out, t0)
     if outcome["failed"]:
         for case, msg in outcome["failed"].items():
             err_console.print(f"[bold red]failed:[/] case {escape(case)}: {escape(str(msg))}")
         raise typer.Exit(EXIT_DIVERGED)
 
 
+def _run_study(st, folder, name: str, out: Path, quiet: bool, **options) -> dict:
+    """run_study with a progress bar; its refusals, Ctrl-C and failures as the study command's messages
+    and exit codes (2 refused, 130 interrupted with the command that finishes it, 1 failed)."""
+    from ..io import OutFolderError
+    from ..studies import StudyError, StudyFailed, StudyInterrupted, run_study
+
+    try:
+        with _Counter(f"study {st.name}", "cases", quiet=quiet) as progress:
+            return run_study(st, folder, progress=progress, **options)
+    except OutFolderError as exc:
+        raise _refuse(exc, "a file in the output folder was refused; no case was run") from None
+    except StudyError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except (StudyInterrupted, KeyboardInterrupt) as stop:
+        done = (stop.finished, stop.total) if isinstance(stop, StudyInterrupted) else (0, len(st.cases))
+        raise _study_interrupted(name, out, *done) from None
+    except StudyFailed as exc:
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(EXIT_DIVERGED) from None
+    except OSError as exc:
+        raise _write_failed(out, exc) from None
+
+
+def _print_study_done(st, outcome: dict, out: Path, t0: float) -> None:
+    """The comparison with the paper (when the study has one) and the line of what ran and was written."""
+    if outcome["comparison"]:
+        console.print(comparison_table(f"{st.name}: decktow against the paper", outcome["comparison"]))
+    console.print(
+        f"{len(outcome['done'])} case(s) run, {len(outcome['skipped'])} already finished, "
+        f"{len(outcome['failed'])} failed; {time.perf_counter() - t0:.1f} s; wrote {out}/: "
+        + ", ".join(outcome["written"])
+    )
+
+
 def _load_study(name: str, overrides: list[str], max_cases: int, quiet: bool, workers: int | None):
     """load_study with its case count first and, on a terminal, a progress bar while the cases are checked."""
-    from .studies import load_study
+    from ..studies import load_study
 
     bar = None
 
@@ -556,12 +484,8 @@ def operability(
         Path | None,
         typer.Option("--out", "-o", metavar="FOLDER", help="output folder  [default: ./decktow-operability-NAME]"),
     ] = None,
-    workers: Annotated[
-        int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: all cores]")
-    ] = None,
-    scheduler: Annotated[
-        str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")
-    ] = None,
+    workers: Workers = None,
+    scheduler: Scheduler = None,
     scheduler_timeout: Annotated[
         float, typer.Option(metavar="S", help="seconds to wait for --scheduler to answer before giving up (exit 2)")
     ] = 10.0,
@@ -581,19 +505,14 @@ def operability(
         bool, typer.Option("--report", help="also write OUT/report.html (decktow report; offline, one file)")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar, no table")] = False,
-    overwrite: Annotated[
-        bool,
-        typer.Option(
-            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
-        ),
-    ] = False,
+    overwrite: Overwrite = False,
     max_cases: Annotated[
         int, typer.Option(metavar="N", help="refuse more realisations than this (conditions x realisations)")
     ] = 100_000,
 ):
     """Operability: P(violation) per sea condition with 95 % intervals, go / no-go envelope, extremes."""
-    from .operability import OperabilityError, load_operability, run_operability
-    from .scenario.load import ScenarioError
+    from ..operability import load_operability
+    from ..scenario.load import ScenarioError
 
     for opt, v, low in (
         ("--workers", workers, 1),
@@ -614,27 +533,40 @@ def operability(
         err_console.print("interrupted while the conditions were checked; nothing was run or written")
         raise typer.Exit(EXIT_INTERRUPTED) from None
     out = out or Path(f"decktow-operability-{st.name}")
-    from .operability.runner import OPERABILITY_FILES
+    from ..operability.runner import OPERABILITY_FILES
 
     folder = _open_out(out, overwrite, "operability", OPERABILITY_FILES, report)
-    from .io import OutFolderError
-
     t0 = time.perf_counter()
+    result = _run_operability(
+        st,
+        folder,
+        out,
+        quiet,
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        keep_timeseries=keep_timeseries,
+        figures=figures,
+        connect_timeout=scheduler_timeout,
+    )
+    if not quiet:
+        _print_operability_done(st, result, out, t0, figures)
+    _print_warnings(result.get("warnings", []))
+    if report:
+        _write_report(out, quiet)
+
+
+def _run_operability(st, folder, out: Path, quiet: bool, **options) -> dict:
+    """run_operability with a progress bar; its refusals (exit 2), a write that fails (1) and Ctrl-C (130)
+    as the operability command's messages."""
+    from ..io import OutFolderError
+    from ..operability import OperabilityError, run_operability
+
     try:
         with _Counter(
             f"operability {st.name}", "realisations", quiet=quiet, rate="real.", speed_estimate_period=120.0
         ) as progress:
-            result = run_operability(
-                st,
-                folder,
-                workers=workers,
-                scheduler=scheduler,
-                resume=resume,
-                keep_timeseries=keep_timeseries,
-                progress=progress,
-                figures=figures,
-                connect_timeout=scheduler_timeout,
-            )
+            return run_operability(st, folder, progress=progress, **options)
     except OutFolderError as exc:
         raise _refuse(exc, "a file in the output folder was refused; it was not touched") from None
     except OperabilityError as exc:
@@ -646,28 +578,27 @@ def operability(
     except KeyboardInterrupt:
         err_console.print(f"interrupted: the finished realisations are in {escape(str(out))}/; --resume continues.")
         raise typer.Exit(EXIT_INTERRUPTED) from None
-    if not quiet:
-        from .operability.envelope import condition_rows
-        from .tables import operability_table
 
-        rows = [r for r in condition_rows(st, result["records"]) if r["criterion"] == "any"]
-        duration = st.conditions[0].scenario.duration
-        table = operability_table(f"{st.name}: P(any violation) in {duration:g} s (judged, diverged)", rows)
-        console.print(table)
-        console.print(
-            f"{result['ran']} realisation(s) run; {time.perf_counter() - t0:.1f} s; wrote {out}/: conditions.parquet, "
-            "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md"
-            + (", figures/" if figures else "")
-        )
-    _print_warnings(result.get("warnings", []))
-    if report:
-        _write_report(out, quiet)
+
+def _print_operability_done(st, result: dict, out: Path, t0: float, figures: bool) -> None:
+    """P(any violation) per condition and the line of what ran and was written."""
+    from ..operability.envelope import condition_rows
+    from ..tables import operability_table
+
+    rows = [r for r in condition_rows(st, result["records"]) if r["criterion"] == "any"]
+    duration = st.conditions[0].scenario.duration
+    table = operability_table(f"{st.name}: P(any violation) in {duration:g} s (judged, diverged)", rows)
+    console.print(table)
+    console.print(
+        f"{result['ran']} realisation(s) run; {time.perf_counter() - t0:.1f} s; wrote {out}/: conditions.parquet, "
+        "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md" + (", figures/" if figures else "")
+    )
 
 
 def _write_report(folder: Path, quiet: bool, case_reports: bool = True) -> Path:
     """Write folder/report.html; exit 1 when it cannot be written, 2 when the folder is no output."""
-    from .io import OutFolderError
-    from .report import ReportError, write_report
+    from ..io import OutFolderError
+    from ..report import ReportError, write_report
 
     try:
         path = write_report(folder, case_reports=case_reports)  # its pages join the folder's manifest
@@ -714,7 +645,7 @@ def report_cmd(
 @app.command()
 def studies():
     """List the built-in studies."""
-    from .studies import study_descriptions
+    from ..studies import study_descriptions
 
     _print_listing("study", study_descriptions())
 
@@ -759,19 +690,14 @@ def validate_mujoco(
     ] = None,
     fine: Annotated[bool, typer.Option(help="also run MuJoCo at time_step/4 (its own discretisation error)")] = True,
     figures: Annotated[bool, typer.Option(help="write the overlay figures")] = True,
-    overwrite: Annotated[
-        bool,
-        typer.Option(
-            "--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"
-        ),
-    ] = False,
+    overwrite: Overwrite = False,
 ):
     """Build each scenario in MuJoCo, run it and decktow, write validation.csv + figures/ into --out.
 
     Exit 0: every row within its target (1 % on extremes, 2 % normalised RMS on histories); 1: a row
     fails; 2: mujoco is not installed, or a scenario / option was refused.
     """
-    from .validation.mujoco import mujoco_available, validate
+    from ..validation.mujoco import mujoco_available, validate
 
     if not mujoco_available():
         err_console.print(f"[bold red]error:[/] {escape(MUJOCO_INSTALL_HINT)}.")
@@ -788,8 +714,8 @@ def validate_mujoco(
         ]
     folder = _open_out(out, overwrite, "validate mujoco", ["validation.csv"])
     t0 = time.perf_counter()
-    from .io import recording
-    from .scenario.load import ScenarioError
+    from ..io import recording
+    from ..scenario.load import ScenarioError
 
     try:
         with recording(folder):
@@ -809,7 +735,3 @@ def validate_mujoco(
 
 def main():  # console-script entry point
     app()
-
-
-if __name__ == "__main__":
-    main()
