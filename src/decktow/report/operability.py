@@ -172,17 +172,43 @@ def _figure_what(stem: str) -> str:
 
 def operability_sections(folder: Path, realisation_reports: dict | None = None) -> list[Section]:
     """The sections of an operability study's report."""
-    from ..operability.realisation import ANY, OVERTURNING
-    from ..operability.report import REASON_TEXT, binding_criterion, not_go_reasons, reason_counts
-    from ..operability.statistics import realisations_to_go
+    from ..operability.realisation import ANY
+    from ..operability.report import not_go_reasons
 
     folder = Path(folder)
-    manifest = read_json(folder / "operability.json")
-    attrs = _envelope_attrs(folder)
     rows = _read_csv(folder / "conditions.csv")
     by = _by_condition(rows)
     anyrows = {name: next(r for r in rs if r["criterion"] == ANY) for name, rs in by.items()}
-    keys = _key_columns(rows)
+    reasons = not_go_reasons(by, anyrows)
+    links = realisation_reports or {}
+    sections = [
+        _envelope_section(folder, anyrows, by, reasons),
+        _conditions_section(folder, rows, by, anyrows, reasons, links),
+        _criteria_section(rows, by),
+        _operable_section(folder),
+        _extremes_section(folder),
+        _kept_section(folder, links),
+        Section("meaning", "What these numbers are", MEANING),
+    ]
+    return [s for s in sections if s is not None]
+
+
+#: the last section: what the probabilities are, and what they are not
+MEANING = (
+    "<p>The frequency with which the model, in random seas of the given spectrum, violates the scenario's "
+    "limits within the exposure, with its sampling uncertainty. They are not the uncertainty of the model "
+    "itself (tire, rope and RAO parameters, the sea spectrum's form): see docs/operability.md.</p>"
+)
+
+
+def _envelope_section(folder: Path, anyrows: dict, by: dict, reasons: dict) -> Section:
+    """The envelope: the decisions, the rule, the diverged count, domain warnings, what keeps conditions from
+    go, then the polar figures."""
+    from ..operability.report import REASON_TEXT, reason_counts
+    from ..operability.statistics import realisations_to_go
+
+    manifest = read_json(folder / "operability.json")
+    attrs = _envelope_attrs(folder)
     decisions = [r["decision"] for r in anyrows.values()]
     judged = sum(r["realisations"] for r in anyrows.values())
     diverged = sum(r["diverged"] for r in anyrows.values())
@@ -190,9 +216,6 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
     exposure = attrs.get("exposure_s")
     ident = manifest.get("identity", {})
     figs = folder / "figures"
-    links = realisation_reports or {}
-
-    # the envelope: the decisions first, then the polar figures
     text = (
         f"{len(anyrows)} conditions: {decisions.count('go')} go, {decisions.count('undecided')} undecided, "
         f"{decisions.count('no-go')} no-go"
@@ -217,7 +240,6 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
             '<p class="unsafe-cell" id="domain-warnings">Outside the model\'s domain: the deck motion at these '
             f"points is the rigid ship's, extrapolated.</p><ul>{items}</ul>"
         )
-    reasons = not_go_reasons(by, anyrows)
     if reasons:
         items = ", ".join(f"{esc(REASON_TEXT.get(k, k))} in {v}" for k, v in reason_counts(reasons))
         body += f"<p>What keeps conditions from go (the criterion violated most often): {items}.</p>"
@@ -230,9 +252,14 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
     body += "".join(figure_html(p, CAPTIONS["envelope"], alt=p.name) for p in envelopes) or (
         "<p>No envelope figure (the study ran with --no-figures).</p>"
     )
-    sections = [Section("envelope", "Envelope", body)]
+    return Section("envelope", "Envelope", body)
 
-    # the probability table, one row per condition
+
+def _conditions_section(folder: Path, rows: list, by: dict, anyrows: dict, reasons: dict, links: dict) -> Section:
+    """The probability table, one row per condition, with its kept realisations' reports."""
+    from ..operability.report import binding_criterion
+
+    keys = _key_columns(rows)
     key_heads = [_key_display(k, next(iter(anyrows.values()))[k])[0] for k in keys] if anyrows else keys
     header = ["condition", *key_heads, "decision", "P(any) [95 % CI]", "binding criterion", "judged", "diverged"]
     header.append("kept realisations")
@@ -253,17 +280,20 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
             ]
         )
     n = len(keys)
-    sections.append(
-        Section(
-            "conditions",
-            "Probability of a violation per condition",
-            "<p>P(any violation in the exposure) with its 95 % Wilson interval; judged realisations (safe or "
-            "not) and diverged ones (left out). The same numbers as conditions.csv.</p>"
-            + table_html(header, table, {n + 2, n + 4, n + 5}, raw=True),
-        )
+    return Section(
+        "conditions",
+        "Probability of a violation per condition",
+        "<p>P(any violation in the exposure) with its 95 % Wilson interval; judged realisations (safe or "
+        "not) and diverged ones (left out). The same numbers as conditions.csv.</p>"
+        + table_html(header, table, {n + 2, n + 4, n + 5}, raw=True),
     )
 
-    # which criterion binds where: violations per criterion and condition
+
+def _criteria_section(rows: list, by: dict) -> Section:
+    """Which criterion binds where: violations per criterion and condition, the binding one in bold."""
+    from ..operability.realisation import ANY, OVERTURNING
+    from ..operability.report import binding_criterion
+
     criteria = [c for c in dict.fromkeys(r["criterion"] for r in rows) if c != ANY]
     cells = []
     for name, rs in by.items():
@@ -282,43 +312,46 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
         cells.append(row)
     over = [n for n, rs in by.items() if any(r["criterion"] == OVERTURNING and r["violations"] for r in rs)]
     note = f"<p>Overturning or a deck strike in {len(over)} condition(s): {esc(', '.join(over))}.</p>" if over else ""
-    sections.append(
-        Section(
-            "criteria",
-            "Which criterion binds where",
-            "<p>Realisations violating each criterion of the verdict (violations / judged, P in per cent); the "
-            "binding criterion of a condition, the one violated most often, in bold.</p>"
-            + table_html(["condition", *criteria], cells, set(range(1, len(criteria) + 1)), raw=True)
-            + note,
-        )
+    return Section(
+        "criteria",
+        "Which criterion binds where",
+        "<p>Realisations violating each criterion of the verdict (violations / judged, P in per cent); the "
+        "binding criterion of a condition, the one violated most often, in bold.</p>"
+        + table_html(["condition", *criteria], cells, set(range(1, len(criteria) + 1)), raw=True)
+        + note,
     )
 
-    # the scatter-weighted operability
-    oper = _read_csv(folder / "operability.csv")
-    if oper:
-        okeys = [k for k in oper[0] if not k.endswith("_percent")]
-        orows = [
-            [
-                *(o[k] for k in okeys),
-                f"{o['operable_percent']:.1f}",
-                f"{o['undecided_percent']:.1f}",
-                f"{o['not_operable_percent']:.1f}",
-            ]
-            for o in oper
-        ]
-        n = len(okeys)
-        sections.append(
-            Section(
-                "operability",
-                "Percentage of time operable",
-                "<p>The scatter table's sea states (and the heading distribution) weighted by the decision of the "
-                "condition that covers them: the share of time go, undecided and no-go.</p>"
-                + table_html([*okeys, "operable %", "undecided %", "not operable %"], orows, {n, n + 1, n + 2}),
-            )
-        )
 
-    # the extremes
+def _operable_section(folder: Path) -> Section | None:
+    """The scatter-weighted operability (operability.csv), None without a scatter table."""
+    oper = _read_csv(folder / "operability.csv")
+    if not oper:
+        return None
+    okeys = [k for k in oper[0] if not k.endswith("_percent")]
+    orows = [
+        [
+            *(o[k] for k in okeys),
+            f"{o['operable_percent']:.1f}",
+            f"{o['undecided_percent']:.1f}",
+            f"{o['not_operable_percent']:.1f}",
+        ]
+        for o in oper
+    ]
+    n = len(okeys)
+    return Section(
+        "operability",
+        "Percentage of time operable",
+        "<p>The scatter table's sea states (and the heading distribution) weighted by the decision of the "
+        "condition that covers them: the share of time go, undecided and no-go.</p>"
+        + table_html([*okeys, "operable %", "undecided %", "not operable %"], orows, {n, n + 1, n + 2}),
+    )
+
+
+def _extremes_section(folder: Path) -> Section | None:
+    """The worst most probable extreme of each load over the conditions and the extremes' figures; None
+    without either."""
     extremes = _read_csv(folder / "extremes.csv")
+    figs = folder / "figures"
     body = ""
     if extremes:
         seen: dict[tuple, dict] = {}
@@ -355,29 +388,20 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
     for kind in ("exceedance", "gumbel"):
         for p in sorted(figs.glob(f"{kind}_*.png")) if figs.is_dir() else []:
             body += figure_html(p, CAPTIONS[kind].format(what=_figure_what(p.stem)), alt=p.name)
-    if body:
-        sections.append(Section("extremes", "Extremes", body))
+    return Section("extremes", "Extremes", body) if body else None
 
-    if links:
-        items = "".join(f"<li>{esc(name)}: {_links(folder, kept)}</li>" for name, kept in links.items())
-        sections.append(
-            Section(
-                "timeseries",
-                "Kept realisations",
-                "<p>The first realisations of each condition kept with --keep-timeseries, each with its own report "
-                f"(verdict, top-view animation, figures):</p><ul>{items}</ul>",
-            )
-        )
-    sections.append(
-        Section(
-            "meaning",
-            "What these numbers are",
-            "<p>The frequency with which the model, in random seas of the given spectrum, violates the scenario's "
-            "limits within the exposure, with its sampling uncertainty. They are not the uncertainty of the model "
-            "itself (tire, rope and RAO parameters, the sea spectrum's form): see docs/operability.md.</p>",
-        )
+
+def _kept_section(folder: Path, links: dict) -> Section | None:
+    """The kept realisations' reports, None when none was kept."""
+    if not links:
+        return None
+    items = "".join(f"<li>{esc(name)}: {_links(folder, kept)}</li>" for name, kept in links.items())
+    return Section(
+        "timeseries",
+        "Kept realisations",
+        "<p>The first realisations of each condition kept with --keep-timeseries, each with its own report "
+        f"(verdict, top-view animation, figures):</p><ul>{items}</ul>",
     )
-    return sections
 
 
 def build_operability(folder: Path, case_reports: bool = True):

@@ -516,88 +516,27 @@ def load_study(
         message names the case, the key and the rule; the first 20 problems and the count of the rest).
         Nothing runs before every case is valid.
     """
-    path = Path(source)
-    builtin = isinstance(source, str) and source in study_names()
-    if builtin:
-        text = (_builtin_dir() / f"{source}.toml").read_text(encoding="utf-8")
-        where, folder = f"study {source!r}", None
-    elif path.is_file():
-        text, where, folder = read_toml_text(path, str(path)), str(path), path.parent
-    else:
-        raise ScenarioError(
-            [f"study {str(source)!r}: neither a file nor a built-in study; built-in: {', '.join(study_names())}"]
-        )
-    raw = parse_toml(text, where)
-    try:
-        spec = StudyFile.model_validate(raw)
-    except ValidationError as exc:
-        raise ScenarioError(study_errors(exc, where)) from None
-    total = case_count(spec)
-    if total > max_cases:
-        sizes = " x ".join(f"{len(v)} ({k})" for k, v in spec.grid.items()) if spec.grid else "named cases"
-        raise ScenarioError(
-            [
-                f"{where}: {total:,} cases ({sizes}); the rule is at most {max_cases:,} cases in one study "
-                "(--max-cases, or load_study(..., max_cases=N)); split the study or give fewer values"
-            ]
-        )
+    spec, where, folder, builtin = _read_study(source)
+    total = _case_total(spec, where, max_cases)
     if progress:
         progress(0, total)
 
-    base: str | Path = spec.base
-    if folder is not None and spec.base not in preset_names() and (folder / spec.base).is_file():
-        base = folder / spec.base
     common = [f"{k}={toml_value(v)}" for k, v in spec.set.items()]
     extra = list(extra or [])
-    if spec.cases:
-        named = [(c.name, [f"{k}={toml_value(v)}" for k, v in c.set.items()]) for c in spec.cases]
-    else:
-        keys = list(spec.grid)
-        texts = [[(slug(v), f"{k}={toml_value(v)}") for v in spec.grid[k]] for k in keys]
-        short = [".".join(k.split(".")[-2:]) for k in keys]
-        named = [
-            # "ship.roll.amplitude" = "5 deg" -> roll.amplitude=5-deg; several keys joined by "__"
-            ("__".join(f"{s}={slug}" for s, (slug, _) in zip(short, combo, strict=True)), [t for _, t in combo])
-            for combo in itertools.product(*texts)
-        ]
+    named = _named_cases(spec)
     names = [n for n, _ in named]
-    problems = []
-    dup = sorted(n for n, k in Counter(names).items() if k > 1)
-    if dup:
-        problems.append(f"{where}: case names must be unique, repeated: {dup[:_SHOWN_PROBLEMS]}")
-    for n in names:
-        if not CASE_NAME.match(n):
-            problems.append(f"{where}: case {n!r}: the rule is letters, digits and _ . = + - (a file name)")
-    try:
-        base_raw = read_raw(base)
-    except ScenarioError as exc:
-        raise ScenarioError([f"{where}: base: {m}" for m in exc.messages]) from None
-    source = (base_raw, str(base))
+    problems = _name_problems(names, where)
+    source = _base_source(spec, folder, where)
     named = [(name, common + overrides + extra) for name, overrides in named]
-    global _CHECKER
-    _COMPILED.clear()  # a data file (RAO, motion) may have changed since the last study
-    _CHECKER = None
-    try:
-        checked = _check_cases(source, named, workers, progress)
-    finally:
-        _CHECKER = None  # its kept objects and builds (a large study checked in this process)
     cases = []
-    for (name, overrides), (sc, messages) in zip(named, checked, strict=True):
+    for (name, overrides), (sc, messages) in zip(named, _check_all(source, named, workers, progress), strict=True):
         if messages:
             problems.extend(f"case {name}: {m}" for m in messages)
             continue
         case = Case(name=name, overrides=overrides)
         case._source, case._kept = source, sc if total <= KEEP_SCENARIOS else None
         cases.append(case)
-    known = set(names)
-    for p in spec.paper:
-        for c in (p.case, p.relative_to):
-            if c is not None and c not in known:
-                problems.append(f"{where}: paper {p.quantity!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
-    for t in spec.trend:
-        for c in t.cases:
-            if c not in known:
-                problems.append(f"{where}: trend {t.statement!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
+    problems += _reference_problems(spec, names, where)
     if problems:
         rest = len(problems) - _SHOWN_PROBLEMS
         tail = f"... and {rest:,} more problem(s) ({len(cases):,} of {total:,} cases valid)"
@@ -614,3 +553,103 @@ def load_study(
         builtin=builtin,
         extra=list(extra or []),
     )
+
+
+def _read_study(source: str | Path) -> tuple[StudyFile, str, Path | None, bool]:
+    """The study file read and validated: (spec, how messages name it, the folder its base is looked up in
+    (None for a built-in study), whether it is built in)."""
+    path = Path(source)
+    builtin = isinstance(source, str) and source in study_names()
+    if builtin:
+        text = (_builtin_dir() / f"{source}.toml").read_text(encoding="utf-8")
+        where, folder = f"study {source!r}", None
+    elif path.is_file():
+        text, where, folder = read_toml_text(path, str(path)), str(path), path.parent
+    else:
+        raise ScenarioError(
+            [f"study {str(source)!r}: neither a file nor a built-in study; built-in: {', '.join(study_names())}"]
+        )
+    raw = parse_toml(text, where)
+    try:
+        return StudyFile.model_validate(raw), where, folder, builtin
+    except ValidationError as exc:
+        raise ScenarioError(study_errors(exc, where)) from None
+
+
+def _case_total(spec: StudyFile, where: str, max_cases: int) -> int:
+    """The study's number of cases, refused (with the grid's sizes) above ``max_cases``."""
+    total = case_count(spec)
+    if total > max_cases:
+        sizes = " x ".join(f"{len(v)} ({k})" for k, v in spec.grid.items()) if spec.grid else "named cases"
+        raise ScenarioError(
+            [
+                f"{where}: {total:,} cases ({sizes}); the rule is at most {max_cases:,} cases in one study "
+                "(--max-cases, or load_study(..., max_cases=N)); split the study or give fewer values"
+            ]
+        )
+    return total
+
+
+def _base_source(spec: StudyFile, folder: Path | None, where: str) -> tuple:
+    """(the base scenario's raw tables, its name or path): a preset by its name, else a file of that name
+    next to the study file, else ``base`` as given."""
+    base: str | Path = spec.base
+    if folder is not None and spec.base not in preset_names() and (folder / spec.base).is_file():
+        base = folder / spec.base
+    try:
+        return read_raw(base), str(base)
+    except ScenarioError as exc:
+        raise ScenarioError([f"{where}: base: {m}" for m in exc.messages]) from None
+
+
+def _named_cases(spec: StudyFile) -> list[tuple[str, list[str]]]:
+    """(case name, the case's own ``key=value`` overrides): the named cases, or the grid's product."""
+    if spec.cases:
+        return [(c.name, [f"{k}={toml_value(v)}" for k, v in c.set.items()]) for c in spec.cases]
+    keys = list(spec.grid)
+    texts = [[(slug(v), f"{k}={toml_value(v)}") for v in spec.grid[k]] for k in keys]
+    short = [".".join(k.split(".")[-2:]) for k in keys]
+    return [
+        # "ship.roll.amplitude" = "5 deg" -> roll.amplitude=5-deg; several keys joined by "__"
+        ("__".join(f"{s}={slug}" for s, (slug, _) in zip(short, combo, strict=True)), [t for _, t in combo])
+        for combo in itertools.product(*texts)
+    ]
+
+
+def _name_problems(names: list[str], where: str) -> list[str]:
+    """Case names repeated, or not usable as a file name."""
+    problems = []
+    dup = sorted(n for n, k in Counter(names).items() if k > 1)
+    if dup:
+        problems.append(f"{where}: case names must be unique, repeated: {dup[:_SHOWN_PROBLEMS]}")
+    for n in names:
+        if not CASE_NAME.match(n):
+            problems.append(f"{where}: case {n!r}: the rule is letters, digits and _ . = + - (a file name)")
+    return problems
+
+
+def _check_all(source: tuple, named: list, workers: int | None, progress) -> list:
+    """Every case checked (:func:`_check_cases`), with fresh caches: a data file (RAO, motion) may have
+    changed since the last study, and a large study's kept objects and builds are let go after it."""
+    global _CHECKER
+    _COMPILED.clear()
+    _CHECKER = None
+    try:
+        return _check_cases(source, named, workers, progress)
+    finally:
+        _CHECKER = None
+
+
+def _reference_problems(spec: StudyFile, names: list[str], where: str) -> list[str]:
+    """Paper values and trends that name a case the study does not have."""
+    known = set(names)
+    problems = []
+    for p in spec.paper:
+        for c in (p.case, p.relative_to):
+            if c is not None and c not in known:
+                problems.append(f"{where}: paper {p.quantity!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
+    for t in spec.trend:
+        for c in t.cases:
+            if c not in known:
+                problems.append(f"{where}: trend {t.statement!r}: case {c!r} is not one of {names[:_SHOWN_PROBLEMS]}")
+    return problems
