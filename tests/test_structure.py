@@ -17,6 +17,9 @@ The import graph is read from the source (``ast``), nothing is imported. Rules:
 Layers (``LAYERS``, the list in CONTRIBUTING.md): every top-level module or package of decktow sits in
 one layer and imports only from the layers below it; the members of one layer do not import each other.
 Nothing in ``src/decktow`` imports the checkout's ``tools/`` or ``benchmarks/`` scripts.
+
+Sizes: no function or method of ``src/decktow`` over 100 lines (its ``def`` line to its last, docstring
+included), no module over 800; a kernel function stays under 80.
 """
 
 from __future__ import annotations
@@ -167,6 +170,65 @@ def test_kernel_functions_are_short():
                 if lines >= KERNEL_MAX_LINES:
                     long.append(f"{path.name}:{node.lineno} {node.name}: {lines} lines")
     assert not long, "kernel functions of 80 lines or more:\n" + "\n".join(long)
+
+
+FUNCTION_MAX_LINES = 100  # any function or method of src/, from its def line to its last, docstring included
+MODULE_MAX_LINES = 800
+
+
+def _functions(tree: ast.AST, prefix: str = ""):
+    """``(qualified name, node)`` of every function and method under ``tree``, nested ones included."""
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            name = f"{prefix}{node.name}"
+            if not isinstance(node, ast.ClassDef):
+                yield name, node
+            yield from _functions(node, f"{name}.")
+        else:
+            yield from _functions(node, prefix)
+
+
+def size_offenders(package_dir: Path, function_max=FUNCTION_MAX_LINES, module_max=MODULE_MAX_LINES) -> list[str]:
+    """Every module over ``module_max`` lines and function or method over ``function_max``, with its count."""
+    found = []
+    for path in sorted(package_dir.rglob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        where = path.relative_to(package_dir.parent)
+        if (n := len(text.splitlines())) > module_max:
+            found.append(f"{where}: module of {n} lines")
+        for name, node in _functions(ast.parse(text, filename=str(path))):
+            if (n := node.end_lineno - node.lineno + 1) > function_max:
+                found.append(f"{where}:{node.lineno} {name}: {n} lines")
+    return found
+
+
+def test_functions_and_modules_are_short():
+    """No function or method of decktow over 100 lines, no module over 800 (split it: CONTRIBUTING.md)."""
+    found = size_offenders(SRC)
+    assert not found, f"over {FUNCTION_MAX_LINES} lines a function or {MODULE_MAX_LINES} a module:\n" + "\n".join(found)
+
+
+def _body(n: int, indent: int) -> str:
+    return "".join(f"{' ' * indent}x{i} = {i}\n" for i in range(n))
+
+
+def test_a_long_function_method_or_module_is_found(tmp_path):
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    # 100 lines fit; 101 do not: a function, an async one, a method, a nested function (and its host)
+    (pkg / "__init__.py").write_text(f"def fits():\n{_body(99, 4)}\n\nasync def g():\n{_body(100, 4)}")
+    method = f"class C:\n    def fits(self):\n{_body(99, 8)}\n    def m(self):\n{_body(100, 8)}"
+    (pkg / "sub" / "m.py").write_text(f"{method}\n\ndef f():\n    def inner():\n{_body(100, 8)}")
+    (pkg / "sub" / "big.py").write_text("x = 1\n" * 801)
+    (pkg / "sub" / "ok.py").write_text("x = 1\n" * 800)
+    assert size_offenders(pkg) == [
+        "pkg/__init__.py:103 g: 101 lines",
+        "pkg/sub/big.py: module of 801 lines",
+        "pkg/sub/m.py:103 C.m: 101 lines",
+        "pkg/sub/m.py:206 f: 102 lines",
+        "pkg/sub/m.py:207 f.inner: 101 lines",
+    ]
+    assert size_offenders(pkg, function_max=101, module_max=801) == ["pkg/sub/m.py:206 f: 102 lines"]
 
 
 def _part(module: str) -> str:
