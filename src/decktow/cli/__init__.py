@@ -153,9 +153,11 @@ def _kernel_progress(sc, quiet: bool):
     return kernel_progress(console, sc.duration, quiet, PROGRESS_AFTER_S)
 
 
-def _Counter(label: str, unit: str, **kw) -> Counter:  # noqa: N802 (a class's name: used as one)
+class _Counter(Counter):
     """A progress bar of a count (:class:`.progress.Counter`) on this module's console."""
-    return Counter(console, label, unit, **kw)
+
+    def __init__(self, label: str, unit: str, **kw):
+        super().__init__(console, label, unit, **kw)
 
 
 def _interrupted(what: str) -> typer.Exit:
