@@ -42,6 +42,7 @@ LAYERS = (
     ("result",),  # the Result: xarray Dataset, summary, files
     ("simulate",),  # simulate(): compile, the kernel in spans, the Result
     ("decktow",),  # the public API
+    ("batch",),  # the one batch engine: this process, a local pool or a dask cluster
     ("studies", "validation"),  # parameter studies; the MuJoCo check and the analytic set
     ("operability",),  # Monte Carlo operability studies
     ("report",),  # the HTML reports of runs, studies and operability studies

@@ -1,4 +1,4 @@
-"""Pool workers keep freed heap blocks (studies.procs.keep_heap): a realisation's motion table, built
+"""Pool workers keep freed heap blocks (batch.keep_heap): a realisation's motion table, built
 again and again, faults no page after the first (it faulted about 1350 pages, 3 ms, every time)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from decktow.studies.procs import keep_heap, local_pool
+from decktow.batch import keep_heap, local_pool
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
 

@@ -16,20 +16,20 @@ round's decisions are computed from exactly the realisations below its target, s
 takes the same rounds.
 
 Ctrl-C (KeyboardInterrupt) in the parent: the local workers (the studies' pool,
-:mod:`decktow.studies.procs`) ignore SIGINT and are killed by the parent, pending batches are cancelled,
+:mod:`decktow.batch`) ignore SIGINT and are killed by the parent, pending batches are cancelled,
 finished realisations are on disk; ``--resume`` continues. A parent killed by kill -9 takes its workers
 with it (Linux: PR_SET_PDEATHSIG), so no worker writes into the folder after it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
 import os
 import time
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, wait
 from pathlib import Path
 from typing import Any
 
@@ -92,7 +92,7 @@ def run_batch(task: dict) -> dict:
         import multiprocessing
 
         if multiprocessing.parent_process() is not None:  # not a user's own process (an in-process cluster)
-            from ..studies.procs import keep_heap
+            from ..batch import keep_heap
 
             set_blas_threads(1)
             keep_heap()
@@ -188,76 +188,28 @@ def set_blas_threads(n: int) -> list[int]:
     return old
 
 
-class _Local:
-    """The studies' process pool (:func:`decktow.studies.procs.local_pool`): its workers ignore Ctrl-C,
-    die with this process (also on kill -9) and run OpenBLAS on one thread; ``stop()`` kills them."""
-
-    def __init__(self, workers: int, study: OperabilityStudy):
-        import functools
-
-        from ..studies.procs import local_pool, warm_kernel
-
-        warm = functools.partial(warm_kernel, study.conditions[0].scenario)
-        self.pool = local_pool(workers, warm, set_blas_threads, (1,))
-
-    def run(self, tasks, finished):
-        from ..studies.procs import sigint_blocked
-
-        with sigint_blocked():  # the workers are forked at the submits: none starts with Ctrl-C pending
-            pending = {self.pool.submit(run_batch, t) for t in tasks}
-        while pending:
-            complete, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for f in complete:
-                finished(f.result())
-
-    def stop(self):
-        from ..studies.procs import stop_workers
-
-        stop_workers(self.pool)
-
-    def close(self):
-        self.pool.shutdown(wait=True)
+@contextlib.contextmanager
+def _one_blas_thread():
+    """This process's OpenBLAS on one thread while the body runs (the serial engine), restored after."""
+    old = set_blas_threads(1)
+    try:
+        yield
+    finally:
+        if old:
+            set_blas_threads(old[0])
 
 
-class _Serial:
-    def run(self, tasks, finished):
-        old = set_blas_threads(1)  # this process's: restored after
-        try:
-            for t in tasks:
-                finished(run_batch(t))
-        finally:
-            if old:
-                set_blas_threads(old[0])
+def _engine(study: OperabilityStudy, workers: int, client):
+    """The batch engine of a study's realisations (decktow.batch): a cluster, local processes that
+    run OpenBLAS on one thread (forked after the kernel was compiled here), or this process."""
+    import functools
 
-    def stop(self):
-        pass
+    from ..batch import engine, warm_kernel
 
-    def close(self):
-        pass
-
-
-class _Dask:
-    def __init__(self, client, scheduler):
-        from dask.distributed import Client
-
-        self.own = client is None
-        self.client = Client(scheduler) if client is None else client
-        self.futures = []
-
-    def run(self, tasks, finished):
-        from dask.distributed import as_completed
-
-        self.futures = [self.client.submit(run_batch, {**t, "remote": True}, pure=False) for t in tasks]
-        for f in as_completed(self.futures):
-            finished(f.result())
-
-    def stop(self):
-        if self.futures:
-            self.client.cancel(self.futures)
-
-    def close(self):
-        if self.own:
-            self.client.close()
+    warm = functools.partial(warm_kernel, study.conditions[0].scenario)
+    return engine(
+        workers=workers, client=client, warm=warm, initializer=set_blas_threads, initargs=(1,), around=_one_blas_thread
+    )
 
 
 def _check_out(out: Path, study: OperabilityStudy, resume: bool, keep_timeseries: int) -> None:
@@ -381,7 +333,6 @@ def run_operability(
 
 def _run(study, out, workers, client, resume, keep_timeseries, batch, progress, write, figures) -> dict:
     """run_operability in its opened --out (decktow.io.writing), with the scheduler's client connected."""
-    scheduler = None  # connected: the client
     _check_out(out, study, resume, keep_timeseries)
     t0 = time.perf_counter()
     records = {c.key: read_records(out, c.key) for c in study.conditions}
@@ -401,15 +352,10 @@ def _run(study, out, workers, client, resume, keep_timeseries, batch, progress, 
             if progress:
                 progress(done, total)
             if todo:
-                slots = n_workers if client is None and scheduler is None else 64
+                slots = n_workers if client is None else 64
                 tasks = _tasks(study, out, todo, slots, batch, keep_timeseries)
                 if executor is None:
-                    if client is not None or scheduler is not None:
-                        executor = _Dask(client, scheduler)
-                    elif n_workers == 1:
-                        executor = _Serial()
-                    else:
-                        executor = _Local(n_workers, study)
+                    executor = _engine(study, n_workers, client)
 
                 def finished(res, _total=total):
                     nonlocal done, ran
@@ -420,14 +366,11 @@ def _run(study, out, workers, client, resume, keep_timeseries, batch, progress, 
                     if progress:
                         progress(done, _total)
 
-                executor.run(tasks, finished)
+                remote = executor.remote  # a cluster's worker sets its own BLAS threads and heap (run_batch)
+                executor.run(((run_batch, ({**t, "remote": remote},)) for t in tasks), finished)  # stops on error
             if not _targets_round(study, targets, records):
                 break
-    except BaseException:
-        if executor is not None:
-            executor.stop()
-        raise
-    else:
+    finally:
         if executor is not None:
             executor.close()
     used = {

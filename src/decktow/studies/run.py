@@ -16,13 +16,12 @@ import signal
 import time
 import traceback
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, wait
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
+from ..batch import engine, warm_kernel
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
-from .procs import local_pool, sigint_blocked, stop_workers, warm_kernel
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
 
@@ -144,12 +143,6 @@ def code_fingerprint() -> str:
 class StudyOutcome(dict):
     """``{"done": [...], "skipped": [...], "failed": {case: message}, "wall_s": float, "written": [files
     and folders written], "comparison": [rows of paper_comparison.csv]}``."""
-
-
-def _local_executor(workers: int, study: Study):
-    """A process pool (:func:`.procs.local_pool`): forked after compiling the kernel here where fork
-    exists; the workers ignore Ctrl-C and die with this process."""
-    return local_pool(workers, warm=functools.partial(warm_kernel, study.cases[0].scenario))
 
 
 def run_study(
@@ -354,15 +347,12 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
             progress(done_count, total, res["case"])
 
     try:
-        if todo and client is not None:
-            _run_dask(todo, out, client, finished, timeseries)
-        elif todo:
+        if todo:
             n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
-            if n == 1:
-                for c in todo:
-                    finished(run_case(c.name, c.scenario.model_dump(), str(out), timeseries))
-            else:
-                _run_pool(todo, out, n, study, finished, timeseries)
+            jobs = ((run_case, (c.name, c.scenario.model_dump(), str(out), timeseries)) for c in todo)
+            runner = engine(workers=n, client=client, warm=functools.partial(warm_kernel, todo[0].scenario))
+            runner.run(jobs, finished)  # stops its workers on any error or Ctrl-C
+            runner.close()
     except (StudyFailed, BrokenProcessPool) as exc:
         _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
         if isinstance(exc, StudyFailed):
@@ -410,59 +400,3 @@ def _remove_unfinished(out: Path, cases: list[str]) -> None:
             discard_temporaries(target)
         if not js.is_file():
             nc.unlink(missing_ok=True)
-
-
-def _run_pool(todo, out, n, study, finished, timeseries) -> None:
-    """The cases on ``n`` local worker processes, at most 2 n submitted at a time. Ctrl-C reaches only
-    this process (the workers ignore it): it stops the workers and raises KeyboardInterrupt."""
-    queue = iter(todo)
-
-    def submit(pool):
-        c = next(queue, None)
-        return None if c is None else pool.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries)
-
-    pool = _local_executor(n, study)
-    try:
-        with sigint_blocked():  # the workers are forked at the first submit: none starts with Ctrl-C pending
-            pending = {f for f in (submit(pool) for _ in range(2 * n)) if f is not None}
-        while pending:
-            complete, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for f in complete:
-                finished(f.result())
-                nxt = submit(pool)
-                if nxt is not None:
-                    pending.add(nxt)
-    except BaseException:
-        stop_workers(pool)
-        raise
-    pool.shutdown()
-
-
-_DASK_IN_FLIGHT = 1000  # cases submitted to a cluster at a time: a study's 100,000 scenarios are not all sent at once
-
-
-def _run_dask(todo, out, client, finished, timeseries=True):
-    """The cases on a dask cluster, at most ``_DASK_IN_FLIGHT`` submitted at a time; Ctrl-C cancels them."""
-    from dask.distributed import as_completed
-
-    queue = iter(todo)
-
-    def submit():
-        c = next(queue, None)
-        if c is None:
-            return None
-        key = f"decktow-{c.name}-{id(c)}"
-        return client.submit(run_case, c.name, c.scenario.model_dump(), str(out), timeseries, key=key, pure=False)
-
-    futures = [f for f in (submit() for _ in range(_DASK_IN_FLIGHT)) if f is not None]
-    running = as_completed(futures)
-    try:
-        for f in running:
-            finished(f.result())
-            nxt = submit()
-            if nxt is not None:
-                futures.append(nxt)
-                running.add(nxt)
-    except KeyboardInterrupt:
-        client.cancel(futures)
-        raise

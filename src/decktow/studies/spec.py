@@ -391,7 +391,7 @@ def _check_cases(source: tuple, named: list, workers: int | None, progress) -> l
             if progress and ((i + 1) % step == 0 or i + 1 == total):
                 progress(i + 1, total)
         return out
-    from .procs import worker_start
+    from ..batch import worker_start
 
     _TO_CHECK, out = (source, named), []
     pool = mp.get_context("fork").Pool(n, initializer=worker_start, initargs=(os.getpid(),))

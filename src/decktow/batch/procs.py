@@ -1,4 +1,4 @@
-"""Worker processes of studies (case runs, case checks, operability realisations): they ignore Ctrl-C,
+"""Worker processes of the batch engine (study cases, case checks, operability realisations): they ignore Ctrl-C,
 which the main process handles by stopping them, and they die with the main process, also when it is
 killed (kill -9). :func:`local_pool` is the process pool of ``decktow study`` and ``decktow
 operability``; :func:`stop_workers` kills its workers (Ctrl-C, an error)."""

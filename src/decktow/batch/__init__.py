@@ -1,0 +1,152 @@
+"""One batch engine for studies and operability studies: jobs run in this process, on a local process
+pool or on a dask.distributed cluster, with the same Ctrl-C and kill -9 behaviour everywhere.
+
+A job is ``(function, args)``: ``function(*args)`` runs where the engine puts it and returns a small
+result, handed to ``finished(result)`` in this process as jobs complete (in completion order). The
+caller keeps what is its own: what a job writes, the ``--out`` checks (:mod:`decktow.io`), resuming,
+and what an interruption leaves.
+
+- :func:`engine` picks the executor: a dask ``client`` (a cluster: jobs submitted at most
+  ``in_flight`` at a time, cancelled on :meth:`Engine.stop`); ``workers`` > 1 (a local pool of
+  :func:`.procs.local_pool`: forked after ``warm()`` compiled the kernel here, workers that ignore
+  Ctrl-C and die with this process, at most two jobs per worker in flight); else this process
+  (``around``, a context manager, wraps the jobs, e.g. one BLAS thread).
+- :meth:`Engine.run` runs the jobs; on any exception or Ctrl-C it stops the workers (killed, pending
+  jobs cancelled) and re-raises; :meth:`Engine.close` shuts a finished engine down.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import itertools
+from collections.abc import Callable, Iterable
+from concurrent.futures import FIRST_COMPLETED, wait
+
+from .procs import keep_heap, local_pool, sigint_blocked, stop_workers, warm_kernel, worker_start
+
+__all__ = [
+    "Engine",
+    "engine",
+    "keep_heap",
+    "local_pool",
+    "sigint_blocked",
+    "stop_workers",
+    "warm_kernel",
+    "worker_start",
+]
+
+DASK_IN_FLIGHT = 1000  # jobs submitted to a cluster at a time: a study's 100,000 cases are not all sent at once
+
+Job = tuple[Callable, tuple]
+
+
+class Engine:
+    """Runs jobs (:func:`engine`). ``remote``: the jobs run in other processes of a cluster."""
+
+    remote = False
+
+    def run(self, jobs: Iterable[Job], finished: Callable) -> None:
+        """Run ``jobs``, calling ``finished(result)`` for each as it completes; stop and re-raise on error."""
+        try:
+            self._run(iter(jobs), finished)
+        except BaseException:
+            self.stop()
+            raise
+
+    def _run(self, jobs, finished) -> None:
+        raise NotImplementedError
+
+    def stop(self) -> None:
+        """Abandon the running jobs (workers killed, pending jobs cancelled)."""
+
+    def close(self) -> None:
+        """Shut the engine down after its jobs."""
+
+
+class _Serial(Engine):
+    def __init__(self, around=None):
+        self.around = around
+
+    def _run(self, jobs, finished) -> None:
+        with self.around() if self.around is not None else contextlib.nullcontext():
+            for fn, args in jobs:
+                finished(fn(*args))
+
+
+class _Local(Engine):
+    def __init__(self, workers: int, warm=None, initializer=None, initargs=()):
+        self.workers = workers
+        self.pool = local_pool(workers, warm, initializer, initargs)
+
+    def _run(self, jobs, finished) -> None:
+        def submit():
+            job = next(jobs, None)
+            return None if job is None else self.pool.submit(job[0], *job[1])
+
+        with sigint_blocked():  # the workers are forked at the first submits: none starts with Ctrl-C pending
+            pending = {f for f in (submit() for _ in range(2 * self.workers)) if f is not None}
+        while pending:
+            complete, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for f in complete:
+                finished(f.result())
+                nxt = submit()
+                if nxt is not None:
+                    pending.add(nxt)
+
+    def stop(self) -> None:
+        stop_workers(self.pool)
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True)
+
+
+class _Dask(Engine):
+    remote = True
+
+    def __init__(self, client, in_flight: int = DASK_IN_FLIGHT):
+        self.client, self.in_flight, self.futures = client, in_flight, []
+        self._ids = itertools.count()
+
+    def _run(self, jobs, finished) -> None:
+        from dask.distributed import as_completed
+
+        def submit():
+            job = next(jobs, None)
+            if job is None:
+                return None
+            fn, args = job
+            key = f"decktow-{getattr(fn, '__name__', 'job')}-{id(self)}-{next(self._ids)}"
+            return self.client.submit(fn, *args, key=key, pure=False)
+
+        self.futures = [f for f in (submit() for _ in range(self.in_flight)) if f is not None]
+        running = as_completed(self.futures)
+        for f in running:
+            finished(f.result())
+            nxt = submit()
+            if nxt is not None:
+                self.futures.append(nxt)
+                running.add(nxt)
+
+    def stop(self) -> None:
+        if self.futures:
+            self.client.cancel(self.futures)
+
+
+def engine(
+    *,
+    workers: int = 1,
+    client=None,
+    warm: Callable | None = None,
+    initializer: Callable | None = None,
+    initargs=(),
+    around=None,
+    in_flight: int = DASK_IN_FLIGHT,
+) -> Engine:
+    """The engine for a batch: a dask ``client``'s cluster; else ``workers`` local processes (``warm``
+    runs here before they are forked, ``initializer(*initargs)`` in each); else this process, the jobs
+    inside ``around()`` when given."""
+    if client is not None:
+        return _Dask(client, in_flight)
+    if workers > 1:
+        return _Local(workers, warm, initializer, initargs)
+    return _Serial(around)
