@@ -422,9 +422,9 @@ def test_study_file_mistakes_without_pydantic_internals(tmp_path):
 def test_dask_submits_a_bounded_number_of_cases_at_a_time(tmp_path, monkeypatch):
     from dask.distributed import Client, LocalCluster
 
-    import decktow.studies.run as run
+    import decktow.batch as batch
 
-    monkeypatch.setattr(run, "_DASK_IN_FLIGHT", 2)
+    monkeypatch.setattr(batch, "DASK_IN_FLIGHT", 2)
     grid = '\n[grid]\n"wind.speed" = ["1 m/s", "2 m/s", "3 m/s", "4 m/s", "5 m/s"]\n'
     st = load_study(_write(tmp_path, "g.toml", SHORT.split("[[cases]]")[0] + grid))
     submitted = []

@@ -119,7 +119,7 @@ class _Dask(Engine):
             return self.client.submit(fn, *args, key=key, pure=False)
 
         self.futures = [f for f in (submit() for _ in range(self.in_flight)) if f is not None]
-        running = as_completed(self.futures)
+        running = as_completed(self.futures, loop=self.client.loop)  # the client need not be the default one
         for f in running:
             finished(f.result())
             nxt = submit()
@@ -140,13 +140,14 @@ def engine(
     initializer: Callable | None = None,
     initargs=(),
     around=None,
-    in_flight: int = DASK_IN_FLIGHT,
+    in_flight: int | None = None,
 ) -> Engine:
     """The engine for a batch: a dask ``client``'s cluster; else ``workers`` local processes (``warm``
     runs here before they are forked, ``initializer(*initargs)`` in each); else this process, the jobs
-    inside ``around()`` when given."""
+    inside ``around()`` when given. ``in_flight``: jobs submitted to a cluster at a time (default
+    :data:`DASK_IN_FLIGHT`)."""
     if client is not None:
-        return _Dask(client, in_flight)
+        return _Dask(client, in_flight or DASK_IN_FLIGHT)
     if workers > 1:
         return _Local(workers, warm, initializer, initargs)
     return _Serial(around)
