@@ -24,7 +24,7 @@ omitted, never filled with zeros.
 
 References
 ----------
-../shared/papers/000_6729f3d8dd7ea967.txt, section 3: peak front rope force (Fig. 12), landing gear
+Nan et al. 2025 (the winch paper), Aerospace 12(7):579, section 3: peak front rope force (Fig. 12), landing gear
 force range after the self-balance stage (Fig. 13a), centroid displacement (Fig. 14a), maximum lateral
 tire deformation and force (Figs. 20, 21), sideslip and off-ground intervals (Figs. 22, 23).
 """

@@ -138,7 +138,7 @@ def cardan_matrix(phi1, phi2, phi3):
 
     References
     ----------
-    Winch paper (../shared/papers/000_6729f3d8dd7ea967.txt), section 2.2.2, Eq. 17.
+    Winch paper (Nan et al. 2025, Aerospace 12(7):579), section 2.2.2, Eq. 17.
     """
     c1, s1 = math.cos(phi1), math.sin(phi1)
     c2, s2 = math.cos(phi2), math.sin(phi2)

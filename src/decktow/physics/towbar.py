@@ -63,7 +63,7 @@ def towbar_force(length, length_rate, free_length, stiffness, damping):
 
     References
     ----------
-    Rod paper (../shared/papers/001_4b3027bf9b9dad89.txt), section 3.2, F_g = k dL + c dL',
+    Rod paper (Nan et al. 2026, Aerospace 13:107), section 3.2, F_g = k dL + c dL',
     Table 4.
     """
     return stiffness * (length - free_length) + damping * length_rate

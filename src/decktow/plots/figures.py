@@ -5,7 +5,7 @@ draws only what exists in it: a figure whose variables are absent is skipped, ne
 
 References
 ----------
-../shared/papers/000_6729f3d8dd7ea967.txt, section 3: Fig. 12 (front winch rope force), Fig. 13
+Nan et al. 2025 (the winch paper), Aerospace 12(7):579, section 3: Fig. 12 (front winch rope force), Fig. 13
 (landing gear and tire forces), Fig. 14 (centroid displacement, velocity, Euler angles), Figs. 22 and
 23 (sideslip and off-ground flags), and the ship motion of section 2 (roll, pitch, heave).
 """

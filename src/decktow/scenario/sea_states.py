@@ -5,8 +5,8 @@ paper adds level 5. Level 0 (Table 1: "no wave") is a calm deck. Phases are not 
 
 References
 ----------
-../shared/papers/001_4b3027bf9b9dad89.txt, Tables 1, 6 and 7;
-../shared/papers/000_6729f3d8dd7ea967.txt, Tables 6 and 7.
+Nan et al. 2026 (the rod paper), Aerospace 13:107, Tables 1, 6 and 7;
+Nan et al. 2025 (the winch paper), Aerospace 12(7):579, Tables 6 and 7.
 """
 
 from __future__ import annotations

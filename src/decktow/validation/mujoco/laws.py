@@ -86,7 +86,7 @@ def ship_kinematics(ship, t):
 
     References
     ----------
-    Winch paper (../shared/papers/000_6729f3d8dd7ea967.txt), section 2.1.4, Eq. 11 (harmonic motions)
+    Winch paper (Nan et al. 2025), section 2.1.4, Eq. 11 (harmonic motions)
     and section 2.2.2, Eq. 17 (Cardan matrix).
     """
 
@@ -148,7 +148,7 @@ def wind_force(wind, ship_speed, area, drag_coefficient):
 
     References
     ----------
-    Winch paper, section 2.1.5, Eq. 12; rod paper (../shared/papers/001_4b3027bf9b9dad89.txt),
+    Winch paper, section 2.1.5, Eq. 12; rod paper (Nan et al. 2026),
     section 3.2 (air resistance 1/2 C_d S V^2, with rho as in docs/assumptions.md).
     """
     vx = wind.speed * math.cos(wind.direction) - ship_speed
