@@ -374,3 +374,37 @@ def test_report_never_replaces_a_report_decktow_did_not_write(tmp_path, monkeypa
     assert manifest["command"] == "run" and "report.html" in manifest["files"]
     result = invoke(["report", "out", "-q"], tmp_path, monkeypatch)  # its own report: replaced
     assert result.exit_code == 0, result.output
+
+
+def test_ctrl_c_while_forked_workers_render_figures_leaves_no_file_outside_the_manifest(tmp_path, monkeypatch):
+    """A SIGINT to decktow alone (``kill -INT``) while its forked renderers draw: they are stopped with it, so
+    no figure appears after the manifest was written (a later run would refuse it as a file decktow did not
+    write)."""
+    import contextlib
+    import signal
+
+    sys.path.insert(0, os.path.dirname(__file__))
+    from conftest_data import make_dataset
+    from decktow.plots import figures
+
+    real = figures.save_figure
+
+    def slow(fig, path):
+        if os.getpid() != parent:  # a forked renderer interrupts its parent (once), then draws on
+            with contextlib.suppress(FileExistsError):
+                os.close(os.open(tmp_path / "interrupted", os.O_CREAT | os.O_EXCL))
+                os.kill(parent, signal.SIGINT)
+            time.sleep(1.0)
+        return real(fig, path)
+
+    parent = os.getpid()
+    monkeypatch.setattr(figures, "save_figure", slow)
+    folder = open_out(tmp_path / "out")
+    with pytest.raises(KeyboardInterrupt), recording(folder):
+        atomic_write_text(folder.path / "results.nc", "written before the figures")
+        figures.paper_figures(make_dataset(n=50), folder.path / "figures", workers=2)
+        time.sleep(5)  # not reached before the interrupt
+    time.sleep(2.5)  # a renderer left running would have written its figures by now
+    files = {f for f in _tree(folder.path) if f != MANIFEST_NAME}
+    assert files <= set(_manifest(folder.path)["files"])
+    assert not any(f.endswith(".tmp") for f in files)

@@ -393,16 +393,22 @@ def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
                 list(pool.map(_render, [ds] * workers, [outdir] * workers, chunks, timeout=FIGURE_TIMEOUT_S))
                 pool.shutdown()
                 return [outdir / name for name in names]
-            except OSError:  # a full disk or a folder gone: rendering here would fail as well
-                for proc in list(getattr(pool, "_processes", {}).values()):
-                    proc.kill()
-                pool.shutdown(wait=False, cancel_futures=True)
+            except (OSError, KeyboardInterrupt):  # a full disk, a folder gone or Ctrl-C: the renderers stop here
+                _stop(pool)  # none writes a file after the --out manifest was written
                 raise
             except Exception:  # a broken or stuck worker: stop the pool, render everything here
-                for proc in list(getattr(pool, "_processes", {}).values()):
-                    proc.kill()
-                pool.shutdown(wait=False, cancel_futures=True)
+                _stop(pool)
     return _render(ds, outdir, names)
+
+
+def _stop(pool) -> None:
+    """Kill a pool's renderers and wait until they are gone, so none writes a file afterwards."""
+    procs = list(getattr(pool, "_processes", {}).values())
+    for proc in procs:
+        proc.kill()
+    for proc in procs:
+        proc.join(timeout=FIGURE_TIMEOUT_S)
+    pool.shutdown(wait=False, cancel_futures=True)
 
 
 def _render(ds: xr.Dataset, outdir: Path, names: list[str]) -> list[Path]:
