@@ -408,3 +408,20 @@ def test_ctrl_c_while_forked_workers_render_figures_leaves_no_file_outside_the_m
     files = {f for f in _tree(folder.path) if f != MANIFEST_NAME}
     assert files <= set(_manifest(folder.path)["files"])
     assert not any(f.endswith(".tmp") for f in files)
+
+
+def test_a_foreign_file_named_like_a_figure_is_refused_before_the_run(tmp_path, monkeypatch):
+    """With --overwrite a user's figures/fig12_front_rope_force.png is refused by name before anything is
+    simulated (not after the run, with results.nc already written), and from Result.to_files alike."""
+    out = tmp_path / "out"
+    (out / "figures").mkdir(parents=True)
+    (out / "figures" / "fig12_front_rope_force.png").write_text("mine")
+    before = _tree(out)
+    result = invoke(["run", "--out", "out", *SHORT, "--overwrite", "-q"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert "nothing was simulated" in text and "figures/fig12_front_rope_force.png exists" in text
+    assert _tree(out) == before
+    result = invoke(["run", "--out", "out", *SHORT, "--overwrite", "-q", "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output  # without figures that name is not written: the file stays
+    assert _tree(out)["figures/fig12_front_rope_force.png"] == b"mine"

@@ -341,9 +341,9 @@ def run(
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
     model = _check_budget(sc, max_memory, max_steps)
-    from .result import RUN_FILES
+    from .result import run_files
 
-    folder = _open_out(out, overwrite, "run", RUN_FILES, report)
+    folder = _open_out(out, overwrite, "run", run_files(figures), report)
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")

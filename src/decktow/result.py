@@ -18,6 +18,17 @@ from .io import atomic_write_text, write_netcdf
 
 RUN_FILES = ("results.nc", "summary.json", "scenario.toml")  # what every run writes into its folder
 
+
+def run_files(figures: bool = True) -> list[str]:
+    """The files a run may write into its folder (with ``figures``, every figure it may draw): a file of
+    one of these names that decktow did not write is refused before the run."""
+    if not figures:
+        return list(RUN_FILES)
+    from .plots.figures import figure_names
+
+    return [*RUN_FILES, *(f"figures/{name}" for name in figure_names())]
+
+
 __all__ = ["Result", "build_dataset", "run_arrays"]
 
 
@@ -137,7 +148,7 @@ class Result:
         from .io import writing
         from .scenario.load import to_toml
 
-        with writing(out, command="run", overwrite=overwrite, expect=RUN_FILES) as folder:
+        with writing(out, command="run", overwrite=overwrite, expect=run_files(figures)) as folder:
             out = Path(folder.path)
             paths = {"results": out / "results.nc", "summary": out / "summary.json", "scenario": out / "scenario.toml"}
             folder.retract("summary.json")  # the earlier run's: never beside this run's other files

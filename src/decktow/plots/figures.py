@@ -401,6 +401,14 @@ def paper_figures(ds: xr.Dataset, outdir: Path, workers: int = 1) -> list[Path]:
     return _render(ds, outdir, names)
 
 
+def figure_names() -> list[str]:
+    """Every file name :func:`paper_figures` may write (the winch and the rod paper's sets and the declared
+    figures): what a run claims in ``--out/figures`` before it simulates."""
+    empty = xr.Dataset()
+    plans = (_paper_plan(empty), _rod_plan(empty), _declared_plan(empty))
+    return sorted({name for plan in plans for name, _, _ in plan})
+
+
 def _stop(pool) -> None:
     """Kill a pool's renderers and wait until they are gone, so none writes a file afterwards."""
     procs = list(getattr(pool, "_processes", {}).values())
