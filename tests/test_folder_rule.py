@@ -425,3 +425,28 @@ def test_a_foreign_file_named_like_a_figure_is_refused_before_the_run(tmp_path, 
     result = invoke(["run", "--out", "out", *SHORT, "--overwrite", "-q", "--no-figures"], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output  # without figures that name is not written: the file stays
     assert _tree(out)["figures/fig12_front_rope_force.png"] == b"mine"
+
+
+@pytest.mark.parametrize(
+    "command, name",
+    [
+        ("operability", "figures/gumbel_max_rope_tension_N.front.png"),
+        ("operability", "extremes.parquet"),
+        ("study", "figures/rope_tension.png"),
+        ("study", "paper_comparison.csv"),
+    ],
+)
+def test_a_foreign_file_a_study_writes_last_is_refused_before_it_runs(tmp_path, monkeypatch, command, name):
+    """Files a study or an operability study writes after its cases (figures named by their extremes,
+    extremes.parquet, paper_comparison.csv): a foreign one is refused by name before any case runs, even
+    with --overwrite; the folder is left as it was."""
+    (tmp_path / "s.toml").write_text(OPERABILITY if command == "operability" else STUDY)
+    target = tmp_path / "out" / name
+    target.parent.mkdir(parents=True)
+    target.write_text("mine")
+    before = _tree(tmp_path / "out")
+    result = invoke([command, "s.toml", "--out", "out", "--workers", "1", "-q", "--overwrite"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    assert f"{name} exists and decktow did not write it" in flat(result.stderr)
+    assert "nothing was simulated" in flat(result.stderr)
+    assert _tree(tmp_path / "out") == before

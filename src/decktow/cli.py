@@ -464,9 +464,10 @@ def study(
     if workers is not None and workers < 1:
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
-    from .studies.run import STUDY_FILES
+    from .studies.run import STUDY_OUTPUTS
 
-    folder = _open_out(out, overwrite, "study", STUDY_FILES, report)
+    expect = [*STUDY_OUTPUTS, *(["figures/*.png"] if figures and timeseries else [])]
+    folder = _open_out(out, overwrite, "study", expect, report)
     from .io import OutFolderError, recording
 
     with recording(folder):  # the study's files in --out's manifest (a --resume keeps its cases)

@@ -26,6 +26,7 @@ This module imports nothing else from decktow, so any module may use it without 
 from __future__ import annotations
 
 import contextlib
+import fnmatch
 import glob
 import json
 import os
@@ -482,9 +483,9 @@ def open_out(
     probe file is created and deleted); a folder another process is writing (locked); a folder with a
     link leading out of it; unless ``overwrite``, a folder holding files decktow did not write (not in
     its manifest; the first few named) or another command's results (its manifest names the command);
-    a file of ``expect`` (relative paths the command will write) that decktow may not replace, even
-    with ``overwrite``. ``add``: the command adds files to a folder of any kind (``decktow report``):
-    the folder's files are neither refused nor deleted, its manifest's command is kept. Temporary
+    a file of ``expect`` (relative paths the command will write, or patterns with ``*``) that decktow
+    may not replace, even with ``overwrite``. ``add``: the command adds files to a folder of any kind
+    (``decktow report``): the folder's files are neither refused nor deleted, its manifest's command is kept. Temporary
     files of a killed decktow write (``.<name>.<8 hex digits>.tmp`` beside a file of the manifest) are
     deleted.
     """
@@ -511,6 +512,16 @@ def open_out(
         raise
 
 
+def _expected(root: Path, files: list[str], expect) -> list[str]:
+    """The relative paths of ``expect`` (names, or patterns with ``*`` such as ``figures/gumbel_*.png`` for
+    files whose names the command knows only when it writes them); a pattern stands for the files there
+    that match it."""
+    out = set()
+    for rel in expect:
+        out |= set(fnmatch.filter(files, rel)) if "*" in rel else {rel}
+    return sorted(out)
+
+
 def _open_locked(path, root, fd, created, overwrite, command, expect, add) -> OutFolder:
     files = _files(root)
     kind, listed = _read_manifest(root)
@@ -530,7 +541,7 @@ def _open_locked(path, root, fd, created, overwrite, command, expect, add) -> Ou
     foreign = [f for f in files if f not in listed and f != MANIFEST_NAME and f not in temporaries]
     leaving = _leaving_links(root, files)
     problems = _refusals(path, command, kind, theirs, foreign, leaving, overwrite, add)
-    for rel in sorted(set(expect)):
+    for rel in _expected(root, files, expect):
         target = root / rel
         if (target.exists() or target.is_symlink()) and rel not in ours:
             problems.append(

@@ -51,6 +51,11 @@ OPERABILITY_FILES = (
     "extremes.csv",
     "envelope.nc",
     "report.md",
+    "extremes.parquet",
+    "operability.csv",
+    "figures/envelope*.png",  # the figures' names come from the conditions and the extremes
+    "figures/exceedance_*.png",
+    "figures/gumbel_*.png",
 )
 
 

@@ -39,6 +39,7 @@ __all__ = [
 
 
 STUDY_FILES = ("study.json", "cases.csv", "cases.parquet")  # beside results/<case>.{nc,json}
+STUDY_OUTPUTS = (*STUDY_FILES, "paper_comparison.csv")  # and, once its cases ran, figures/*.png
 
 
 class StudyError(ValueError):
