@@ -125,9 +125,14 @@ def test_a_run_into_a_study_folder_is_refused_and_overwrite_keeps_the_study(tmp_
     after = _tree(s)
     assert {k: after[k] for k in study if k != MANIFEST_NAME} == {k: v for k, v in study.items() if k != MANIFEST_NAME}
     assert _manifest(s)["command"] == "run" and "results.nc" in after
-    # and the study cannot be resumed there without --overwrite: its files are no longer this folder's own
+    # and the study is resumed there only with --overwrite: the folder is now the run's, the study's kept beside
     result = invoke(["study", "s.toml", "--out", "S", "--workers", "1", "-q", "--resume"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
+    assert "holds the results of `decktow run`" in flat(result.stderr)
+    args = ["study", "s.toml", "--out", "S", "--workers", "1", "-q", "--resume", "--overwrite", "--no-figures"]
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert {"results.nc", "summary.json", "study.json", "results/a.nc"} <= set(_tree(s))
 
 
 def test_the_kind_of_a_folder_comes_from_its_manifest(tmp_path):
@@ -147,6 +152,30 @@ def test_the_kind_of_a_folder_comes_from_its_manifest(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == sorted([MANIFEST_NAME, "cases.csv", "results.nc", "study.json"])
     with pytest.raises(OutFolderError, match="cases.csv exists and decktow did not write it"):
         open_out(out, command="run", overwrite=True, expect=["cases.csv"])
+
+
+def test_another_commands_results_kept_with_overwrite_stay_known_as_decktows(tmp_path):
+    """A run written with --overwrite beside a study: the manifest still knows the study's files as the
+    study's (not as files decktow did not write), so the study can be finished there with --overwrite,
+    its own files replaced and the run's kept; without --overwrite each is refused as the other's results."""
+    out = tmp_path / "out"
+    _write(open_out(out, command="study"), ["study.json", "cases.csv"])
+    _write(open_out(out, command="run", overwrite=True), ["results.nc"])
+    assert _manifest(out)["others"] == {"study": ["cases.csv", "study.json"]}
+    with pytest.raises(OutFolderError) as refused:
+        open_out(out, command="study")
+    assert "holds the results of `decktow run` (1 file(s): results.nc)" in str(refused.value)
+    assert "did not write" not in str(refused.value)
+    study = open_out(out, command="study", overwrite=True, expect=["study.json", "cases.csv"])
+    assert study.old == {"study.json", "cases.csv"}
+    _write(study, ["study.json"])  # cases.csv not written again: deleted as the study's own earlier file
+    assert sorted(p.name for p in out.iterdir()) == sorted([MANIFEST_NAME, "results.nc", "study.json"])
+    manifest = _manifest(out)
+    assert manifest["command"] == "study" and manifest["files"] == ["study.json"]
+    assert manifest["others"] == {"run": ["results.nc"]}
+    with pytest.raises(OutFolderError, match=r"holds the results of `decktow study` \(1 file"):
+        open_out(out, command="run")
+    assert open_out(out, command="run", overwrite=True).old == {"results.nc"}
 
 
 # --- links and forged manifests: nothing outside --out

@@ -12,7 +12,8 @@ same for every command and API function that writes a folder:
 - decktow replaces or deletes only the files its manifest lists, and only for the same kind of output
   (a run's files by a run, a study's by the same study); a folder holding files decktow did not write,
   or another command's results, is refused unless ``overwrite``, and even then none of those files is
-  deleted or replaced (a file decktow would write over is refused by name);
+  deleted or replaced (a file decktow would write over is refused by name); the manifest keeps another
+  command's files as that command's (``"others"``: {command: files}), never this command's to replace;
 - nothing outside the folder is touched: every path is resolved, a symbolic link in the folder that
   leads out of it is refused, a manifest entry outside the folder or under a link is ignored;
 - one process at a time: the folder is locked (``flock`` on the folder) while it is written, so a
@@ -176,6 +177,7 @@ class OutFolder:
     keep_old: bool = False
     lock: int | None = None  # the locked folder's file descriptor
     changed: bool = False  # a file was claimed or removed: the manifest says incomplete until finish
+    others: dict = field(default_factory=dict)  # {command: files} of other commands kept beside (--overwrite)
 
     @property
     def root(self) -> str:
@@ -212,6 +214,9 @@ class OutFolder:
         """The manifest lists ``files`` (relative paths), sorted; written atomically. ``complete``: every
         file of the command was written (False while writing and after a write cut short)."""
         doc = {"written_by": "decktow", "command": self.command, "complete": complete, "files": sorted(files)}
+        others = {k: sorted(r for r in v if _regular(Path(self.root), r)) for k, v in sorted(self.others.items())}
+        if any(others.values()):  # still decktow's, of another command: never this command's to replace
+            doc["others"] = {k: v for k, v in others.items() if v}
         atomic_write_text(self.path / MANIFEST_NAME, json.dumps(doc, indent=1) + "\n")
 
     def retract(self, rel: str) -> None:
@@ -363,17 +368,11 @@ def _remove_empty_parents(folder: Path, top: Path) -> None:
         folder = folder.parent
 
 
-def _read_manifest(folder: Path) -> tuple[str | None, set]:
-    """The command and the relative paths of an earlier manifest (only plain relative paths inside the
-    folder); (None, empty) when there is none or it cannot be read."""
-    try:
-        doc = json.loads((folder / MANIFEST_NAME).read_text(encoding="utf-8"))
-        files, command = doc["files"], doc.get("command", "run")
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
-        return None, set()
-    if not isinstance(files, list) or not isinstance(command, str):
-        return None, set()
-    return command, {
+def _plain(files) -> set:
+    """The plain relative paths inside the folder among a manifest's ``files`` (a list)."""
+    if not isinstance(files, list):
+        return set()
+    return {
         f
         for f in files
         if isinstance(f, str)
@@ -384,6 +383,21 @@ def _read_manifest(folder: Path) -> tuple[str | None, set]:
         and f != MANIFEST_NAME
         and Path(f).as_posix() == f
     }
+
+
+def _read_manifest(folder: Path) -> tuple[str | None, set, dict]:
+    """The command, the relative paths of an earlier manifest (only plain relative paths inside the
+    folder) and those of other commands it keeps beside them ({command: paths}); (None, empty, {}) when
+    there is none or it cannot be read."""
+    try:
+        doc = json.loads((folder / MANIFEST_NAME).read_text(encoding="utf-8"))
+        files, command, others = doc["files"], doc.get("command", "run"), doc.get("others", {})
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None, set(), {}
+    if not isinstance(files, list) or not isinstance(command, str):
+        return None, set(), {}
+    others = others if isinstance(others, dict) else {}
+    return command, _plain(files), {k: _plain(v) for k, v in others.items() if isinstance(k, str) and k != command}
 
 
 def _files(folder: Path) -> list[str]:
@@ -455,7 +469,7 @@ def _refusals(path: Path, command: str, kind, theirs, foreign, leaving, overwrit
     problems = []
     if theirs:
         problems.append(
-            f"--out {path}: holds the results of `decktow {kind}` ({len(theirs)} file(s): {_listing(theirs)}); "
+            f"--out {path}: holds the results of {kind} ({len(theirs)} file(s): {_listing(theirs)}); "
             f"the rule is another --out for this `decktow {command}`, or --overwrite: decktow then writes "
             "beside them and deletes or replaces none of them"
         )
@@ -524,13 +538,14 @@ def _expected(root: Path, files: list[str], expect) -> list[str]:
 
 def _open_locked(path, root, fd, created, overwrite, command, expect, add) -> OutFolder:
     files = _files(root)
-    kind, listed = _read_manifest(root)
+    kind, listed, others = _read_manifest(root)
     if add:
         command = kind or command
-    same = kind is None or kind == command
-    listed = {f for f in listed if _regular(root, f)}  # no entry under a link, nor a link itself
-    ours = listed if same else set()
+    kinds = {k: {f for f in v if _regular(root, f)} for k, v in {**others, kind or command: listed}.items()}
+    listed = set().union(*kinds.values())  # no entry under a link, nor a link itself
+    ours = kinds.pop(command, set())
     theirs = sorted(listed - ours)
+    kind = ", ".join(f"`decktow {k}`" for k, v in sorted(kinds.items()) if v)
     temporaries = [
         f
         for f in files
@@ -552,4 +567,5 @@ def _open_locked(path, root, fd, created, overwrite, command, expect, add) -> Ou
         raise OutFolderError(problems)
     for f in temporaries:
         (root / f).unlink(missing_ok=True)
-    return OutFolder(path=path, old=ours, command=command, created=created, keep_old=add, lock=fd)
+    others = {k: v for k, v in kinds.items() if v}
+    return OutFolder(path=path, old=ours, command=command, created=created, keep_old=add, lock=fd, others=others)
