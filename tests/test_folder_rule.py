@@ -479,3 +479,20 @@ def test_a_foreign_file_a_study_writes_last_is_refused_before_it_runs(tmp_path, 
     assert f"{name} exists and decktow did not write it" in flat(result.stderr)
     assert "nothing was simulated" in flat(result.stderr)
     assert _tree(tmp_path / "out") == before
+
+
+@pytest.mark.parametrize("command, name", [("study", "study.json"), ("operability", "operability.json")])
+def test_resume_of_a_folder_with_a_damaged_identity_file_names_it(tmp_path, monkeypatch, command, name):
+    """--resume into a folder whose study.json / operability.json was damaged: exit 2 and one line naming
+    the file, no JSONDecodeError traceback; nothing is run or changed."""
+    (tmp_path / "s.toml").write_text(OPERABILITY if command == "operability" else STUDY)
+    args = [command, "s.toml", "--out", "out", "--workers", "1", "-q", "--no-figures"]
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    (tmp_path / "out" / name).write_text("{damaged")
+    before = _tree(tmp_path / "out")
+    result = invoke([*args, "--resume"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert f"{name}: cannot be read" in text and "Traceback" not in result.output
+    assert _tree(tmp_path / "out") == before

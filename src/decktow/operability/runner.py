@@ -133,6 +133,20 @@ def run_batch(task: dict) -> dict:
     return {"key": task["key"], "records": records}
 
 
+def _read_json(path: Path) -> dict:
+    """A JSON object decktow wrote into --out; OperabilityError naming the file when it is damaged."""
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise OperabilityError(
+            f"{path}: cannot be read ({exc}); the rule is the file as decktow wrote it: run the study into "
+            "another --out"
+        ) from None
+    if not isinstance(doc, dict):
+        raise OperabilityError(f"{path}: not a JSON object; the rule is the file as decktow wrote it: another --out")
+    return doc
+
+
 def read_records(out: Path, key: str) -> dict[int, dict]:
     """Every finished realisation of a condition in ``out``: {index: record}."""
     folder = condition_folder(out, key)
@@ -140,7 +154,7 @@ def read_records(out: Path, key: str) -> dict[int, dict]:
     if not folder.is_dir():
         return found
     for f in sorted(folder.glob("*.json")):
-        doc = json.loads(f.read_text(encoding="utf-8"))
+        doc = _read_json(f)
         if doc.get("key") != key:
             continue
         for r in doc["records"]:
@@ -273,7 +287,7 @@ def _check_out(out: Path, study: OperabilityStudy, resume: bool, keep_timeseries
     fingerprint = code_fingerprint()
     have_any = any((out / "realisations").rglob("*.json")) if (out / "realisations").is_dir() else False
     if manifest_path.is_file():
-        old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        old = _read_json(manifest_path)
         if not resume and have_any:
             raise OperabilityError(
                 f"{out} already holds realisations of a study; the rule is --resume to finish it or another --out"

@@ -224,7 +224,15 @@ def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tup
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     manifest_path = out / "study.json"
     if manifest_path.is_file():
-        old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        try:
+            old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise StudyError(
+                f"{manifest_path}: cannot be read ({exc}); the rule is the file as decktow wrote it: run the "
+                "study into another --out"
+            ) from None
+        if not isinstance(old, dict):
+            raise StudyError(f"{manifest_path}: not a JSON object; the rule is the file as decktow wrote it")
         differs = _differences(old, manifest)
         if resume and differs:
             raise StudyError(
