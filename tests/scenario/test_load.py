@@ -478,3 +478,12 @@ def test_an_explicit_phase_with_a_sea_state_survives_toml(tmp_path):
     f = tmp_path / "s.toml"
     f.write_text(to_toml(sc))
     assert load_scenario(f) == sc
+
+
+def test_an_unknown_key_points_to_the_show_of_its_own_scenario():
+    """A tow-bar scenario's unknown key points to `decktow show rod-traction` (whose keys it has), not to
+    the winch preset's."""
+    with pytest.raises(ScenarioError) as exc:
+        load_scenario("rod-traction", ["tractors.tractor.drive.sped=1 m/s"])
+    text = str(exc.value)
+    assert "unknown key" in text and "`decktow show rod-traction` lists every key" in text

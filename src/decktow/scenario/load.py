@@ -505,7 +505,8 @@ def _format_errors(raw: dict, exc: ValidationError, where: str) -> list[str]:
                 lines.append(f"{where}: {msg}")
                 continue
         if err["type"] == "extra_forbidden":
-            msg = "unknown key (check the spelling; `decktow show three-winch` lists every key)"
+            shown_by = where if where and not any(c.isspace() for c in where) else "three-winch"
+            msg = f"unknown key (check the spelling; `decktow show {shown_by}` lists every key)"
         if err["type"] == "missing":
             msg = "required key is missing"
         value = err.get("input")
