@@ -89,3 +89,16 @@ def test_a_utf8_record_with_a_byte_order_mark_is_read(tmp_path):
     spec = tmp_path / "spec.csv"
     spec.write_bytes(b"\xef\xbb\xbfomega_rad_per_s,s_m2_s\n0.1,1\n0.2,2\n0.3,1\n")
     assert S.read_spectrum_csv(spec).omega.tolist() == [0.1, 0.2, 0.3]
+
+
+@pytest.mark.parametrize(
+    "tp, says",
+    [("0.05 s", "has no energy between 0 and 12 rad/s"), ("0.6 s", "overlaps the frequencies of ship.rao")],
+)
+def test_a_peak_period_outside_the_band_is_named_with_its_rule(tp, says):
+    """A Tp whose spectrum lies above the synthesised band (or the RAO's frequencies): the key, its value
+    and the rule, not the synthesis' internal words."""
+    with pytest.raises(ScenarioError) as exc:
+        compile_model(load_scenario("three-winch-irregular", [f"sea.tp={tp}"]))
+    text = str(exc.value)
+    assert f"sea.tp = {tp}: " in text and says in text and "the rule is" in text

@@ -174,6 +174,23 @@ def _data_file(key: str, value, read):
         raise ScenarioError([f"{key} = {name!r}: {text}"]) from None
 
 
+def _sea_refusal(sea, exc: Exception) -> str:
+    """A sea that cannot be synthesised, in the project's words: a spectrum outside the band decktow
+    synthesises (0 .. 12 rad/s, capped by the RAO's frequencies) names the key that put it there (its
+    period, or the table)."""
+    text = str(exc)
+    period = {"jonswap": "tp", "pierson-moskowitz": "tp", "bretschneider": "tp", "ittc": "t1"}.get(sea.spectrum)
+    given = f"sea.{period} = {getattr(sea, period):g} s" if period else "sea.table"
+    if text.startswith("spectrum: S(omega)"):
+        return (
+            f"{given}: the spectrum ({sea.spectrum}) has no energy between 0 and 12 rad/s, the band decktow "
+            "synthesises; the rule is a sea spectrum inside that band (a longer period)"
+        )
+    if text.startswith("component band"):
+        return f"{given}: {text}; the rule is a sea spectrum that overlaps the frequencies of ship.rao"
+    return f"[sea]: {text}"
+
+
 def _spectrum(sea):
     """S(omega) [m^2 s] of the scenario's ``[sea]`` (decktow.sea.spectra) and its description."""
     from ...sea import spectra as SP
@@ -346,7 +363,7 @@ def sea_motion_table(sc, dt: float, n: int, rao=None, plan=None):
     except ScenarioError:
         raise  # a data file's refusal, its key named (_data_file)
     except (ValueError, OSError) as exc:
-        raise ScenarioError([f"[sea]: {exc}"]) from None
+        raise ScenarioError([_sea_refusal(sea, exc)]) from None
     table = np.ascontiguousarray(table, dtype=np.float64)
     _ramp(table, dt, sea.ramp)
     meta["sea_ramp_s"] = sea.ramp
