@@ -496,3 +496,12 @@ def test_resume_of_a_folder_with_a_damaged_identity_file_names_it(tmp_path, monk
     text = flat(result.stderr)
     assert f"{name}: cannot be read" in text and "Traceback" not in result.output
     assert _tree(tmp_path / "out") == before
+
+
+def test_an_out_that_is_a_dangling_link_is_refused_as_such(tmp_path):
+    """--out a link to a folder that does not exist: refused saying so (not "not a folder"), nothing created
+    at the link's target."""
+    (tmp_path / "out").symlink_to(tmp_path / "gone")
+    with pytest.raises(OutFolderError, match="a symbolic link to .*gone, which does not exist"):
+        open_out(tmp_path / "out")
+    assert not (tmp_path / "gone").exists()

@@ -505,6 +505,13 @@ def open_out(
     """
     path = Path(path)
     created = not path.exists() and not path.is_symlink()
+    if path.is_symlink() and not path.exists():
+        raise OutFolderError(
+            [
+                f"--out {path}: a symbolic link to {os.readlink(path)}, which does not exist; the rule is a folder "
+                "(new or decktow's) or a link to one"
+            ]
+        )
     if (path.exists() or path.is_symlink()) and not path.is_dir():
         raise OutFolderError([f"--out {path}: exists and is not a folder; the rule is a folder (new or decktow's)"])
     try:
