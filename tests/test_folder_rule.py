@@ -505,3 +505,18 @@ def test_an_out_that_is_a_dangling_link_is_refused_as_such(tmp_path):
     with pytest.raises(OutFolderError, match="a symbolic link to .*gone, which does not exist"):
         open_out(tmp_path / "out")
     assert not (tmp_path / "gone").exists()
+
+
+def test_a_foreign_case_result_is_named_by_the_folder_rule_not_taken_for_a_finished_case(tmp_path, monkeypatch):
+    """--overwrite into a folder with the user's results/a.json: refused naming that file (decktow did not
+    write it), not told to --resume a study that is not there; the file is kept."""
+    (tmp_path / "s.toml").write_text(STUDY)
+    (tmp_path / "out" / "results").mkdir(parents=True)
+    (tmp_path / "out" / "results" / "a.json").write_text("mine")
+    before = _tree(tmp_path / "out")
+    args = ["study", "s.toml", "--out", "out", "--workers", "1", "-q", "--overwrite", "--no-figures"]
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert "results/a.json exists and decktow did not write it" in text and "--resume" not in text
+    assert _tree(tmp_path / "out") == before

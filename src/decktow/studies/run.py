@@ -201,7 +201,7 @@ def run_study(
     with writing(out, command="study", overwrite=overwrite, expect=STUDY_FILES) as folder:
         out = Path(folder.path)
         manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
-        have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
+        have_any, have = _check_out(out, manifest, resume, timeseries, folder.old)  # reads only
         own_client = client is None and scheduler is not None
         if own_client:
             client = connect_scheduler(scheduler, connect_timeout)  # before anything is written
@@ -216,10 +216,13 @@ def run_study(
                 client.close()
 
 
-def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tuple[set, set]:
+def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool, listed=None) -> tuple[set, set]:
     """The finished cases in ``out`` (any, and those --resume keeps), after the refusals of an ``out``
-    that holds another study's results. Writes nothing."""
+    that holds another study's results. ``listed``: the files of this study in the folder's manifest; a
+    case result that is not among them is no finished case (the folder rule refuses it). Writes nothing."""
     have_any = finished_cases(out, timeseries=False)  # any finished case (.json): refused without --resume
+    if listed is not None:
+        have_any = {c for c in have_any if result_paths(out, c)[1].relative_to(out).as_posix() in listed}
     # finished in this layout (with its .nc when the study keeps time series): skipped by --resume
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     manifest_path = out / "study.json"
