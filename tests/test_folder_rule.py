@@ -125,9 +125,14 @@ def test_a_run_into_a_study_folder_is_refused_and_overwrite_keeps_the_study(tmp_
     after = _tree(s)
     assert {k: after[k] for k in study if k != MANIFEST_NAME} == {k: v for k, v in study.items() if k != MANIFEST_NAME}
     assert _manifest(s)["command"] == "run" and "results.nc" in after
-    # and the study cannot be resumed there without --overwrite: its files are no longer this folder's own
+    # and the study is resumed there only with --overwrite: the folder is now the run's, the study's kept beside
     result = invoke(["study", "s.toml", "--out", "S", "--workers", "1", "-q", "--resume"], tmp_path, monkeypatch)
     assert result.exit_code == 2, result.output
+    assert "holds the results of `decktow run`" in flat(result.stderr)
+    args = ["study", "s.toml", "--out", "S", "--workers", "1", "-q", "--resume", "--overwrite", "--no-figures"]
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    assert {"results.nc", "summary.json", "study.json", "results/a.nc"} <= set(_tree(s))
 
 
 def test_the_kind_of_a_folder_comes_from_its_manifest(tmp_path):
@@ -147,6 +152,30 @@ def test_the_kind_of_a_folder_comes_from_its_manifest(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == sorted([MANIFEST_NAME, "cases.csv", "results.nc", "study.json"])
     with pytest.raises(OutFolderError, match="cases.csv exists and decktow did not write it"):
         open_out(out, command="run", overwrite=True, expect=["cases.csv"])
+
+
+def test_another_commands_results_kept_with_overwrite_stay_known_as_decktows(tmp_path):
+    """A run written with --overwrite beside a study: the manifest still knows the study's files as the
+    study's (not as files decktow did not write), so the study can be finished there with --overwrite,
+    its own files replaced and the run's kept; without --overwrite each is refused as the other's results."""
+    out = tmp_path / "out"
+    _write(open_out(out, command="study"), ["study.json", "cases.csv"])
+    _write(open_out(out, command="run", overwrite=True), ["results.nc"])
+    assert _manifest(out)["others"] == {"study": ["cases.csv", "study.json"]}
+    with pytest.raises(OutFolderError) as refused:
+        open_out(out, command="study")
+    assert "holds the results of `decktow run` (1 file(s): results.nc)" in str(refused.value)
+    assert "did not write" not in str(refused.value)
+    study = open_out(out, command="study", overwrite=True, expect=["study.json", "cases.csv"])
+    assert study.old == {"study.json", "cases.csv"}
+    _write(study, ["study.json"])  # cases.csv not written again: deleted as the study's own earlier file
+    assert sorted(p.name for p in out.iterdir()) == sorted([MANIFEST_NAME, "results.nc", "study.json"])
+    manifest = _manifest(out)
+    assert manifest["command"] == "study" and manifest["files"] == ["study.json"]
+    assert manifest["others"] == {"run": ["results.nc"]}
+    with pytest.raises(OutFolderError, match=r"holds the results of `decktow study` \(1 file"):
+        open_out(out, command="run")
+    assert open_out(out, command="run", overwrite=True).old == {"results.nc"}
 
 
 # --- links and forged manifests: nothing outside --out
@@ -406,3 +435,119 @@ def test_the_file_writers_of_the_api_replace_no_file_unless_told(tmp_path):
         assert path.read_text() == "mine"
         write(path, overwrite=True)
         assert path.stat().st_size > 100
+
+
+def test_ctrl_c_while_forked_workers_render_figures_leaves_no_file_outside_the_manifest(tmp_path, monkeypatch):
+    """A SIGINT to decktow alone (``kill -INT``) while its forked renderers draw: they are stopped with it, so
+    no figure appears after the manifest was written (a later run would refuse it as a file decktow did not
+    write)."""
+    import contextlib
+    import signal
+
+    from conftest_data import make_dataset
+    from decktow.plots import figures
+
+    real = figures.save_figure
+
+    def slow(fig, path):
+        if os.getpid() != parent:  # a forked renderer interrupts its parent (once), then draws on
+            with contextlib.suppress(FileExistsError):
+                os.close(os.open(tmp_path / "interrupted", os.O_CREAT | os.O_EXCL))
+                os.kill(parent, signal.SIGINT)
+            time.sleep(1.0)
+        return real(fig, path)
+
+    parent = os.getpid()
+    monkeypatch.setattr(figures, "save_figure", slow)
+    folder = open_out(tmp_path / "out")
+    with pytest.raises(KeyboardInterrupt), recording(folder):
+        atomic_write_text(folder.path / "results.nc", "written before the figures")
+        figures.paper_figures(make_dataset(n=50), folder.path / "figures", workers=2)
+        time.sleep(5)  # not reached before the interrupt
+    time.sleep(2.5)  # a renderer left running would have written its figures by now
+    files = {f for f in _tree(folder.path) if f != MANIFEST_NAME}
+    assert files <= set(_manifest(folder.path)["files"])
+    assert not any(f.endswith(".tmp") for f in files)
+
+
+def test_a_foreign_file_named_like_a_figure_is_refused_before_the_run(tmp_path, monkeypatch):
+    """With --overwrite a user's figures/fig12_front_rope_force.png is refused by name before anything is
+    simulated (not after the run, with results.nc already written), and from Result.to_files alike."""
+    out = tmp_path / "out"
+    (out / "figures").mkdir(parents=True)
+    (out / "figures" / "fig12_front_rope_force.png").write_text("mine")
+    before = _tree(out)
+    result = invoke(["run", "--out", "out", *SHORT, "--overwrite", "-q"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert "nothing was simulated" in text and "figures/fig12_front_rope_force.png exists" in text
+    assert _tree(out) == before
+    result = invoke(["run", "--out", "out", *SHORT, "--overwrite", "-q", "--no-figures"], tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output  # without figures that name is not written: the file stays
+    assert _tree(out)["figures/fig12_front_rope_force.png"] == b"mine"
+
+
+@pytest.mark.parametrize(
+    "command, name",
+    [
+        ("operability", "figures/gumbel_max_rope_tension_N.front.png"),
+        ("operability", "extremes.parquet"),
+        ("study", "figures/rope_tension.png"),
+        ("study", "paper_comparison.csv"),
+    ],
+)
+def test_a_foreign_file_a_study_writes_last_is_refused_before_it_runs(tmp_path, monkeypatch, command, name):
+    """Files a study or an operability study writes after its cases (figures named by their extremes,
+    extremes.parquet, paper_comparison.csv): a foreign one is refused by name before any case runs, even
+    with --overwrite; the folder is left as it was."""
+    (tmp_path / "s.toml").write_text(OPERABILITY if command == "operability" else STUDY)
+    target = tmp_path / "out" / name
+    target.parent.mkdir(parents=True)
+    target.write_text("mine")
+    before = _tree(tmp_path / "out")
+    result = invoke([command, "s.toml", "--out", "out", "--workers", "1", "-q", "--overwrite"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    assert f"{name} exists and decktow did not write it" in flat(result.stderr)
+    assert "nothing was simulated" in flat(result.stderr)
+    assert _tree(tmp_path / "out") == before
+
+
+@pytest.mark.parametrize("command, name", [("study", "study.json"), ("operability", "operability.json")])
+def test_resume_of_a_folder_with_a_damaged_identity_file_names_it(tmp_path, monkeypatch, command, name):
+    """--resume into a folder whose study.json / operability.json was damaged: exit 2 and one line naming
+    the file, no JSONDecodeError traceback; nothing is run or changed."""
+    (tmp_path / "s.toml").write_text(OPERABILITY if command == "operability" else STUDY)
+    args = [command, "s.toml", "--out", "out", "--workers", "1", "-q", "--no-figures"]
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 0, result.output
+    (tmp_path / "out" / name).write_text("{damaged")
+    before = _tree(tmp_path / "out")
+    result = invoke([*args, "--resume"], tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert f"{name}: cannot be read" in text and "Traceback" not in result.output
+    assert _tree(tmp_path / "out") == before
+
+
+def test_an_out_that_is_a_dangling_link_is_refused_as_such(tmp_path):
+    """--out a link to a folder that does not exist: refused saying so (not "not a folder"), nothing created
+    at the link's target."""
+    (tmp_path / "out").symlink_to(tmp_path / "gone")
+    with pytest.raises(OutFolderError, match="a symbolic link to .*gone, which does not exist"):
+        open_out(tmp_path / "out")
+    assert not (tmp_path / "gone").exists()
+
+
+def test_a_foreign_case_result_is_named_by_the_folder_rule_not_taken_for_a_finished_case(tmp_path, monkeypatch):
+    """--overwrite into a folder with the user's results/a.json: refused naming that file (decktow did not
+    write it), not told to --resume a study that is not there; the file is kept."""
+    (tmp_path / "s.toml").write_text(STUDY)
+    (tmp_path / "out" / "results").mkdir(parents=True)
+    (tmp_path / "out" / "results" / "a.json").write_text("mine")
+    before = _tree(tmp_path / "out")
+    args = ["study", "s.toml", "--out", "out", "--workers", "1", "-q", "--overwrite", "--no-figures"]
+    result = invoke(args, tmp_path, monkeypatch)
+    assert result.exit_code == 2, result.output
+    text = flat(result.stderr)
+    assert "results/a.json exists and decktow did not write it" in text and "--resume" not in text
+    assert _tree(tmp_path / "out") == before

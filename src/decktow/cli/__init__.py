@@ -265,9 +265,9 @@ def run(
     """Simulate a scenario and write results.nc, summary.json, scenario.toml and figures/ into --out."""
     sc = _load(scenario, set_)
     model = _check_budget(sc, max_memory, max_steps)
-    from ..result import RUN_FILES
+    from ..result import run_files
 
-    folder = _open_out(out, overwrite, "run", RUN_FILES, report)
+    folder = _open_out(out, overwrite, "run", run_files(figures), report)
     t0 = time.perf_counter()
     if not quiet:
         console.print(f"simulating [bold]{sc.name}[/] ({sc.duration:g} s at dt = {sc.time_step * 1e3:g} ms) ...")
@@ -377,9 +377,10 @@ def study(
     if workers is not None and workers < 1:
         err_console.print(f"[bold red]error:[/] --workers = {workers}: the rule is >= 1.")
         raise typer.Exit(EXIT_BAD_INPUT)
-    from ..studies.run import STUDY_FILES
+    from ..studies.run import STUDY_OUTPUTS
 
-    folder = _open_out(out, overwrite, "study", STUDY_FILES, report)
+    expect = [*STUDY_OUTPUTS, *(["figures/*.png"] if figures and timeseries else [])]
+    folder = _open_out(out, overwrite, "study", expect, report)
     from ..io import recording
 
     with recording(folder):  # the study's files in --out's manifest (a --resume keeps its cases)

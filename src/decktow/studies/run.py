@@ -38,6 +38,7 @@ __all__ = [
 
 
 STUDY_FILES = ("study.json", "cases.csv", "cases.parquet")  # beside results/<case>.{nc,json}
+STUDY_OUTPUTS = (*STUDY_FILES, "paper_comparison.csv")  # and, once its cases ran, figures/*.png
 
 
 class StudyError(ValueError):
@@ -199,7 +200,7 @@ def run_study(
     with writing(out, command="study", overwrite=overwrite, expect=STUDY_FILES) as folder:
         out = Path(folder.path)
         manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
-        have_any, have = _check_out(out, manifest, resume, timeseries)  # reads only
+        have_any, have = _check_out(out, manifest, resume, timeseries, folder.old)  # reads only
         own_client = client is None and scheduler is not None
         if own_client:
             client = connect_scheduler(scheduler, connect_timeout)  # before anything is written
@@ -231,15 +232,26 @@ def _write_study_outputs(study: Study, out: Path, outcome: StudyOutcome, figures
         outcome["written"].append("paper_comparison.csv")
 
 
-def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool) -> tuple[set, set]:
+def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool, listed=None) -> tuple[set, set]:
     """The finished cases in ``out`` (any, and those --resume keeps), after the refusals of an ``out``
-    that holds another study's results. Writes nothing."""
+    that holds another study's results. ``listed``: the files of this study in the folder's manifest; a
+    case result that is not among them is no finished case (the folder rule refuses it). Writes nothing."""
     have_any = finished_cases(out, timeseries=False)  # any finished case (.json): refused without --resume
+    if listed is not None:
+        have_any = {c for c in have_any if result_paths(out, c)[1].relative_to(out).as_posix() in listed}
     # finished in this layout (with its .nc when the study keeps time series): skipped by --resume
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     manifest_path = out / "study.json"
     if manifest_path.is_file():
-        old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        try:
+            old = json.loads(manifest_path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise StudyError(
+                f"{manifest_path}: cannot be read ({exc}); the rule is the file as decktow wrote it: run the "
+                "study into another --out"
+            ) from None
+        if not isinstance(old, dict):
+            raise StudyError(f"{manifest_path}: not a JSON object; the rule is the file as decktow wrote it")
         differs = _differences(old, manifest)
         if resume and differs:
             raise StudyError(
