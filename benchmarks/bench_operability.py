@@ -26,7 +26,7 @@ Measures, in one process, on this machine:
   process, to check that it does not grow with the number of realisations (compare two --realisations).
 - ``loadavg_start`` / ``loadavg_end``: the 1-minute load average; on a shared machine numbers drift.
 
-The issue 15 target: 1000 realisations of the 45 s winch baseline on 2 workers within 1.5 x the
+The target: 1000 realisations of the 45 s winch baseline on 2 workers within 1.5 x the
 reference and at most 30 s wall (a quiet machine).
 """
 

@@ -6,7 +6,7 @@ For each case: building the components (spectrum, RAO interpolation, random numb
 (n, 12) table at dt (n = duration / dt + 1; 600 s at 2 ms = RK4 half-steps of a 4 ms step is
 300,001 rows), as min and median over --repeat runs in this process, with the interpolation ratio
 R (rows per exact node). Also the direct sums (every row summed over all components, the
-reference) once, and motion_at for 50 Hz output times. Target (issue 14): table < 0.2 s.
+reference) once, and motion_at for 50 Hz output times. Target: table < 0.2 s.
 """
 
 from __future__ import annotations

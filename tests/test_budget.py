@@ -1,4 +1,4 @@
-"""The work and memory budget of a run, checked before anything runs (issue 13 item 1)."""
+"""The work and memory budget of a run, checked before anything runs."""
 
 from __future__ import annotations
 

@@ -1,5 +1,4 @@
-"""Ctrl-C and progress of a long run, with real signals, real subprocesses and a real terminal
-(issue 13 item 1)."""
+"""Ctrl-C and progress of a long run, with real signals, real subprocesses and a real terminal."""
 
 from __future__ import annotations
 

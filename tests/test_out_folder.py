@@ -1,5 +1,5 @@
 """--out: a manifest of decktow's files, stale files removed, foreign files refused, probed before
-the run (issue 13 items 3 and 4)."""
+the run."""
 
 from __future__ import annotations
 

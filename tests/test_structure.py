@@ -158,7 +158,7 @@ def test_a_circle_through_a_function_level_import_is_found(tmp_path):
     assert find_cycle(import_graph(pkg)) is None
 
 
-KERNEL_MAX_LINES = 80  # issue 11: the longest kernel function stays under 80 lines
+KERNEL_MAX_LINES = 80  # the longest kernel function stays under 80 lines
 
 
 def test_kernel_functions_are_short():

@@ -27,7 +27,7 @@ ALL_KEYS = {
     "cg_displacement_m",
     "max_abs_cg_velocity_m_s",  # added with the studies (winch paper Fig. 17: peak y velocity by path)
     "capstan_slip",
-    "verdict",  # always present (issue 12: limits and a verdict)
+    "verdict",  # always present (limits and a verdict)
     "complete",
     "final_time_s",
     "format_version",  # output contract version 2: element dimensions always present
@@ -217,7 +217,7 @@ def test_missing_variables_are_omitted_not_zero_filled():
 
 def test_time_only_dataset():
     ds = xr.Dataset(coords={"time": np.array([0.0, 1.0])})
-    # no limits, no status: not judged, and the verdict says what it could not check (issue 12)
+    # no limits, no status: not judged, and the verdict says what it could not check
     out = summary(ds)
     assert set(out) == {"format_version", "final_time_s", "verdict"} and out["final_time_s"] == 1.0
     v = out["verdict"]

@@ -1,5 +1,5 @@
 """compile_model's arrays against what they are built from, stated independently of the compiler's
-shortcuts (issue 13 item 10: a cheaper compile must build the very same model)."""
+shortcuts (a cheaper compile must build the very same model)."""
 
 from __future__ import annotations
 

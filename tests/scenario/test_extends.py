@@ -16,7 +16,7 @@ def test_file_extends_preset_and_overrides(tmp_path):
     assert sc.wind.speed == 6.0
     assert sc.wind.direction == base.wind.direction  # tables merge key by key
     assert sc.tow_bars == base.tow_bars
-    # the parent's notes, but the value this file changes is noted as from this file (issue 13 item 15)
+    # the parent's notes, but the value this file changes is noted as from this file
     assert sc.notes == {**base.notes, "wind.speed": f"set in {f}"}
 
 

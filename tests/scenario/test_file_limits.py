@@ -1,4 +1,4 @@
-"""Scenario files: a size limit, at most 20 problems listed, bounded parsing (issue 13 item 6)."""
+"""Scenario files: a size limit, at most 20 problems listed, bounded parsing."""
 
 from __future__ import annotations
 

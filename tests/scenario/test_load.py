@@ -343,7 +343,7 @@ def test_overrides_on_a_scenario_object_are_applied(preset):
     assert sc.duration == 3.0
 
 
-# --- issue 13, items 2, 12, 13: bad files and bad API input are refused as scenarios ---------------
+# --- bad files and bad API input are refused as scenarios ---------------
 
 
 def test_binary_scenario_file_is_refused(tmp_path):
@@ -395,7 +395,7 @@ def test_a_scenario_changed_after_loading_is_validated_again():
         simulate(load_scenario("three-winch").model_copy(update={"duration": math.nan}))
 
 
-# --- issue 13, item 14: lists of named elements merge by name in `extends` --------------------------
+# --- lists of named elements merge by name in `extends` --------------------------
 
 
 def _extend(tmp_path, text):

@@ -1,4 +1,4 @@
-"""Provenance in the written scenario (issue 13 item 15): a value changed by --set or by a file that
+"""Provenance in the written scenario: a value changed by --set or by a file that
 extends another is noted as such, not with the preset's source for the old value."""
 
 from __future__ import annotations

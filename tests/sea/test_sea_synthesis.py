@@ -2,7 +2,7 @@
 
 A 3-hour record's standard deviation must be within 3 % of sqrt(m0) from |H|^2 S, and its
 zero-upcrossing period within 5 % of 2 pi sqrt(m0 / m2) (encounter domain), for heave, roll and
-pitch (issue 14).
+pitch.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The fast up-front check of a study's cases (issue 13 item 10) against the per-case full path.
+"""The fast up-front check of a study's cases against the per-case full path.
 
 The fast path: a shallow copy of the base per case (apply_override copies only the tables on the way
 to its key), notes renoted by prefix, to_si's results of texts kept, and compile_model run once per

@@ -40,8 +40,8 @@ EXPECTED = {
 }
 
 
-# cases that stop on a safety event since the overturn stop (issue 12): the tractor at 1.5 m/s tips the
-# aircraft over its main gear at 49.9 s; docs/paper-comparison.md is to be redone with this (issue 12, item 7)
+# cases that stop on a safety event since the overturn stop: the tractor at 1.5 m/s tips the
+# aircraft over its main gear at 49.9 s; docs/paper-comparison.md is to be redone with this
 EXPECTED_STOPS = {"rod-speed": {"v1.5": "overturned"}}
 
 

@@ -1,4 +1,4 @@
-"""Studies under interruption and bad input (issue 13): kill -9 and Ctrl-C of a running study with real
+"""Studies under interruption and bad input: kill -9 and Ctrl-C of a running study with real
 signals to real subprocesses, an unreachable scheduler, too many cases, and the messages of refusals."""
 
 from __future__ import annotations

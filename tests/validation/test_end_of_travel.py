@@ -1,4 +1,4 @@
-"""End of travel (issue 12, item 3): a winch brakes at min_free_length; a tractor stops at its path end."""
+"""End of travel: a winch brakes at min_free_length; a tractor stops at its path end."""
 
 from __future__ import annotations
 

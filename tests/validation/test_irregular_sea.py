@@ -1,4 +1,4 @@
-"""Irregular and measured ship motion through the whole model (issue 14; docs/sea.md).
+"""Irregular and measured ship motion through the whole model (docs/sea.md).
 
 The kernel reads the ship's six-DOF motion from a table at the RK4 stage times (physics/ship.py
 table_state); these tests check the scenario -> table -> kernel -> outputs chain against the papers'

@@ -262,7 +262,7 @@ def test_cli_run_writes_validation_csv(_mujoco, tmp_path):
     assert not list(out.glob(".*.tmp"))
 
 
-# end of travel (issue 12): the front drum brakes at 81 m of free rope (from about 84.4 m), the tractor stops at
+# end of travel: the front drum brakes at 81 m of free rope (from about 84.4 m), the tractor stops at
 # the end of a 14 m path (it starts 4.5 m short of it)
 END_OF_TRAVEL = [
     ("three-winch", ["traction_start=1 s", "winches.front.control.min_free_length=81 m"], 8.0),

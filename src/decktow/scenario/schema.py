@@ -196,7 +196,7 @@ SPECTRA = ("jonswap", "pierson-moskowitz", "bretschneider", "ittc", "table")
 
 
 class Sea(_Model):
-    """An irregular sea (issue 14, docs/sea.md): a wave spectrum and direction, synthesised with random
+    """An irregular sea (docs/sea.md): a wave spectrum and direction, synthesised with random
     phases through the ship's RAOs into a six-degree-of-freedom motion; or a measured motion file.
 
     ``heading``: where the waves come from, measured from the bow: 180 deg head seas, 90 deg beam seas

@@ -6,7 +6,7 @@ CSV: a header with ``time_s, surge_m, sway_m, heave_m, roll_deg, pitch_deg, yaw_
 lines starting with ``#`` are comments) and optionally all six rate columns ``surge_m_per_s,
 sway_m_per_s, heave_m_per_s, roll_deg_per_s, pitch_deg_per_s, yaw_deg_per_s``; one row per
 sample. Angles may be given in radians instead (``roll_rad``, ``roll_rad_per_s``, ...). The values
-are the motion of the point the record was taken at (decktow's issue 14: the deck origin), in
+are the motion of the point the record was taken at (the deck origin), in
 decktow's axes (x forward, y port, z up; roll, pitch, yaw right-hand about +x, +y, +z).
 NetCDF: one dimension ``time_s`` (a coordinate in s) and data variables with the same names as
 the CSV columns.
