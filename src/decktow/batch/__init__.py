@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import itertools
+import json
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, wait
 
@@ -27,6 +28,7 @@ from .procs import keep_heap, local_pool, sigint_blocked, stop_workers, warm_ker
 __all__ = [
     "Engine",
     "engine",
+    "read_identity",
     "keep_heap",
     "local_pool",
     "sigint_blocked",
@@ -151,3 +153,19 @@ def engine(
     if workers > 1:
         return _Local(workers, warm, initializer, initargs)
     return _Serial(around)
+
+
+def read_identity(path, error: type[Exception] = ValueError) -> dict:
+    """A batch's identity file in its --out (a study's study.json, an operability study's
+    operability.json or batch files): the JSON object decktow wrote, or ``error`` naming the file when it
+    is damaged (no traceback)."""
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise error(
+            f"{path}: cannot be read ({exc}); the rule is the file as decktow wrote it: run the study into "
+            "another --out"
+        ) from None
+    if not isinstance(doc, dict):
+        raise error(f"{path}: not a JSON object; the rule is the file as decktow wrote it: another --out")
+    return doc

@@ -135,16 +135,9 @@ def run_batch(task: dict) -> dict:
 
 def _read_json(path: Path) -> dict:
     """A JSON object decktow wrote into --out; OperabilityError naming the file when it is damaged."""
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        raise OperabilityError(
-            f"{path}: cannot be read ({exc}); the rule is the file as decktow wrote it: run the study into "
-            "another --out"
-        ) from None
-    if not isinstance(doc, dict):
-        raise OperabilityError(f"{path}: not a JSON object; the rule is the file as decktow wrote it: another --out")
-    return doc
+    from ..batch import read_identity
+
+    return read_identity(path, OperabilityError)
 
 
 def read_records(out: Path, key: str) -> dict[int, dict]:

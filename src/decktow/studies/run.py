@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from ..batch import engine, warm_kernel
+from ..batch import engine, read_identity, warm_kernel
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from .spec import Study
 from .store import finished_cases, result_paths, write_tables
@@ -243,15 +243,7 @@ def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool, listed
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     manifest_path = out / "study.json"
     if manifest_path.is_file():
-        try:
-            old = json.loads(manifest_path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            raise StudyError(
-                f"{manifest_path}: cannot be read ({exc}); the rule is the file as decktow wrote it: run the "
-                "study into another --out"
-            ) from None
-        if not isinstance(old, dict):
-            raise StudyError(f"{manifest_path}: not a JSON object; the rule is the file as decktow wrote it")
+        old = read_identity(manifest_path, StudyError)
         differs = _differences(old, manifest)
         if resume and differs:
             raise StudyError(
