@@ -20,6 +20,10 @@ Also the median of each, the CPU time of each (``cpu_s``: the best of the user a
 command and its children, e.g. the figure renderers; on a host shared with other work it drifts far
 less than the wall time) and its ratio to the floor's (``cpu_ratios``), the rounds, the scenario, the CPU
 model and count, the load average at the start and the end, and the date (UTC).
+
+Every command runs once untimed first, with Python's byte-code cache on (``PYTHONDONTWRITEBYTECODE``
+dropped, the cache in the temporary folder), so that each is timed as it runs after ``pip install .``,
+which compiles every module: a tree run with byte code off compiles decktow's sources on every start.
 """
 
 from __future__ import annotations
@@ -93,11 +97,14 @@ def main():
     ap.add_argument("--repeat", type=int, default=5, help="rounds; each command runs once a round")
     args = ap.parse_args()
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # as after `pip install .`: every module's byte code cached
     scenario = str(Path(args.scenario).resolve()) if Path(args.scenario).is_file() else args.scenario
     load_start = _load()
     with tempfile.TemporaryDirectory() as work:
         cmds = commands(scenario, Path(work) / "out")
-        _timed(cmds["run"], env, work)  # the kernel compiled and cached, the folder made: not timed
+        env["PYTHONPYCACHEPREFIX"] = str(Path(work) / "pycache")  # written here, never into a source tree
+        for cmd in cmds.values():  # byte code and the kernel compiled and cached, the folder made: not timed
+            _timed(cmd, env, work)
         times: dict[str, list[float]] = {name: [] for name in cmds}
         cpus: dict[str, list[float]] = {name: [] for name in cmds}
         for r in range(args.repeat):
