@@ -13,6 +13,10 @@ and a figure pays before it does anything. Timed, best of --repeat each:
 - run_s: ``decktow run SCENARIO --out DIR --overwrite`` (the kernel already compiled and cached: one untimed
   run first), files and figures written;
 - run_no_figures_s: the same with ``--no-figures``;
+- stack_floor_s: numpy, xarray and numba with one small cached kernel loaded and called: the least any
+  numba-and-xarray tool pays, whatever it computes (numba's import and the set-up of its CPU target);
+- stack_floor_figures_s: that, plus matplotlib drawing and saving 12 one-panel figures of one line each
+  (a run of the winch baseline writes 12 figures, most with more panels and lines);
 - ratios: each command's best over the floor's best (the goals: --version at most 0.25, run at most 2,
   run --no-figures at most 1.3).
 
@@ -42,6 +46,31 @@ import time
 from pathlib import Path
 
 FLOOR = "import numpy, xarray, matplotlib.pyplot"
+#: the stack's own floor of a run: numpy, xarray and numba with one cached kernel loaded and called (what
+#: any numba tool pays before its first step: numba's import and its CPU target's set-up) and, with figures,
+#: matplotlib drawing FLOOR_FIGURES one-panel figures of one 4501-sample line each
+FLOOR_KERNEL = """
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+def kernel(y, n):
+    for _ in range(n):
+        for j in range(y.shape[0]):
+            y[j] = y[j] + 1e-3 * np.sin(y[j])
+    return y[0]
+"""
+STACK_FLOOR = "import numpy, xarray, floor_kernel; floor_kernel.kernel(numpy.ones(3), 10)"
+FLOOR_FIGURES = 12
+STACK_FLOOR_FIGURES = (
+    STACK_FLOOR + "; import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot as plt\n"
+    "t = numpy.linspace(0, 45, 4501)\n"
+    f"for i in range({FLOOR_FIGURES}):\n"
+    "    fig, ax = plt.subplots(figsize=(7, 3.5)); ax.plot(t, numpy.sin(t + i), label='a'); ax.legend()\n"
+    "    ax.set_xlabel('time [s]'); ax.set_ylabel('force [kN]'); fig.suptitle('figure')\n"
+    "    fig.savefig(f'floor{i}.png', dpi=100); plt.close(fig)\n"
+)
 CLI = "import sys; from decktow.cli import main; sys.argv[0] = 'decktow'; main()"
 
 
@@ -83,6 +112,8 @@ def commands(scenario: str, out: Path) -> dict[str, list[str]]:
     run = [*py, CLI, "run", scenario, "--out", str(out), "--overwrite", "--quiet"]
     return {
         "floor": [*py, FLOOR],
+        "stack_floor": [*py, STACK_FLOOR],
+        "stack_floor_figures": [*py, STACK_FLOOR_FIGURES],
         "version": [*py, CLI, "--version"],
         "help": [*py, CLI, "--help"],
         "presets": [*py, CLI, "presets"],
@@ -103,6 +134,8 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         cmds = commands(scenario, Path(work) / "out")
         env["PYTHONPYCACHEPREFIX"] = str(Path(work) / "pycache")  # written here, never into a source tree
+        (Path(work) / "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
+        env["PYTHONPATH"] = os.pathsep.join([work, env["PYTHONPATH"]])
         for cmd in cmds.values():  # byte code and the kernel compiled and cached, the folder made: not timed
             _timed(cmd, env, work)
         times: dict[str, list[float]] = {name: [] for name in cmds}

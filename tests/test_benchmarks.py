@@ -106,12 +106,14 @@ def test_ab_trees(tmp_path, short):
 def test_bench_commands(tmp_path, short):
     out = run_json("bench_commands.py", "--scenario", short, "--repeat", 1, cwd=tmp_path)
     has(out, "scenario", "rounds", "cpu", "cpu_count", "date_utc", "median_s", "ratios")
-    names = ["floor", "version", "help", "presets", "run", "run_no_figures"]
+    names = ["floor", "stack_floor", "stack_floor_figures", "version", "help", "presets", "run", "run_no_figures"]
     for name in names:
         assert out[f"{name}_s"] > 0 and out["median_s"][name] >= out[f"{name}_s"]
     assert sorted(out["ratios"]) == sorted(names[1:]) and out["rounds"] == 1
     assert sorted(out["cpu_ratios"]) == sorted(names[1:]) and all(out["cpu_s"][name] > 0 for name in names)
     assert out["cpu_s"]["run"] > out["cpu_s"]["version"] and len(out["loadavg_end"]) == 3
+    # the stack's floor draws figures on top of loading a kernel: it cannot cost less than without them
+    assert out["cpu_s"]["stack_floor_figures"] > out["cpu_s"]["stack_floor"]
 
 
 @pytest.mark.slow
@@ -142,6 +144,7 @@ def test_bench_run_sea(tmp_path):
         has(p, "harmonic_kernel_s", "irregular_kernel_s", "irregular_over_harmonic")
 
 
+@pytest.mark.slow
 def test_bench_sea(tmp_path):
     out = run_json("bench_sea.py", "--repeat", 1, "--duration", 2, "--components", 200, cwd=tmp_path)
     has(out, "rows", "dt_s", "components", "cases")
@@ -151,6 +154,7 @@ def test_bench_sea(tmp_path):
         assert case["max_abs_table_minus_direct_over_sum_abs_A"] < 1e-6
 
 
+@pytest.mark.slow
 def test_bench_spans(tmp_path, short):
     out = run_json("bench_spans.py", "--scenario", short, "--repeat", 1, cwd=tmp_path)
     assert len(out) == 1
@@ -159,6 +163,7 @@ def test_bench_spans(tmp_path, short):
     assert out[0]["nsteps"] == 1000
 
 
+@pytest.mark.slow
 def test_bench_events(tmp_path):
     sets = ["--set", 'duration="2 s"', "--set", 'traction_start="0.5 s"']
     out = run_json("bench_events.py", "--scenario", "three-winch", "--repeat", 1, *sets, cwd=tmp_path)
@@ -179,6 +184,7 @@ def test_bench_sweep(tmp_path, short):
         assert out[key]["cases"] == 2 and out[key]["failed"] == 0
 
 
+@pytest.mark.slow
 def test_bench_validate(tmp_path):
     out = run_json("bench_validate.py", "--cases", 4, "--workers", 1, cwd=tmp_path)
     has(out, "validate_s", "per_case_ms", "main_cpu_s", "cases_per_s", "progress_calls", "first_progress_s")

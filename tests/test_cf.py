@@ -92,6 +92,7 @@ def run_file(request, tmp_path_factory):
     return request.param, path
 
 
+@pytest.mark.slow
 def test_results_nc_passes_the_cf_checker(run_file, offline):
     assert_cf_clean(run_file[1], offline)
 

@@ -208,6 +208,7 @@ def test_nothing_executed_from_set(tmp_path, monkeypatch):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_module_entry_point_exit_code(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "decktow", "run", "--out", "out", "--set", 'aircraft.mass="-5 kg"'],

@@ -58,12 +58,14 @@ def test_presets_lists_every_preset(tmp_path):
     assert all(name in out for name in preset_names())
 
 
+@pytest.mark.slow
 def test_the_probe_sees_a_heavy_import(tmp_path):
     """The probe itself: a command that imports numpy (show loads a scenario) is reported."""
     heavy, _ = _heavy_imports(["show", "three-winch"], tmp_path)
     assert "numpy" in heavy
 
 
+@pytest.mark.slow
 def test_the_public_face_is_imported_on_first_use():
     code = (
         "import sys, decktow; assert 'numpy' not in sys.modules; import decktow.simulate; "

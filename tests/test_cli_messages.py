@@ -41,6 +41,7 @@ def _python(code: str, env: dict | None = None) -> str:
     return done.stdout.split()
 
 
+@pytest.mark.slow
 def test_a_kernel_loaded_from_the_cache_is_not_compiled():
     from decktow.simulate import simulate
 

@@ -51,6 +51,7 @@ def _reference_keys(text: str) -> set[str]:
     return {m.replace("[]", "").replace(docs_reference.NAMED, "") for m in found}
 
 
+@pytest.mark.slow
 def test_the_committed_reference_pages_are_what_the_generator_writes():
     assert docs_reference.stale(DOCS) == [], "run python tools/docs_reference.py and commit docs/reference/"
 
@@ -130,6 +131,7 @@ def test_an_exit_code_the_cli_does_not_describe_stops_the_generator(monkeypatch)
         docs_reference.exit_codes_page()
 
 
+@pytest.mark.slow
 def test_check_mode_finds_a_stale_page_and_write_fixes_it(tmp_path, capsys):
     assert docs_reference.main(["--docs", str(tmp_path), "--check"]) == 1
     assert docs_reference.main(["--docs", str(tmp_path)]) == 0

@@ -393,6 +393,7 @@ def test_run_study_and_run_operability_refuse_foreign_files_from_python(tmp_path
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml", "tiny.toml"]
 
 
+@pytest.mark.slow
 def test_report_never_replaces_a_report_decktow_did_not_write(tmp_path, monkeypatch):
     result = invoke(["run", "--out", "out", *SHORT, "--no-figures"], tmp_path, monkeypatch)
     assert result.exit_code == 0, result.output
@@ -437,6 +438,7 @@ def test_the_file_writers_of_the_api_replace_no_file_unless_told(tmp_path):
         assert path.stat().st_size > 100
 
 
+@pytest.mark.slow
 def test_ctrl_c_while_forked_workers_render_figures_leaves_no_file_outside_the_manifest(tmp_path, monkeypatch):
     """A SIGINT to decktow alone (``kill -INT``) while its forked renderers draw: they are stopped with it, so
     no figure appears after the manifest was written (a later run would refuse it as a file decktow did not

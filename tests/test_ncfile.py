@@ -94,6 +94,7 @@ def no_xarray_writer(monkeypatch):
 @pytest.mark.parametrize(
     "run", [k if k in ("winch", "rod") else pytest.param(k, marks=pytest.mark.slow) for k in sorted(RUNS)]
 )
+@pytest.mark.slow
 def test_a_runs_results_nc_is_the_file_xarray_writes(run, tmp_path):
     preset, sets = RUNS[run]
     ds = decktow.simulate(decktow.load_scenario(preset, sets)).data

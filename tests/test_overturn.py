@@ -53,6 +53,7 @@ def tilted(amplitude_deg, *, duration=400.0, stiff=100.0):
     return simulate(Scenario.model_validate(raw))
 
 
+@pytest.mark.slow
 def test_margin_crosses_zero_at_the_closed_form_tip_angle():
     r = tilted(30.0)
     ds = r.data

@@ -75,6 +75,7 @@ def hits(path: Path, text: str) -> list[str]:
     return found
 
 
+@pytest.mark.slow
 def test_no_builders_words_in_the_product():
     this = Path(__file__).resolve()
     found = []

@@ -41,6 +41,7 @@ print("ok")
 """
 
 
+@pytest.mark.slow
 def test_a_dataset_is_built_and_written_without_dask_or_pint(tmp_path):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     res = subprocess.run(

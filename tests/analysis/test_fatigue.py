@@ -270,6 +270,7 @@ def test_the_histogram_bins_as_numpy_histogram2d():
     assert np.array_equal(h, ref) and h.sum() == pytest.approx(counts.sum())
 
 
+@pytest.mark.slow
 def test_the_run_report_has_the_fatigue_table(rod_run):
     from decktow.report.run import run_sections
 

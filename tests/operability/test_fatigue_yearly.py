@@ -10,6 +10,8 @@ import pytest
 
 from decktow.operability import load_operability, run_operability
 
+pytestmark = pytest.mark.slow  # a scatter of realisations built once for the module
+
 # Hs classes up to 2 m, 4 m and 7 m: the first two are the 3 m and 6 m conditions' (the next condition at or
 # above the class's upper edge), the 7 m class has no condition (not done)
 SCATTER = "hs_m\\tp_s,8,10\n2,0.3,0.2\n4,0.2,0.1\n7,0.1,0.1\n"

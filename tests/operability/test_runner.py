@@ -17,6 +17,7 @@ def _bytes(out):
     return {t: (out / t).read_bytes() for t in TABLES}
 
 
+@pytest.mark.slow
 def test_reproducible_extendable_resumable(study_file, tmp_path):
     path = study_file(realisations=3)
     st = load_operability(path)

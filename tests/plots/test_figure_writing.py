@@ -60,6 +60,7 @@ def test_run_refuses_a_resolution_out_of_range(dpi, tmp_path, monkeypatch):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_figures_drawn_by_workers_while_the_caller_writes(tmp_path):
     ds = make_dataset(n=200)
     pending = render.start_figures(ds, tmp_path, workers=2, dpi=50)
@@ -70,6 +71,7 @@ def test_figures_drawn_by_workers_while_the_caller_writes(tmp_path):
     assert not mp.active_children()
 
 
+@pytest.mark.slow
 def test_the_renderers_draw_the_dataset_of_their_parents_memory(tmp_path, monkeypatch):
     """No copy of the Dataset is sent to a renderer (an attribute that cannot be pickled does not matter), and
     every figure is drawn by a renderer, none by the caller."""

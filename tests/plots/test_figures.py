@@ -40,6 +40,7 @@ def test_matplotlib_backend_is_agg():
     assert plt.get_backend().lower() == "agg"
 
 
+@pytest.mark.slow
 def test_paper_figures_writes_all_valid_pngs(tmp_path):
     open_before = plt.get_fignums()
     written = paper_figures(make_dataset(n=300), tmp_path)

@@ -142,6 +142,7 @@ def _check_sweep(study, out, case_of_event):
 
 
 # four 20 s runs of the winch baseline: about 17 s on 2 cores
+@pytest.mark.slow
 def test_reduced_rope_break_timing_runs_and_draws_the_loads_by_break_time(tmp_path):
     text = _reduced(
         "rope-break-timing",
@@ -169,6 +170,7 @@ def test_reduced_rope_break_timing_runs_and_draws_the_loads_by_break_time(tmp_pa
 
 
 # four 24 s runs of the rod baseline: about 14 s on 2 cores
+@pytest.mark.slow
 def test_reduced_emergency_stop_runs_and_draws_the_loads_by_stop_speed(tmp_path):
     text = _reduced(
         "emergency-stop",

@@ -39,6 +39,7 @@ def test_pool_worker_reuses_the_heap():
     assert faults < 20, faults
 
 
+@pytest.mark.slow
 def test_a_process_without_it_faults_every_time():
     """The control: a fresh process that has not called keep_heap pays the faults (what the test above
     guards against), so the first test can fail."""

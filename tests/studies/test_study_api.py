@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from cli_helpers import invoke
 from decktow.io import MANIFEST_NAME
 from decktow.studies import load_study, run_study
@@ -19,6 +21,7 @@ def _files(folder):
     return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
 
 
+@pytest.mark.slow
 def test_run_study_writes_the_folder_decktow_study_writes(tmp_path, monkeypatch):
     (tmp_path / "s.toml").write_text(STUDY)
     outcome = run_study(load_study(str(tmp_path / "s.toml")), tmp_path / "api", workers=1)

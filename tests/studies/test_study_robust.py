@@ -251,6 +251,7 @@ def test_scheduler_timeout_must_be_positive(tmp_path, monkeypatch):
     assert res.exit_code == 2 and "--scheduler-timeout" in res.output
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_leaves_an_earlier_study_untouched(tmp_path):
     st = load_study(_write(tmp_path, "short.toml", SHORT))
     out = tmp_path / "R"
@@ -264,6 +265,7 @@ def test_unreachable_scheduler_leaves_an_earlier_study_untouched(tmp_path):
 # --- --resume names what differs ---------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_resume_refusal_names_what_differs(tmp_path):
     sweep = _write(tmp_path, "short.toml", SHORT)
     out = tmp_path / "D"
@@ -442,6 +444,7 @@ def test_dask_submits_a_bounded_number_of_cases_at_a_time(tmp_path, monkeypatch)
     assert len(submitted) == 5 and 1 <= max(submitted) <= 2  # pending futures when one more is submitted
 
 
+@pytest.mark.slow
 def test_a_scheduler_that_cannot_be_reached_leaves_dask_as_it_was():
     # in a process of its own: the connection attempts start dask's event loop, which other tests share
     code = (

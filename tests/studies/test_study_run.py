@@ -94,6 +94,7 @@ def three_runs(tmp_path_factory):
     return st, tmp, {"local": local, "serial": serial, "dask": dask, "address": address}, calls
 
 
+@pytest.mark.slow
 def test_all_cases_run_everywhere(three_runs):
     st, tmp, outcomes, _ = three_runs
     names = {c.name for c in st.cases}
@@ -111,6 +112,7 @@ def test_all_cases_run_everywhere(three_runs):
         assert manifest == {**st.manifest(), "timeseries": True, "decktow": code_fingerprint()}
 
 
+@pytest.mark.slow
 def test_local_and_dask_give_the_same_numbers(three_runs):
     _, tmp, _, _ = three_runs
     tables = {k: _read_csv(tmp / k / "cases.csv") for k in ("local", "serial", "dask", "address")}
@@ -131,6 +133,7 @@ def test_local_and_dask_give_the_same_numbers(three_runs):
                 assert va == pytest.approx(vb, rel=1e-12, abs=0.0), (key, a)
 
 
+@pytest.mark.slow
 def test_cases_differ_as_their_overrides_say(three_runs):
     _, tmp, _, _ = three_runs
     rows = _read_csv(tmp / "local" / "cases.csv")
@@ -139,6 +142,7 @@ def test_cases_differ_as_their_overrides_say(three_runs):
     assert lat["rough"] > lat["calm"]
 
 
+@pytest.mark.slow
 def test_progress_called_per_case(three_runs):
     _, _, _, calls = three_runs
     assert calls[0] == (0, 3, "")
@@ -147,6 +151,7 @@ def test_progress_called_per_case(three_runs):
     assert sorted(c for _, _, c in calls[1:]) == ["calm", "mid", "rough"]
 
 
+@pytest.mark.slow
 def test_rerun_without_resume_refused_and_resume_skips(three_runs, tmp_path):
     st, tmp, _, _ = three_runs
     out = tmp / "serial"
@@ -364,6 +369,7 @@ def _raise_for(monkeypatch, case):
     monkeypatch.setattr(mod, "simulate", fake)
 
 
+@pytest.mark.slow
 def test_raising_case_recorded_others_finish_then_resume_reruns_it(tmp_path, monkeypatch):
     st = load_study(_write(tmp_path, "failing.toml", FAILING))
     out = tmp_path / "out"
@@ -429,6 +435,7 @@ set = {{ "wind.speed" = "8 m/s" }}
 """
 
 
+@pytest.mark.slow
 def test_diverging_case_is_an_error_row_and_cli_exit_1(tmp_path, monkeypatch):
     # a 200 t aircraft dropped onto its tires: the nose tire goes through the deck, the run stops early
     f = _write(tmp_path, "diverging.toml", DIVERGING)
@@ -476,6 +483,7 @@ def test_run_case_with_invalid_dump_writes_error_record(tmp_path):
 # --- d. the built-in trends, at short duration ---------------------------------------------------
 
 
+@pytest.mark.slow
 def test_sea_wind_lateral_tire_force_grows(tmp_path):
     st = load_study("sea-wind", ['duration="20 s"'])
     out = tmp_path / "sea-wind"
@@ -492,6 +500,7 @@ def test_sea_wind_lateral_tire_force_grows(tmp_path):
     assert f"L4S9: {lat[2]:.4g}" in row["decktow"]
 
 
+@pytest.mark.slow
 def test_rod_sea_state_towbar_and_tire_forces_grow(tmp_path):
     st = load_study("rod-sea-state", ['duration="20 s"', 'steady_start="10 s"'])
     out = tmp_path / "rod-sea-state"
@@ -541,6 +550,7 @@ def _drawn_lines(monkeypatch):
     return drawn
 
 
+@pytest.mark.slow
 def test_rod_sweep_default_figures_draw_the_tow_bar_per_case(tmp_path, monkeypatch):
     # format 2: towbar_force is (time, tow_bar, component) with one bar too; the overlay draws one line per case
     from decktow.studies.compare import study_figures
@@ -559,6 +569,7 @@ def test_rod_sweep_default_figures_draw_the_tow_bar_per_case(tmp_path, monkeypat
         assert math.isfinite(_values(rows)[(case, "max_abs_towbar_force_N", "tow_bar.axial")])
 
 
+@pytest.mark.slow
 def test_builtin_rod_speed_figures_select_the_tow_bar(tmp_path, monkeypatch):
     from decktow.studies.compare import study_figures
 

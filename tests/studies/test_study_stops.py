@@ -110,6 +110,7 @@ def test_the_capsize_keeps_its_metrics_up_to_the_stop(stops):
     assert float(by[("safe", "")]["value"]) == 0.0  # NOT SAFE: a capsize is the answer
 
 
+@pytest.mark.slow
 def test_resume_and_report_count_the_stops_apart(stops, tmp_path, monkeypatch):
     result, out = stops
     f = tmp_path / "stops.toml"
@@ -128,6 +129,7 @@ def test_resume_and_report_count_the_stops_apart(stops, tmp_path, monkeypatch):
     assert dict(cells) == STATUS
 
 
+@pytest.mark.slow
 def test_a_diverged_case_still_fails_the_study(tmp_path, monkeypatch):
     """Exit 1 for the case that diverged only; the capsize beside it is counted as a stop, not a failure."""
     text = BASE.format(name="mixed").split('[[cases]]\nname = "strike"')[0] + CRASH
@@ -141,6 +143,7 @@ def test_a_diverged_case_still_fails_the_study(tmp_path, monkeypatch):
     assert [r["case"] for r in rows if r["metric"] == "error"] == ["crash"]
 
 
+@pytest.mark.slow
 def test_run_study_outcome_counts_stops_apart(tmp_path):
     from decktow.studies import load_study, run_study
 

@@ -154,6 +154,7 @@ def test_the_parametric_rao_runs_from_particulars(tmp_path):
     assert float(np.abs(r.data["ship_rotation"].sel(rotation="roll")).max()) > 0.1  # it rolls, in degrees
 
 
+@pytest.mark.slow
 def test_cli_refuses_a_bad_measured_file_before_running(tmp_path):
     (tmp_path / "motion.csv").write_text("time_s,surge_m,sway_m,heave_m,roll_deg,pitch_deg,yaw_deg\n0,0,0,0,0,0,0\n")
     (tmp_path / "m.toml").write_text('extends = "rod-traction"\n[sea]\nmotion = "motion.csv"\n')
