@@ -11,7 +11,7 @@ import sys
 import pytest
 from rich.console import Console
 
-from decktow import cli
+from decktow.cli import common, run_cmd
 
 RUN_LINE = (
     "from decktow.simulate import simulate; r = simulate('three-winch', {o!r}); "
@@ -22,8 +22,8 @@ SHORT = ['duration="3 s"', 'traction_start="1 s"']
 
 def _counted(monkeypatch, terminal: bool) -> str:
     shown = io.StringIO()
-    monkeypatch.setattr(cli, "console", Console(file=shown, force_terminal=terminal, width=80))
-    with cli._Counter("study s", "cases") as progress:
+    monkeypatch.setattr(common, "console", Console(file=shown, force_terminal=terminal, width=80))
+    with common._Counter("study s", "cases") as progress:
         for done in range(4):
             progress(done, 3)
     return shown.getvalue()
@@ -62,9 +62,9 @@ def _fake_result(wall: float, load: float, compiled: bool):
 
 
 def test_kernel_speed_names_compiling_only_when_numba_compiled():
-    warm = cli._kernel_speed(_fake_result(5.2, 0.4, False))  # a warm 3600 s run: 4.8 s of steps
+    warm = run_cmd._kernel_speed(_fake_result(5.2, 0.4, False))  # a warm 3600 s run: 4.8 s of steps
     assert warm == "750x real time"
-    cold = cli._kernel_speed(_fake_result(64.8, 60.0, True))
+    cold = run_cmd._kernel_speed(_fake_result(64.8, 60.0, True))
     assert cold == "60.0 s of it compiling the numba kernel, cached for the next runs; 750x real time"
 
 

@@ -606,12 +606,12 @@ def test_a_foreign_file_among_the_batch_files_is_neither_read_nor_counted(tmp_pa
 def test_the_folder_lock_ends_with_the_command_however_it_ends(tmp_path, monkeypatch):
     """A command that fails between opening --out and writing into it still unlocks the folder when
     it ends (the command's context closes it), so the same process can write there again."""
-    import decktow.cli as cli
+    from decktow.cli import run_cmd
 
     def boom(*args, **kwargs):
         raise RuntimeError("the simulation failed")
 
-    monkeypatch.setattr(cli, "_simulate", boom)
+    monkeypatch.setattr(run_cmd, "_simulate", boom)
     with pytest.raises(RuntimeError, match="the simulation failed"):
         invoke(["run", "--out", "out", *SHORT, "--no-figures"], tmp_path, monkeypatch)
     folder = open_out(tmp_path / "out", command="run")  # not "another decktow command is writing"
