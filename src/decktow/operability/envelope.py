@@ -20,7 +20,6 @@ speed).
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 from pathlib import Path
@@ -28,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from .realisation import ANY, LOAD_METRICS
-from .scatter import heading_weights, read_scatter
+from .scatter import heading_weights, read_scatter, scatter_cells
 from .statistics import decide, fit_extremes, sample_quantile, wilson_interval
 
 __all__ = ["condition_rows", "extreme_rows", "utilisation_rows", "read_scatter", "heading_weights", "operability"]
@@ -247,37 +246,15 @@ def operability(study, rows) -> list[dict]:
         if not path.is_absolute() and study.folder is not None:
             path = Path(study.folder) / path
         table = read_scatter(path, study.scatter.cells)
-    hs_cells, tp_cells, p = table.hs, table.tp, table.p
     decision = {r["condition"]: r["decision"] for r in rows if r["criterion"] == ANY}
-    sea_keys = {"sea.hs", "sea.tp", "sea.heading"}
-    others = [k for k in study.keys if k not in sea_keys]
-    grid = {k: sorted({c.si[k] for c in study.conditions}) for k in study.keys if k in sea_keys}
-    headings = grid.get("sea.heading")
-    hw = heading_weights(study.scatter.headings, headings) if headings else {None: 1.0}
-    by = {tuple(json.dumps(c.si[k]) for k in study.keys): c.name for c in study.conditions}
     out = []
-    combos = itertools.product(*(sorted({json.dumps(c.si[k]) for c in study.conditions}) for k in others))
-    for combo in combos:
-        fixed = {k: json.loads(v) for k, v in zip(others, combo, strict=True)}
+    for fixed, cells in scatter_cells(study, table):
         share = {"go": 0.0, "undecided": 0.0, "no-go": 0.0}
-        for i, j in itertools.product(range(hs_cells.size), range(tp_cells.size)):
-            if p[i, j] == 0.0:
-                continue
-            above = [h for h in grid["sea.hs"] if h >= hs_cells[i] - 1e-9]
-            for heading, w in hw.items():
-                if not above:
-                    share["no-go"] += p[i, j] * w
-                    continue
-                values = {"sea.hs": above[0], **fixed}
-                if "sea.tp" in grid:
-                    values["sea.tp"] = min(grid["sea.tp"], key=lambda t: abs(t - tp_cells[j]))
-                if heading is not None:
-                    values["sea.heading"] = heading
-                name = by[tuple(json.dumps(values[k]) for k in study.keys)]
-                share[decision[name]] += p[i, j] * w
+        for _, _, _, w, name in cells:  # a cell no condition covers: no-go
+            share["no-go" if name is None else decision[name]] += w
         out.append(
             {
-                **{k: fixed[k] for k in others},
+                **fixed,
                 "operable_percent": float(100.0 * share["go"]),
                 "undecided_percent": float(100.0 * share["undecided"]),
                 "not_operable_percent": float(100.0 * share["no-go"]),

@@ -19,11 +19,12 @@ no-go is left out (that move is not done), an undecided one is kept. Per element
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 
 import numpy as np
+
+from .scatter import scatter_cells
 
 __all__ = ["FATIGUE_COLUMNS", "fatigue_rows"]
 
@@ -49,39 +50,6 @@ def _damages(study, records) -> dict[str, dict[str, tuple[float, float, int]]]:
             for e, v in per.items()
         }
     return out
-
-
-def _cells(study, decision: dict):
-    """(fixed values of the other keys, Hs class, Tp, heading, weight p w, condition name or None when no
-    condition covers the cell, its decision) of every scatter cell with a weight, per combination of the
-    condition keys other than sea.hs, sea.tp, sea.heading (as ``envelope.operability`` maps them)."""
-    from .scatter import heading_weights
-
-    table = study.scatter_table
-    sea_keys = {"sea.hs", "sea.tp", "sea.heading"}
-    others = [k for k in study.keys if k not in sea_keys]
-    grid = {k: sorted({c.si[k] for c in study.conditions}) for k in study.keys if k in sea_keys}
-    headings = grid.get("sea.heading")
-    hw = heading_weights(study.scatter.headings, headings) if headings else {None: 1.0}
-    by = {tuple(json.dumps(c.si[k]) for k in study.keys): c.name for c in study.conditions}
-    combos = itertools.product(*(sorted({json.dumps(c.si[k]) for c in study.conditions}) for k in others))
-    for combo in combos:
-        fixed = {k: json.loads(v) for k, v in zip(others, combo, strict=True)}
-        for i, j in itertools.product(range(table.hs.size), range(table.tp.size)):
-            if table.p[i, j] == 0.0:
-                continue
-            above = [h for h in grid["sea.hs"] if h >= table.hs[i] - 1e-9]
-            for heading, w in hw.items():
-                if not above:
-                    yield fixed, float(table.hs[i]), float(table.tp[j]), heading, table.p[i, j] * w, None, "no-go"
-                    continue
-                values = {"sea.hs": above[0], **fixed}
-                if "sea.tp" in grid:
-                    values["sea.tp"] = min(grid["sea.tp"], key=lambda t: abs(t - table.tp[j]))
-                if heading is not None:
-                    values["sea.heading"] = heading
-                name = by[tuple(json.dumps(values[k]) for k in study.keys)]
-                yield fixed, float(table.hs[i]), float(table.tp[j]), heading, table.p[i, j] * w, name, decision[name]
 
 
 def _inverse(d: float) -> float:
@@ -118,18 +86,18 @@ def fatigue_rows(study, records, rows) -> tuple[list[dict], list[dict]]:
     totals: dict = {}
     cells = []
     others = [k for k in study.keys if k not in ("sea.hs", "sea.tp", "sea.heading")]
-    for fixed, hs, tp, heading, w, name, dec in _cells(study, decision):
-        key = json.dumps(fixed, sort_keys=True)
-        t = totals.setdefault(key, {"fixed": fixed, "skipped": 0.0, "weights": {}})
-        if name is None or dec == "no-go":
-            t["skipped"] += w
-            continue
-        t["weights"][name] = t["weights"].get(name, 0.0) + w  # a condition's cells share its mean
-        for e in elements:
-            mean = damage[name].get(e, (math.nan, 0.0, 0))[0]
-            cells.append({**fixed, "hs_m": hs, "tp_s": tp, "heading_deg": None if heading is None else
-                          math.degrees(heading), "element": e, "condition": name, "weight": w,
-                          "damage_per_operation": w * mean})  # fmt: skip
+    for fixed, sea_cells in scatter_cells(study, study.scatter_table):  # as envelope.operability maps them
+        t = totals.setdefault(json.dumps(fixed, sort_keys=True), {"fixed": fixed, "skipped": 0.0, "weights": {}})
+        for hs, tp, heading, w, name in sea_cells:
+            if name is None or decision[name] == "no-go":
+                t["skipped"] += w
+                continue
+            t["weights"][name] = t["weights"].get(name, 0.0) + w  # a condition's cells share its mean
+            for e in elements:
+                mean = damage[name].get(e, (math.nan, 0.0, 0))[0]
+                cells.append({**fixed, "hs_m": hs, "tp_s": tp, "heading_deg": None if heading is None else
+                              math.degrees(heading), "element": e, "condition": name, "weight": w,
+                              "damage_per_operation": w * mean})  # fmt: skip
     life, dff = _design(study)
     out = []
     for t in totals.values():

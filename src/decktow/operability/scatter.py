@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
+import json
 import math
 import re
 from dataclasses import dataclass
@@ -31,7 +33,7 @@ import numpy as np
 from ..errors import ScenarioError
 from ..scenario.textfile import TextFileError, read_text_file
 
-__all__ = ["SUM_TOLERANCE", "ScatterTable", "read_scatter", "check_headings", "heading_weights"]
+__all__ = ["SUM_TOLERANCE", "ScatterTable", "read_scatter", "check_headings", "heading_weights", "scatter_cells"]
 
 SUM_TOLERANCE = 0.01  # |sum of the probabilities - 1|: a table of percentages rounded to 0.1 % is within it
 CELLS = ("probabilities", "counts")
@@ -201,3 +203,41 @@ def heading_weights(spec, grid: list[float]) -> dict[float, float]:
         nearest = min(grid, key=lambda g: abs(math.remainder(g - h, 2 * math.pi)))
         out[nearest] += w / total
     return out
+
+
+SEA_KEYS = ("sea.hs", "sea.tp", "sea.heading")  # the condition keys a scatter cell and a heading set
+
+
+def scatter_cells(study, table: ScatterTable):
+    """Yield, per combination of the condition keys other than sea.hs, sea.tp and sea.heading (in the
+    study's order of the keys, each key's values sorted): ``(fixed, cells)``, ``fixed`` that combination's
+    ``{key: value}`` and ``cells`` a list of ``(Hs class [m], Tp [s], heading [rad] or None, weight p w,
+    condition name or None)`` for every cell of ``table`` with a weight and every heading of the
+    distribution. A cell stands for the condition of the lowest grid Hs at or above its class's upper
+    edge and the grid Tp nearest its Tp; None when the grid's Hs are all below the class (no condition
+    covers the cell)."""
+    others = [k for k in study.keys if k not in SEA_KEYS]
+    grid = {k: sorted({c.si[k] for c in study.conditions}) for k in study.keys if k in SEA_KEYS}
+    headings = grid.get("sea.heading")
+    hw = heading_weights(study.scatter.headings, headings) if headings else {None: 1.0}
+    by = {tuple(json.dumps(c.si[k]) for k in study.keys): c.name for c in study.conditions}
+    combos = itertools.product(*(sorted({json.dumps(c.si[k]) for c in study.conditions}) for k in others))
+    for combo in combos:
+        fixed = {k: json.loads(v) for k, v in zip(others, combo, strict=True)}
+        cells = []
+        for i, j in itertools.product(range(table.hs.size), range(table.tp.size)):
+            if table.p[i, j] == 0.0:
+                continue
+            hs, tp = float(table.hs[i]), float(table.tp[j])
+            above = [h for h in grid["sea.hs"] if h >= table.hs[i] - 1e-9]
+            for heading, w in hw.items():
+                name = None
+                if above:
+                    values = {"sea.hs": above[0], **fixed}
+                    if "sea.tp" in grid:
+                        values["sea.tp"] = min(grid["sea.tp"], key=lambda t: abs(t - table.tp[j]))
+                    if heading is not None:
+                        values["sea.heading"] = heading
+                    name = by[tuple(json.dumps(values[k]) for k in study.keys)]
+                cells.append((hs, tp, heading, table.p[i, j] * w, name))
+        yield fixed, cells
