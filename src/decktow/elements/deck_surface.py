@@ -24,6 +24,7 @@ from ..physics import deck_surface as DS
 from ..physics import gear as GR
 from ..quantities import Friction, Q, V, _Model
 from .base import Draw, Output, column_names
+from .geometry import polygon_crossing
 
 KIND = "deck_surface"
 ORDER = 21  # after the gears (its check reads their tires' friction)
@@ -101,21 +102,10 @@ def _cross(o, a, b) -> float:
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
-def _segments_meet(p, q, r, s) -> bool:
-    """True when the closed segments pq and rs share a point (touching and collinear overlaps included)."""
-    d1, d2, d3, d4 = _cross(r, s, p), _cross(r, s, q), _cross(p, q, r), _cross(p, q, s)
-    if ((d1 > 0) != (d2 > 0) and d1 != 0 and d2 != 0) and ((d3 > 0) != (d4 > 0) and d3 != 0 and d4 != 0):
-        return True
-
-    def on(a, b, c, d):  # c on segment ab, given collinear (d == 0)
-        return d == 0 and min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
-
-    return on(r, s, p, d1) or on(r, s, q, d2) or on(p, q, r, d3) or on(p, q, s, d4)
-
-
 def polygon_problem(points: list) -> str | None:
     """Why ``points`` is no simple polygon (the rule it breaks), or None: finite corners, no repeated
-    corner, a non-zero area, and no two edges that meet other than adjacent ones at their shared corner."""
+    corner, a non-zero area, and no two edges that meet other than adjacent ones at their shared corner (the
+    edges checked as the deck outline's: :func:`.geometry.polygon_crossing`)."""
     n = len(points)
     if n > MAX_VERTICES:
         return f"at most {MAX_VERTICES} corners (it has {n})"
@@ -129,19 +119,13 @@ def polygon_problem(points: list) -> str | None:
     span = math.dist(far, points[0])
     if all(abs(_cross(points[0], far, q)) <= 1e-9 * span * span for q in points):
         return "a polygon of non-zero area (its corners lie on one line)"
-    for i in range(n):
-        p, q = points[i], points[(i + 1) % n]
-        for j in range(i + 1, n):
-            r, s = points[j], points[(j + 1) % n]
-            adjacent = j == i + 1 or (i == 0 and j == n - 1)
-            if adjacent:  # they share one corner; they must not fold back along each other
-                c, a, b = (q, p, s) if j == i + 1 else (p, q, r)  # the shared corner, the two far ends
-                if _cross(c, a, b) == 0 and (a[0] - c[0]) * (b[0] - c[0]) + (a[1] - c[1]) * (b[1] - c[1]) > 0:
-                    return f"a simple polygon: edges {i + 1} and {j + 1} fold back along each other"
-                continue
-            if _segments_meet(p, q, r, s):
-                return f"a simple polygon: edges {i + 1} and {j + 1} cross or touch"
-    return None
+    crossing = polygon_crossing(points)
+    if crossing is None:
+        return None
+    i, j = crossing
+    if j == i + 1 or (i == 0 and j == n - 1):  # neighbours share one corner: that they fold back along each other
+        return f"a simple polygon: edges {i + 1} and {j + 1} fold back along each other"
+    return f"a simple polygon: edges {i + 1} and {j + 1} cross or touch"
 
 
 def check(scenario, bodies: dict) -> None:

@@ -7,61 +7,13 @@ scenario (the keys it was given: pydantic's ``model_fields_set``).
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
 
+from ..elements.geometry import polygon_crossing  # the deck surfaces' zones are checked by it too
+
 __all__ = ["polygon_crossing", "unused_keys"]
-
-
-def _orient(ax, ay, bx, by, cx, cy):
-    """The sign of the turn a -> b -> c (1 left, -1 right, 0 on a line), elementwise."""
-    return np.sign((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
-
-
-def _on_segment(ax, ay, bx, by, px, py):
-    """p (on the line through a and b) lies within the segment's box, elementwise."""
-    inside_x = (np.minimum(ax, bx) <= px) & (px <= np.maximum(ax, bx))
-    return inside_x & (np.minimum(ay, by) <= py) & (py <= np.maximum(ay, by))
-
-
-def polygon_crossing(points: list) -> tuple[int, int] | None:
-    """The first pair of edges ``(i, j)`` (edge i joins point i to point i + 1, the last edge closes the
-    polygon) that cross or touch although they are not neighbours, or neighbours that fold back onto each
-    other; ``(i, i)`` for an edge of zero length (points i and i + 1 coincide); None for a simple polygon.
-    Exact for the given floats (orientation signs); O(n^2), vectorised, and cached: a study validates the
-    same outline once per case."""
-    return _crossing(tuple((float(x), float(y)) for x, y in points))
-
-
-@functools.lru_cache(maxsize=256)
-def _crossing(points: tuple) -> tuple[int, int] | None:
-    p = np.asarray(points, dtype=float)
-    n = len(p)
-    q = np.roll(p, -1, axis=0)
-    same = np.flatnonzero((p == q).all(axis=1))
-    if same.size:
-        return (int(same[0]), int(same[0]))
-    for i in range(n):
-        ax, ay, bx, by = p[i, 0], p[i, 1], q[i, 0], q[i, 1]
-        j = np.arange(i + 1, n)
-        cx, cy, dx, dy = p[j, 0], p[j, 1], q[j, 0], q[j, 1]
-        o1, o2 = _orient(ax, ay, bx, by, cx, cy), _orient(ax, ay, bx, by, dx, dy)
-        o3, o4 = _orient(cx, cy, dx, dy, ax, ay), _orient(cx, cy, dx, dy, bx, by)
-        hit = (o1 * o2 < 0) & (o3 * o4 < 0)  # a proper crossing
-        hit |= (o1 == 0) & _on_segment(ax, ay, bx, by, cx, cy)
-        hit |= (o2 == 0) & _on_segment(ax, ay, bx, by, dx, dy)
-        hit |= (o3 == 0) & _on_segment(cx, cy, dx, dy, ax, ay)
-        hit |= (o4 == 0) & _on_segment(cx, cy, dx, dy, bx, by)
-        # neighbours share one point: that touch is no crossing, unless they lie on one line and overlap
-        # (the outline folds back on itself)
-        fold_next = (o2 == 0) & (_on_segment(ax, ay, bx, by, dx, dy) | _on_segment(cx, cy, dx, dy, ax, ay))
-        fold_last = (o1 == 0) & (_on_segment(ax, ay, bx, by, cx, cy) | _on_segment(cx, cy, dx, dy, bx, by))
-        hit &= ~((j == i + 1) & ~fold_next) & ~((i == 0) & (j == n - 1) & ~fold_last)
-        if hit.any():
-            return (i, int(j[np.argmax(hit)]))
-    return None
 
 
 def on_one_line(points: list) -> bool:
