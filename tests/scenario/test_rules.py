@@ -120,6 +120,35 @@ def test_simple_outlines_are_accepted():
     assert polygon_crossing(circle[:250] + circle[:249:-1]) is not None  # the second half reversed: it crosses
 
 
+def test_a_deck_surface_zone_and_the_deck_outline_judge_the_edges_alike():
+    """The zones' rule (no edges that cross, touch or fold back) is the deck outline's: over polygons with
+    many touching and collinear corners, a zone's edges are refused exactly where the outline's are, the
+    pair the outline names in the zone's message (a fold between neighbours, else a crossing)."""
+    import random
+
+    from decktow.elements.deck_surface import polygon_problem
+
+    rng = random.Random(7)
+    judged = {"fold": 0, "cross": 0, "simple": 0}
+    for _ in range(4000):
+        step = rng.choice([(1.0, 1.0), (0.1, 0.7)])  # whole metres, or decimals not exact in binary
+        pts = [[rng.randint(-3, 3) * step[0], rng.randint(-3, 3) * step[1]] for _ in range(rng.randint(3, 8))]
+        problem = polygon_problem(pts)
+        if problem is not None and not problem.startswith("a simple polygon"):
+            continue  # a repeated corner or no area: refused before the edges are looked at
+        crossing = polygon_crossing(pts)
+        if crossing is None:
+            assert problem is None, pts
+            judged["simple"] += 1
+            continue
+        i, j = crossing
+        fold = j == i + 1 or (i == 0 and j == len(pts) - 1)
+        kind = "fold back along each other" if fold else "cross or touch"
+        assert problem == f"a simple polygon: edges {i + 1} and {j + 1} {kind}", pts
+        judged["fold" if fold else "cross"] += 1
+    assert min(judged.values()) > 50, judged  # each kind of answer seen
+
+
 # --- keys the chosen law does not use -------------------------------------------------------------
 
 
