@@ -185,6 +185,21 @@ def test_bench_validate(tmp_path):
     assert out["cases"] == 4 and out["over_max_refused"] is True
 
 
+def _bit_identical():
+    spec = importlib.util.spec_from_file_location("bit_identical", BENCH / "bit_identical.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+class _Archive(dict):
+    """An .npz archive's face: ``files`` and ``[name]``."""
+
+    @property
+    def files(self):
+        return list(self)
+
+
 @pytest.mark.slow
 def test_bit_identical(tmp_path):
     res = run("bit_identical.py", SRC, SRC, "--presets", "rod-traction", "--duration", 3, "--reuse-cache", cwd=tmp_path)
@@ -194,9 +209,7 @@ def test_bit_identical(tmp_path):
 
 def test_bit_identical_compares_the_bits():
     """The comparison of bit_identical.py: the same bits, so a NaN payload or the sign of zero counts."""
-    spec = importlib.util.spec_from_file_location("bit_identical", BENCH / "bit_identical.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = _bit_identical()
     nan2 = np.frombuffer(np.uint64(0x7FF8000000000001).tobytes(), dtype=np.float64)
     a = {"x": np.array([0.0, 1.0]), "n": np.array([np.nan]), "i": np.array([1, 2])}
     cases = [
@@ -209,14 +222,55 @@ def test_bit_identical_compares_the_bits():
         ({"i": np.array([1, 3])}, "i", False),
         ({}, "x", False),
     ]
-
-    class Archive(dict):
-        @property
-        def files(self):
-            return list(self)
-
     for b, name, same in cases:
-        assert module._equal(Archive(a), Archive(b), name) is same, (name, b)
+        assert module._equal(_Archive(a), _Archive(b), name) is same, (name, b)
+
+
+def test_bit_identical_tells_a_new_output_from_a_difference():
+    """An array only one tree has (a new output) with every shared array the same bits: IDENTICAL (shared
+    arrays), the array named as added or removed; a shared array that differs stays DIFFERENT."""
+    module = _bit_identical()
+    a = _Archive(x=np.array([0.0, 1.0]), i=np.array([1, 2]))
+    gained = _Archive(a, fatigue=np.array([0.5]), coord_cycle=np.array([0]))
+    changed = _Archive(gained, x=np.array([0.0, 1.5]))
+    assert module.line("p", module.compare(a, _Archive(a))) == "p: identical (2 arrays)"
+    new = module.compare(a, gained)
+    assert new["status"] == "identical_shared" and new["added"] == ["coord_cycle", "fatigue"]
+    assert module.line("p", new) == "p: IDENTICAL (shared arrays); added: coord_cycle, fatigue (2 shared arrays)"
+    gone = module.compare(gained, a)
+    assert gone["status"] == "identical_shared" and gone["removed"] == ["coord_cycle", "fatigue"]
+    assert module.line("p", gone) == "p: IDENTICAL (shared arrays); removed: coord_cycle, fatigue (2 shared arrays)"
+    diff = module.compare(a, changed)
+    assert diff["status"] == "different" and diff["different"] == ["x"]
+    assert module.line("p", diff) == "p: DIFFERENT x; added: coord_cycle, fatigue (2 shared arrays)"
+    assert module.line("p", module.compare(a, _Archive(a, x=np.array([1.0, 1.0])))) == "p: DIFFERENT x (2 arrays)"
+
+
+@pytest.mark.parametrize(
+    ("tree_b", "code", "status"),
+    [
+        ({"x": [0.0, 1.0], "y": [2.0]}, 0, "identical_shared"),
+        ({"x": [0.0, 1.0]}, 0, "identical"),
+        ({"x": [0.0, -1.0], "y": [2.0]}, 1, "different"),
+    ],
+)
+def test_bit_identical_exits_1_only_on_a_difference_and_writes_its_json(tree_b, code, status, tmp_path, monkeypatch):
+    """The script's whole comparison with each tree's run replaced by a saved archive (no simulation)."""
+    module = _bit_identical()
+    trees = {"A": {"x": [0.0, 1.0]}, "B": tree_b}
+
+    def saved(name, src, duration, dst, cache):
+        np.savez(dst, **{k: np.asarray(v) for k, v in trees[src].items()})
+
+    monkeypatch.setattr(module, "_run", saved)
+    argv = ["bit_identical.py", "A", "B", "--presets", "p,q", "--json", str(tmp_path / "bits.json")]
+    monkeypatch.setattr(sys, "argv", argv)
+    with pytest.raises(SystemExit) as stop:
+        module.main()
+    assert stop.value.code == code
+    report = json.loads((tmp_path / "bits.json").read_text(encoding="utf-8"))
+    assert report["status"] == status and {p["status"] for p in report["presets"].values()} == {status}
+    assert report["presets"]["p"]["added"] == (["y"] if "y" in tree_b else [])
 
 
 @pytest.mark.slow
