@@ -31,6 +31,11 @@ _MATH = re.compile(
 )
 
 
+#: an ``&`` that does not start a character reference: latex2mathml copies the column separators of an
+#: environment it does not know into the MathML as text, which is not well-formed markup
+_RAW_AMPERSAND = re.compile(r"&(?!#?\w+;)")
+
+
 def on_pre_build(config, **kwargs) -> None:
     docs_reference.write(Path(config["docs_dir"]))
 
@@ -55,9 +60,15 @@ def math_to_mathml(html_text: str) -> str:
         block = m.group("block") is not None
         latex = html.unescape(m.group("block") if block else m.group("inline")).strip()
         try:
-            return convert(latex, display="block" if block else "inline")
+            out = convert(latex, display="block" if block else "inline")
         except Exception as err:  # latex2mathml raises its own exception classes
             raise ValueError(f"the formula {latex!r} is not LaTeX that latex2mathml reads: {err}") from err
+        if _RAW_AMPERSAND.search(out):  # an environment latex2mathml does not know (e.g. aligned) keeps its &
+            raise ValueError(
+                f"the formula {latex!r} is not LaTeX that latex2mathml reads: a bare '&' in its MathML "
+                "(use align* or cases for aligned rows)"
+            )
+        return out
 
     return _MATH.sub(mathml, html_text)
 
