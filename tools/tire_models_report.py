@@ -40,9 +40,10 @@ WET_PATCH = {
 }
 #: the decks of the baseline study: case -> (the zone's friction, the table's label)
 DECKS = {
-    "deck": ("", "the preset's (mu 0.5)"),
-    "wet_patch": ("friction_factor = 0.6", "wet patch, mu x 0.6"),  # 0.5 -> 0.3, the wet painted marking's value
-    "icy_patch": ('surface = "icy"', "icy patch, mu 0.1"),
+    "deck": ("", r"the preset's ($\mu$ 0.5)"),
+    # 0.5 -> 0.3, the wet painted marking's value
+    "wet_patch": ("friction_factor = 0.6", r"wet patch, $\mu \times 0.6$"),
+    "icy_patch": ('surface = "icy"', r"icy patch, $\mu$ 0.1"),
 }
 
 

@@ -82,7 +82,7 @@ model (`docs/assumptions.md`, the kernel's docstrings and code, because the pape
 equation bodies), so an error in that model relative to the papers would be copied. The analytic set
 below checks the laws and the integrator against closed forms instead, and `docs/paper-comparison.md`
 against the papers' numbers. For the tie-down chains and the parking brakes this is likewise true:
-the check re-implements decktow's own chain law (tension only, `max(0, k (l - l0) + c dl/dt)`) and
+the check re-implements decktow's own chain law (tension only, $\\max(0,\\, k (l - l_0) + c\\, dl/dt)$) and
 brake (the wheel held still, the body taking its torque), so the agreement shows that they are
 integrated and applied at the right points and in the right frames, not that a real chain or brake
 behaves so (neither paper secures an aircraft; the chain data are assumptions).

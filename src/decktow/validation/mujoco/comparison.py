@@ -553,9 +553,11 @@ def markdown(rows, figure_dir_relative: str = "figures") -> str:
         "## decktow against MuJoCo",
         "",
         "Same scenario, same laws, same initial state, both by fixed-step RK4 at the scenario's time step. "
-        "Extremes: |mujoco - decktow| / |decktow| (CG displacement: per axis, over max(|decktow|, 1 mm)), "
+        r"Extremes: $\lvert x_{mujoco} - x_{decktow}\rvert / \lvert x_{decktow}\rvert$ (CG displacement: per axis, "
+        r"over $\max(\lvert x_{decktow}\rvert, 1\text{ mm})$), "
         "target 1 %. `run_complete`: each run reached the end (1) or stopped early (0, a failure). "
-        "Histories: RMS(mujoco - decktow) / range(decktow), target 2 % (the decktow and "
+        r"Histories: $\operatorname{RMS}(x_{mujoco} - x_{decktow}) / \operatorname{range}(x_{decktow})$, "
+        "target 2 % (the decktow and "
         "mujoco columns hold the ranges). `MuJoCo dt/4`: MuJoCo's own discretisation difference.",
         "",
         "| scenario | quantity | element | decktow | MuJoCo | difference | target | pass | MuJoCo dt/4 diff. |",
