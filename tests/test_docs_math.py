@@ -83,7 +83,7 @@ MATH_PAGES = {
     "paper-comparison.md": 25,
     "validation.md": 20,
     "step-study.md": 5,
-    "sea.md": 30,
+    "sea.md": 180,
 }
 
 
@@ -115,7 +115,7 @@ CODE_FORMULA = re.compile(
     r"|\b(?:sqrt|exp|atan2?|cos|sin|tan)\(|\bF[nq]\b|\b(?!(?:m|s|mm|kg)\^)[A-Za-z]+\^-?\d"
 )
 #: the pages whose prose and tables hold no formula outside math (validation.md's tables are the analytic
-#: rows' own plain-text notes, and sea.md's code spans name functions' arguments such as ``omega``)
+#: rows' own plain-text notes)
 PLAIN_FREE_PAGES = (
     "assumptions.md",
     "criteria.md",
@@ -123,7 +123,10 @@ PLAIN_FREE_PAGES = (
     "fatigue.md",
     "step-study.md",
     "paper-comparison.md",
+    "sea.md",
 )
+#: a code span that is a key (``gamma``) or a call with plain arguments (``jonswap(omega, hs, tp, gamma=3.3)``)
+IDENTIFIER = re.compile(r"[\w.*<>-]+|[\w.]+\((?:\s*[\w.]+(?:=[\w.]+)?\s*,?)*\)")
 
 
 def _outside_math_and_code(text: str) -> str:
@@ -153,7 +156,7 @@ def test_no_plain_text_formula_is_left_outside_math_or_code(page):
 def test_no_formula_is_written_as_code(page):
     """Code spans are identifiers and commands (scenario keys, outputs, `--set` items), not formulas."""
     spans = re.findall(r"`([^`\n]+)`", (DOCS / page).read_text(encoding="utf-8"))
-    formulas = [s for s in spans if CODE_FORMULA.search(s) and not re.fullmatch(r"[\w.*<>-]+", s)]  # a key: `gamma`
+    formulas = [s for s in spans if CODE_FORMULA.search(s) and not IDENTIFIER.fullmatch(s)]
     assert not formulas, f"{page}: {formulas[:10]}"
 
 
@@ -167,3 +170,7 @@ def test_the_plain_formula_patterns_find_what_they_are_for():
         assert not PLAIN_FORMULA.search(_outside_math_and_code(fine)), fine
     for code in ("tow_bar.<name>.axial", "winches.*.rope.breaking_load", "0 <= speed < max_line_speed / 2"):
         assert not CODE_FORMULA.search(code), code
+    for call in ("cos2s(theta, s)", "jonswap(omega, hs, tp, gamma=3.3)", "gamma"):
+        assert IDENTIFIER.fullmatch(call), call
+    for formula in ("k = omega^2 / g", "tan(phi) = d / (u_y h)", "sqrt(2) mu Fn"):
+        assert CODE_FORMULA.search(formula) and not IDENTIFIER.fullmatch(formula), formula

@@ -65,7 +65,8 @@ def parametric_table() -> str:
     v = load_rao("s175")
     fine = np.linspace(0.05, 3.0, 2951)
     rows = [
-        "| heading | U [m/s] | dof | VERES peak | at omega [rad/s] | parametric peak | at omega [rad/s] | ratio |",
+        r"| heading | $U$ [m/s] | dof | VERES peak | at $\omega$ [rad/s] | parametric peak | at $\omega$ [rad/s] "
+        "| ratio |",
         "|---|---|---|---|---|---|---|---|",
     ]
     units = {2: "m/m", 3: "rad/m", 4: "rad/m"}
@@ -94,8 +95,8 @@ def parametric_table() -> str:
     note = (
         f"\nParametric inputs: L = 175 m, B = 25.4 m, T = 9.5 m, Cb = 0.572, GM = 0.98 m, roll period "
         f"{p.particulars['roll_period_s']:.2f} s (IMO estimate from GM), roll damping ratio 0.05 (the default, not "
-        "fitted). Peaks over omega >= 0.3 rad/s (below, every RAO is near its long-wave limit); VERES peaks at its "
-        "36 tabulated frequencies, the parametric ones on a 0.001 rad/s grid."
+        r"fitted). Peaks over $\omega \ge 0.3$ rad/s (below, every RAO is near its long-wave limit); VERES peaks "
+        "at its 36 tabulated frequencies, the parametric ones on a 0.001 rad/s grid."
     )
     return "\n".join(rows) + "\n" + note
 
@@ -144,9 +145,9 @@ def synthesis_table(seeds=(1, 2, 3)) -> str:
         cells += [cell(dtz[d], st[d]["tz"]) for d in ("heave", "roll", "pitch")]
         rows.append(f"| {ship} | {beta:g} | {u:.2f} | {s:g} | " + " | ".join(cells) + " |")
     note = (
-        f"\nJONSWAP Hs = 3.5 m, Tp = 9 s, gamma = 3.3; 300 components; 3-hour records at dt = {dt} s; each cell the "
-        f"largest deviation (record / spectral - 1) over seeds {', '.join(map(str, seeds))}. Tz of the record by "
-        "counting zero up-crossings."
+        "\nJONSWAP $H_s$ = 3.5 m, $T_p$ = 9 s, $\\gamma$ = 3.3; 300 components; "
+        f"3-hour records at $\\Delta t$ = {dt} s; each cell the largest deviation (record / spectral - 1) over seeds "
+        f"{', '.join(map(str, seeds))}. Tz of the record by counting zero up-crossings."
     )
     return "\n".join(rows) + "\n" + note
 
