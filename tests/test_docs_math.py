@@ -84,6 +84,7 @@ MATH_PAGES = {
     "validation.md": 20,
     "step-study.md": 5,
     "sea.md": 180,
+    "operability.md": 10,
 }
 
 
@@ -124,6 +125,7 @@ PLAIN_FREE_PAGES = (
     "step-study.md",
     "paper-comparison.md",
     "sea.md",
+    "operability.md",
 )
 #: a code span that is a key (``gamma``) or a call with plain arguments (``jonswap(omega, hs, tp, gamma=3.3)``)
 IDENTIFIER = re.compile(r"[\w.*<>-]+|[\w.]+\((?:\s*[\w.]+(?:=[\w.]+)?\s*,?)*\)")
