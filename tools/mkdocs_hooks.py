@@ -52,8 +52,8 @@ def on_page_content(html_text: str, page, config, files, **kwargs) -> str:
 
 
 def math_to_mathml(html_text: str) -> str:
-    """A page's HTML with each arithmatex span or block replaced by its MathML (a LaTeX error raises, naming
-    the formula)."""
+    """A page's HTML with each arithmatex span or block replaced by its MathML (a LaTeX error, or MathML that
+    would keep a bare ``&``, raises, naming the formula)."""
     from latex2mathml.converter import convert
 
     def mathml(m: re.Match) -> str:
