@@ -117,6 +117,16 @@ def test_bench_commands(tmp_path, short):
 
 
 @pytest.mark.slow
+def test_bench_figures(tmp_path, short):
+    out = run_json("bench_figures.py", "--scenario", short, "--repeat", 1, "--dpi", 50, cwd=tmp_path)
+    has(out, "scenario", "rounds", "dpi", "figures", "count", "total_best_s", "first_round_s", "cpu", "date_utc")
+    assert out["count"] == len(out["figures"]) >= 5 and out["dpi"] == 50
+    assert all(f["build_s"] >= 0 and f["save_s"] > 0 for f in out["figures"].values())
+    total = sum(f["build_s"] + f["save_s"] for f in out["figures"].values())
+    assert abs(total - out["total_best_s"]) < 0.01
+
+
+@pytest.mark.slow
 def test_bench_operability(tmp_path):
     sea = tmp_path / "short-sea.toml"
     sea.write_text(SHORT_SEA, encoding="utf-8")
