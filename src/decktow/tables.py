@@ -46,6 +46,26 @@ _EVENT_WORDS = {
 }
 
 
+def _event_rows(summary: dict) -> list[tuple[str, str, str]]:
+    """What happened and when, in time order: each event (a rope parted, a tractor stopped) and each
+    manoeuvre of the ship (a turn: its start and, after its ramp, when it is steady)."""
+    rows = []
+    for e in summary.get("events", []):
+        what = _EVENT_WORDS.get((e["element"].partition(".")[0], e["action"]), e["action"])
+        if "note" in e:  # not applied: the element had broken
+            what = "not applied"
+        rows.append((e["time_s"], f"event {escape(e['name'])}", escape(e["element"]), f"{what} at {e['time_s']:.2f} s"))
+    for m in summary.get("manoeuvres", []):
+        label = f"manoeuvre {escape(m['name'])}: {escape(m['what'])}"
+        steady = m.get("steady_s")
+        if steady is not None and steady > m["start_s"]:
+            value = f"from {m['start_s']:.2f} s, steady {steady:.2f} s"
+        else:
+            value = f"from {m['start_s']:.2f} s"
+        rows.append((m["start_s"], label, escape(m["element"]), value))
+    return [row[1:] for row in sorted(rows, key=lambda r: r[0])]
+
+
 def _summary_table(summary: dict) -> Table:
     """Three columns that fit an 80-column terminal: the element and value cells never wrap (values
     are kept short), the quantity labels wrap between words when they must."""
@@ -54,11 +74,8 @@ def _summary_table(summary: dict) -> Table:
     table.add_column("element", no_wrap=True)
     table.add_column("value", justify="right", no_wrap=True)
     _verdict_rows(table, summary.get("verdict"), summary.get("status"))
-    for e in summary.get("events", []):  # what happened and when (a rope parted, a tractor stopped)
-        what = _EVENT_WORDS.get((e["element"].partition(".")[0], e["action"]), e["action"])
-        if "note" in e:  # not applied: the element had broken
-            what = "not applied"
-        table.add_row(f"event {escape(e['name'])}", escape(e["element"]), f"{what} at {e['time_s']:.2f} s")
+    for row in _event_rows(summary):
+        table.add_row(*row)
     for winch, value in summary.get("max_rope_tension_N", {}).items():
         at = summary.get("time_of_max_rope_tension_s", {}).get(winch)
         table.add_row("max rope tension", winch, f"{value:,.1f} N at {at:.2f} s")

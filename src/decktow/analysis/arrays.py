@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Var", "RunArrays", "run_events"]
+__all__ = ["Var", "RunArrays", "run_events", "run_manoeuvres"]
 
 TIME = "time"
 
@@ -194,3 +194,34 @@ def run_events(ds) -> list[dict[str, Any]]:
             continue
         out.append({**e, "time_s": t, "label": f"{e.get('name', 'event')}: {e.get('action', '')} at {t:.2f} s"})
     return sorted(out, key=lambda e: e["time_s"])
+
+
+def run_manoeuvres(ds) -> list[dict[str, Any]]:
+    """The ship's manoeuvres of the run (the ``manoeuvre_*`` attributes, decktow.elements.manoeuvre), apart
+    from its ``[[events]]``: each ``{kind: "manoeuvre", name, element: "ship", what, start_s, steady_s, end_s,
+    yaw_rate_deg_s, heel_deg}`` and ``label``. ``steady_s``: when the yaw rate and the heel reach their
+    steady values (the ramp's end; None when the run ended before); ``end_s``: None, a steady turn is held
+    to the run's end. [] for a run without a manoeuvre, one that ended before the manoeuvre began, or
+    attributes that cannot be read."""
+    attrs = getattr(ds, "attrs", {})
+    if "manoeuvre" not in attrs:
+        return []
+    try:
+        start, ramp = float(attrs["manoeuvre_start_s"]), float(attrs.get("manoeuvre_ramp_s", 0.0))
+        rate, heel = float(attrs["manoeuvre_yaw_rate_deg_s"]), float(attrs.get("manoeuvre_heel_deg", 0.0))
+        t = ds.time if isinstance(ds, RunArrays) else time_seconds(ds)
+    except (AttributeError, KeyError, TypeError, ValueError):
+        return []
+    end = float(t[-1]) if t.size else 0.0
+    if start > end + 1e-9:
+        return []
+    name = str(attrs["manoeuvre"])
+    steady = start + ramp if start + ramp <= end + 1e-9 else None
+    side = "port" if rate > 0.0 else "starboard"
+    what = f"turn to {side} at {abs(rate):.3g} deg/s, heel {heel:.3g} deg"
+    label = f"{name}: {what}, from {start:.2f} s"
+    if ramp > 0.0:
+        label += f", steady at {steady:.2f} s" if steady is not None else " (not steady by the run's end)"
+    entry = {"kind": "manoeuvre", "name": name, "element": "ship", "what": what, "start_s": start}
+    entry |= {"steady_s": steady, "end_s": None, "yaw_rate_deg_s": rate, "heel_deg": heel}
+    return [entry | {"label": label}]

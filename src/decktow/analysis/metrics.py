@@ -322,6 +322,11 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
 
     if ds.attrs.get("events"):  # a run with events: what happened and when (simulate, model/events.py)
         out["events"] = json.loads(ds.attrs["events"])
+    from .arrays import run_manoeuvres
+
+    manoeuvres = [{k: v for k, v in m.items() if k != "label"} for m in run_manoeuvres(ds)]
+    if manoeuvres:  # the ship's turn: when it began and became steady (not an [[events]] entry)
+        out["manoeuvres"] = manoeuvres
     out["verdict"] = verdict(ds, out)
     return out
 

@@ -110,6 +110,19 @@ def _fatigue_records(fatigue: dict) -> list[dict[str, Any]]:
     ]
 
 
+def _timed_records(key: str, entries: list) -> list[dict[str, Any]]:
+    """``events``: one row ``event_time`` per event (element: its name, component: its action);
+    ``manoeuvres``: ``manoeuvre_start`` and, once steady, ``manoeuvre_steady`` per manoeuvre [s]."""
+    if key == "events":
+        return [_row("event_time", str(e["name"]), str(e["action"]), scalar(e["time_s"]), "s") for e in entries]
+    rows = [_row("manoeuvre_start", str(m["name"]), "", scalar(m["start_s"]), "s") for m in entries]
+    return rows + [
+        _row("manoeuvre_steady", str(m["name"]), "", scalar(m["steady_s"]), "s")
+        for m in entries
+        if m.get("steady_s") is not None
+    ]
+
+
 def _row(quantity: str, element: str, component: str, value: float, unit: str) -> dict[str, Any]:
     return {"quantity": quantity, "element": element, "component": component, "value": value, "unit": unit}
 
@@ -146,7 +159,8 @@ def summary_records(summary: dict[str, Any]) -> list[dict[str, Any]]:
         entries (ranges as ``min`` / ``max`` components, intervals as ``<i>.start`` / ``<i>.end``), the
         run's status entries, and the verdict (``safe`` 0/1, NaN when not judged; ``violations``, the
         count; per check ``utilisation`` [1] and ``peak`` with the criterion as the component; per fatigue
-    element ``fatigue_damage``, ``fatigue_del_range`` [N], ...). Text
+    element ``fatigue_damage``, ``fatigue_del_range`` [N], ...; each event's ``event_time`` and each
+    manoeuvre's ``manoeuvre_start`` / ``manoeuvre_steady`` [s]). Text
         entries (``status``, ``warnings``) are left out; booleans are 0/1."""
     declared = declared_summaries()
     rows: list[dict[str, Any]] = []
@@ -156,6 +170,9 @@ def summary_records(summary: dict[str, Any]) -> list[dict[str, Any]]:
             continue
         if key == "fatigue":
             rows += _fatigue_records(value)
+            continue
+        if key in ("events", "manoeuvres"):  # what happened and when: its time [s] per name
+            rows += _timed_records(key, value)
             continue
         if key in ("status", "warnings", "format_version"):
             continue

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from ..analysis.arrays import run_events  # noqa: E402
+from ..analysis.arrays import run_events, run_manoeuvres  # noqa: E402
 from ..cf import display_unit  # noqa: E402
 from .limits import GID as LIMIT_GID  # noqa: E402
 from .limits import (
@@ -33,7 +33,7 @@ from .limits import (
     draw_limits,  # noqa: E402
 )
 
-__all__ = ["time_series", "component_panels", "save_figure", "run_events", "mark_events"]
+__all__ = ["time_series", "component_panels", "save_figure", "run_events", "run_manoeuvres", "mark_events"]
 
 TIME = "time"
 #: The figures' resolution [dots per inch] unless told (``decktow run --dpi``): 100 draws a run's figures
@@ -174,20 +174,28 @@ EVENT_GID = "decktow-event"
 EVENT_STYLE = dict(color="tab:red", linestyle="-.", linewidth=1.1, alpha=0.85)
 
 
+#: a manoeuvre of the ship (:func:`run_manoeuvres`): a dotted line at its start, its ramp shaded
+MANOEUVRE_STYLE = dict(color="tab:purple", linestyle=":", linewidth=1.3, alpha=0.9)
+
+
 def mark_events(ax, ds) -> None:
-    """Each event of the run (:func:`run_events`) as a vertical dash-dotted line at its time, labelled in
-    the legend and, rotated, at the top of the axes; once per axes (several lines drawn on one axes mark
-    them once)."""
-    events = run_events(ds)
-    if not events or any(ln.get_gid() == EVENT_GID for ln in ax.get_lines()):
+    """Each event of the run (:func:`run_events`) as a vertical dash-dotted line at its time, and each
+    manoeuvre of the ship (:func:`run_manoeuvres`) as a dotted line at its start with its ramp (start to
+    steady) lightly shaded; labelled in the legend and, rotated, at the top of the axes; once per axes
+    (several lines drawn on one axes mark them once)."""
+    events, manoeuvres = run_events(ds), run_manoeuvres(ds)
+    if not (events or manoeuvres) or any(ln.get_gid() == EVENT_GID for ln in ax.get_lines()):
         return
     from matplotlib.transforms import blended_transform_factory
 
     top = blended_transform_factory(ax.transData, ax.transAxes)
-    for e in events:
-        ax.axvline(e["time_s"], label=e["label"], gid=EVENT_GID, **EVENT_STYLE)
+    marks = [(e["time_s"], e, EVENT_STYLE) for e in events] + [(m["start_s"], m, MANOEUVRE_STYLE) for m in manoeuvres]
+    for t, e, style in marks:
+        ax.axvline(t, label=e["label"], gid=EVENT_GID, **style)
+        if e.get("kind") == "manoeuvre" and e.get("steady_s") is not None and e["steady_s"] > t:
+            ax.axvspan(t, e["steady_s"], color=style["color"], alpha=0.08, linewidth=0, gid=EVENT_GID)
         ax.text(
-            e["time_s"],
+            t,
             0.98,
             f" {e.get('name', '')}",
             transform=top,
@@ -195,7 +203,7 @@ def mark_events(ax, ds) -> None:
             ha="right",
             va="top",
             fontsize="x-small",
-            color=EVENT_STYLE["color"],
+            color=style["color"],
             gid=EVENT_GID,
             clip_on=True,
         )

@@ -264,7 +264,9 @@ def _events(ds: xr.Dataset, data: dict) -> None:
     """The run's events (:func:`decktow.analysis.arrays.run_events`) into ``data["events"]``, each with the
     first frame at or after it; a link that parts (a rope's or tow bar's ``break``, a chain's ``release``)
     gets ``until`` (not drawn from that frame on), one hooked on by ``attach`` gets ``since`` (drawn from
-    that frame on); a tractor that stops gets ``stop`` (its frame) and ``stop_label``."""
+    that frame on); a tractor that stops gets ``stop`` (its frame) and ``stop_label``. The ship's manoeuvres
+    (:func:`decktow.analysis.arrays.run_manoeuvres`) join them at their start, with ``kind`` "manoeuvre" and
+    their own ``color``."""
     from ..analysis.arrays import run_events
 
     t = np.asarray(data["t"], dtype=float)
@@ -284,6 +286,13 @@ def _events(ds: xr.Dataset, data: dict) -> None:
         elif table == "tractors" and action == "stop" and label in bodies:
             bodies[label].setdefault("stop", frame)
             bodies[label].setdefault("stop_label", f"emergency stop at {e['time_s']:.2f} s")
+    from ..analysis.arrays import run_manoeuvres
+
+    for m in run_manoeuvres(ds):  # the ship's turn, marked apart from the events (purple, not red)
+        frame = int(np.searchsorted(t, m["start_s"] - 1e-9)) if t.size else 0
+        entry = {"name": m["name"], "element": "ship", "action": "manoeuvre", "time_s": m["start_s"]}
+        data["events"].append(entry | {"label": m["label"], "frame": frame, "kind": "manoeuvre", "color": "#7048e8"})
+    data["events"].sort(key=lambda e: e["time_s"])
 
 
 def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -> dict:
@@ -322,7 +331,9 @@ def animation_data(ds: xr.Dataset, scenario=None, summary: dict | None = None) -
         "frame_step": float(t[idx[1]] - t[idx[0]]) if len(idx) > 1 else 0.0,
         "force_max": 0.0,
         "force_limit": None,
-        "events": [],  # [{name, element, action, time_s, label, frame}]: the plots' marks, the clock's list
+        # [{name, element, action, time_s, label, frame}, a manoeuvre also kind and color]: the plots' marks,
+        # the clock's list
+        "events": [],
     }
     bodies = scenario.bodies if scenario is not None else None
     tractors = [str(x) for x in ds["tractor"].values] if "tractor" in ds.coords else []

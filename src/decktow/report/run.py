@@ -428,13 +428,22 @@ def animation_section(ds: xr.Dataset, sc, summary: dict) -> Section:
         "body tipping over lifts its wheels on one side. The small plots: hover for the values at a time, click "
         "to move the animation there.</p>"
     )
-    if data["events"]:
+    events = [e for e in data["events"] if e.get("kind") != "manoeuvre"]
+    if events:
         note += (
             '<p class="muted">Events: '
-            + "; ".join(esc(e["label"]) for e in data["events"])
+            + "; ".join(esc(e["label"]) for e in events)
             + ". Each is a red dash-dotted line in the small plots and named above the top view from its time "
             "on; a rope or tow bar that parted is no longer drawn (a rope's deck fitting a red square, labelled "
             "parted), a tractor after its emergency stop is outlined red.</p>"
+        )
+    turns = [e for e in data["events"] if e.get("kind") == "manoeuvre"]
+    if turns:
+        note += (
+            '<p class="muted">Ship manoeuvres: '
+            + "; ".join(esc(e["label"]) for e in turns)
+            + ". Each is a purple dotted line at its start in the small plots and named above the top view from "
+            "then on (the top view is drawn in deck axes: the deck turns with the ship).</p>"
         )
     if not data["complete"]:
         note += (

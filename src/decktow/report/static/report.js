@@ -372,9 +372,9 @@
     if (P.limit !== null && P.limit !== undefined) line(ctx, [l, Y(P.limit)], [w - r, Y(P.limit)], "#c92a2a", 1, [4, 3]);
     // the run's events: a dash-dotted vertical line each, its name at the top
     (D.events || []).forEach(function (e) {
-      var xe = X(e.time_s);
-      line(ctx, [xe, t], [xe, h - b], "#c92a2a", 1, [6, 2, 2, 2]);
-      ctx.fillStyle = "#c92a2a";
+      var xe = X(e.time_s), colour = e.color || "#c92a2a";
+      line(ctx, [xe, t], [xe, h - b], colour, 1, e.kind === "manoeuvre" ? [2, 3] : [6, 2, 2, 2]);
+      ctx.fillStyle = colour;
       ctx.fillText(e.name, Math.min(xe + 2, w - r - ctx.measureText(e.name).width), t + 9);
     });
     cv.dataset.events = String((D.events || []).length);
