@@ -23,7 +23,10 @@ from decktow.simulate import simulate
 from decktow.tables import _summary_table
 
 START, RAMP, RATE, HEEL = 1.0, 3.0, 3.0, 4.0  # [s], [s], [deg/s], [deg]
-GUST = {"name": "gust", "element": "wind", "action": "gust", "at": "2 s", "speed": "1 m/s", "rise": "1 s", "duration": "2 s"}
+GUST = {"name": "gust", "element": "wind", "action": "gust", "at": "2 s", "speed": "1 m/s"} | {
+    "rise": "1 s",
+    "duration": "2 s",
+}
 
 
 def _turning(duration=6.0, events=(GUST,), **turn) -> Scenario:
