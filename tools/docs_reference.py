@@ -433,6 +433,17 @@ def _run_entry_rows() -> list[str]:
     )
     rows.append("| `warnings` | | present only when there is one: deck fittings and CG tracks off the ship's plan |")
     rows.append(
+        "| `events` | | with `[[events]]` or automatic breaks only: each event that fired, in time order, "
+        "`{name, element, action, trigger, time_s}` and the action's own keys (a break's load and limit, a "
+        "gust's `end_s`, `note` when not applied) |"
+    )
+    rows.append(
+        "| `manoeuvres` | | with `[ship.manoeuvre]` only, when the run reached its start: `{kind: \"manoeuvre\", "
+        "name, element: \"ship\", what, start_s, steady_s, end_s, yaw_rate_deg_s, heel_deg}` (`steady_s`: the "
+        "ramp's end, null when the run ended before; `end_s`: null, a steady turn is held to the run's end); not "
+        "an `events` entry |"
+    )
+    rows.append(
         "| `provenance` | | where the run came from: `date_created`, `decktow_version`, `command_line`, "
         "`scenario_sha256` (as the `results.nc` attributes) |"
     )
