@@ -277,7 +277,7 @@ def run_outcome(model: Model, status: int, element: int, t_stop: float) -> tuple
     return complete, message, attrs
 
 
-def _event_flags(ds, sc, events) -> None:
+def event_flags(ds, sc, events) -> None:
     """The 0/1 flags of the elements events can remove or add: ``rope_intact`` (time, winch),
     ``tow_bar_intact`` (time, tow_bar), ``tie_down_attached`` (time, tie_down)."""
     t = ds["time"].values
@@ -301,13 +301,13 @@ def _event_flags(ds, sc, events) -> None:
 
 def _result(sc, model, rec, rec_state, ns, status, element, t_stop, wall, first_call, events=None) -> Result:
     """The Result of a kernel run: the Dataset, its status and message; with events, their log (the
-    ``events`` attribute, JSON) and the flags of :func:`_event_flags`."""
+    ``events`` attribute, JSON) and the flags of :func:`event_flags`."""
     complete, message, attrs = run_outcome(model, status, element, t_stop)
     ds = build_dataset(model, sc, rec, rec_state, ns, complete=complete, message=message)
     ds.attrs.update(attrs)
     if events is not None:
         ds.attrs["events"] = json.dumps(events.log)
-        _event_flags(ds, sc, events)
+        event_flags(ds, sc, events)
     return Result(
         status=ds.attrs["run_status"],
         data=ds,

@@ -311,7 +311,7 @@ def _on(lim, limits: dict) -> bool:
 
 
 # an automatic break (the run's ``events`` attribute, model/events.py): trigger -> (criterion, load, limit)
-_BREAKS = {
+BREAKS = {
     "breaking_load": ("rope_breaking_load", "tension_N", "breaking_load_N"),
     "shear_load": ("towbar_shear_load", "axial_load_N", "shear_load_N"),
     "rated_load": ("tie_down_breaking_load", "tension_N", "rated_load_N"),
@@ -323,8 +323,8 @@ def _event_breaks(j: _Judge, raw) -> None:
     run's ``events`` attribute) is a violation (``rope_breaking_load``, ``towbar_shear_load``,
     ``tie_down_breaking_load``) at the time it broke; a break ordered by an event is no violation of a limit."""
     for e in json.loads(raw) if isinstance(raw, str) and raw else []:
-        if e.get("trigger") in _BREAKS:
-            criterion, load, limit = _BREAKS[e["trigger"]]
+        if e.get("trigger") in BREAKS:
+            criterion, load, limit = BREAKS[e["trigger"]]
             label = e["element"].partition(".")[2]
             j.add(criterion, label, e["time_s"], e.get(load), e.get(limit), "N")
 

@@ -28,7 +28,7 @@ from ..physics import tow_bar as TB
 from ..physics import winch as W
 from ..physics import wind as WIND
 
-__all__ = ["Schedule", "schedule_for"]
+__all__ = ["Schedule", "schedule_for", "scheduled", "fired"]
 
 _OPS = {"<": SYS.EVENT_LT, "<=": SYS.EVENT_LE, ">": SYS.EVENT_GT, ">=": SYS.EVENT_GE}
 _MUTABLE = ("glob", "winch_f", "drive_f", "tow_bar_f", "tie_down_f", "gear_i")
@@ -53,6 +53,29 @@ def schedule_for(model):
     if not sc.events and not automatic:
         return None
     return Schedule(model)
+
+
+def scheduled(sc) -> list[dict]:
+    """Every event a run of scenario ``sc`` can log, once per name in the scenario's order, then the
+    automatic breaks: ``{name, element, action, trigger}`` (trigger: ``"at <t> s"``, ``"when <condition>"``,
+    or the automatic break's ``"breaking_load"``, ``"shear_load"``, ``"rated_load"``)."""
+    out: dict[str, dict] = {}
+    for e in sc.events:
+        trigger = f"at {e.at:g} s" if e.at is not None else f"when {e.when}"
+        out.setdefault(e.name, {"name": e.name, "element": e.element, "action": e.action, "trigger": trigger})
+    for c in _automatic(sc):
+        out.setdefault(c["name"], {k: c[k] for k in ("name", "element", "action", "trigger")})
+    return list(out.values())
+
+
+def fired(log: list[dict]) -> dict[str, float]:
+    """``{name: time [s]}`` of each event of a run's log that was applied, its first time (an event logged
+    with a ``note``, not applied because its element had broken, is left out)."""
+    out: dict[str, float] = {}
+    for e in log:
+        if "note" not in e:
+            out.setdefault(str(e["name"]), float(e["time_s"]))
+    return out
 
 
 def _automatic(sc) -> list[dict]:

@@ -30,7 +30,15 @@ from .realisation import ANY, LOAD_METRICS
 from .scatter import heading_weights, read_scatter, scatter_cells
 from .statistics import decide, fit_extremes, sample_quantile, wilson_interval
 
-__all__ = ["condition_rows", "extreme_rows", "utilisation_rows", "read_scatter", "heading_weights", "operability"]
+__all__ = [
+    "condition_rows",
+    "extreme_rows",
+    "utilisation_rows",
+    "event_rows",
+    "read_scatter",
+    "heading_weights",
+    "operability",
+]
 
 
 def condition_rows(study, records) -> list[dict]:
@@ -232,6 +240,33 @@ def utilisation_rows(study, records) -> list[dict]:
                     | _utilisation_row(one, recorded)
                     | {"limit": lim, "limit_unit": unit}
                 )
+    return rows
+
+
+def event_rows(study, records) -> list[dict]:
+    """Per condition and event its scenario can log (:func:`decktow.model.events.scheduled`: its
+    ``[[events]]`` and automatic breaks), over the judged realisations: how many had it fire and when,
+    from each record's ``events`` ({name: time [s]}). Columns: ``event``, ``element``, ``action``,
+    ``trigger``, ``n`` (judged realisations that recorded their events), ``fired``, ``fraction`` (fired / n),
+    ``not_recorded`` (judged realisations whose record has no events: written by an earlier decktow and
+    resumed), ``min_time_s``, ``median_time_s`` (:func:`~decktow.operability.statistics.sample_quantile`),
+    ``max_time_s`` (NaN when it never fired). [] for a study without events."""
+    from ..model.events import scheduled
+
+    rows = []
+    for c in study.conditions:
+        judged = [records[c.key][i] for i in sorted(records[c.key]) if records[c.key][i]["judged"]]
+        recorded = [r["events"] for r in judged if "events" in r]
+        for e in scheduled(c.scenario):
+            times = [float(fired[e["name"]]) for fired in recorded if e["name"] in fired]
+            n = len(recorded)
+            rows.append(
+                {"condition": c.name, **values_of(study, c), "event": e["name"]}
+                | {k: e[k] for k in ("element", "action", "trigger")}
+                | {"n": n, "fired": len(times), "fraction": len(times) / n if n else math.nan}
+                | {"not_recorded": len(judged) - n, "min_time_s": min(times) if times else math.nan}
+                | {"median_time_s": sample_quantile(times, 0.5), "max_time_s": max(times) if times else math.nan}
+            )
     return rows
 
 

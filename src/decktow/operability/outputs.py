@@ -9,6 +9,7 @@ Layout of ``--out``::
     realisations.parquet             one row per realisation: seed, status, violations, extremes
     extremes.parquet, .csv           the Gumbel fit of the extremes per condition, metric and element
     utilisation.parquet, .csv        the utilisation of each limit per condition: median, 90 %, 99 % quantiles
+    events.parquet, .csv             with events: per condition and event, how many realisations had it fire, when
     operability.csv                  with a [scatter]: the percentage of time operable
     envelope.nc                      the decisions and probabilities over the condition axes
     figures/                         polar envelopes, exceedance curves, Gumbel plots
@@ -26,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io import atomic_write_bytes, atomic_write_text, write_netcdf
-from .envelope import condition_rows, extreme_rows, operability, utilisation_rows, values_of
+from .envelope import condition_rows, event_rows, extreme_rows, operability, utilisation_rows, values_of
 from .spec import key_column, short_key
 
 __all__ = ["write_outputs", "realisation_rows", "write_table", "envelope_dataset", "DECISION_CODE"]
@@ -43,6 +44,9 @@ def realisation_rows(study, records) -> list[dict]:
     # element's (NaN: not evaluated, or a record without utilisation, written by an earlier decktow)
     used = sorted({k for c in study.conditions for r in records[c.key].values() for k in r.get("utilisation", {})})
     largest = list(dict.fromkeys(k.partition(".")[0] for k in used))
+    from ..model.events import scheduled
+
+    events = list(dict.fromkeys(e["name"] for c in study.conditions for e in scheduled(c.scenario)))
     for c in study.conditions:
         criteria = criteria_of(c.scenario)
         for i in sorted(records[c.key]):
@@ -67,6 +71,11 @@ def realisation_rows(study, records) -> list[dict]:
             row["utilisation_any"] = max(u.values()) if u else math.nan
             for k in used:
                 row[f"utilisation_{k}"] = float((u or {}).get(k, math.nan))
+            if events:  # when each event fired (NaN: it did not, or the record has none: events_recorded)
+                fired = r.get("events")
+                row["events_recorded"] = fired is not None
+                for name in events:
+                    row[f"event_{name}_time_s"] = float((fired or {}).get(name, math.nan))
             rows.append(row)
     return rows
 
@@ -255,6 +264,10 @@ def write_outputs(study, out: Path, records, *, figures: bool = True, warnings=N
     write_table(extremes, paths["extremes"], paths["extremes_csv"])
     used = utilisation_rows(study, records)
     write_table(used, paths["utilisation"], paths["utilisation_csv"])
+    fired = event_rows(study, records)
+    if fired:  # per condition and event: how many realisations had it fire, and when
+        paths["events"], paths["events_csv"] = out / "events.parquet", out / "events.csv"
+        write_table(fired, paths["events"], paths["events_csv"])
     oper = operability(study, rows)
     if oper:
         paths["operability"] = out / "operability.csv"
@@ -283,6 +296,6 @@ def write_outputs(study, out: Path, records, *, figures: bool = True, warnings=N
         paths["figures"] = out / "figures"
     from .report import report_text
 
-    text = report_text(study, rows, extremes, oper, drawn, warnings, used, fatigue=yearly)
+    text = report_text(study, rows, extremes, oper, drawn, warnings, used, fatigue=yearly, events=fired)
     atomic_write_text(paths["report"], text)
     return paths

@@ -14,6 +14,7 @@ otherwise the realisation is compiled in full. Tests check that both give the sa
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from typing import Any
 
@@ -48,8 +49,10 @@ LOAD_METRICS = {
 
 def criteria_of(scenario) -> list[str]:
     """The criteria judged for a scenario: each limit it sets (verdict names), each domain criterion of
-    an element it has, overturning, and any."""
-    from ..analysis.criteria import limits_from_scenario
+    an element it has, each automatic break it has (a rope's breaking load, a tow bar's shear pin, a chain
+    at its rated load: the verdict's ``rope_breaking_load``, ...), overturning, and any."""
+    from ..analysis.criteria import BREAKS, limits_from_scenario
+    from ..model.events import scheduled
 
     lim = limits_from_scenario(scenario)
     out = []
@@ -62,7 +65,8 @@ def criteria_of(scenario) -> list[str]:
             on = lim.get(d.key) is False if d.compare == "flagged" else d.key in lim and (not d.rated or lim[d.key])
         if on and d.criterion not in out:
             out.append(d.criterion)
-    return out + [OVERTURNING, ANY]
+    breaks = [BREAKS[e["trigger"]][0] for e in scheduled(scenario) if e["trigger"] in BREAKS]
+    return out + list(dict.fromkeys(breaks)) + [OVERTURNING, ANY]
 
 
 def realisation_scenario(scenario, seed: int):
@@ -161,11 +165,13 @@ def utilisations(checks: list[dict]) -> dict[str, float]:
     return out
 
 
-def judge(model, scenario, kernel_out, full: bool = False):
+def judge(model, scenario, kernel_out, full: bool = False, events=None):
     """A kernel run's outputs as numpy arrays (:func:`decktow.result.run_arrays`: only
-    :data:`VERDICT_OUTPUTS` unless ``full``, the attributes of ``decktow.simulate``'s Dataset) and their
-    :func:`~decktow.analysis.criteria.verdict`, the same function that judges a Dataset. Returns
-    (arrays, verdict, run status, message)."""
+    :data:`VERDICT_OUTPUTS` unless ``full``, the attributes of ``decktow.simulate``'s Dataset, with
+    ``events``' log, the :class:`decktow.model.events.Schedule` the kernel ran, as its ``events``
+    attribute) and their :func:`~decktow.analysis.criteria.verdict`, the same function that judges a
+    Dataset (a rope that parted at its breaking load is a violation). Returns (arrays, verdict, run
+    status, message)."""
     from ..analysis.criteria import verdict
     from ..result import run_arrays
     from ..simulate import run_outcome
@@ -175,20 +181,27 @@ def judge(model, scenario, kernel_out, full: bool = False):
     only = None if full else VERDICT_OUTPUTS
     arrays = run_arrays(model, scenario, rec, rec_state, ns, complete=complete, message=message, only=only)
     arrays.attrs.update(attrs)
+    if events is not None:
+        arrays.attrs["events"] = json.dumps(events.log)
     run_status = attrs["run_status"]
     return arrays, verdict(arrays, {}), run_status, message
 
 
-def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = False) -> tuple[dict[str, Any], Any]:
+def evaluate(
+    model, scenario, kernel_out, criteria: list[str], full: bool = False, events=None
+) -> tuple[dict[str, Any], Any]:
     """The realisation's record (status, judged, the violated criteria, the metrics, the utilisation of
-    each criterion and element: :func:`utilisations`) and, with ``full``,
-    its Dataset with every output as ``decktow run`` writes it (else None).
+    each criterion and element: :func:`utilisations`; the time of each event that fired,
+    ``{name: time [s]}``, from ``events``, the :class:`decktow.model.events.Schedule` the kernel ran, or
+    {} for a scenario without events) and, with ``full``, its Dataset with every output as ``decktow
+    run`` writes it (else None).
 
     The verdict and the metrics are computed on the kernel's sample buffers as numpy arrays
     (:func:`judge`); no Dataset is built unless it is kept."""
+    from ..model.events import fired
     from ..result import SAFETY_STOPS
 
-    arrays, v, run_status, message = judge(model, scenario, kernel_out, full)
+    arrays, v, run_status, message = judge(model, scenario, kernel_out, full, events)
     judged = run_status != "diverged"
     hit = {c["criterion"] for c in v["violations"]}
     if run_status in SAFETY_STOPS:  # the safety stops (a diverged run is not judged)
@@ -208,6 +221,7 @@ def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = Fals
         "violated": violated,
         "metrics": metrics(arrays),
         "utilisation": utilisations(v["checks"]) if judged else {},
+        "events": fired(events.log) if events is not None else {},
     }
     if not judged:
         record["message"] = message
@@ -217,6 +231,10 @@ def evaluate(model, scenario, kernel_out, criteria: list[str], full: bool = Fals
 
     ds = arrays.to_dataset()
     ds.attrs.update(provenance(scenario))  # a kept realisation says where it came from, as a run does
+    if events is not None:  # its rope_intact, tow_bar_intact, tie_down_attached flags, as a run's
+        from ..simulate import event_flags
+
+        event_flags(ds, scenario, events)
     return record, ds
 
 
@@ -225,11 +243,13 @@ def run_realisation(model, scenario, seed: int, criteria: list[str], rao=None, f
     (any seed) are given. Returns (record, Dataset or None); ``full``: the Dataset with every output.
     ``rao``, ``plan``: see :func:`realisation_model`."""
     from ..model.compile import compile_model
+    from ..model.events import schedule_for
     from ..simulate import run_kernel
 
     sc = realisation_scenario(scenario, seed)
     m = realisation_model(model, sc, rao, plan)
     if m is None:
         m = compile_model(sc)
-    record, ds = evaluate(m, sc, run_kernel(m), criteria, full)
+    events = schedule_for(m)  # None without events: the kernel runs as before, bit for bit
+    record, ds = evaluate(m, sc, run_kernel(m, events=events), criteria, full, events)
     return {"seed": int(seed), **record}, ds

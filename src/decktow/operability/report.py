@@ -18,6 +18,10 @@ __all__ = [
     "utilisation_by_condition",
     "utilisation_notes",
     "fmt_utilisation",
+    "event_notes",
+    "fmt_fired",
+    "fmt_time",
+    "fmt_trigger",
     "REASON_TEXT",
 ]
 
@@ -210,13 +214,74 @@ def _utilisation_lines(rows: list[dict]) -> list[str]:
     return lines + [""]
 
 
+def fmt_fired(r: dict) -> str:
+    """How many of a condition's realisations had an event fire (events.csv's row): ``3 of 20 (15 %)``."""
+    if not r["n"]:
+        return "n/a"
+    return f"{r['fired']} of {r['n']} ({100.0 * r['fired'] / r['n']:.0f} %)"
+
+
+#: an automatic break's trigger (decktow.model.events) in words
+_AUTOMATIC = {"breaking_load": "its breaking load", "shear_load": "its shear pin", "rated_load": "its rated load"}
+
+
+def fmt_trigger(trigger: str) -> str:
+    """An event's trigger in a table: as the scenario gives it (``at 20 s``, ``when ...``), an automatic
+    break's in words (``its breaking load (automatic)``)."""
+    return f"{_AUTOMATIC[trigger]} (automatic)" if trigger in _AUTOMATIC else trigger
+
+
+def fmt_time(t: float) -> str:
+    """An event's time [s] in a table; empty when it never fired (NaN)."""
+    return "" if math.isnan(t) else f"{t:.2f} s"
+
+
+def event_notes(rows: list[dict]) -> list[str]:
+    """What a reader must know to read the events table: what is counted and the realisations left out
+    (records without events, written by an earlier decktow and resumed)."""
+    notes = [
+        "Per condition, each event the scenario can fire (its [[events]] and automatic breaks: a rope at its "
+        "breaking load, a tow bar's shear pin, a chain at its rated load): in how many judged realisations it "
+        "fired, and the earliest, median and latest time it did. An event whose element had broken before is "
+        "not counted as fired (it did nothing). realisations.parquet has each realisation's time "
+        "(event_<name>_time_s, NaN when it did not fire)."
+    ]
+    missing = {}
+    for r in rows:
+        missing.setdefault(r["condition"], (r["not_recorded"], r["not_recorded"] + r["n"]))
+    lost = sum(m for m, _ in missing.values())
+    if lost:
+        total = sum(t for _, t in missing.values())
+        notes.append(
+            f"{lost} of {total} judged realisations carry no record of their events: their records were written "
+            "by an earlier decktow and kept by --resume; they are left out of these counts (column not_recorded). "
+            "The same study run into a new --out records them for every realisation."
+        )
+    return notes
+
+
+def _event_lines(rows: list[dict]) -> list[str]:
+    lines = ["## Events per condition", ""]
+    lines += [n for note in event_notes(rows) for n in (note, "")]
+    lines += ["| condition | event | element: action | trigger | fired | earliest | median | latest |"]
+    lines += ["|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        times = " | ".join(fmt_time(r[k]) for k in ("min_time_s", "median_time_s", "max_time_s"))
+        lines.append(
+            f"| {r['condition']} | {r['event']} | {r['element']}: {r['action']} | {fmt_trigger(r['trigger'])} "
+            f"| {fmt_fired(r)} "
+            f"| {times} |"
+        )
+    return lines + [""]
+
+
 def _p(r) -> str:
     if not r["realisations"]:
         return "n/a"
     return f"{100 * r['probability']:.1f} % [{100 * r['ci_low']:.1f}, {100 * r['ci_high']:.1f}]"
 
 
-def report_text(study, rows, extremes, oper, figures, warnings=(), utilisation=(), fatigue=()) -> str:
+def report_text(study, rows, extremes, oper, figures, warnings=(), utilisation=(), fatigue=(), events=()) -> str:
     by: dict[str, list[dict]] = {}
     for r in rows:
         by.setdefault(r["condition"], []).append(r)
@@ -265,6 +330,8 @@ def report_text(study, rows, extremes, oper, figures, warnings=(), utilisation=(
         lines += [f"Overturning or deck strikes occurred in {len(over)} condition(s): see conditions.csv.", ""]
     if utilisation:
         lines += _utilisation_lines(list(utilisation))
+    if events:
+        lines += _event_lines(list(events))
     if oper:
         lines += ["## Percentage of time operable (scatter table and heading distribution)", ""]
         keys = [k for k in oper[0] if not k.endswith("_percent")]

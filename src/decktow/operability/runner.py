@@ -55,6 +55,8 @@ OPERABILITY_FILES = (
     "extremes.parquet",
     "utilisation.parquet",
     "utilisation.csv",
+    "events.parquet",
+    "events.csv",
     "operability.csv",
     "figures/envelope*.png",  # the figures' names come from the conditions and the extremes
     "figures/exceedance_*.png",

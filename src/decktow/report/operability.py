@@ -21,10 +21,10 @@ from .page import Section, esc, figure_html, table_html
 
 __all__ = ["is_operability", "operability_sections", "build_operability", "write_realisation_reports"]
 
-INTS = ("violations", "realisations", "diverged", "n", "not_recorded", "not_evaluated", "over_limit")
+INTS = ("violations", "realisations", "diverged", "n", "not_recorded", "not_evaluated", "over_limit", "fired")
 FLOATS = ("probability", "ci_low", "ci_high", "mean", "std", "extreme", "mu", "beta", "most_probable")
 FLOATS += ("p1e-2", "p1e-3", "ppcc", "operable_percent", "undecided_percent", "not_operable_percent")
-FLOATS += ("limit", "median", "p90", "p99", "max")
+FLOATS += ("limit", "median", "p90", "p99", "max", "fraction", "min_time_s", "median_time_s", "max_time_s")
 DECISION_CLASS = {"go": "safe-cell", "no-go": "unsafe-cell", "undecided": "undecided-cell"}
 
 CAPTIONS = {
@@ -245,6 +245,7 @@ def operability_sections(folder: Path, realisation_reports: dict | None = None) 
         _conditions_section(folder, rows, by, anyrows, reasons, links, labels),
         _criteria_section(rows, by, labels),
         _utilisation_section(folder, labels),
+        _events_section(folder, labels),
         _operable_section(folder),
         _fatigue_section(folder),
         _extremes_section(folder, labels),
@@ -430,6 +431,25 @@ def _utilisation_section(folder: Path, labels: dict) -> Section:
         "Utilisation of the limits",
         notes + table_html([*header, "limit"], cells, {2, 3, 4, 5, 6, 7, 9}, raw=True),
     )
+
+
+def _events_section(folder: Path, labels: dict) -> Section | None:
+    """Per condition and event: in how many realisations it fired and when (events.csv); None for a study
+    without events."""
+    from ..operability.report import event_notes, fmt_fired, fmt_time, fmt_trigger
+
+    rows = _read_csv(folder / "events.csv")
+    if not rows:
+        return None
+    cells = [
+        [_label_cell(labels, r["condition"]), esc(r["event"]), esc(f"{r['element']}: {r['action']}")]
+        + [esc(fmt_trigger(r["trigger"])), esc(fmt_fired(r))]
+        + [esc(fmt_time(r[k])) for k in ("min_time_s", "median_time_s", "max_time_s")]
+        for r in rows
+    ]
+    header = ["condition", "event", "element: action", "trigger", "fired", "earliest", "median", "latest"]
+    notes = "".join(f"<p>{esc(n)}</p>" for n in event_notes(rows))
+    return Section("events", "Events per condition", notes + table_html(header, cells, {4, 5, 6, 7}, raw=True))
 
 
 def _operable_section(folder: Path) -> Section | None:
