@@ -438,8 +438,8 @@ def _run_entry_rows() -> list[str]:
         "gust's `end_s`, `note` when not applied) |"
     )
     rows.append(
-        "| `manoeuvres` | | with `[ship.manoeuvre]` only, when the run reached its start: `{kind: \"manoeuvre\", "
-        "name, element: \"ship\", what, start_s, steady_s, end_s, yaw_rate_deg_s, heel_deg}` (`steady_s`: the "
+        '| `manoeuvres` | | with `[ship.manoeuvre]` only, when the run reached its start: `{kind: "manoeuvre", '
+        'name, element: "ship", what, start_s, steady_s, end_s, yaw_rate_deg_s, heel_deg}` (`steady_s`: the '
         "ramp's end, null when the run ended before; `end_s`: null, a steady turn is held to the run's end); not "
         "an `events` entry |"
     )

@@ -143,5 +143,7 @@ def _print_operability_done(st, result: dict, out: Path, t0: float, figures: boo
     console.print(table)
     console.print(
         f"{result['ran']} realisation(s) run; {time.perf_counter() - t0:.1f} s; wrote {out}/: conditions.parquet, "
-        "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md" + (", figures/" if figures else "")
+        "conditions.csv, realisations.parquet, extremes.csv, envelope.nc, report.md"
+        + (", events.csv" if "events_csv" in result.get("paths", {}) else "")
+        + (", figures/" if figures else "")
     )
