@@ -15,12 +15,14 @@ import pytest
 import xarray as xr
 
 import decktow
+from decktow.model.compile import compile_model
 from decktow.operability import load_operability, run_operability
 from decktow.operability.envelope import event_rows
 from decktow.operability.outputs import realisation_rows, write_outputs
-from decktow.operability.realisation import criteria_of, realisation_scenario
+from decktow.operability.realisation import criteria_of, evaluate, realisation_scenario
 from decktow.operability.runner import condition_folder
 from decktow.report.operability import operability_sections
+from decktow.simulate import run_kernel
 
 # the winch baseline in a random sea: the rear rope cut at 3 s, the front drum braked when its rope pulls
 # 25 kN (a condition that holds at a different time in each sea); the other rear rope parts at 12 kN
@@ -164,6 +166,8 @@ def test_realisations_log_their_events_as_a_run_does_and_a_resume_keeps_old_reco
         assert rec["violated"]["rope_breaking_load"] == broke == ("rear_2_rope_parts" in rec["events"])
         assert rec["violated"]["any"] == (not ref["verdict"]["safe"])
     assert any("rear_2_rope_parts" in r["events"] for r in res["records"][c.key].values())  # the seeds differ here
+    model = compile_model(c.scenario)  # its events run, their log not handed over: no record of them
+    assert "events" not in evaluate(model, c.scenario, run_kernel(model), criteria_of(c.scenario))[0]
     (kept,) = (out / "timeseries").rglob("r000000.nc")
     with xr.open_dataset(kept) as ds:  # a kept realisation has the log and the flags of a run
         assert json.loads(ds.attrs["events"])[0]["name"] == "rear_parts"

@@ -192,13 +192,14 @@ def evaluate(
 ) -> tuple[dict[str, Any], Any]:
     """The realisation's record (status, judged, the violated criteria, the metrics, the utilisation of
     each criterion and element: :func:`utilisations`; the time of each event that fired,
-    ``{name: time [s]}``, from ``events``, the :class:`decktow.model.events.Schedule` the kernel ran, or
-    {} for a scenario without events) and, with ``full``, its Dataset with every output as ``decktow
+    ``{name: time [s]}``, from ``events``, the :class:`decktow.model.events.Schedule` the kernel ran; {}
+    for a scenario without events, none when a scenario with events was run without its schedule) and,
+    with ``full``, its Dataset with every output as ``decktow
     run`` writes it (else None).
 
     The verdict and the metrics are computed on the kernel's sample buffers as numpy arrays
     (:func:`judge`); no Dataset is built unless it is kept."""
-    from ..model.events import fired
+    from ..model.events import fired, scheduled
     from ..result import SAFETY_STOPS
 
     arrays, v, run_status, message = judge(model, scenario, kernel_out, full, events)
@@ -221,8 +222,9 @@ def evaluate(
         "violated": violated,
         "metrics": metrics(arrays),
         "utilisation": utilisations(v["checks"]) if judged else {},
-        "events": fired(events.log) if events is not None else {},
     }
+    if events is not None or not scheduled(scenario):  # a scenario with events run without them: not recorded
+        record["events"] = fired(events.log) if events is not None else {}
     if not judged:
         record["message"] = message
     if not full:
