@@ -17,6 +17,7 @@ import xarray as xr
 
 from ...io import atomic_path, atomic_write_text
 from .mjcf import aux_states, build_mjcf, require_modelled
+from .events import TimedEvents
 from .plant import ELEMENT_TWINS, Plant
 
 EXTREME_TARGET = 0.01  # relative difference on every compared extreme
@@ -107,6 +108,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
     d = mujoco.MjData(m)
     _initial_mujoco_state(mujoco, m, d, sc, model)
     plant = Plant(mujoco, m, sc, model, dt)
+    events = TimedEvents(mujoco, m, plant, sc, dt)
     deck_mocap = m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "deck")]
     quat = np.zeros(4)
     t0 = _time.perf_counter()
@@ -116,6 +118,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         mujoco.set_mjcb_act_dyn(plant.act_dyn)
         for step in range(nsteps + 1):
             d.time = step * dt  # the same time grid as decktow's rk4 (t0 + step dt), no accumulated sum
+            events.apply_due(step, d)  # before the step's first stage, as decktow between its spans
             Rs, O, _, _ = plant.ship_at(d.time)  # deck display only
             mujoco.mju_mat2Quat(quat, np.asarray(Rs))
             d.mocap_pos[deck_mocap] = O

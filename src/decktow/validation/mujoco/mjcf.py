@@ -9,10 +9,13 @@ refuses a scenario it does not model in full (:func:`unmodelled`).
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
 from ...scenario.schema import Limits
+from .events import MODELLED as EVENTS_MODELLED
+from .events import unmodelled_events
 from .laws import GRAVITY, static_strut_geometry
 from .plant import ELEMENT_TWINS, aux_states
 
@@ -108,9 +111,10 @@ def _brief(value) -> str:
 
 
 def modelled() -> dict[str, set]:
-    """{schema class: the fields the check reads}: ``_MODELLED`` and each element twin's own ``MODELLED``."""
+    """{schema class: the fields the check reads}: ``_MODELLED``, each element twin's own ``MODELLED`` and
+    the events' (:mod:`.events`)."""
     out = {cls: set(fields) for cls, fields in _MODELLED.items()}
-    for twin in ELEMENT_TWINS:
+    for twin in [*ELEMENT_TWINS, SimpleNamespace(MODELLED=EVENTS_MODELLED)]:
         for cls, fields in twin.MODELLED.items():
             out.setdefault(cls, set()).update(fields)
     return out
@@ -118,14 +122,15 @@ def modelled() -> dict[str, set]:
 
 # why a field is not modelled, where more can be said than that it is not
 _REASONS = {
-    ("Scenario", "events"): "its plant keeps every element for the whole run, as the scenario gives it at t = 0 "
-    "(no rope parts, no tractor stops, no brake, chain or gust changes)",
-    ("Rope", "breaking_load"): "its ropes never part (a rope's breaking load is an event)",
+    ("Rope", "breaking_load"): "a rope parting at its breaking load is an event on a condition; the check models "
+    "only events at a given time",
     ("Tire", "model"): "its tire is the winch paper's spring-damper with a Coulomb cap (laws.py); the brush "
     "model's nonlinear contact patch, its relaxation in travelled distance and its load dependence are not "
     "re-implemented there",
-    ("TowBar", "shear_load"): "its tow bars never break; a shear pin that breaks is an event",
-    ("TieDown", "break_at_rated"): "its chains never part; a chain parting at its rated load is an event",
+    ("TowBar", "shear_load"): "a shear pin that breaks at its load is an event on a condition; the check models "
+    "only events at a given time",
+    ("TieDown", "break_at_rated"): "a chain parting at its rated load is an event on a condition; the check "
+    "models only events at a given time",
 }
 
 
@@ -169,7 +174,7 @@ def unmodelled(scenario) -> list[str]:
                     walk(item, sub)
 
     walk(scenario, "")
-    return out
+    return out + unmodelled_events(scenario)
 
 
 def require_modelled(scenario) -> None:

@@ -353,9 +353,15 @@ class WinchTwin:
         names = ("free_length", "drum_speed", "pid_integral", "pid_filter")
         self.a = [ids.act[f"winch_{w.name}.{x}"] for x in names]
 
+    def _drum_speed(self, s) -> float:
+        """The drum's surface speed [m/s]: its state; 0 before ``traction_start`` (the drums are braked)."""
+        return s.act[self.a[1]] if s.active else 0.0
+
     def _drum(self, s, Ld, Tn, vd, L0):
         """Motor pull and drum: returns (drum acceleration [m/s^2], d int/dt [m/s], de_f/dt [m/s^2])."""
         act, (_, _, a2, a3) = s.act, self.a
+        if not s.active:
+            return 0.0, 0.0, 0.0
         if self.speed_mode:
             motor, dint, dfilt = winch_pid(
                 self.speed + Ld, act[a2], act[a3], self.kp, self.ki, self.kd, self.tf, self.fmax
@@ -383,13 +389,11 @@ class WinchTwin:
         e = _sc(dv, 1.0 / L)
         Ld = _dot(e, _sub(s.point_velocity(k, pa), vwch))
         L0 = s.act[a0]
-        vd = s.act[a1] if s.active else 0.0  # drums braked before traction_start
+        vd = self._drum_speed(s)
         trial, kr, cr = rope_trial_tension(L, Ld, L0, vd, self.ea, self.tau)
         Tn, dL0, _ = capstan(trial, L, Ld, L0, vd, kr, cr, self.capacity)
         s.apply(_sc(e, -Tn), ZERO, pa, s.body_ids[k])
-        dacc = dint = dfilt = 0.0
-        if s.active:
-            dacc, dint, dfilt = self._drum(s, Ld, Tn, vd, L0)
+        dacc, dint, dfilt = self._drum(s, Ld, Tn, vd, L0)
         s.adot[a0], s.adot[a1], s.adot[a2], s.adot[a3] = dL0, dacc, dint, dfilt
         return Tn
 
@@ -685,6 +689,7 @@ NOT_ELEMENTS = frozenset(
         "LinearHarmonic",
         "Harmonic",
         "HardPoint",
+        "Event",  # an event changes the twins between steps (:mod:`.events`)
     }
 )
 
