@@ -112,7 +112,7 @@ class BrokenBar(TowBarTwin):
         return _mv(s.Rb[self.b], self.e_body), 0.0, 0.0
 
 
-class LooseChain(TieDownTwin):
+class LooseChain(TieDownTwin, register=False):
     """A chain not hooked on (before its attach, or released, or broken): no force; its fittings' distance."""
 
     def stage(self, s):

@@ -418,9 +418,10 @@ class ElementTwin:
     TABLE = ""
     MODELLED: dict = {}
 
-    def __init_subclass__(cls, **kwargs):
+    def __init_subclass__(cls, register: bool = True, **kwargs):
         super().__init_subclass__(**kwargs)
-        ELEMENT_TWINS.append(cls)
+        if register:  # not a state of a twin (an element kind's twin under an event, :mod:`.events`)
+            ELEMENT_TWINS.append(cls)
 
     @classmethod
     def build(cls, ids, plant, sc, model) -> list:
