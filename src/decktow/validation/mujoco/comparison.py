@@ -16,8 +16,8 @@ import numpy as np
 import xarray as xr
 
 from ...io import atomic_path, atomic_write_text
-from .mjcf import aux_states, build_mjcf, require_modelled
 from .events import TimedEvents
+from .mjcf import aux_states, build_mjcf, require_modelled
 from .plant import ELEMENT_TWINS, Plant
 
 EXTREME_TARGET = 0.01  # relative difference on every compared extreme
@@ -87,7 +87,8 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         ``cg_position(time, axis)`` (aircraft CG in deck axes from the deck origin),
         ``towbar_force(time, component)`` (one tow bar) and each element twin's outputs
         (``ElementTwin.dataset``: ``tie_down_tension(time, tie_down)``, ``tie_down_length``,
-        ``tie_down_slack``), with decktow's names and meanings; attribute ``wall_time_s``.
+        ``tie_down_slack``), with decktow's names and meanings; attributes ``wall_time_s`` and ``events``
+        (the timed events as applied, ``"<name> at <t> s"`` joined by ``"; "``, :mod:`.events`).
     """
     import mujoco
 
@@ -135,7 +136,9 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         mujoco.set_mjcb_passive(None)
         mujoco.set_mjcb_act_dyn(None)
     wall = _time.perf_counter() - t0
-    return _dataset(sc, model, plant, complete, wall, dt)
+    ds = _dataset(sc, model, plant, complete, wall, dt)
+    ds.attrs["events"] = "; ".join(f"{name} at {t:.9g} s" for name, t in events.applied)  # as applied
+    return ds
 
 
 def _tire_name(gear_name: str) -> str:

@@ -57,14 +57,23 @@ STOP_DECELERATION = 0.5  # [m/s^2] a tractor stop's deceleration when the event 
 
 
 def unmodelled_events(scenario) -> list[str]:
-    """One line per event the check does not model: those triggered by a condition (``when``)."""
-    return [
-        f"events.{e.name}.when = {e.when!r}: the MuJoCo check models only events at a given time ('at'); a "
-        "condition trigger fires at the first step whose outputs meet it, which the check does not evaluate "
-        "during its run; it refuses the scenario rather than leave the event out of the comparison"
-        for e in scenario.events
-        if e.when is not None
-    ]
+    """One line per event the check does not model: those triggered by a condition (``when``), and an action
+    it has no twin for (``_ACTIONS``)."""
+    out = []
+    for e in scenario.events:
+        table, _ = _split(e.element)
+        if (table, e.action) not in _ACTIONS:
+            out.append(
+                f"events.{e.name}.action = {e.action!r}: the MuJoCo check does not model the {e.action} of "
+                f"{table}; it refuses the scenario rather than leave the event out of the comparison"
+            )
+        if e.when is not None:
+            out.append(
+                f"events.{e.name}.when = {e.when!r}: the MuJoCo check models only events at a given time ('at'); "
+                "a condition trigger fires at the first step whose outputs meet it, which the check does not "
+                "evaluate during its run; it refuses the scenario rather than leave the event out of the comparison"
+            )
+    return out
 
 
 class PartedRope(WinchTwin):
@@ -128,7 +137,7 @@ class GustyBody(BodyTwin):
         if not g.start <= s.t < g.end:
             return super().stage(s, k)
         dv = g.peak
-        if g.step is False:
+        if not g.step:  # 1-cosine
             tau = min(s.t - g.start, g.end - s.t)
             dv = g.peak if tau >= g.rise else 0.5 * g.peak * (1.0 - math.cos(math.pi * tau / g.rise))
         vx, vy = g.wind[0] + dv * g.e[0], g.wind[1] + dv * g.e[1]
