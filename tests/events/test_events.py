@@ -108,15 +108,18 @@ def test_after_a_rope_parts_the_momentum_changes_only_by_the_other_forces():
     assert rec.winch[int(13.0 / (model.dt * model.stride)), 0, W.WO_TENSION] > 0.0  # it pulled before
 
 
-def test_the_mujoco_check_refuses_events_by_name():
+def test_the_mujoco_check_models_timed_events_and_refuses_conditions_by_name():
     from decktow.validation.mujoco import mjcf
 
     sc = decktow.load_scenario(
         "three-winch",
         ['duration="20 s"', _events('name="p", element="winches.front", action="break", at="15 s"')],
     )
+    assert mjcf.unmodelled(sc) == []
+    when = 'name="p", element="winches.front", action="break", when="rope_tension.front > 30 kN"'
+    sc = decktow.load_scenario("three-winch", ['duration="20 s"', _events(when)])
     (line,) = mjcf.unmodelled(sc)
-    assert line.startswith("events = ") and "no rope parts" in line
+    assert line.startswith("events.p.when = ") and "only events at a given time" in line
 
 
 def test_decktow_run_with_a_rope_break_says_what_happened_and_when(tmp_path, monkeypatch):

@@ -115,7 +115,7 @@ def test_the_mujoco_check_refuses_automatic_breaks_by_name():
 
     lines = mjcf.unmodelled(secured([], break_at_rated=True))
     first = "tie_downs.front_left.break_at_rated = "
-    assert any(line.startswith(first) and "chains never part" in line for line in lines)
+    assert any(line.startswith(first) and "chain parting at its rated load is an event on" in line for line in lines)
     rod = decktow.load_scenario("rod-traction", ['tow_bars.tow_bar.shear_load="20 kN"'])
     (line,) = mjcf.unmodelled(rod)
-    assert "shear_load" in line and "tow bars never break" in line
+    assert "shear_load" in line and "the check models only events at a given time" in line

@@ -40,6 +40,12 @@ derivatives, so MuJoCo's RK4 integrates them together with qpos and qvel. MuJoCo
 off (``<flag contact="disable"/>``, every geom ``contype = conaffinity = 0``); the deck is a mocap
 body for display only, its kinematics are computed from ``d.time`` in the callback.
 
+Events triggered at a time (``[[events]]`` with ``at``) are applied by :class:`.events.TimedEvents`
+between two MuJoCo steps, at the step decktow applies them (the first step boundary at or after ``at``):
+each action is written again there as a change of its element's twin (a parted rope, a held or free drum,
+a broken tow bar, whose MuJoCo tendon loses its stiffness, a chain hooked on or off, a tractor's stop ramp,
+a parking brake, a gust). Events on a condition (``when``) and the automatic breaks are refused by name.
+
 What the check does not model it refuses (:func:`unmodelled`): every schema field it reads is listed
 in ``mjcf._MODELLED`` or declared by its element twin (``plant.ElementTwin.MODELLED``); any other
 field, or an unknown value of a mode switch, set away from its default makes :func:`build_mjcf`,
@@ -53,7 +59,8 @@ the current stage's; free-joint qvel convention; slide-joint and tendon spring-d
 
 The package's modules: :mod:`.laws` (the force laws, written again), :mod:`.mjcf` (the MuJoCo model,
 what the check models, MuJoCo's self-check), :mod:`.plant` (one MuJoCo twin per element kind: the forces
-of every RK4 stage) and :mod:`.comparison` (running both engines, the rows, figures and csv).
+of every RK4 stage), :mod:`.events` (the timed events) and :mod:`.comparison` (running both engines, the
+rows, figures and csv).
 """
 
 from .comparison import EXTREME_TARGET, NRMS_TARGET, compare, markdown, run_mujoco, validate

@@ -9,7 +9,6 @@ refuses a scenario it does not model in full (:func:`unmodelled`).
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -114,8 +113,8 @@ def modelled() -> dict[str, set]:
     """{schema class: the fields the check reads}: ``_MODELLED``, each element twin's own ``MODELLED`` and
     the events' (:mod:`.events`)."""
     out = {cls: set(fields) for cls, fields in _MODELLED.items()}
-    for twin in [*ELEMENT_TWINS, SimpleNamespace(MODELLED=EVENTS_MODELLED)]:
-        for cls, fields in twin.MODELLED.items():
+    for declared in [*(twin.MODELLED for twin in ELEMENT_TWINS), EVENTS_MODELLED]:
+        for cls, fields in declared.items():
             out.setdefault(cls, set()).update(fields)
     return out
 
