@@ -9,6 +9,7 @@ rope break is also compared at a quarter step over a longer run (slow).
 from __future__ import annotations
 
 import importlib
+import json
 
 import numpy as np
 import pytest
@@ -65,11 +66,17 @@ def _check_rows(rows):
             assert r["target"] == target and r["relative_difference"] <= target
 
 
-def _same_events(runs, sc):
-    """MuJoCo applied every event, at the time decktow's log gives it."""
+def _same_events(runs, sc, logged=None):
+    """MuJoCo applied every event (``logged``: how many decktow logs, default all), at the time decktow's log
+    gives it, and left out those decktow leaves out (an event on a broken element)."""
     log = decktow.simulate(sc).summary["events"]  # decktow's log of the same run
-    assert len(log) == len(sc.events)
-    assert runs["mujoco"].attrs["events"] == "; ".join(f"{e['name']} at {e['time_s']:.9g} s" for e in log)
+    assert len(log) == (len(sc.events) if logged is None else logged)
+    applied = json.loads(runs["mujoco"].attrs["events"])
+
+    def key(e):
+        return e["name"], e["action"], e["time_s"], e.get("note")
+
+    assert [key(e) for e in applied] == [key(e) for e in log]
 
 
 def _compare(name, overrides, duration, fine=False):
@@ -96,6 +103,23 @@ def test_a_rope_that_parts_at_a_time_agrees_and_carries_nothing_after(_mujoco):
         assert np.all(front[t >= T_BREAK - 1e-9] == 0.0), side  # exactly nothing from the break's step on
         assert ds.rope_tension.sel(winch="rear_1").values[-1] > 1e3  # the others still pull
     np.testing.assert_allclose(runs["mujoco"].cg_position.values, runs["decktow"].cg_position.values, atol=1e-8)
+
+
+def test_an_event_on_a_parted_rope_is_left_out_on_both_sides(_mujoco):
+    """A set point and a second break after the rope parted: decktow logs the set as not applied and the second
+    break not at all; the twin does the same, and nothing changes after the break."""
+    overrides = ROPE_BREAK[:1] + [
+        'events=[{name="front_parts", element="winches.front", action="break", at="2.5 s"}, '
+        '{name="front_slower", element="winches.front", action="set", speed="0.8 m/s", at="3 s"}, '
+        '{name="front_again", element="winches.front", action="break", at="3.5 s"}]'
+    ]
+    sc, rows, runs = _compare("three-winch", overrides, 5.0)
+    _check_rows(rows)
+    _same_events(runs, sc, logged=2)
+    applied = json.loads(runs["mujoco"].attrs["events"])
+    assert applied[1]["note"] == "not applied: the element has broken"
+    t = runs["mujoco"].time.values
+    assert np.all(runs["mujoco"].rope_tension.sel(winch="front").values[t >= 2.5 - 1e-9] == 0.0)
 
 
 def test_a_tow_bar_that_breaks_agrees_and_carries_nothing_after(_mujoco):
@@ -133,7 +157,7 @@ def test_a_chain_hooked_on_later_agrees(_mujoco):
     runs = {}
     rows = check.compare(sc, fine=False, _runs=runs)
     _check_rows(rows)
-    assert runs["mujoco"].attrs["events"] == "hook at 2.5 s"
+    assert [(e["name"], e["time_s"]) for e in json.loads(runs["mujoco"].attrs["events"])] == [("hook", 2.5)]
     for side in ("decktow", "mujoco"):
         ds, t = runs[side], runs[side].time.values
         tension = ds.tie_down_tension.sel(tie_down="front_left").values
@@ -242,7 +266,26 @@ def test_a_rope_break_agrees_at_a_quarter_step_too(_mujoco):
     ]
     sc, rows, runs = _compare("three-winch", overrides, 20.0, fine=True)
     _check_rows(rows)
-    assert runs["mujoco_fine"].attrs["events"] == runs["mujoco"].attrs["events"] == "front_parts at 12 s"
+    for side in ("mujoco", "mujoco_fine"):
+        assert [(e["name"], e["time_s"]) for e in json.loads(runs[side].attrs["events"])] == [("front_parts", 12.0)]
     fine = runs["mujoco_fine"]
     assert np.all(fine.rope_tension.sel(winch="front").values[fine.time.values >= 12.0 - 1e-9] == 0.0)
     assert max(r["fine_difference"] for r in rows if r["fine_difference"] is not None) < check.EXTREME_TARGET
+
+
+def test_the_cli_compares_a_timed_event_and_its_figures_mark_it(_mujoco, tmp_path, monkeypatch):
+    figures = importlib.import_module("decktow.plots.figures")
+    marked = []
+    real = figures.mark_events
+
+    def spy(ax, ds):
+        real(ax, ds)
+        marked.append([ln.get_xdata()[0] for ln in ax.get_lines() if ln.get_gid() == figures.EVENT_GID])
+
+    monkeypatch.setattr(figures, "mark_events", spy)
+    out = tmp_path / "v"
+    args = ["validate", "mujoco", "three-winch", "--duration", "5", "--no-fine", "--out", str(out)]
+    result = CliRunner().invoke(app, args + [f"--set={o}" for o in ROPE_BREAK], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    assert (out / "figures" / "three-winch_rope_tension_history.png").is_file()
+    assert marked and all(lines == [T_BREAK] for lines in marked)  # every axes of every figure, once

@@ -8,6 +8,7 @@ folder; :func:`markdown` is the section of docs/validation.md.
 
 from __future__ import annotations
 
+import json
 import math
 import time as _time
 from pathlib import Path
@@ -88,7 +89,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         ``towbar_force(time, component)`` (one tow bar) and each element twin's outputs
         (``ElementTwin.dataset``: ``tie_down_tension(time, tie_down)``, ``tie_down_length``,
         ``tie_down_slack``), with decktow's names and meanings; attributes ``wall_time_s`` and ``events``
-        (the timed events as applied, ``"<name> at <t> s"`` joined by ``"; "``, :mod:`.events`).
+        (the timed events as applied, JSON ``[{name, element, action, trigger, time_s}]`` as decktow's).
     """
     import mujoco
 
@@ -137,7 +138,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         mujoco.set_mjcb_act_dyn(None)
     wall = _time.perf_counter() - t0
     ds = _dataset(sc, model, plant, complete, wall, dt)
-    ds.attrs["events"] = "; ".join(f"{name} at {t:.9g} s" for name, t in events.applied)  # as applied
+    ds.attrs["events"] = json.dumps(events.applied)  # as decktow's results.nc attribute
     return ds
 
 
@@ -466,6 +467,8 @@ def _figures(sc, runs, rows, fig_dir: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ...plots.figures import mark_events
+
     fig_dir.mkdir(parents=True, exist_ok=True)
     written = []
     dt_ds, mj, mjf = runs["decktow"], runs["mujoco"], runs["mujoco_fine"]
@@ -475,6 +478,7 @@ def _figures(sc, runs, rows, fig_dir: Path) -> list[Path]:
     for quantity, var, dim, elements in _history_names(sc):
         fig, axes = plt.subplots(len(elements), 1, figsize=(9, 1.9 * len(elements) + 0.8), sharex=True, squeeze=False)
         for ax, e in zip(axes[:, 0], elements, strict=True):
+            mark_events(ax, dt_ds)  # decktow's events, a dash-dotted line each
             ax.plot(t, _series(dt_ds, var, dim, e)[:n], "-", lw=1.6, color="tab:blue", label="decktow")
             ax.plot(t, _series(mj, var, dim, e)[:n], "--", lw=1.1, color="tab:red", label="MuJoCo")
             if mjf is not None:

@@ -154,7 +154,7 @@ class TimedEvents:
         self.broken: set[str] = set()
         due = [(int(math.ceil(e.at / dt - 1e-9)), order, e) for order, e in enumerate(sc.events) if e.at is not None]
         self.due = sorted(due, key=lambda x: x[:2])
-        self.applied: list[tuple[str, float]] = []  # (event name, time [s]) in the order applied
+        self.applied: list[dict] = []  # {name, element, action, trigger, time_s[, note]} in the order applied
         for c, chain in zip(sc.tie_downs, plant.elements.get("tie_downs", []), strict=True):
             if c.pretension is None and c.slack_length is None:  # hooked on by its attach event only
                 chain.__class__ = LooseChain
@@ -164,7 +164,11 @@ class TimedEvents:
         kinematics = False
         while self.due and self.due[0][0] <= step:
             _, _, e = self.due.pop(0)
-            if e.element in self.broken:
+            entry = {"name": e.name, "element": e.element, "action": e.action, "trigger": f"at {e.at:g} s"}
+            entry["time_s"] = step * self.dt
+            if e.element in self.broken:  # parted already: nothing more to do to it (logged as decktow does)
+                if e.action != "break":
+                    self.applied.append(entry | {"note": "not applied: the element has broken"})
                 continue
             if not kinematics:  # sites and body frames of this state (mj_step leaves them at a stage's)
                 self.mj.mj_kinematics(self.m, d)
@@ -173,7 +177,7 @@ class TimedEvents:
             _ACTIONS[table, e.action](self, label, e, step * self.dt, d)
             if e.action == "break":
                 self.broken.add(e.element)
-            self.applied.append((e.name, step * self.dt))
+            self.applied.append(entry)
 
     # --- the actions ------------------------------------------------------------------------------------
 
