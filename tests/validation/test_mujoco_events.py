@@ -32,17 +32,29 @@ CHAINS_OFF = [
     'events=[{name="chain_off", element="tie_downs.front_left", action="release", at="2 s"}, '
     '{name="chain_parts", element="tie_downs.rear_right", action="break", at="3 s"}]'
 ]
-# the winch baseline with a gust, a drum braked then pulling again, a drum let run free, a new reel-in
-# speed and a main wheel braked for half a second
+# the winch baseline with a gust (at 1.501 s: applied at the step boundary after it, 1.504 s), a tension drum
+# braked then pulling again, a drum let run free, a new reel-in speed, the speed drum braked (its PID held)
+# and under its controller again, and a main wheel braked for half a second
 WINCH_ACTIONS = [
     "traction_start=1 s",
-    'events=[{name="gust", element="wind", action="gust", speed="15 m/s", rise="0.5 s", duration="2 s", at="1.5 s"}, '
+    'events=[{name="gust", element="wind", action="gust", speed="15 m/s", rise="0.5 s", duration="2 s", '
+    'at="1.501 s"}, '
     '{name="rear_1_holds", element="winches.rear_1", action="brake", at="2 s"}, '
     '{name="front_slower", element="winches.front", action="set", speed="0.8 m/s", at="2.5 s"}, '
     '{name="rear_2_free", element="winches.rear_2", action="release", at="3 s"}, '
     '{name="rear_1_pulls", element="winches.rear_1", action="set", tension="12 kN", at="3.5 s"}, '
+    '{name="front_holds", element="winches.front", action="brake", at="3.8 s"}, '
     '{name="gear_2_brake", element="aircraft.gears.gear_2", action="brake", at="4 s"}, '
-    '{name="gear_2_off", element="aircraft.gears.gear_2", action="release", at="4.5 s"}]',
+    '{name="gear_2_off", element="aircraft.gears.gear_2", action="release", at="4.5 s"}, '
+    '{name="front_on", element="winches.front", action="set", speed="1 m/s", at="4.6 s"}]',
+]
+# the secured helicopter: a chain off and a nose-wheel brake set at t = 0 (on the start state), the chain
+# hooked on again at 2 kN between two steps (at 1.0013 s: from 1.004 s), a main-wheel brake let go
+PARKED_ACTIONS = [
+    'events=[{name="off", element="tie_downs.front_left", action="release", at="0 s"}, '
+    '{name="nose_brake", element="aircraft.gears.gear_1", action="brake", at="0 s"}, '
+    '{name="on", element="tie_downs.front_left", action="attach", pretension="2 kN", at="1.0013 s"}, '
+    '{name="main_free", element="aircraft.gears.gear_2", action="release", at="2 s"}]'
 ]
 # the rod baseline: a step gust from astern, an emergency stop at 1 m/s^2, then on again at 0.8 m/s
 TRACTOR_ACTIONS = [
@@ -177,6 +189,19 @@ def test_winch_brakes_releases_set_points_a_gust_and_a_parking_brake_agree(_mujo
     assert ds.rope_tension.sel(winch="rear_1").values[held].max() > 20e3  # the held drum takes the pull
     assert ds.drum_speed.sel(winch="rear_1").values[held].max() == 0.0
     assert np.abs(ds.drum_speed.sel(winch="rear_2").values[t > 3.2]).max() > 0.1  # free: it runs out
+    assert ds.drum_speed.sel(winch="front").values[(t >= 3.8) & (t < 4.6)].max() == 0.0
+    log = {e["name"]: e["time_s"] for e in decktow.simulate(sc).summary["events"]}
+    assert log["gust"] == pytest.approx(1.504, abs=1e-12)
+
+
+def test_events_at_the_start_and_between_steps_agree(_mujoco):
+    sc, rows, runs = _compare("secured-helicopter", PARKED_ACTIONS, 3.0)
+    _check_rows(rows)
+    _same_events(runs, sc)
+    for side in ("decktow", "mujoco"):
+        ds, t = runs[side], runs[side].time.values
+        chain = ds.tie_down_tension.sel(tie_down="front_left").values
+        assert np.all(chain[t < 1.004 - 1e-9] == 0.0) and chain[t >= 1.004 - 1e-9].max() > 1e3, side
 
 
 def test_a_tractor_stop_its_restart_and_a_step_gust_agree(_mujoco):
