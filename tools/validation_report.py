@@ -128,10 +128,12 @@ Measured (`tests/validation/test_mujoco_events.py`, 5 s runs at the scenario's s
 (traction from 1 s) with the front rope parting at 3 s, largest relative difference 1.3e-10 on the
 extremes and 3.9e-11 on the histories, the front rope's tension exactly 0 from 3 s on both sides; the
 rod baseline with its tow bar breaking at 4 s, 3.2e-10 and 1.9e-10, the bar's force exactly 0 from 4 s;
-the secured helicopter with one chain released at 2 s and one broken at 3 s, 9.1e-10 and 2.7e-9; the
-winch baseline with a 15 m/s gust, a drum braked and set to a new pull, a drum released, a new reel-in
-speed and a main wheel braked for 0.5 s, 2.8e-11 and 3.5e-11; the rod baseline with a step gust, an
-emergency stop at 1 m/s^2 and a new speed after it (8 s), 2.1e-10 and 1.1e-10. Over 20 s with the front
+the secured helicopter with one chain released at 2 s and one broken at 3 s, 9.1e-10 and 2.7e-9, and
+with a chain released and a nose-wheel brake set at t = 0, the chain hooked on again at 2 kN between two
+steps and a main-wheel brake let go (3 s), 1.0e-8 and 6.1e-9; the winch baseline with a 15 m/s gust, a
+tension drum braked and set to a new pull, a drum released, a new reel-in speed, the speed drum braked
+and set again and a main wheel braked for 0.5 s, 2.9e-11 and 3.4e-11; the rod baseline with a step gust,
+an emergency stop at 1 m/s^2 and a new speed after it (8 s), 2.1e-10 and 1.1e-10. Over 20 s with the front
 rope parting at 12 s (slow test), MuJoCo at dt/4 differs from MuJoCo at dt by 0.13 % on the peak rope
 tension (its own discretisation), the two engines at dt by 2.5e-11.
 """
