@@ -421,7 +421,7 @@ class ElementTwin:
 
     def __init_subclass__(cls, register: bool = True, **kwargs):
         super().__init_subclass__(**kwargs)
-        if register:  # not a state of a twin (an element kind's twin under an event, :mod:`.events`)
+        if register:  # a twin's state under an event (:mod:`.events`) is a subclass with register=False
             ELEMENT_TWINS.append(cls)
 
     @classmethod
