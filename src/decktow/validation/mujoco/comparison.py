@@ -8,6 +8,7 @@ folder; :func:`markdown` is the section of docs/validation.md.
 
 from __future__ import annotations
 
+import json
 import math
 import time as _time
 from pathlib import Path
@@ -16,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from ...io import atomic_path, atomic_write_text
+from .events import TimedEvents
 from .mjcf import aux_states, build_mjcf, require_modelled
 from .plant import ELEMENT_TWINS, Plant
 
@@ -86,7 +88,8 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         ``cg_position(time, axis)`` (aircraft CG in deck axes from the deck origin),
         ``towbar_force(time, component)`` (one tow bar) and each element twin's outputs
         (``ElementTwin.dataset``: ``tie_down_tension(time, tie_down)``, ``tie_down_length``,
-        ``tie_down_slack``), with decktow's names and meanings; attribute ``wall_time_s``.
+        ``tie_down_slack``), with decktow's names and meanings; attributes ``wall_time_s`` and ``events``
+        (the timed events as applied, JSON ``[{name, element, action, trigger, time_s}]`` as decktow's).
     """
     import mujoco
 
@@ -107,6 +110,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
     d = mujoco.MjData(m)
     _initial_mujoco_state(mujoco, m, d, sc, model)
     plant = Plant(mujoco, m, sc, model, dt)
+    events = TimedEvents(mujoco, m, plant, sc, dt)
     deck_mocap = m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "deck")]
     quat = np.zeros(4)
     t0 = _time.perf_counter()
@@ -116,6 +120,7 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         mujoco.set_mjcb_act_dyn(plant.act_dyn)
         for step in range(nsteps + 1):
             d.time = step * dt  # the same time grid as decktow's rk4 (t0 + step dt), no accumulated sum
+            events.apply_due(step, d)  # before the step's first stage, as decktow between its spans
             Rs, O, _, _ = plant.ship_at(d.time)  # deck display only
             mujoco.mju_mat2Quat(quat, np.asarray(Rs))
             d.mocap_pos[deck_mocap] = O
@@ -132,7 +137,9 @@ def run_mujoco(scenario, duration: float | None = None, time_step: float | None 
         mujoco.set_mjcb_passive(None)
         mujoco.set_mjcb_act_dyn(None)
     wall = _time.perf_counter() - t0
-    return _dataset(sc, model, plant, complete, wall, dt)
+    ds = _dataset(sc, model, plant, complete, wall, dt)
+    ds.attrs["events"] = json.dumps(events.applied)  # as decktow's results.nc attribute
+    return ds
 
 
 def _tire_name(gear_name: str) -> str:
@@ -460,6 +467,8 @@ def _figures(sc, runs, rows, fig_dir: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ...plots.figures import mark_events
+
     fig_dir.mkdir(parents=True, exist_ok=True)
     written = []
     dt_ds, mj, mjf = runs["decktow"], runs["mujoco"], runs["mujoco_fine"]
@@ -469,6 +478,7 @@ def _figures(sc, runs, rows, fig_dir: Path) -> list[Path]:
     for quantity, var, dim, elements in _history_names(sc):
         fig, axes = plt.subplots(len(elements), 1, figsize=(9, 1.9 * len(elements) + 0.8), sharex=True, squeeze=False)
         for ax, e in zip(axes[:, 0], elements, strict=True):
+            mark_events(ax, dt_ds)  # decktow's events, a dash-dotted line each
             ax.plot(t, _series(dt_ds, var, dim, e)[:n], "-", lw=1.6, color="tab:blue", label="decktow")
             ax.plot(t, _series(mj, var, dim, e)[:n], "--", lw=1.1, color="tab:red", label="MuJoCo")
             if mjf is not None:
