@@ -19,6 +19,7 @@ import numpy as np
 from ..physics import ship as S
 
 GRAVITY = 9.80665  # [m/s^2]
+NAME = "steady turn"  # the manoeuvre's name in results.nc (``manoeuvre``), summary.json and a study's table
 _GAUSS = np.polynomial.legendre.leggauss(5)  # the heading integrals over each row interval of the ramp
 
 
@@ -137,7 +138,7 @@ def turn(sc, table: np.ndarray, dt: float) -> dict:
     table[:, S.TAB_YAW] += psi
     table[:, S.TAB_RATE + S.TAB_YAW] += r
     return {
-        "manoeuvre": "steady turn",
+        "manoeuvre": NAME,
         "manoeuvre_start_s": m.start,
         "manoeuvre_ramp_s": m.ramp,
         "manoeuvre_yaw_rate_deg_s": math.degrees(m.yaw_rate),

@@ -14,7 +14,7 @@ import numpy as np
 from ..cf import display_unit
 from ..io import atomic_write_text
 from .spec import FigureSpec, Study
-from .store import read_case, result_paths
+from .store import TIMING_METRICS, read_case, result_paths, timings
 
 __all__ = ["paper_comparison", "write_paper_comparison", "study_figures", "default_figures", "comparison_markdown"]
 
@@ -40,8 +40,10 @@ def _leaves(value):
 def _metric_value(summary: dict, metric: str, element, reduce: str = "max", index: int = 0, bound: int = 0):
     """One number from a case summary: ``summary[metric][element]`` (a dotted element such as
     ``tow_bar.longitudinal`` for the per-tow-bar dicts); a list of elements (or None: all) is reduced by
-    max or sum; ``*_intervals_s`` gives interval ``index``'s start (bound 0) or end (1)."""
-    value = summary.get(metric)
+    max or sum; ``*_intervals_s`` gives interval ``index``'s start (bound 0) or end (1); ``event_time``,
+    ``manoeuvre_start`` and ``manoeuvre_steady`` the time of an event or of the ship's manoeuvre, by name
+    (the table's rows: :func:`decktow.studies.store.timings`; None when it did not happen)."""
+    value = timings(summary)[metric] if metric in TIMING_METRICS else summary.get(metric)
     if value is None:
         return None
     if metric.endswith("_intervals_s"):

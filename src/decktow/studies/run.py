@@ -24,7 +24,7 @@ from ..batch import IdentityRule, check_out, code_fingerprint, engine, warm_kern
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from ..result import SAFETY_STOPS
 from .spec import Study
-from .store import FAILED, case_status, finished_cases, read_case, result_paths, write_tables
+from .store import FAILED, case_status, expected_timings, finished_cases, read_case, result_paths, write_tables
 
 __all__ = [
     "run_case",
@@ -378,7 +378,8 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
     for n in skipped:  # a finished case of an earlier run: its status as then (a diverged one still failed)
         rec = read_case(out, n)
         _classify(n, case_status(rec), rec.get("message", "incomplete"))
-    write_tables(out, names)
+    by_name = {c.name: c for c in study.cases}
+    write_tables(out, names, lambda name: expected_timings(by_name[name].scenario))  # NaN rows for what did not happen
     status = {n: status[n] for n in names if n in status}  # in the study's order
     return StudyOutcome(
         done=done, skipped=skipped, status=status, stopped=stopped, failed=failed, wall_s=time.perf_counter() - t0

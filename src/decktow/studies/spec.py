@@ -116,7 +116,9 @@ class FigureSpec(_Model):
 class SweepPanel(_Model):
     """One panel of a sweep figure: ``variable`` (at ``select``) reduced per case to one number: its
     largest sample (``max``), smallest (``min``) or largest magnitude (``max_abs``), over every element
-    left after the selection, over the whole run or from the case's first event on (``after_event``)."""
+    left after the selection, over the whole run or from the case's first event on (``after_event``; a case
+    without an event that happened: from its ship manoeuvre's start; neither: the whole run,
+    :func:`decktow.studies.sweep.window_start`)."""
 
     variable: str
     select: dict[str, Any] = Field(default_factory=dict)

@@ -6,7 +6,8 @@ Layout of ``--out``::
     results/<case>.nc       the case's Dataset          (written first; not with --no-timeseries)
     results/<case>.json     its status, summary, wall time (written last: the case is finished)
     results/<case>.error.json  a case that raised (no .json, status ``error``): rerun by --resume
-    cases.parquet, cases.csv   long format: case, metric, element, value, unit, status (the case's, on every row)
+    cases.parquet, cases.csv   long format: case, metric, element, value, unit, status (the case's, on every row);
+                            when each event fired and the ship's manoeuvre began (:func:`timing_rows`)
     figures/, paper_comparison.csv   (built-in studies)
 """
 
@@ -16,6 +17,7 @@ import csv
 import io
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +25,18 @@ from ..analysis.tidy import FATIGUE_UNITS
 from ..analysis.tidy import scalar as _num
 from ..io import atomic_write_bytes, atomic_write_text
 
-__all__ = ["finished_cases", "summary_rows", "write_tables", "read_case", "case_status", "COLUMNS", "FAILED"]
+__all__ = [
+    "finished_cases",
+    "summary_rows",
+    "write_tables",
+    "read_case",
+    "case_status",
+    "expected_timings",
+    "timings",
+    "COLUMNS",
+    "FAILED",
+    "TIMING_METRICS",
+]
 
 COLUMNS = ["case", "metric", "element", "value", "unit", "status"]
 
@@ -31,9 +44,55 @@ COLUMNS = ["case", "metric", "element", "value", "unit", "status"]
 FAILED = ("diverged", "error")
 
 
-def summary_rows(case: str, summary: dict[str, Any], status: str | None = None) -> list[dict[str, Any]]:
+#: the table's metrics of what happened and when [s], by name (:func:`timings`)
+TIMING_METRICS = ("event_time", "manoeuvre_start", "manoeuvre_steady")
+
+
+def expected_timings(scenario) -> dict[str, list[str]]:
+    """The names a case of ``scenario`` has a time row for, whether or not they happen in its run:
+    ``{"event_time": every event its run can log (its [[events]], then its automatic breaks:
+    :func:`decktow.model.events.scheduled`), "manoeuvre_start" and "manoeuvre_steady": the ship's
+    manoeuvre, when it has one}``."""
+    from ..elements.manoeuvre import NAME
+    from ..model.events import scheduled
+
+    turns = [NAME] if getattr(scenario.ship, "manoeuvre", None) is not None else []
+    return {"event_time": [e["name"] for e in scheduled(scenario)], "manoeuvre_start": turns, "manoeuvre_steady": turns}
+
+
+def timings(summary: dict[str, Any], expected: dict[str, list[str]] | None = None) -> dict[str, dict[str, Any]]:
+    """When things happened in a case, from its summary: ``{metric: {name: time [s] or None}}`` for
+    :data:`TIMING_METRICS`. ``event_time``: each event's first applied time (an event logged with a
+    ``note``, not applied because its element had broken, and one that did not fire: None);
+    ``manoeuvre_start`` / ``manoeuvre_steady``: the ship's manoeuvre's start and the end of its ramp (None:
+    the run ended before). ``expected`` (:func:`expected_timings`) names those that may not have happened,
+    first and in its order; the names the summary has beyond them follow."""
+    from ..model.events import fired
+
+    expected = expected or {}
+    events = summary.get("events") or []
+    turns = {str(m["name"]): m for m in summary.get("manoeuvres") or []}
+    happened = {
+        "event_time": fired(events),
+        "manoeuvre_start": {name: m.get("start_s") for name, m in turns.items()},
+        "manoeuvre_steady": {name: m.get("steady_s") for name, m in turns.items()},
+    }
+    logged = {"event_time": [str(e["name"]) for e in events], "manoeuvre_start": list(turns)}
+    logged["manoeuvre_steady"] = logged["manoeuvre_start"]
+    out = {}
+    for metric in TIMING_METRICS:
+        names = dict.fromkeys([*expected.get(metric, []), *logged[metric]])
+        out[metric] = {name: happened[metric].get(name) for name in names}
+    return out
+
+
+def summary_rows(
+    case: str, summary: dict[str, Any], status: str | None = None, expected: dict[str, list[str]] | None = None
+) -> list[dict[str, Any]]:
     """The long-format rows of one case's summary (intervals appear as their durations ``*_time_s``), each
-    with the case's ``status`` (default: the summary's, :func:`case_status`)."""
+    with the case's ``status`` (default: the summary's, :func:`case_status`); when each event fired and the
+    ship's manoeuvre began and became steady, one row per name (:func:`timings`; NaN: it did not happen),
+    the names of ``expected`` (:func:`expected_timings` of the case's scenario) included."""
     rows = []
     status = status or case_status({"summary": summary})
 
@@ -92,6 +151,9 @@ def summary_rows(case: str, summary: dict[str, Any], status: str | None = None) 
                     add(metric, element, v, "1" if isinstance(v, bool) else None)
         elif isinstance(value, int | float):
             add(metric, "", value)
+    for metric, times in timings(summary, expected).items():  # the summary's events and manoeuvres (lists)
+        for name, t in times.items():
+            add(metric, name, t, "s")
     return rows
 
 
@@ -139,13 +201,15 @@ def case_status(record: dict | None) -> str | None:
     return "diverged" if status == "complete" and not complete else status  # incomplete: not "complete"
 
 
-def write_tables(out: Path, cases: list[str]) -> list[dict[str, Any]]:
+def write_tables(out: Path, cases: list[str], expected: Callable[[str], dict] | None = None) -> list[dict[str, Any]]:
     """Write ``cases.parquet`` and ``cases.csv`` (atomically) from the cases' result files.
 
     Every row carries its case's ``status`` (:func:`case_status`). A case that failed (:data:`FAILED`)
     has a row ``metric = error`` with the first line of its message in ``element`` (the whole message
     and traceback: results/<case>.error.json or .json); a case stopped on a safety event has none: its
-    metrics up to the stop are its result."""
+    metrics up to the stop are its result. ``expected(case)``: the names of its events and manoeuvre
+    (:func:`expected_timings` of its scenario), so that one that did not happen has its NaN row; without
+    it, the rows of those its summary logs."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -159,7 +223,7 @@ def write_tables(out: Path, cases: list[str]) -> list[dict[str, Any]]:
             first = str(rec["error"]).strip().splitlines()[0] if str(rec["error"]).strip() else "error"
             message = first
         else:
-            rows.extend(summary_rows(case, rec["summary"], status))
+            rows.extend(summary_rows(case, rec["summary"], status, expected(case) if expected else None))
             message = rec.get("message", "incomplete")
         if status in FAILED:
             rows.append(

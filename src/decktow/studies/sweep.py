@@ -3,9 +3,11 @@
 Each panel reduces one output of every case's time series (``results/<case>.nc``) to one number, its
 largest sample, its smallest or its largest magnitude over the elements left after ``select``, over the
 whole run or from the case's first event on (``window = "after_event"``: the loads after a rope parts or
-a tractor stops). The number is drawn against the case's value of the grid key ``x`` (in SI, read from
-the case's scenario), one line per value of the grid key ``lines``; a case whose verdict is unsafe is
-ringed red, and the limits the output is judged against in the cases are drawn as in the overlays.
+a tractor stops; in a case in which no event happened, from its ship manoeuvre's start: the loads of the
+turn; the whole run when it has neither: :func:`window_start`). The number is drawn against the case's
+value of the grid key ``x`` (in SI, read from the case's scenario), one line per value of the grid key
+``lines``; a case whose verdict is unsafe is ringed red, and the limits the output is judged against in
+the cases are drawn as in the overlays.
 """
 
 from __future__ import annotations
@@ -15,12 +17,24 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.arrays import run_events
+from ..analysis.arrays import run_events, run_manoeuvres
 from ..scenario.overrides import parse_value
 from .spec import Study, SweepPanel, SweepSpec
 from .store import read_case, result_paths
 
-__all__ = ["sweep_figures", "sweep_table", "panel_value", "grid_value"]
+__all__ = ["sweep_figures", "sweep_table", "panel_value", "grid_value", "window_start"]
+
+
+def window_start(ds) -> float | None:
+    """Where a case's ``after_event`` window starts [s]: its first event (an ``[[events]]`` entry or an
+    automatic break, the first of its events log); in a case without one (no event in its scenario, or
+    none that fired), the start of its ship manoeuvre (``[ship.manoeuvre]``, when the run reached it);
+    None, the whole run, when the case has neither."""
+    events = run_events(ds)
+    if events:
+        return float(events[0]["time_s"])
+    starts = [float(m["start_s"]) for m in run_manoeuvres(ds)]
+    return min(starts) if starts else None
 
 
 def panel_value(ds, panel: SweepPanel) -> float | None:
@@ -35,9 +49,9 @@ def panel_value(ds, panel: SweepPanel) -> float | None:
         return None
     t = np.asarray(ds["time"].values, dtype=float)
     keep = np.ones(t.shape, dtype=bool)
-    events = run_events(ds)
-    if panel.window == "after_event" and events:
-        keep = t >= events[0]["time_s"] - 1e-9
+    start = window_start(ds) if panel.window == "after_event" else None
+    if start is not None:
+        keep = t >= start - 1e-9
     x = np.asarray(da.transpose("time", ...).values, dtype=float)[keep]
     x = x[np.isfinite(x)]
     if not x.size:
