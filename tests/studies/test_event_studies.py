@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from importlib import resources
 
@@ -138,6 +139,11 @@ def _check_sweep(study, out, case_of_event):
             assert value == pytest.approx(float(expected), rel=1e-12)
         record = json.loads((out / "results" / f"{row['case']}.json").read_text())
         assert row["safe"] == record["summary"]["verdict"]["safe"]
+    with open(out / "cases.csv", newline="", encoding="utf-8") as f:  # the table says when each case's event fired
+        timed = [
+            (r["case"], r["element"], r["value"], r["unit"]) for r in csv.DictReader(f) if r["metric"] == "event_time"
+        ]
+    assert timed == [(c.name, c.scenario.events[0].name, repr(case_of_event(c)), "s") for c in study.cases]
     return rows
 
 
