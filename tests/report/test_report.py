@@ -189,6 +189,30 @@ def test_study_report_lists_cases_with_verdicts(short_run, tmp_path):
     assert f'id="verdict-text">{int(summary["verdict"]["safe"])} of 2 cases SAFE' in html
     assert f">{safe}</span>" in html and "ValueError: boom" in html and "none kept" in html
     assert html.count("<img ") == 1
+    assert "events (when)" not in html
+
+
+def test_study_report_says_when_each_case_s_events_fired(short_run, tmp_path):
+    """With a study's event and manoeuvre rows in cases.csv, the cases table has a column of what happened
+    and when, an event that did not fire named so; without them (the test above) there is no such column."""
+    out, _ = short_run
+    summary = json.loads((out / "summary.json").read_text())
+    (tmp_path / "results").mkdir()
+    manifest = {"name": "mini", "base": "three-winch", "cases": {"a": ['duration="14 s"'], "b": ['duration="15 s"']}}
+    (tmp_path / "study.json").write_text(json.dumps(manifest))
+    (tmp_path / "cases.csv").write_text(
+        "case,metric,element,value,unit,status\n"
+        "a,event_time,rope_parts,12.0,s,complete\n"
+        "a,manoeuvre_start,steady turn,1.5,s,complete\n"
+        "a,manoeuvre_steady,steady turn,,s,complete\n"
+        "b,event_time,rope_parts,,s,complete\n"
+    )
+    for case in ("a", "b"):
+        (tmp_path / "results" / f"{case}.json").write_text(json.dumps({"case": case, "summary": summary}))
+    html = write_report(tmp_path, case_reports=False).read_text()
+    assert "<th>events (when)</th>" in html
+    assert "<td>rope_parts at 12.00 s; steady turn from 1.50 s</td>" in html
+    assert "<td>rope_parts did not fire</td>" in html
 
 
 def _anim_data(html: str) -> dict:

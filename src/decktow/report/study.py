@@ -55,12 +55,41 @@ def write_case_reports(folder: Path, cases: list[str] | None = None) -> dict[str
     return written
 
 
+def _happened(folder: Path) -> dict[str, str]:
+    """Per case, what happened and when, from cases.csv's rows ``event_time``, ``manoeuvre_start`` and
+    ``manoeuvre_steady`` (:func:`decktow.studies.store.timings`): ``"rope_parts at 12.00 s; front_rope_parts
+    did not fire"``; {} for a study without events or manoeuvres (or a cases.csv without these rows)."""
+    from ..studies.store import TIMING_METRICS
+
+    path = folder / "cases.csv"
+    if not path.is_file():
+        return {}
+    words = {
+        "event_time": ("at", "did not fire"),
+        "manoeuvre_start": ("from", "not reached"),
+        "manoeuvre_steady": ("steady at", None),
+    }
+    cells: dict[str, list[str]] = {}
+    for r in read_csv(path):
+        if r.get("metric") not in TIMING_METRICS:
+            continue
+        when, never = words[r["metric"]]
+        if r.get("value"):
+            cells.setdefault(r["case"], []).append(f"{r['element']} {when} {float(r['value']):.2f} s")
+        elif never is not None:
+            cells.setdefault(r["case"], []).append(f"{r['element']} {never}")
+    return {case: "; ".join(texts) for case, texts in cells.items()}
+
+
 def _case_rows(folder: Path, names: list[str], links: dict[str, Path]) -> tuple[list[list[str]], dict[str, str]]:
-    """The cases table's rows and each case's status (:func:`decktow.studies.store.case_status`)."""
+    """The cases table's rows and each case's status (:func:`decktow.studies.store.case_status`); with a
+    column of what happened and when (:func:`_happened`) before the link when a case has events or a
+    ship manoeuvre."""
     from ..studies.store import case_status
 
     rows, status = [], {}
     manifest = _manifest(folder)
+    happened = _happened(folder)
     for case in names:
         js, err = folder / "results" / f"{case}.json", folder / "results" / f"{case}.error.json"
         overrides = ", ".join(manifest.get("cases", {}).get(case, []))
@@ -86,6 +115,8 @@ def _case_rows(folder: Path, names: list[str], links: dict[str, Path]) -> tuple[
             rows.append([esc(case), esc(overrides), "error", failed, "", esc(msg), ""])
         else:
             rows.append([esc(case), esc(overrides), "not run", "", "", "", ""])
+        if happened:
+            rows[-1].insert(-1, esc(happened.get(case, "")))
     return rows, status
 
 
@@ -161,6 +192,9 @@ def study_sections(folder: Path, case_reports: dict[str, Path] | None = None) ->
     links = case_reports or {}
     rows, status = _case_rows(folder, names, links)
     n_safe = sum(1 for r in rows if 'class="safe-cell"' in r[3])
+    header = ["case", "overrides", "status", "verdict", "violations", "criteria broken", "case report"]
+    if rows and len(rows[0]) > len(header):  # the column of what happened and when
+        header.insert(-1, "events (when)")
     sections = [
         Section(
             "cases",
@@ -171,7 +205,7 @@ def study_sections(folder: Path, case_reports: dict[str, Path] | None = None) ->
             "verdict and metrics hold up to the stop. A failed case is none: one that diverged (a numerical "
             "failure) needs a look, e.g. a smaller time_step; one with an error runs again with --resume.</p>"
             + table_html(
-                ["case", "overrides", "status", "verdict", "violations", "criteria broken", "case report"],
+                header,
                 rows,
                 {4},
                 raw=True,
