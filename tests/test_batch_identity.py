@@ -4,6 +4,7 @@ apply: the same refusals in the same words, each command's own file, nouns and e
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -122,3 +123,48 @@ def test_operability_names_what_differs():
     assert OPERABILITY_IDENTITY.differences({}, {"identity": old})[0] == (
         "base not recorded then, 'three-winch-irregular' now"
     )
+
+
+def _copy_sources(dest):
+    import shutil
+
+    import decktow
+    from decktow.batch.identity import RESULT_SOURCES
+
+    root = Path(decktow.__file__).parent
+    for name in RESULT_SOURCES:
+        src = root / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, dest / name)
+    return RESULT_SOURCES
+
+
+def test_a_byte_changed_in_any_source_that_decides_the_numbers_changes_the_fingerprint(tmp_path):
+    sources = _copy_sources(tmp_path)
+    assert {"elements", "sea", "operability", "physics", "model", "analysis"} <= set(sources)
+    base = code_fingerprint(tmp_path)
+    assert base == code_fingerprint()  # the same files: the same fingerprint wherever they lie
+    for name in sources:
+        path = tmp_path / name
+        target = path if path.is_file() else sorted(f for f in path.rglob("*.py"))[0]
+        original = target.read_bytes()
+        target.write_bytes(original + b"\n")
+        assert code_fingerprint(tmp_path) != base, name
+        target.write_bytes(original)
+    data = tmp_path / "sea" / "data"
+    ship = sorted(data.glob("*.nc"))[0]
+    ship.write_bytes(ship.read_bytes() + b"\0")  # a ship's RAO data decides the numbers too
+    assert code_fingerprint(tmp_path) != base
+
+
+def test_byte_code_and_numba_caches_leave_the_fingerprint_alone(tmp_path):
+    _copy_sources(tmp_path)
+    base = code_fingerprint(tmp_path)
+    cache = tmp_path / "physics" / "__pycache__"
+    cache.mkdir()
+    (cache / "body.cpython-311.pyc").write_bytes(b"\0" * 8)
+    (cache / "body.rhs-10.py311.nbi").write_bytes(b"\1" * 8)
+    (tmp_path / "elements" / "stray.nbc").write_bytes(b"\2")
+    assert code_fingerprint(tmp_path) == base

@@ -21,23 +21,47 @@ from pathlib import Path
 
 __all__ = ["IdentityRule", "check_out", "code_fingerprint", "keyed_differences", "read_identity", "RESULT_SOURCES"]
 
-# the sources that decide a job's numbers: a --resume across a change of any of them is refused
-RESULT_SOURCES = ("physics", "model", "scenario", "analysis", "simulate.py", "result.py")
+# the sources that decide a job's numbers: a --resume across a change of any of them is refused (the
+# element modules, the sea and its ship data, the operability realisations and the units included)
+RESULT_SOURCES = (
+    "physics",
+    "elements",
+    "model",
+    "scenario",
+    "sea",
+    "analysis",
+    "operability",
+    "quantities.py",
+    "units.py",
+    "simulate.py",
+    "result.py",
+)
+#: what the fingerprint skips inside those folders: byte code and numba's caches, which the sources decide
+_NOT_SOURCES = (".pyc", ".nbi", ".nbc")
 
 #: the identity file's key holding the fingerprint of the code that computed the jobs
 FINGERPRINT_KEY = "decktow"
 
 
-def code_fingerprint() -> str:
-    """sha256 (first 16 hex digits) over decktow's version and the sources that decide a job's numbers
-    (kernel, model compiler, scenario schema and presets, metrics, result builder)."""
+def code_fingerprint(root: Path | None = None) -> str:
+    """sha256 (first 16 hex digits) over decktow's version and every file of the sources that decide a
+    job's numbers (:data:`RESULT_SOURCES`: kernel, element modules, model compiler, scenario schema and
+    presets, sea and ship data, metrics, operability realisations, units, result builder), byte code and
+    numba's caches left out. ``root``: the package folder (decktow's own unless given)."""
     from .. import __version__
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[1] if root is None else Path(root)
     digest = hashlib.sha256(__version__.encode())
     for name in RESULT_SOURCES:
         path = root / name
-        files = sorted(f for f in path.rglob("*") if f.suffix in (".py", ".toml")) if path.is_dir() else [path]
+        if path.is_dir():
+            files = sorted(
+                f
+                for f in path.rglob("*")
+                if f.is_file() and "__pycache__" not in f.relative_to(path).parts and f.suffix not in _NOT_SOURCES
+            )
+        else:
+            files = [path]
         for f in files:
             digest.update(f.relative_to(root).as_posix().encode())
             digest.update(f.read_bytes())

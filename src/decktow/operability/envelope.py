@@ -248,8 +248,8 @@ def event_rows(study, records) -> list[dict]:
     ``[[events]]`` and automatic breaks), over the judged realisations: how many had it fire and when,
     from each record's ``events`` ({name: time [s]}). Columns: ``event``, ``element``, ``action``,
     ``trigger``, ``n`` (judged realisations that recorded their events), ``fired``, ``fraction`` (fired / n),
-    ``not_recorded`` (judged realisations whose record has no events: written by an earlier decktow and
-    resumed), ``min_time_s``, ``median_time_s`` (:func:`~decktow.operability.statistics.sample_quantile`),
+    ``not_recorded`` (judged realisations whose record has no events: a batch file not as this decktow
+    writes it), ``min_time_s``, ``median_time_s`` (:func:`~decktow.operability.statistics.sample_quantile`),
     ``max_time_s`` (NaN when it never fired). [] for a study without events."""
     from ..model.events import scheduled
 

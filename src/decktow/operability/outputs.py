@@ -41,7 +41,7 @@ def realisation_rows(study, records) -> list[dict]:
     rows = []
     metric_names = sorted({m for c in study.conditions for r in records[c.key].values() for m in r["metrics"]})
     # how much of each limit each realisation used: the criterion's largest over its elements, then each
-    # element's (NaN: not evaluated, or a record without utilisation, written by an earlier decktow)
+    # element's (NaN: not evaluated, or a record without utilisation: a batch file not as this decktow writes it)
     used = sorted({k for c in study.conditions for r in records[c.key].values() for k in r.get("utilisation", {})})
     largest = list(dict.fromkeys(k.partition(".")[0] for k in used))
     from ..model.events import scheduled

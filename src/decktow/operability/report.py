@@ -174,7 +174,7 @@ def utilisation_by_condition(rows: list[dict]) -> dict[str, list[tuple[dict, str
 
 def utilisation_notes(rows: list[dict]) -> list[str]:
     """What a reader must know to read the utilisation table: its definition, the quantiles', the
-    realisations left out (records without utilisation, written by an earlier decktow and resumed) and
+    realisations left out (records without utilisation: batch files not as this decktow writes them) and
     what ``inf`` means."""
     heads = [r for r in rows if r["scope"] == "criterion" and r["criterion"] == ANY]
     notes = [
@@ -188,9 +188,10 @@ def utilisation_notes(rows: list[dict]) -> list[str]:
     if missing:
         total = sum(r["not_recorded"] + r["n"] + r["not_evaluated"] for r in heads)
         notes.append(
-            f"{missing} of {total} judged realisations carry no utilisation: their records were written by an "
-            "earlier decktow and kept by --resume; they are left out of these quantiles (column not_recorded). "
-            "The same study run into a new --out records it for every realisation."
+            f"{missing} of {total} judged realisations carry no utilisation: their batch files are not as this "
+            "decktow writes them (--resume refuses those other decktow code computed, so they were edited); they "
+            "are left out of these quantiles (column not_recorded). The same study run into a new --out records "
+            "it for every realisation."
         )
     if any(math.isinf(r[q]) for r in rows for q in ("median", "p90", "p99", "max")):
         notes.append("inf: a limit of 0 (no sideslip or lift-off allowed) broken, which no finite ratio measures.")
@@ -238,7 +239,7 @@ def fmt_time(t: float) -> str:
 
 def event_notes(rows: list[dict]) -> list[str]:
     """What a reader must know to read the events table: what is counted and the realisations left out
-    (records without events, written by an earlier decktow and resumed)."""
+    (records without events: batch files not as this decktow writes them)."""
     notes = [
         "Per condition, each event the scenario can fire (its [[events]] and automatic breaks: a rope at its "
         "breaking load, a tow bar's shear pin, a chain at its rated load): in how many judged realisations it "
@@ -253,9 +254,10 @@ def event_notes(rows: list[dict]) -> list[str]:
     if lost:
         total = sum(t for _, t in missing.values())
         notes.append(
-            f"{lost} of {total} judged realisations carry no record of their events: their records were written "
-            "by an earlier decktow and kept by --resume; they are left out of these counts (column not_recorded). "
-            "The same study run into a new --out records them for every realisation."
+            f"{lost} of {total} judged realisations carry no record of their events: their batch files are not "
+            "as this decktow writes them (--resume refuses those other decktow code computed, so they were "
+            "edited); they are left out of these counts (column not_recorded). The same study run into a new "
+            "--out records them for every realisation."
         )
     return notes
 
