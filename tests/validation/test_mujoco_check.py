@@ -364,13 +364,16 @@ def test_end_of_travel_agrees(_mujoco, name, overrides, duration, monkeypatch):
     assert not all(r["pass"] for r in rows)
 
 
-def test_the_brush_tire_is_refused_by_name_with_the_reason():
-    """The check's tire is the paper's: a brush tire is refused, naming the key, the value and why; the brush
-    table itself changes nothing of a paper tire and is accepted."""
-    sc = decktow.load_scenario("three-winch", ['aircraft.gears.gear_2.tire.model="brush"'])
-    problems = check.unmodelled(sc)
-    assert len(problems) == 1, problems
-    assert problems[0].startswith("aircraft.gears.gear_2.tire.model = 'brush': the MuJoCo check models only ['paper']")
-    assert "brush model's nonlinear contact patch" in problems[0]
-    sc = decktow.load_scenario("three-winch", ['aircraft.gears.gear_2.tire.brush.nominal_load="40 kN"'])
-    assert check.unmodelled(sc) == []
+def test_the_brush_tire_is_modelled_and_a_tire_model_the_check_lacks_is_refused(monkeypatch):
+    """The check models both tire models (plant.GearTwin: laws.friction_ellipse or brush.BrushLaw): a brush
+    tire and its table are accepted. The switch stays guarded: were the brush model not among the values the
+    check implements (as a new tire model would not be), it is refused naming the key, the value and the
+    rule."""
+    brush = decktow.load_scenario("three-winch", ['aircraft.gears.gear_2.tire.model="brush"'])
+    assert check.unmodelled(brush) == []
+    table = decktow.load_scenario("three-winch", ['aircraft.gears.gear_2.tire.brush.nominal_load="40 kN"'])
+    assert check.unmodelled(table) == []
+    monkeypatch.setitem(mjcf._MODELLED_VALUES, ("Tire", "model"), {"paper"})
+    (line,) = check.unmodelled(brush)
+    assert line.startswith("aircraft.gears.gear_2.tire.model = 'brush': the MuJoCo check models only ['paper']")
+    assert "it refuses the scenario rather than compare something else" in line

@@ -23,22 +23,24 @@ What MuJoCo does itself (native elements)
 
 What is applied as forces each RK4 stage (MuJoCo has no such element)
 ---------------------------------------------------------------------
-Tire-deck contact, wheel spin and parking brakes, ropes with capstans, drums and PIDs, tie-down chains
-(tension-only, so not a MuJoCo tendon spring; their deck fittings move with the ship inside each RK4
-stage), the wind, the tractor drive and the path follower's steering; their laws are written again
-below in plain Python/numpy from the papers, docs/assumptions.md and the kernel's documented
+Tire-deck contact (the paper tire, Eq. 10, or the brush tire, docs/guides/tire-models.md: :mod:`.brush`),
+wheel spin and parking brakes, ropes with capstans, drums and PIDs, tie-down chains (tension-only, so not
+a MuJoCo tendon spring; their deck fittings move with the ship inside each RK4 stage), the wind, the
+tractor drive and the path follower's steering; their laws are written again below in plain
+Python/numpy from the papers, docs/assumptions.md, docs/guides/tire-models.md and the kernel's documented
 equations (nothing is imported from ``decktow.physics``; the initial state is decktow's ``y0`` from
 ``decktow.model.compile``, and a chain given by its ``pretension`` takes decktow's unstretched length
 l0 from the compiled model, so an error there would be shared). One ``mujoco.set_mjcb_passive``
 callback computes, inside every RK4 stage's forward pass (MuJoCo calls it in ``mj_passive``, after
 the position and velocity stages and before actuation), all these forces -- added with
 ``mj_applyFT`` into ``d.qfrc_passive`` -- and the derivatives of all auxiliary states. The
-auxiliary states (tire deflections, wheel spin, winch free length / drum speed / PID states, path
-parameter and steering angle, drive force and its PID states) are activations of ``dyntype="user"``
-actuators with zero gain and bias (they apply no force); ``mujoco.set_mjcb_act_dyn`` returns their
-derivatives, so MuJoCo's RK4 integrates them together with qpos and qvel. MuJoCo's collisions are
-off (``<flag contact="disable"/>``, every geom ``contype = conaffinity = 0``); the deck is a mocap
-body for display only, its kinematics are computed from ``d.time`` in the callback.
+auxiliary states (tire deflections, of either tire model: the brush tire's contact-patch deflections,
+wheel spin, winch free length / drum speed / PID states, path parameter and steering angle, drive force
+and its PID states) are activations of ``dyntype="user"`` actuators with zero gain and bias (they apply
+no force); ``mujoco.set_mjcb_act_dyn`` returns their derivatives, so MuJoCo's RK4 integrates them
+together with qpos and qvel. MuJoCo's collisions are off (``<flag contact="disable"/>``, every geom
+``contype = conaffinity = 0``); the deck is a mocap body for display only, its kinematics are computed
+from ``d.time`` in the callback.
 
 Events triggered at a time (``[[events]]`` with ``at``) are applied by :class:`.events.TimedEvents`
 between two MuJoCo steps, at the step decktow applies them (the first step boundary at or after ``at``):
@@ -57,7 +59,8 @@ with ``d.time`` at the stage time (t, t + h/2, t + h/2, t + h); ``act`` is integ
 order on da/dt = a); forces added to ``qfrc_passive`` in the callback reach ``qacc``; ``d.cvel`` is
 the current stage's; free-joint qvel convention; slide-joint and tendon spring-damper signs.
 
-The package's modules: :mod:`.laws` (the force laws, written again), :mod:`.mjcf` (the MuJoCo model,
+The package's modules: :mod:`.laws` (the force laws, written again), :mod:`.brush` (the brush tire's law,
+written again), :mod:`.mjcf` (the MuJoCo model,
 what the check models, MuJoCo's self-check), :mod:`.plant` (one MuJoCo twin per element kind: the forces
 of every RK4 stage), :mod:`.events` (the timed events) and :mod:`.comparison` (running both engines, the
 rows, figures and csv).

@@ -534,6 +534,25 @@ def brake_torque(f_x, f_n, spin, radius, mu_r):
     return radius * f_x + mu_r * f_n * radius * x / math.sqrt(x * x + ROLLING_SIGN_SPEED**2)
 
 
+def _static_strut_loads(body, gravity):
+    """Strut load F_j [N] of each gear parked on a level deck with the CG at ``cg_height`` (see
+    :func:`static_strut_geometry`)."""
+    x = np.array([g.position[0] for g in body.gears])
+    y = np.array([g.position[1] for g in body.gears])
+    ks = np.array([g.strut_stiffness for g in body.gears])
+    kz = np.array([g.tire.vertical_stiffness for g in body.gears])
+    keff = ks * kz / (ks + kz)
+    A = np.array(
+        [
+            [keff.sum(), (keff * y).sum(), (keff * x).sum()],
+            [(keff * y).sum(), (keff * y * y).sum(), (keff * x * y).sum()],
+            [(keff * x).sum(), (keff * x * y).sum(), (keff * x * x).sum()],
+        ]
+    )
+    a, b, c = np.linalg.solve(A, [body.mass * gravity, 0.0, 0.0])
+    return keff * (a + b * y + c * x)
+
+
 def static_strut_geometry(body, gravity=GRAVITY):
     """Strut-top height z0 [m] (body axes, from the CG) of each gear at zero compression.
 
@@ -547,23 +566,18 @@ def static_strut_geometry(body, gravity=GRAVITY):
     ----------
     docs/assumptions.md, "Mass and CG" (parked configuration; winch paper Table 1).
     """
-    x = np.array([g.position[0] for g in body.gears])
-    y = np.array([g.position[1] for g in body.gears])
     ks = np.array([g.strut_stiffness for g in body.gears])
     kz = np.array([g.tire.vertical_stiffness for g in body.gears])
-    mw = np.array([g.wheel_mass for g in body.gears])
     r = np.array([g.tire.radius for g in body.gears])
-    keff = ks * kz / (ks + kz)
-    A = np.array(
-        [
-            [keff.sum(), (keff * y).sum(), (keff * x).sum()],
-            [(keff * y).sum(), (keff * y * y).sum(), (keff * x * y).sum()],
-            [(keff * x).sum(), (keff * x * y).sum(), (keff * x * x).sum()],
-        ]
-    )
-    a, b, c = np.linalg.solve(A, [body.mass * gravity, 0.0, 0.0])
-    load = keff * (a + b * y + c * x)
-    return r - (load + mw * gravity) / kz - body.cg_height - load / ks
+    load = _static_strut_loads(body, gravity)
+    return r - static_tire_loads(body, gravity) / kz - body.cg_height - load / ks
+
+
+def static_tire_loads(body, gravity=GRAVITY):
+    """Static load ``F_j + m_w g`` [N] of each tire in the parked configuration (:func:`static_strut_geometry`):
+    the brush tire's default nominal load (docs/guides/tire-models.md, "Parameters and defaults")."""
+    mw = np.array([g.wheel_mass for g in body.gears])
+    return _static_strut_loads(body, gravity) + mw * gravity
 
 
 def winding_number(polygon, x, y) -> int:

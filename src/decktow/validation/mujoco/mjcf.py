@@ -71,7 +71,7 @@ _MODELLED = {
         *("lateral_stiffness", "lateral_damping", "friction_longitudinal", "friction_lateral"),
         *("rolling_resistance", "spin_inertia", "friction_limit", "model", "brush"),
     },
-    # read by the brush model only, which the check refuses by name (_MODELLED_VALUES): inert otherwise
+    # read by the brush tire (model = "brush", brush.BrushLaw); inert on a paper tire
     "BrushTire": {
         *("cornering_stiffness_coefficient", "longitudinal_stiffness_coefficient", "relaxation_length_lateral"),
         *("relaxation_length_longitudinal", "nominal_load", "stiffness_load_sensitivity", "friction_load_sensitivity"),
@@ -94,7 +94,7 @@ _MODELLED_VALUES = {
     ("Wind", "law"): {"winch-paper", "drag"},
     ("WinchControl", "mode"): {"speed", "tension"},
     ("Tire", "friction_limit"): {"ellipse", "independent"},
-    ("Tire", "model"): {"paper"},
+    ("Tire", "model"): {"paper", "brush"},  # plant.GearTwin: laws.friction_ellipse / brush.BrushLaw
 }
 
 
@@ -123,9 +123,6 @@ def modelled() -> dict[str, set]:
 _REASONS = {
     ("Rope", "breaking_load"): "a rope parting at its breaking load is an event on a condition; the check models "
     "only events at a given time",
-    ("Tire", "model"): "its tire is the winch paper's spring-damper with a Coulomb cap (laws.py); the brush "
-    "model's nonlinear contact patch, its relaxation in travelled distance and its load dependence are not "
-    "re-implemented there",
     ("TowBar", "shear_load"): "a shear pin that breaks at its load is an event on a condition; the check models "
     "only events at a given time",
     ("TieDown", "break_at_rated"): "a chain parting at its rated load is an event on a condition; the check "

@@ -8,8 +8,8 @@ forces with ``mj_applyFT`` into ``d.qfrc_passive`` and writes the derivatives of
 - :class:`BodyTwin`: a free body's wind force at its CG (its mass and inertia are MuJoCo's own);
 - :class:`TowBarTwin`: a tow bar (MuJoCo's tendon carries the force; the twin gives the bar's direction
   to the wheel it steers and its force to the output);
-- :class:`GearTwin`: a gear's tire-deck contact, wheel spin, parking brake and drive share (the strut is
-  MuJoCo's slide joint);
+- :class:`GearTwin`: a gear's tire-deck contact (the paper tire, or the brush tire of :mod:`.brush`), wheel
+  spin, parking brake and drive share (the strut is MuJoCo's slide joint);
 - :class:`WinchTwin`: rope, capstan, drum and PID of a winch;
 - :class:`TieDownTwin`: a tension-only tie-down chain (an :class:`ElementTwin`: it declares what it
   models, its sites, outputs and compared quantities itself);
@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from .brush import BrushLaw
 from .laws import (
     END_OF_TRAVEL_BRAKE_TIME,
     _add,
@@ -56,6 +57,7 @@ from .laws import (
     pure_pursuit,
     rope_trial_tension,
     ship_kinematics,
+    static_tire_loads,
     strut_force,
     table_kinematics,
     tire_normal,
@@ -221,13 +223,14 @@ def _zone(z) -> tuple:
 
 
 class GearTwin:
-    """A gear: the strut is MuJoCo's slide joint (Eq. 8); the twin applies the tire-deck contact (Eqs. 9,
-    10) at the wheel centre, integrates the wheel spin, holds a braked wheel still and passes the drive's
-    share to a driven wheel (an open differential: equal shares, each capped by mu_x F_n)."""
+    """A gear: the strut is MuJoCo's slide joint (Eq. 8); the twin applies the tire-deck contact (Eq. 9, and
+    Eq. 10 or the brush law of :mod:`.brush`) at the wheel centre, integrates the wheel spin, holds a braked
+    wheel still and passes the drive's share to a driven wheel (an open differential: equal shares, each
+    capped by mu_x F_n). ``static_load``: the tire's parked load [N] (laws.static_tire_loads)."""
 
     axis = (0.0, 0.0, 1.0)  # the strut axis, body axes
 
-    def __init__(self, ids, gear, k):
+    def __init__(self, ids, gear, k, static_load):
         t = gear.tire
         jid = ids.joint(f"strut:{gear.name}")
         self.name, self.body = gear.name, k
@@ -235,22 +238,14 @@ class GearTwin:
         self.q, self.v = int(ids.m.jnt_qposadr[jid]), int(ids.m.jnt_dofadr[jid])
         self.ks, self.cs = gear.strut_stiffness, gear.strut_damping
         self.R, self.kz, self.cz = t.radius, t.vertical_stiffness, t.vertical_damping
-        self.kx, self.cx, self.ky, self.cy = (
-            t.longitudinal_stiffness,
-            t.longitudinal_damping,
-            t.lateral_stiffness,
-            t.lateral_damping,
-        )
-        self.mux, self.muy, self.mur, self.J = (
-            t.friction_longitudinal,
-            t.friction_lateral,
-            t.rolling_resistance,
-            t.spin_inertia,
-        )
+        self.kx, self.cx = t.longitudinal_stiffness, t.longitudinal_damping
+        self.ky, self.cy = t.lateral_stiffness, t.lateral_damping
+        self.mux, self.muy = t.friction_longitudinal, t.friction_lateral
+        self.mur, self.J = t.rolling_resistance, t.spin_inertia
         self.brake, self.ellipse = bool(gear.brake), t.friction_limit == "ellipse"
-        self.a_dx, self.a_dy, self.a_sp = (
-            ids.act[f"{gear.name}.{x}"] for x in ("deflection_x", "deflection_y", "spin")
-        )
+        self.brush = BrushLaw(t, static_load) if t.model == "brush" else None  # else the paper's (Eq. 10)
+        states = ("deflection_x", "deflection_y", "spin")
+        self.a_dx, self.a_dy, self.a_sp = (ids.act[f"{gear.name}.{x}"] for x in states)
         self.steer_act = -1  # set by the path that steers it: its steering-angle activation
         self.steer_bar = -1  # set by the tow bar that steers it: the bar's index
         self.drive, self.drive_act, self.share = -1, -1, 0.0  # set by the drive of a driven wheel
@@ -275,9 +270,12 @@ class GearTwin:
         x, y, _ = _mtv(s.Rs, _sub(pc, s.Od))  # deck axes: the ship's, from the deck origin
         return zone_friction(self.zones, x, y, self.mux, self.muy)
 
-    def _horizontal(self, s, slip_x, slip_y, fn, mu):
-        """Tire forces along the rolling and lateral directions [N] and their deflection rates [m/s]."""
+    def _horizontal(self, s, slip_x, slip_y, fn, mu, speed):
+        """Tire forces along the rolling and lateral directions [N] and their deflection rates [m/s];
+        ``speed``: the contact point's velocity along the rolling direction [m/s] (the brush law's V_x)."""
         act = s.act
+        if self.brush is not None:
+            return self.brush.forces((act[self.a_dx], act[self.a_dy]), (slip_x, slip_y), speed, fn, mu)
         if self.ellipse:
             return friction_ellipse(
                 (act[self.a_dx], act[self.a_dy]),
@@ -308,9 +306,10 @@ class GearTwin:
         e_lat = _cr(n, e_roll)
         vs = _add(vrel, _cr(w, _sub(pc, pw)))  # contact material point of the wheel, spin excluded
         spin = s.act[self.a_sp]
-        slip_x = _dot(e_roll, vs) - height * spin  # lever arm: the loaded height
+        speed = _dot(e_roll, vs)
+        slip_x = speed - height * spin  # lever arm: the loaded height
         mu = self.friction_at(s, pc)
-        fx, fy, ddx, ddy = self._horizontal(s, slip_x, _dot(e_lat, vs), fn, mu)
+        fx, fy, ddx, ddy = self._horizontal(s, slip_x, _dot(e_lat, vs), fn, mu, speed)
         fd = 0.0
         if self.drive >= 0:
             cap = mu[0] * fn
@@ -665,7 +664,7 @@ TWINS = {
     "Wind": BodyTwin,
     "Gear": GearTwin,
     "Tire": GearTwin,
-    "BrushTire": GearTwin,  # only its model = "paper" (mjcf._MODELLED_VALUES): the brush table is inert then
+    "BrushTire": GearTwin,  # the brush law's parameters (brush.BrushLaw), read with model = "brush"
     "DeckSurface": GearTwin,  # the tires' friction at their contact points
     "TowBar": TowBarTwin,
     "Winch": WinchTwin,
@@ -711,7 +710,8 @@ class Plant:
         bodies = sc.bodies
         names = [b.name for b in bodies]
         self.bodies = [BodyTwin(ids, sc, b) for b in bodies]
-        self.gears = [GearTwin(ids, g, k) for k, b in enumerate(bodies) for g in b.gears]
+        load = [static_tire_loads(b) for b in bodies]  # parked, per body and gear
+        self.gears = [GearTwin(ids, g, k, load[k][j]) for k, b in enumerate(bodies) for j, g in enumerate(b.gears)]
         zones = tuple(_zone(z) for z in sc.deck_surfaces)
         for g in self.gears:
             g.zones = zones

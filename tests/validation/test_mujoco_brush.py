@@ -1,0 +1,167 @@
+"""The brush tire in the MuJoCo check: its law written again (validation/mujoco/brush.py) and its integration.
+
+The twin's law is checked against the guide's closed forms (docs/guides/tire-models.md) and, state by state,
+against the kernel's (physics/tire.brush_tire, which the check itself never imports); the integration by
+``compare`` on short runs in which every tire is a brush tire, within the check's targets. The same runs
+with the twin's tire put back on the paper law, or with the brush law's load dependence left out, fail the
+comparison: the check sees the brush law.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import decktow
+from decktow.elements.gear import BrushTire
+from decktow.validation import mujoco as check
+from decktow.validation.mujoco import brush, plant
+
+BRUSH = ['aircraft.gears.*.tire.model="brush"']
+BRUSH_TRACTOR = ['tractors.*.gears.*.tire.model="brush"']
+# (preset, overrides): the winch traction started at 1 s (test_mujoco_check.WINCH_5S); the rod traction with
+# the tractor's tires on the brush model too (driven, steered by the tow bar); the winch traction with a nose
+# tire of lateral friction 0.05, which fully slides (the brush law's sliding relaxation)
+CASES = {
+    "three-winch": ("three-winch", ["traction_start=1 s", *BRUSH]),
+    "rod-traction": ("rod-traction", [*BRUSH, *BRUSH_TRACTOR]),
+    "nose-slides": ("three-winch", ["traction_start=1 s", "aircraft.gears.gear_1.tire.friction_lateral=0.05", *BRUSH]),
+}
+DURATION = 5.0
+
+
+class _Tire:
+    """The schema fields the brush law reads, for the law-level tests."""
+
+    def __init__(self, nominal_load=None, sigma_y=None):
+        self.radius, self.longitudinal_damping, self.lateral_damping = 0.28, 1.0e4, 1.0e4
+        self.brush = BrushTire(nominal_load=nominal_load, relaxation_length_lateral=sigma_y)
+
+
+def _check_rows(rows):
+    bad = [r for r in rows if not r["pass"]]
+    assert not bad, "\n".join(f"{r['quantity']} {r['element']}: {r['relative_difference']:.3g}" for r in bad)
+    for r in rows:
+        if r["quantity"] != "run_complete":
+            target = check.NRMS_TARGET if r["quantity"].endswith("_history") else check.EXTREME_TARGET
+            assert r["target"] == target and r["relative_difference"] <= target
+
+
+def test_load_factors_are_the_guides():
+    """At twice the nominal load the default sensitivities give 1.6 C0 (C(Fz) = C0 2 (1 - 0.2)) and 0.9 mu0
+    (the guide's table); far beyond, both stay at the floor 0.05."""
+    g_c, g_mu = brush.load_factors(2.0 * 40e3, 40e3, -0.2, -0.1)
+    assert 2.0 * g_c == pytest.approx(1.6) and g_mu == pytest.approx(0.9)
+    assert brush.load_factors(100 * 40e3, 40e3, -0.2, -0.1) == (0.05, 0.05)
+
+
+@pytest.mark.parametrize("alpha_deg", [0.5, 2.0, 4.0, 6.0, -3.0])
+def test_steady_rolling_force_is_the_parabolic_brush_model(alpha_deg):
+    """Rolling at V_x = 3 m/s at a slip angle alpha (V_sy = V_x tan alpha) with the lateral deflection at its
+    steady value v = sigma tan alpha: the rate is zero (the damping adds nothing) and the force is Pacejka's
+    3 mu Fz theta s (1 - |theta s| + (theta s)^2 / 3) below full sliding, mu Fz beyond (one direction)."""
+    law = brush.BrushLaw(_Tire(nominal_load=40e3), 40e3)
+    fz, mu, vx = 40e3, 0.5, 3.0
+    s = math.tan(math.radians(alpha_deg))
+    fx, fy, du, dv = law.forces((0.0, 0.28 * s), (0.0, vx * s), vx, fz, (mu, mu))
+    theta = 6.0 * fz / (3.0 * mu * fz)
+    a = abs(theta * s)
+    expected = mu * fz if a >= 1.0 else 3.0 * mu * fz * a * (1.0 - a + a * a / 3.0)
+    assert fx == 0.0 and du == 0.0
+    if a < 1.0:
+        assert dv == pytest.approx(0.0, abs=1e-15)
+    assert -fy == pytest.approx(math.copysign(expected, s), rel=1e-12)
+
+
+def test_parked_tire_is_the_spring_c_over_sigma():
+    """At standstill, in the linear range and without a deflection rate, the patch is a spring C / sigma
+    (6 Fz0 / 0.2 m at the nominal load); off the deck the deflection relaxes at C0 / (sigma c)."""
+    law = brush.BrushLaw(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
+    v = 1e-5
+    _, fy, _, dv = law.forces((0.0, v), (0.0, 0.0), 0.0, 40e3, (0.5, 0.5))
+    assert dv == 0.0
+    assert -fy / v == pytest.approx(6.0 * 40e3 / 0.2, rel=3e-4)  # the parabola's curvature: 2e-4 at this v
+    fx, fy, du, dv = law.forces((0.0, v), (0.3, 0.3), 2.0, 0.0, (0.5, 0.5))
+    assert (fx, fy, du) == (0.0, 0.0, 0.0) and dv == pytest.approx(-6.0 * 40e3 / (0.2 * 1e4) * v, rel=1e-12)
+
+
+def test_the_twin_law_is_the_kernel_law_state_by_state():
+    """The twin's law against the kernel's (physics/tire.brush_tire; the check itself imports nothing from
+    decktow.physics) on 4000 random states: rolling both ways, standstill, full sliding, off the deck, loads
+    up to 3 Fz0, a frictionless direction."""
+    from decktow.physics.tire import brush_tire
+
+    rng = np.random.default_rng(7)
+    law = brush.BrushLaw(_Tire(nominal_load=40e3, sigma_y=0.35), 40e3)
+    params = (*law.c0, *law.sigma, law.fz0, law.q_c, law.q_mu)
+    kinds = {"sliding": 0, "rolling": 0, "off": 0, "frictionless": 0}
+    for i in range(4000):
+        u, v = rng.normal(0.0, 0.04, 2)
+        slip = tuple(rng.normal(0.0, 0.3, 2))
+        speed = 0.0 if i % 7 == 0 else rng.normal(0.0, 3.0)
+        fz = 0.0 if i % 11 == 0 else rng.uniform(0.0, 3.0 * 40e3)
+        mu = (rng.uniform(0.05, 0.8), 0.0 if i % 13 == 0 else rng.uniform(0.05, 0.8))
+        got = law.forces((u, v), slip, speed, fz, mu)
+        ref = brush_tire(u, v, slip[0], slip[1], speed, fz, mu[0], mu[1], params, *law.damping)
+        np.testing.assert_allclose(got, ref[:4], rtol=1e-9, atol=1e-6, err_msg=str(i))
+        kinds["sliding"] += ref[4] == 1.0 and fz > 0.0
+        kinds["rolling"] += speed != 0.0 and fz > 0.0
+        kinds["off"] += fz == 0.0
+        kinds["frictionless"] += mu[1] == 0.0
+    assert min(kinds.values()) > 100, kinds
+
+
+@pytest.fixture(scope="module")
+def _mujoco():
+    return pytest.importorskip("mujoco", reason="the MuJoCo check needs `pip install '.[validation]'` (package mujoco)")
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_brush_tires_agree(_mujoco, case):
+    """Every tire on the brush model: decktow and MuJoCo agree on every compared quantity within the check's
+    targets, over a window in which the tires carry load sideways (and the nose tire fully slides)."""
+    name, overrides = CASES[case]
+    sc = decktow.load_scenario(name, overrides)
+    assert check.unmodelled(sc) == []
+    runs = {}
+    rows = check.compare(sc, duration=DURATION, fine=False, _runs=runs)
+    _check_rows(rows)
+    ds = runs["decktow"]
+    extremes = {(r["quantity"], r["element"]): r["decktow"] for r in rows}
+    assert max(v for (q, _), v in extremes.items() if q == "lateral_tire_force_range") > 2e3
+    assert extremes[("cg_displacement", "x")] > 1.0
+    slid = ds["sliding"].sum("time").values
+    if case == "nose-slides":
+        assert slid[0] > 100 and not slid[1:].any()  # the nose tire at full sliding on most samples
+    else:
+        assert not slid.any()
+
+
+@pytest.mark.parametrize(
+    "wrong, law",
+    [
+        ("the paper tire's law", lambda tire, load: None),  # plant.GearTwin falls back on Eq. 10
+        ("no load dependence", "no_load"),
+    ],
+)
+def test_the_comparison_fails_without_the_brush_law(_mujoco, monkeypatch, wrong, law):
+    """The rod traction with every tire on the brush model, the twin's tire on another law: the comparison
+    fails on the main tires' lateral forces (measured: the paper law off by up to 8.8 % on tire_2's range and
+    8.0 % on its history; the brush law without its load dependence by 1.4 % on tire_2's range)."""
+    if law == "no_load":
+
+        class NoLoad(brush.BrushLaw):
+            def __init__(self, tire, static_load):
+                super().__init__(tire, static_load)
+                self.q_c = self.q_mu = 0.0
+
+        law = NoLoad
+    monkeypatch.setattr(plant, "BrushLaw", law)
+    name, overrides = CASES["rod-traction"]
+    rows = check.compare(decktow.load_scenario(name, overrides), duration=DURATION, fine=False)
+    failed = {(r["quantity"], r["element"]) for r in rows if not r["pass"]}
+    assert ("lateral_tire_force_range", "tire_2") in failed, (wrong, failed)
+    if wrong == "the paper tire's law":
+        assert ("lateral_tire_force_history", "tire_2") in failed, (wrong, failed)
