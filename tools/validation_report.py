@@ -102,7 +102,10 @@ at the scenario's step, every tire on the brush model): the winch baseline with 
 relative difference 5.4e-12 on the extremes and 4.0e-11 on the histories; the rod baseline (the tractor's
 driven tires too), 3.0e-10 and 1.8e-10; the winch case with a nose-tire lateral friction of 0.05 (the nose
 tire at full sliding on 194 of 251 samples), 6.4e-12 and 2.0e-11; MuJoCo at a quarter of the step moves by
-up to 2.0e-3 on these cases, so the two engines compute the same discrete solution. With the check's tire
+up to 2.0e-3 on these three cases, so the two engines compute the same discrete solution. The secured
+helicopter (its braked main tires holding it fore and aft at standstill, sea state 4), 9.7e-10 and 2.8e-9;
+20 s of `rod-traction-ss4` (the tractor's driven tires at full sliding on 210 and 211 of 1001 samples),
+9.2e-10 and 1.1e-9. With the check's tire
 put back on the paper law the rod case fails (up to 8.8 % on a main tire's lateral force range, 8.0 % on
 its history), and so it does with the brush law's load dependence left out (1.4 %). What the check cannot
 tell apart on these runs is which speed enters the relaxation: with the spin's $h \\Omega$ in place of the

@@ -21,15 +21,22 @@ from decktow.validation.mujoco import brush, plant
 
 BRUSH = ['aircraft.gears.*.tire.model="brush"']
 BRUSH_TRACTOR = ['tractors.*.gears.*.tire.model="brush"']
-# (preset, overrides): the winch traction started at 1 s (test_mujoco_check.WINCH_5S); the rod traction with
-# the tractor's tires on the brush model too (driven, steered by the tow bar); the winch traction with a nose
-# tire of lateral friction 0.05, which fully slides (the brush law's sliding relaxation)
+# (preset, overrides, duration [s]): the winch traction started at 1 s (test_mujoco_check.WINCH_5S); the rod
+# traction with the tractor's tires on the brush model too (driven, steered by the tow bar); the winch traction
+# with a nose tire of lateral friction 0.05, which fully slides (the brush law's sliding relaxation); the
+# parked aircraft held by chains and its braked main wheels on a deck in sea state 4 (standstill, the patch a
+# spring); sea state 4 under the rod traction, where the tractor's driven tires slide (slow)
 CASES = {
-    "three-winch": ("three-winch", ["traction_start=1 s", *BRUSH]),
-    "rod-traction": ("rod-traction", [*BRUSH, *BRUSH_TRACTOR]),
-    "nose-slides": ("three-winch", ["traction_start=1 s", "aircraft.gears.gear_1.tire.friction_lateral=0.05", *BRUSH]),
+    "three-winch": ("three-winch", ["traction_start=1 s", *BRUSH], 5.0),
+    "rod-traction": ("rod-traction", [*BRUSH, *BRUSH_TRACTOR], 5.0),
+    "nose-slides": (
+        "three-winch",
+        ["traction_start=1 s", "aircraft.gears.gear_1.tire.friction_lateral=0.05", *BRUSH],
+        5.0,
+    ),
+    "secured-helicopter": ("secured-helicopter", BRUSH, 5.0),
+    "rod-traction-ss4": ("rod-traction-ss4", [*BRUSH, *BRUSH_TRACTOR], 20.0),
 }
-DURATION = 5.0
 
 
 class _Tire:
@@ -118,23 +125,30 @@ def _mujoco():
     return pytest.importorskip("mujoco", reason="the MuJoCo check needs `pip install '.[validation]'` (package mujoco)")
 
 
-@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if CASES[c][2] > 5.0 else c for c in CASES])
 def test_brush_tires_agree(_mujoco, case):
     """Every tire on the brush model: decktow and MuJoCo agree on every compared quantity within the check's
-    targets, over a window in which the tires carry load sideways (and the nose tire fully slides)."""
-    name, overrides = CASES[case]
+    targets, over a window in which the tires carry load sideways (and the nose tire, or the tractor's driven
+    tires, fully slide), or hold the parked aircraft fore and aft under its brakes."""
+    name, overrides, duration = CASES[case]
     sc = decktow.load_scenario(name, overrides)
     assert check.unmodelled(sc) == []
     runs = {}
-    rows = check.compare(sc, duration=DURATION, fine=False, _runs=runs)
+    rows = check.compare(sc, duration=duration, fine=False, _runs=runs)
     _check_rows(rows)
     ds = runs["decktow"]
     extremes = {(r["quantity"], r["element"]): r["decktow"] for r in rows}
     assert max(v for (q, _), v in extremes.items() if q == "lateral_tire_force_range") > 2e3
-    assert extremes[("cg_displacement", "x")] > 1.0
+    if case == "secured-helicopter":
+        for tire in ("tire_2", "tire_3"):  # the braked main wheels
+            assert extremes[("longitudinal_tire_force_range", tire)] > 2e3
+    else:
+        assert extremes[("cg_displacement", "x")] > 1.0
     slid = ds["sliding"].sum("time").values
     if case == "nose-slides":
         assert slid[0] > 100 and not slid[1:].any()  # the nose tire at full sliding on most samples
+    elif case == "rod-traction-ss4":
+        assert slid[-2:].min() > 100 and not slid[:-2].any()  # the tractor's two driven tires
     else:
         assert not slid.any()
 
@@ -159,8 +173,8 @@ def test_the_comparison_fails_without_the_brush_law(_mujoco, monkeypatch, wrong,
 
         law = NoLoad
     monkeypatch.setattr(plant, "BrushLaw", law)
-    name, overrides = CASES["rod-traction"]
-    rows = check.compare(decktow.load_scenario(name, overrides), duration=DURATION, fine=False)
+    name, overrides, duration = CASES["rod-traction"]
+    rows = check.compare(decktow.load_scenario(name, overrides), duration=duration, fine=False)
     failed = {(r["quantity"], r["element"]) for r in rows if not r["pass"]}
     assert ("lateral_tire_force_range", "tire_2") in failed, (wrong, failed)
     if wrong == "the paper tire's law":

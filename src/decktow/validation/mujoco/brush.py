@@ -4,8 +4,7 @@ Pacejka's brush model of the contact patch (parabolic pressure, combined slip) w
 in travelled distance and load-dependent slip stiffness and friction, on the tire's two deflection states
 (the paper tire's, ``deflection_x`` and ``deflection_y``: activations of :mod:`.plant`, integrated by
 MuJoCo's RK4). Plain Python, as :mod:`.laws`; nothing is imported from ``decktow.physics``. The equations are
-those of the guide, section "The brush model"; what the guide does not state is said where it is used
-(:data:`MIN_FRICTION`, the speed :math:`V_x` in :meth:`BrushLaw.forces`).
+those of the guide, section "The brush model".
 """
 
 from __future__ import annotations
@@ -13,9 +12,8 @@ from __future__ import annotations
 import math
 
 LOAD_FACTOR_FLOOR = 0.05  # g_C and g_mu are at least this (docs/guides/tire-models.md, "Load dependence")
-# A friction coefficient below this is taken as it (a frictionless direction, mu = 0, would make theta =
-# C / (3 mu Fz) infinite); the guide does not state it: it is the kernel's choice, read there, so that a
-# frictionless direction carries at most 1e-6 Fn.
+# A friction coefficient below this is taken as it (a frictionless direction or deck zone, mu = 0, would make
+# theta = C / (3 mu Fz) infinite): that direction carries about 1e-6 Fz at most (the guide, "Load dependence")
 MIN_FRICTION = 1e-6
 
 
