@@ -20,8 +20,8 @@ forces with ``mj_applyFT`` into ``d.qfrc_passive`` and writes the derivatives of
 :class:`Plant` holds the twins, runs them in the kernel's order (bodies, tow bars, gears, winches, then
 the element twins in class order, drives, paths) from MuJoCo's passive callback and records the outputs
 at the output samples.
-The laws are those of :mod:`.laws`; nothing is imported from ``decktow.physics``. Events change the twins
-between steps (:mod:`.events`).
+The laws are those of :mod:`.laws` and :mod:`.brush`; nothing is imported from ``decktow.physics``. Events
+change the twins between steps (:mod:`.events`).
 """
 
 from __future__ import annotations
