@@ -147,7 +147,8 @@ shows that each event's change is applied at the right step, to the right elemen
 integrated correctly from there; it does not show that the modelling choices are right (a parting rope's
 free end left out, a drum held at once, a brake without a torque limit, a stop as a ramp of the set
 point: docs/assumptions.md, "Events"), since both sides follow the same definitions.
-Measured (`tests/validation/test_mujoco_events.py`, 5 s runs at the scenario's step): the winch baseline
+Measured (`tests/validation/test_mujoco_events.py`, 5 s runs at the scenario's step, on the 2-core AMD EPYC
+on 2026-12-24): the winch baseline
 (traction from 1 s) with the front rope parting at 3 s, largest relative difference 1.3e-10 on the
 extremes and 3.9e-11 on the histories, the front rope's tension exactly 0 from 3 s on both sides; the
 rod baseline with its tow bar breaking at 4 s, 3.2e-10 and 1.9e-10, the bar's force exactly 0 from 4 s;
