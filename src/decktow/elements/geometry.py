@@ -182,13 +182,52 @@ def off_deck_points(sc, ship: dict | None = None) -> list[str]:
     return out
 
 
-def _orient(ax, ay, bx, by, cx, cy):
-    """The sign of the turn a -> b -> c (1 left, -1 right, 0 on a line), elementwise."""
-    return np.sign((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
+#: Shewchuk's bound on the rounding error of a floating orientation determinant (J. R. Shewchuk, "Adaptive
+#: precision floating-point arithmetic and fast robust geometric predicates", 1997: ``ccwerrboundA``): when
+#: ``|det| > (3 + 16 eps) eps (|t1| + |t2|)``, eps = 2**-53, the rounded det has the exact one's sign
+_ERR = (3.0 + 16.0 * 2.0**-53) * 2.0**-53
+#: an absolute margin far above what underflow can take from the two products (2**-1075 each)
+_UNDER = 2.0**-1000
+
+
+class _Corners:
+    """A polygon's corners as floats, and (built when first needed) as integers on one binary scale, so that
+    an orientation the floating filter cannot decide is computed exactly."""
+
+    def __init__(self, points: tuple):
+        p = np.asarray(points, dtype=float)
+        self.x, self.y, self._exact = p[:, 0], p[:, 1], None
+
+    def exact(self):
+        if self._exact is None:  # every float is m / 2**k exactly; one common 2**k makes them all integers
+            ratios = [v.as_integer_ratio() for v in (*map(float, self.x), *map(float, self.y))]
+            scale = max(d for _, d in ratios)
+            ints = np.array([m * (scale // d) for m, d in ratios], dtype=object)
+            self._exact = ints[: len(self.x)], ints[len(self.x) :]
+        return self._exact
+
+    def orient(self, a, b, c) -> np.ndarray:
+        """The exact sign of the turn a -> b -> c (1 left, -1 right, 0 on a line), elementwise over the
+        corner indices a, b, c (ints or arrays): the floating determinant where its sign is proven by
+        ``_ERR``, else integer arithmetic."""
+        x, y = self.x, self.y
+        ax, ay, bx, by, cx, cy = x[a], y[a], x[b], y[b], x[c], y[c]
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+            t1, t2 = (bx - ax) * (cy - ay), (by - ay) * (cx - ax)
+            det = t1 - t2
+            sure = np.abs(det) > _ERR * (np.abs(t1) + np.abs(t2)) + _UNDER  # False where not finite
+        out = np.sign(det)
+        if not sure.all():
+            k = np.flatnonzero(~sure)
+            ia, ib, ic = (np.broadcast_to(v, sure.shape)[k] for v in (a, b, c))
+            ex, ey = self.exact()
+            d = (ex[ib] - ex[ia]) * (ey[ic] - ey[ia]) - (ey[ib] - ey[ia]) * (ex[ic] - ex[ia])
+            out[k] = (d > 0).astype(float) - (d < 0).astype(float)
+        return out
 
 
 def _on_segment(ax, ay, bx, by, px, py):
-    """p (on the line through a and b) lies within the segment's box, elementwise."""
+    """p (on the line through a and b) lies within the segment's box, elementwise (float comparisons: exact)."""
     inside_x = (np.minimum(ax, bx) <= px) & (px <= np.maximum(ax, bx))
     return inside_x & (np.minimum(ay, by) <= py) & (py <= np.maximum(ay, by))
 
@@ -197,25 +236,29 @@ def polygon_crossing(points: list) -> tuple[int, int] | None:
     """The first pair of edges ``(i, j)`` (edge i joins point i to point i + 1, the last edge closes the
     polygon) that cross or touch although they are not neighbours, or neighbours that fold back onto each
     other; ``(i, i)`` for an edge of zero length (points i and i + 1 coincide); None for a simple polygon.
-    Exact for the given floats (orientation signs); O(n^2), vectorised, and cached: a study validates the
-    same outline once per case."""
+
+    Exact for the given floats: every orientation sign is that of the exact determinant (a floating filter
+    with a proven error bound, integer arithmetic on the floats' exact values where the filter cannot
+    decide), and the other tests are float comparisons; so the verdict does not depend on which corner is
+    the origin of a product, nor on where the corner order starts. O(n^2), vectorised, and cached: a study
+    validates the same outline once per case."""
     return _crossing(tuple((float(x), float(y)) for x, y in points))
 
 
 @functools.lru_cache(maxsize=256)
 def _crossing(points: tuple) -> tuple[int, int] | None:
-    p = np.asarray(points, dtype=float)
-    n = len(p)
-    q = np.roll(p, -1, axis=0)
-    same = np.flatnonzero((p == q).all(axis=1))
+    c = _Corners(points)
+    x, y, n = c.x, c.y, len(points)
+    nxt = (np.arange(n) + 1) % n
+    same = np.flatnonzero((x == x[nxt]) & (y == y[nxt]))
     if same.size:
         return (int(same[0]), int(same[0]))
     for i in range(n):
-        ax, ay, bx, by = p[i, 0], p[i, 1], q[i, 0], q[i, 1]
+        a, b = i, int(nxt[i])
         j = np.arange(i + 1, n)
-        cx, cy, dx, dy = p[j, 0], p[j, 1], q[j, 0], q[j, 1]
-        o1, o2 = _orient(ax, ay, bx, by, cx, cy), _orient(ax, ay, bx, by, dx, dy)
-        o3, o4 = _orient(cx, cy, dx, dy, ax, ay), _orient(cx, cy, dx, dy, bx, by)
+        k = nxt[j]
+        ax, ay, bx, by, cx, cy, dx, dy = x[a], y[a], x[b], y[b], x[j], y[j], x[k], y[k]
+        o1, o2, o3, o4 = c.orient(a, b, j), c.orient(a, b, k), c.orient(j, k, a), c.orient(j, k, b)
         hit = (o1 * o2 < 0) & (o3 * o4 < 0)  # a proper crossing
         hit |= (o1 == 0) & _on_segment(ax, ay, bx, by, cx, cy)
         hit |= (o2 == 0) & _on_segment(ax, ay, bx, by, dx, dy)
