@@ -1,6 +1,8 @@
 """decktow against MuJoCo on scenarios with timed events: the twin applies each action itself
 (validation/mujoco/events.py) at the step decktow applies it, and the two runs agree within the check's own
-targets (1 % on every extreme, 2 % normalised RMS on every history).
+targets (1 % on every extreme, 2 % normalised RMS on every history) and, tighter, within AGREEMENT on every
+extreme and history (measured: 1.0e-8 or less on every case, docs/validation.md "Events"); each action the
+twin models, left out (a no-op), makes the check's own comparison fail.
 
 Each case runs 5 s (8 s for the tractor) at the scenario's time step, about a second of MuJoCo each; the
 rope break is also compared at a quarter step over a longer run (slow).
@@ -65,6 +67,11 @@ TRACTOR_ACTIONS = [
 ]
 
 
+#: the largest relative difference accepted on any extreme or history: the cases measure 1.0e-8 at most (the
+#: helicopter's gear force range with events at the start and between steps), so a hundredfold margin
+AGREEMENT = 1e-6
+
+
 def _check_rows(rows):
     bad = [r for r in rows if not r["pass"]]
     assert rows and not bad, "\n".join(
@@ -76,6 +83,13 @@ def _check_rows(rows):
         if r["quantity"] != "run_complete":
             target = check.NRMS_TARGET if r["quantity"].endswith("_history") else check.EXTREME_TARGET
             assert r["target"] == target and r["relative_difference"] <= target
+    compared = [r for r in rows if r["quantity"] != "run_complete"]
+    worst = max(compared, key=lambda r: r["relative_difference"])
+    assert worst["relative_difference"] <= AGREEMENT, (
+        f"{worst['quantity']} {worst['element']}: {worst['decktow']!r} vs {worst['mujoco']!r} "
+        f"({worst['relative_difference']:.3g} > {AGREEMENT:g})"
+    )
+    assert {r["quantity"].endswith("_history") for r in compared} == {True, False}  # extremes and histories
 
 
 def _same_events(runs, sc, logged=None):
@@ -213,21 +227,56 @@ def test_a_tractor_stop_its_restart_and_a_step_gust_agree(_mujoco):
     assert setpoint[(t > 4.4) & (t < 5.5)].max() == 0.0 and setpoint[-1] == pytest.approx(0.8)
 
 
+# every action the twin models, each in a case where leaving it out changes the run
+LEFT_OUT = [
+    ("three-winch", ROPE_BREAK, 5.0, ("winches", "break")),
+    ("three-winch", WINCH_ACTIONS, 5.0, ("winches", "brake")),
+    ("three-winch", WINCH_ACTIONS, 5.0, ("winches", "release")),
+    ("three-winch", WINCH_ACTIONS, 5.0, ("winches", "set")),  # a new reel-in speed and a new pull
+    ("three-winch", WINCH_ACTIONS, 5.0, ("aircraft.gears", "brake")),
+    ("three-winch", WINCH_ACTIONS, 5.0, ("aircraft.gears", "release")),
+    ("three-winch", WINCH_ACTIONS, 5.0, ("wind", "gust")),  # 1-cosine
+    ("rod-traction", TRACTOR_ACTIONS, 8.0, ("wind", "gust")),  # step
+    ("rod-traction", TRACTOR_ACTIONS, 8.0, ("tractors", "stop")),
+    ("rod-traction", TRACTOR_ACTIONS, 8.0, ("tractors", "set")),
+    ("rod-traction", BAR_BREAK, 5.0, ("tow_bars", "break")),
+    ("secured-helicopter", CHAINS_OFF, 5.0, ("tie_downs", "release")),
+    ("secured-helicopter", CHAINS_OFF, 5.0, ("tie_downs", "break")),
+    ("secured-helicopter", PARKED_ACTIONS, 3.0, ("tie_downs", "attach")),
+    ("secured-helicopter", PARKED_ACTIONS, 3.0, ("aircraft.gears", "brake")),  # set at t = 0
+    ("secured-helicopter", PARKED_ACTIONS, 3.0, ("aircraft.gears", "release")),
+]
+
+
+def test_every_action_of_the_twin_is_left_out_once():
+    assert {action for *_, action in LEFT_OUT} == set(mjevents._ACTIONS)
+
+
 @pytest.mark.parametrize(
-    "name, overrides, action",
-    [
-        ("three-winch", ROPE_BREAK, ("winches", "break")),
-        ("rod-traction", BAR_BREAK, ("tow_bars", "break")),
-        ("secured-helicopter", CHAINS_OFF, ("tie_downs", "release")),
-    ],
+    "name, overrides, duration, action", LEFT_OUT, ids=[f"{a[0]}-{a[1]}-{n}" for n, _, _, a in LEFT_OUT]
 )
-def test_the_comparison_sees_an_event_the_twin_would_leave_out(_mujoco, monkeypatch, name, overrides, action):
-    """Were the twin to skip the action (monkeypatched to do nothing), the comparison would fail: the rows
-    measure the event's consequences."""
+def test_the_comparison_sees_an_event_the_twin_would_leave_out(_mujoco, monkeypatch, name, overrides, duration, action):
+    """Were the twin to skip the action (monkeypatched to do nothing), the check's own comparison would fail
+    (not only the tighter AGREEMENT): the rows measure the event's consequences."""
     monkeypatch.setitem(mjevents._ACTIONS, action, lambda *args: None)
-    sc = decktow.load_scenario(name, overrides)
-    rows = check.compare(sc, duration=5.0, fine=False)
+    sc, rows, runs = _compare(name, overrides, duration)
     assert not all(r["pass"] for r in rows)
+
+
+def test_a_twin_half_a_percent_off_meets_the_targets_but_not_the_agreement(_mujoco, monkeypatch):
+    """A twin whose new reel-in speeds are 0.5 % fast passes the check's own 1 % / 2 % targets: the tests'
+    AGREEMENT is what catches it."""
+    real = mjevents._ACTIONS["winches", "set"]
+
+    def fast(self, label, e, t, d):
+        speed = None if e.speed is None else 1.005 * e.speed
+        return real(self, label, e.model_copy(update={"speed": speed}), t, d)
+
+    monkeypatch.setitem(mjevents._ACTIONS, ("winches", "set"), fast)
+    sc, rows, runs = _compare("three-winch", WINCH_ACTIONS, 5.0)
+    assert all(r["pass"] for r in rows)
+    with pytest.raises(AssertionError, match="> 1e-06"):
+        _check_rows(rows)
 
 
 WHEN = 'events=[{name="front_parts", element="winches.front", action="break", when="rope_tension.front > 30 kN"}]'
