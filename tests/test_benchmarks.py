@@ -220,7 +220,7 @@ class _Archive(dict):
 def test_bit_identical(tmp_path):
     res = run("bit_identical.py", SRC, SRC, "--presets", "rod-traction", "--duration", 3, "--reuse-cache", cwd=tmp_path)
     lines = res.stdout.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("rod-traction: identical (") and lines[0].endswith(" arrays)")
+    assert len(lines) == 1 and lines[0].startswith("rod-traction: identical (") and lines[0].endswith(" attributes)")
 
 
 def test_bit_identical_compares_the_bits():
@@ -243,23 +243,75 @@ def test_bit_identical_compares_the_bits():
 
 
 def test_bit_identical_tells_a_new_output_from_a_difference():
-    """An array only one tree has (a new output) with every shared array the same bits: IDENTICAL (shared
-    arrays), the array named as added or removed; a shared array that differs stays DIFFERENT."""
+    """An array only SRC_B has (a new output) with everything else the same bits: IDENTICAL (shared arrays),
+    the array named as added; one only SRC_A has (an output dropped) is DIFFERENT, named as removed; a
+    shared array that differs is DIFFERENT."""
     module = _bit_identical()
     a = _Archive(x=np.array([0.0, 1.0]), i=np.array([1, 2]))
     gained = _Archive(a, fatigue=np.array([0.5]), coord_cycle=np.array([0]))
     changed = _Archive(gained, x=np.array([0.0, 1.5]))
-    assert module.line("p", module.compare(a, _Archive(a))) == "p: identical (2 arrays)"
+    assert module.line("p", module.compare(a, _Archive(a))) == "p: identical (2 arrays, 0 attributes)"
     new = module.compare(a, gained)
     assert new["status"] == "identical_shared" and new["added"] == ["coord_cycle", "fatigue"]
-    assert module.line("p", new) == "p: IDENTICAL (shared arrays); added: coord_cycle, fatigue (2 shared arrays)"
+    assert module.line("p", new) == (
+        "p: IDENTICAL (shared arrays); added: coord_cycle, fatigue (2 shared arrays, 0 shared attributes)"
+    )
     gone = module.compare(gained, a)
-    assert gone["status"] == "identical_shared" and gone["removed"] == ["coord_cycle", "fatigue"]
-    assert module.line("p", gone) == "p: IDENTICAL (shared arrays); removed: coord_cycle, fatigue (2 shared arrays)"
+    assert gone["status"] == "different" and gone["removed"] == ["coord_cycle", "fatigue"]
+    assert gone["different"] == []
+    assert (
+        module.line("p", gone) == "p: DIFFERENT; removed: coord_cycle, fatigue (2 shared arrays, 0 shared attributes)"
+    )
     diff = module.compare(a, changed)
     assert diff["status"] == "different" and diff["different"] == ["x"]
-    assert module.line("p", diff) == "p: DIFFERENT x; added: coord_cycle, fatigue (2 shared arrays)"
-    assert module.line("p", module.compare(a, _Archive(a, x=np.array([1.0, 1.0])))) == "p: DIFFERENT x (2 arrays)"
+    assert module.line("p", diff) == (
+        "p: DIFFERENT x; added: coord_cycle, fatigue (2 shared arrays, 0 shared attributes)"
+    )
+    assert module.line("p", module.compare(a, _Archive(a, x=np.array([1.0, 1.0])))) == (
+        "p: DIFFERENT x (2 arrays, 0 attributes)"
+    )
+
+
+def test_bit_identical_compares_the_attributes_but_not_the_provenance():
+    """The Dataset's and the variables' attributes count (the events JSON, a unit); the run's provenance
+    (its date, version, command line) does not; an attribute dropped is DIFFERENT, one added is a new output."""
+    module = _bit_identical()
+    arrays = _Archive(x=np.array([0.0, 1.0]))
+    events = json.dumps([{"name": "front_parts", "time_s": 3.0}])
+    base = {
+        "attrs.events": {"dtype": "str", "values": events},
+        "attrs.date_created": {"dtype": "str", "values": "2026-01-01T00:00:00Z"},
+        "attrs.decktow_version": {"dtype": "str", "values": "0.1.0"},
+        "attrs.history": {"dtype": "str", "values": "2026-01-01T00:00:00Z: python -c (decktow 0.1.0)"},
+        "x.attrs.units": {"dtype": "str", "values": "m"},
+        "x.attrs.fill": {"dtype": "float64", "values": float("nan")},
+    }
+
+    def other(**changes):
+        out = dict(base)
+        for k, v in changes.items():
+            if v is None:
+                del out[k]
+            else:
+                out[k] = v
+        return module.compare(arrays, arrays, base, out)
+
+    later = {"dtype": "str", "values": "2026-06-01T12:00:00Z"}
+    same = other(**{"attrs.date_created": later, "attrs.decktow_version": {"dtype": "str", "values": "0.2.0"}})
+    assert same["status"] == "identical" and same["shared_attributes"] == 3  # NaN equals NaN; provenance left out
+    assert module.line("p", same) == "p: identical (1 arrays, 3 attributes)"
+    moved = json.dumps([{"name": "front_parts", "time_s": 3.004}])
+    late = other(**{"attrs.events": {"dtype": "str", "values": moved}})
+    assert late["status"] == "different" and late["different"] == ["attrs.events"]
+    unit = other(**{"x.attrs.units": {"dtype": "str", "values": "mm"}})
+    assert unit["status"] == "different" and unit["different"] == ["x.attrs.units"]
+    dropped = other(**{"attrs.events": None})
+    assert dropped["status"] == "different" and dropped["removed"] == ["attrs.events"]
+    assert module.line("p", dropped) == "p: DIFFERENT; removed: attrs.events (1 shared arrays, 2 shared attributes)"
+    gained = other(**{"x.attrs.comment": {"dtype": "str", "values": "new"}})
+    assert gained["status"] == "identical_shared" and gained["added"] == ["x.attrs.comment"]
+    signed = other(**{"x.attrs.fill": {"dtype": "float64", "values": -0.0}})
+    assert signed["different"] == ["x.attrs.fill"]
 
 
 @pytest.mark.parametrize(
@@ -268,15 +320,20 @@ def test_bit_identical_tells_a_new_output_from_a_difference():
         ({"x": [0.0, 1.0], "y": [2.0]}, 0, "identical_shared"),
         ({"x": [0.0, 1.0]}, 0, "identical"),
         ({"x": [0.0, -1.0], "y": [2.0]}, 1, "different"),
+        ({}, 1, "different"),  # x removed
+        ({"x": [0.0, 1.0], "attrs": {"events": "[]"}}, 1, "different"),  # the events attribute changed
     ],
 )
 def test_bit_identical_exits_1_only_on_a_difference_and_writes_its_json(tree_b, code, status, tmp_path, monkeypatch):
     """The script's whole comparison with each tree's run replaced by a saved archive (no simulation)."""
     module = _bit_identical()
     trees = {"A": {"x": [0.0, 1.0]}, "B": tree_b}
+    events = {"A": '[{"name": "stop"}]', "B": tree_b.get("attrs", {}).get("events", '[{"name": "stop"}]')}
 
     def saved(name, src, duration, dst, cache):
-        np.savez(dst, **{k: np.asarray(v) for k, v in trees[src].items()})
+        np.savez(dst, **{k: np.asarray(v) for k, v in trees[src].items() if k != "attrs"})
+        attrs = {"attrs.events": events[src], "attrs.date_created": src}  # the date differs: not compared
+        Path(dst + module.ATTRS_SUFFIX).write_text(json.dumps(attrs), encoding="utf-8")
 
     monkeypatch.setattr(module, "_run", saved)
     argv = ["bit_identical.py", "A", "B", "--presets", "p,q", "--json", str(tmp_path / "bits.json")]
@@ -287,6 +344,29 @@ def test_bit_identical_exits_1_only_on_a_difference_and_writes_its_json(tree_b, 
     report = json.loads((tmp_path / "bits.json").read_text(encoding="utf-8"))
     assert report["status"] == status and {p["status"] for p in report["presets"].values()} == {status}
     assert report["presets"]["p"]["added"] == (["y"] if "y" in tree_b else [])
+    assert report["presets"]["p"]["removed"] == ([] if "x" in tree_b else ["x"])
+    assert "date_created" in report["ignored"]
+    assert [p.name for p in tmp_path.iterdir()] == ["bits.json"]  # no temporary left
+
+
+def test_bit_identical_writes_its_json_atomically(tmp_path, monkeypatch):
+    """A write that fails before it is complete leaves the old file as it was and no temporary beside it."""
+    module = _bit_identical()
+    target = tmp_path / "bits.json"
+    target.write_text('{"status": "identical"}', encoding="utf-8")
+
+    def refuse(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(module.os, "replace", refuse)
+    with pytest.raises(OSError, match="disk full"):
+        module.write_atomically(str(target), '{"status": "different"}')
+    assert target.read_text(encoding="utf-8") == '{"status": "identical"}'
+    assert [p.name for p in tmp_path.iterdir()] == ["bits.json"]
+    monkeypatch.undo()
+    module.write_atomically(str(target), '{"status": "different"}')
+    assert target.read_text(encoding="utf-8") == '{"status": "different"}'
+    assert [p.name for p in tmp_path.iterdir()] == ["bits.json"]
 
 
 @pytest.mark.slow

@@ -121,12 +121,14 @@ def test_simple_outlines_are_accepted():
 
 
 def test_a_deck_surface_zone_and_the_deck_outline_judge_the_edges_alike():
-    """The zones' rule (no edges that cross, touch or fold back) is the deck outline's: over polygons with
-    many touching and collinear corners, a zone's edges are refused exactly where the outline's are, the
-    pair the outline names in the zone's message (a fold between neighbours, else a crossing)."""
+    """The zones' rule (no edges that cross, touch or fold back) is the deck outline's, and exact: over
+    polygons with many touching and collinear corners, a zone's edges are refused exactly where an oracle in
+    rational arithmetic refuses them, and the outline likewise, the oracle's pair named in the zone's
+    message (a fold between neighbours, else a crossing)."""
     import random
 
     from decktow.elements.deck_surface import polygon_problem
+    from polygon_oracle import oracle
 
     rng = random.Random(7)
     judged = {"fold": 0, "cross": 0, "simple": 0}
@@ -136,7 +138,8 @@ def test_a_deck_surface_zone_and_the_deck_outline_judge_the_edges_alike():
         problem = polygon_problem(pts)
         if problem is not None and not problem.startswith("a simple polygon"):
             continue  # a repeated corner or no area: refused before the edges are looked at
-        crossing = polygon_crossing(pts)
+        crossing = oracle(pts)
+        assert polygon_crossing(pts) == crossing, pts
         if crossing is None:
             assert problem is None, pts
             judged["simple"] += 1
