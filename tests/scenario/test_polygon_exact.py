@@ -114,6 +114,7 @@ def _polygons(draw):
         [0.30000000000000004, 0.30000000000000004],
     ]
 )
+@pytest.mark.slow
 def test_the_predicate_is_the_exact_one(points):
     expected = oracle(points)
     assert polygon_crossing(points) == expected

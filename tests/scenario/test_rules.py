@@ -120,6 +120,7 @@ def test_simple_outlines_are_accepted():
     assert polygon_crossing(circle[:250] + circle[:249:-1]) is not None  # the second half reversed: it crosses
 
 
+@pytest.mark.slow
 def test_a_deck_surface_zone_and_the_deck_outline_judge_the_edges_alike():
     """The zones' rule (no edges that cross, touch or fold back) is the deck outline's, and exact: over
     polygons with many touching and collinear corners, a zone's edges are refused exactly where an oracle in

@@ -218,6 +218,7 @@ def test_events_at_the_start_and_between_steps_agree(_mujoco):
         assert np.all(chain[t < 1.004 - 1e-9] == 0.0) and chain[t >= 1.004 - 1e-9].max() > 1e3, side
 
 
+@pytest.mark.slow
 def test_a_tractor_stop_its_restart_and_a_step_gust_agree(_mujoco):
     sc, rows, runs = _compare("rod-traction", TRACTOR_ACTIONS, 8.0)
     _check_rows(rows)
@@ -255,6 +256,7 @@ def test_every_action_of_the_twin_is_left_out_once():
 @pytest.mark.parametrize(
     "name, overrides, duration, action", LEFT_OUT, ids=[f"{a[0]}-{a[1]}-{n}" for n, _, _, a in LEFT_OUT]
 )
+@pytest.mark.slow
 def test_the_comparison_sees_an_event_the_twin_would_leave_out(_mujoco, monkeypatch, name, overrides, duration, action):
     """Were the twin to skip the action (monkeypatched to do nothing), the check's own comparison would fail
     (not only the tighter AGREEMENT): the rows measure the event's consequences."""
@@ -347,6 +349,7 @@ def test_a_rope_break_agrees_at_a_quarter_step_too(_mujoco):
     assert max(r["fine_difference"] for r in rows if r["fine_difference"] is not None) < check.EXTREME_TARGET
 
 
+@pytest.mark.slow
 def test_the_cli_compares_a_timed_event_and_its_figures_mark_it(_mujoco, tmp_path, monkeypatch):
     figures = importlib.import_module("decktow.plots.figures")
     marked = []
