@@ -123,7 +123,8 @@ def run_kernel(model: Model, *, progress: Callable[[int, int], None] | None = No
     one call). Between spans ``progress(steps done, nsteps)`` is called and, if ``stop()`` is true,
     the run ends with status STATUS_INTERRUPTED at the state reached (``t_stop`` [s]). A scenario with
     events (or rope breaking loads) also ends a span at each event's step and applies it there
-    (:mod:`decktow.model.events`); ``events``, a :class:`decktow.model.events.Schedule` from
+    (:mod:`decktow.model.events`; one due at the final step also, before that step's outputs, the last
+    sample, are recorded again); ``events``, a :class:`decktow.model.events.Schedule` from
     ``schedule_for(model)``, then holds the log (``"auto"``: the model's own schedule, its log not kept).
     """
     from .physics.integrate import rk4_span
@@ -152,6 +153,9 @@ def run_kernel(model: Model, *, progress: Callable[[int, int], None] | None = No
             events.apply_condition(element, first, out, y0 if first == 0 else work.rk4_stages[0])
             continue
         span = _next_span(last - first, time.perf_counter() - t0)
+        if status == SYS.STATUS_OK and last == model.nsteps and events is not None and events.due(last):
+            first = last  # an event at the final step: applied, then that step's outputs again (the last sample)
+            continue
         if status != SYS.STATUS_OK or last == model.nsteps:
             break
         first = last

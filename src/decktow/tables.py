@@ -52,7 +52,7 @@ def _event_rows(summary: dict) -> list[tuple[str, str, str]]:
     rows = []
     for e in summary.get("events", []):
         what = _EVENT_WORDS.get((e["element"].partition(".")[0], e["action"]), e["action"])
-        if "note" in e:  # not applied: the element had broken
+        if "note" in e:  # not applied (its element had broken, its tractor was stopping already): its note says why
             what = "not applied"
         rows.append((e["time_s"], f"event {escape(e['name'])}", escape(e["element"]), f"{what} at {e['time_s']:.2f} s"))
     for m in summary.get("manoeuvres", []):

@@ -178,9 +178,10 @@ def time_seconds(ds) -> np.ndarray:
 
 
 def run_events(ds) -> list[dict[str, Any]]:
-    """The run's events in time order (the ``events`` attribute, :mod:`decktow.model.events`), each
-    ``{name, element, action, trigger, time_s}`` and ``label`` (``"<name>: <action> at <time> s"``); [] for a
-    run without events or an attribute that cannot be read."""
+    """The run's events that were applied in time order (the ``events`` attribute, :mod:`decktow.model.events`;
+    one logged with a ``note``, not applied, is left out: it did nothing), each ``{name, element, action,
+    trigger, time_s}`` and ``label`` (``"<name>: <action> at <time> s"``); [] for a run without events or an
+    attribute that cannot be read."""
     raw = getattr(ds, "attrs", {}).get("events")
     try:
         log = json.loads(raw) if isinstance(raw, str) and raw else []
@@ -191,6 +192,8 @@ def run_events(ds) -> list[dict[str, Any]]:
         try:
             t = float(e["time_s"])
         except (KeyError, TypeError, ValueError):
+            continue
+        if "note" in e:  # not applied (its element had broken, the tractor was stopping already)
             continue
         out.append({**e, "time_s": t, "label": f"{e.get('name', 'event')}: {e.get('action', '')} at {t:.2f} s"})
     return sorted(out, key=lambda e: e["time_s"])
@@ -217,8 +220,10 @@ def run_manoeuvres(ds) -> list[dict[str, Any]]:
         return []
     name = str(attrs["manoeuvre"])
     steady = start + ramp if start + ramp <= end + 1e-9 else None
-    side = "port" if rate > 0.0 else "starboard"
-    what = f"turn to {side} at {abs(rate):.3g} deg/s, heel {heel:.3g} deg"
+    if rate == 0.0:  # no turn (a scenario refuses it; a file may still hold it): heel only
+        what = f"no turn (yaw rate 0 deg/s), heel {heel:.3g} deg"
+    else:
+        what = f"turn to {'port' if rate > 0.0 else 'starboard'} at {abs(rate):.3g} deg/s, heel {heel:.3g} deg"
     label = f"{name}: {what}, from {start:.2f} s"
     if ramp > 0.0:
         label += f", steady at {steady:.2f} s" if steady is not None else " (not steady by the run's end)"

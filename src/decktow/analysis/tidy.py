@@ -111,10 +111,12 @@ def _fatigue_records(fatigue: dict) -> list[dict[str, Any]]:
 
 
 def _timed_records(key: str, entries: list) -> list[dict[str, Any]]:
-    """``events``: one row ``event_time`` per event (element: its name, component: its action);
-    ``manoeuvres``: ``manoeuvre_start`` and, once steady, ``manoeuvre_steady`` per manoeuvre [s]."""
+    """``events``: one row ``event_time`` per applied event (element: its name, component: its action; one
+    logged with a ``note``, not applied, has no row); ``manoeuvres``: ``manoeuvre_start`` and, once steady,
+    ``manoeuvre_steady`` per manoeuvre [s]."""
     if key == "events":
-        return [_row("event_time", str(e["name"]), str(e["action"]), scalar(e["time_s"]), "s") for e in entries]
+        applied = [e for e in entries if "note" not in e]
+        return [_row("event_time", str(e["name"]), str(e["action"]), scalar(e["time_s"]), "s") for e in applied]
     rows = [_row("manoeuvre_start", str(m["name"]), "", scalar(m["start_s"]), "s") for m in entries]
     return rows + [
         _row("manoeuvre_steady", str(m["name"]), "", scalar(m["steady_s"]), "s")

@@ -21,7 +21,7 @@ from pydantic import Field
 
 from ..quantities import MAX_DRIVE_SPEED, Angle, Q, _Model
 
-__all__ = ["ACTIONS", "Event", "FIELDS", "KEYS", "check", "condition_output", "parse_when"]
+__all__ = ["ACTIONS", "Event", "FIELDS", "KEYS", "automatic_breaks", "check", "condition_output", "parse_when"]
 
 #: the actions by element table ("aircraft.gears": a gear of the aircraft; "wind": the scenario's wind)
 ACTIONS = {
@@ -239,12 +239,41 @@ def _check_gusts_apart(scenario) -> None:
             )
 
 
+def automatic_breaks(scenario) -> list[tuple[str, str, str]]:
+    """``(name, element, what)`` of each automatic break the scenario has, in its log's name: a rope at its
+    breaking load (``<winch>_rope_parts``), a tow bar's shear pin (``<tow bar>_shear_pin_breaks``), a chain at
+    its rated load (``<chain>_parts``)."""
+    out = [
+        (f"{w.name}_rope_parts", f"winches.{w.name}", "rope breaking load")
+        for w in scenario.winches
+        if w.rope.breaking_load is not None
+    ]
+    out += [
+        (f"{t.name}_shear_pin_breaks", f"tow_bars.{t.name}", "shear load")
+        for t in getattr(scenario, "tow_bars", [])
+        if t.shear_load is not None
+    ]
+    out += [
+        (f"{c.name}_parts", f"tie_downs.{c.name}", "rated load (break_at_rated)")
+        for c in getattr(scenario, "tie_downs", [])
+        if c.break_at_rated
+    ]
+    return out
+
+
 def check(scenario) -> None:
-    """Names unique; each element exists with its action and that action's keys; one trigger, within the
-    run; conditions parsed."""
+    """Names unique, none an automatic break's; each element exists with its action and that action's keys;
+    one trigger, within the run; conditions parsed."""
     names = [e.name for e in scenario.events]
     if len(set(names)) != len(names):
         raise ValueError(f"events: names must be unique, got {names}")
+    automatic = {name: (element, what) for name, element, what in automatic_breaks(scenario)}
+    for name in names:
+        if name in automatic:
+            element, what = automatic[name]
+            raise ValueError(
+                f"events.{name}.name = {name!r}: the rule is a name no automatic break has ({element}'s {what})"
+            )
     tables = _tables(scenario)
     for e in scenario.events:
         key = f"events.{e.name}"

@@ -28,8 +28,11 @@ from ..physics import tow_bar as TB
 from ..physics import winch as W
 from ..physics import wind as WIND
 
-__all__ = ["Schedule", "schedule_for", "scheduled", "fired"]
+__all__ = ["Schedule", "automatic", "schedule_for", "scheduled", "fired"]
 
+#: the log's ``note`` of an event that did nothing (every note says why the event was not applied)
+NOT_APPLIED_BROKEN = "not applied: the element has broken"
+NOT_APPLIED_STOPPING = "not applied: the tractor is stopping already"
 _OPS = {"<": SYS.EVENT_LT, "<=": SYS.EVENT_LE, ">": SYS.EVENT_GT, ">=": SYS.EVENT_GE}
 _MUTABLE = ("glob", "winch_f", "drive_f", "tow_bar_f", "tie_down_f", "gear_i")
 # the automatic breaks: trigger -> (the log's keys of the load and its limit)
@@ -45,12 +48,7 @@ def schedule_for(model):
     sc = getattr(model, "scenario", None)
     if sc is None:
         return None
-    automatic = (
-        any(w.rope.breaking_load is not None for w in sc.winches)
-        or any(t.shear_load is not None for t in sc.tow_bars)
-        or any(c.break_at_rated for c in sc.tie_downs)
-    )
-    if not sc.events and not automatic:
+    if not sc.events and not EV.automatic_breaks(sc):
         return None
     return Schedule(model)
 
@@ -63,7 +61,7 @@ def scheduled(sc) -> list[dict]:
     for e in sc.events:
         trigger = f"at {e.at:g} s" if e.at is not None else f"when {e.when}"
         out.setdefault(e.name, {"name": e.name, "element": e.element, "action": e.action, "trigger": trigger})
-    for c in _automatic(sc):
+    for c in automatic(sc):
         out.setdefault(c["name"], {k: c[k] for k in ("name", "element", "action", "trigger")})
     return list(out.values())
 
@@ -78,27 +76,29 @@ def fired(log: list[dict]) -> dict[str, float]:
     return out
 
 
-def _automatic(sc) -> list[dict]:
-    """The conditions of the automatic breaks: a rope at its breaking load, a tow bar's shear pin either
-    way (two conditions), a chain at its rated load."""
+def automatic(sc) -> list[dict]:
+    """The conditions of the automatic breaks, ``{name, element, action: "break", trigger, _where}``: a rope
+    at its breaking load, a tow bar's shear pin either way (two conditions), a chain at its rated load
+    (names: :func:`decktow.elements.event.automatic_breaks`)."""
+    name = {element: n for n, element, _ in EV.automatic_breaks(sc)}
     out = []
     for w in sc.winches:
         if w.rope.breaking_load is not None:
             where = (block("winch"), _output("winch", "rope_tension"), w.name, ">=", w.rope.breaking_load)
-            out.append({"name": f"{w.name}_rope_parts", "element": f"winches.{w.name}", "trigger": "breaking_load",
-                        "_where": where})  # fmt: skip
+            element = f"winches.{w.name}"
+            out.append({"name": name[element], "element": element, "trigger": "breaking_load", "_where": where})
     for t in sc.tow_bars:
         if t.shear_load is not None:
-            axial = _output("tow_bar", "towbar_force")
+            axial, element = _output("tow_bar", "towbar_force"), f"tow_bars.{t.name}"
             for op, value in ((">=", t.shear_load), ("<=", -t.shear_load)):
                 where = (block("tow_bar"), axial, t.name, op, value)
-                out.append({"name": f"{t.name}_shear_pin_breaks", "element": f"tow_bars.{t.name}",
-                            "trigger": "shear_load", "_where": where, "_column": TB.TO_AXIAL})  # fmt: skip
+                out.append({"name": name[element], "element": element, "trigger": "shear_load", "_where": where,
+                            "_column": TB.TO_AXIAL})  # fmt: skip
     for c in sc.tie_downs:
         if c.break_at_rated:
             where = (block("tie_down"), _output("tie_down", "tie_down_tension"), c.name, ">=", c.rated_load)
-            out.append({"name": f"{c.name}_parts", "element": f"tie_downs.{c.name}", "trigger": "rated_load",
-                        "_where": where})  # fmt: skip
+            element = f"tie_downs.{c.name}"
+            out.append({"name": name[element], "element": element, "trigger": "rated_load", "_where": where})
     return [{**c, "action": "break"} for c in out]
 
 
@@ -130,7 +130,7 @@ class Schedule:
             else:
                 ev["trigger"] = f"when {e.when}"
                 conditions.append({**ev, "_where": EV.condition_output(sc, e.when, f"events.{e.name}.when")})
-        conditions += _automatic(sc)
+        conditions += automatic(sc)
         self.timed.sort(key=lambda x: (x[0], x[1]))
         self.conditions = conditions
         self.event_f = np.zeros((len(conditions), 1))
@@ -152,6 +152,10 @@ class Schedule:
         """The step of the next timed event after step ``first``, or None."""
         later = [s for s, _, _ in self.timed if s > first]
         return min(later) if later else None
+
+    def due(self, step: int) -> bool:
+        """True when a timed event not applied yet is due at or before ``step``."""
+        return bool(self.timed) and self.timed[0][0] <= step
 
     def apply_timed(self, step: int, y) -> None:
         """Apply every timed event due at or before ``step`` not applied yet (``y``: the state there)."""
@@ -178,7 +182,7 @@ class Schedule:
         entry |= {k: ev[k] for pair in AUTOMATIC.values() for k in pair if k in ev}
         if ev["element"] in self.broken:  # parted already: nothing more to do to it
             if ev["action"] != "break":
-                self.log.append(entry | {"note": "not applied: the element has broken"})
+                self.log.append(entry | {"note": NOT_APPLIED_BROKEN})
             return
         if step == 0:
             y = self.y0
@@ -225,7 +229,7 @@ class Schedule:
     def _tractor_stop(self, d, e, t, y):
         df = self.arrays.drive_f[d]
         if math.isfinite(df[DR.DF_STOP_TIME]):
-            return {"note": "stopping already"}
+            return {"note": NOT_APPLIED_STOPPING}  # the first stop's ramp goes on
         decel = EV.STOP_DECELERATION if e.deceleration is None else e.deceleration
         df[DR.DF_STOP_TIME], df[DR.DF_STOP_SPEED], df[DR.DF_STOP_DECEL] = t, df[DR.DF_SPEED], decel
         return {"set_point_zero_s": t + max(df[DR.DF_SPEED], 0.0) / decel}

@@ -52,7 +52,7 @@ def criteria_of(scenario) -> list[str]:
     an element it has, each automatic break it has (a rope's breaking load, a tow bar's shear pin, a chain
     at its rated load: the verdict's ``rope_breaking_load``, ...), overturning, and any."""
     from ..analysis.criteria import BREAKS, limits_from_scenario
-    from ..model.events import scheduled
+    from ..model.events import automatic
 
     lim = limits_from_scenario(scenario)
     out = []
@@ -65,7 +65,7 @@ def criteria_of(scenario) -> list[str]:
             on = lim.get(d.key) is False if d.compare == "flagged" else d.key in lim and (not d.rated or lim[d.key])
         if on and d.criterion not in out:
             out.append(d.criterion)
-    breaks = [BREAKS[e["trigger"]][0] for e in scheduled(scenario) if e["trigger"] in BREAKS]
+    breaks = [BREAKS[e["trigger"]][0] for e in automatic(scenario)]  # the breaks themselves, whatever their names
     return out + list(dict.fromkeys(breaks)) + [OVERTURNING, ANY]
 
 

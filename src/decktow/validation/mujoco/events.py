@@ -30,7 +30,9 @@ nothing is imported from ``decktow.physics`` or ``decktow.model.events``:
 
 An event acts by changing the parameters of its element's twin, or the twin's class to the subclass here
 that holds the element's new law (a state of the element, not a new element). An element that has broken
-takes no further event. Events triggered by a condition on an output (``when``) and the automatic breaks
+takes no further event, and a tractor stopping already no second stop: both are logged with decktow's
+``note`` (``"not applied: ..."``). An event due at the final step is applied before its outputs, as decktow
+does. Events triggered by a condition on an output (``when``) and the automatic breaks
 (a rope's ``breaking_load``, a tow bar's ``shear_load``, a chain's ``break_at_rated``) are refused by name
 (:func:`unmodelled_events`, :mod:`.mjcf`): the check does not evaluate outputs inside a run.
 """
@@ -154,7 +156,9 @@ class TimedEvents:
         self.broken: set[str] = set()
         due = [(int(math.ceil(e.at / dt - 1e-9)), order, e) for order, e in enumerate(sc.events) if e.at is not None]
         self.due = sorted(due, key=lambda x: x[:2])
-        self.applied: list[dict] = []  # {name, element, action, trigger, time_s[, note]} in the order applied
+        # {name, element, action, trigger, time_s[, note]} in the order applied (note: an action's str return,
+        # an event that did nothing)
+        self.applied: list[dict] = []
         for c, chain in zip(sc.tie_downs, plant.elements.get("tie_downs", []), strict=True):
             if c.pretension is None and c.slack_length is None:  # hooked on by its attach event only
                 chain.__class__ = LooseChain
@@ -174,10 +178,10 @@ class TimedEvents:
                 self.mj.mj_kinematics(self.m, d)
                 kinematics = True
             table, label = _split(e.element)
-            _ACTIONS[table, e.action](self, label, e, step * self.dt, d)
+            note = _ACTIONS[table, e.action](self, label, e, step * self.dt, d)
             if e.action == "break":
                 self.broken.add(e.element)
-            self.applied.append(entry)
+            self.applied.append(entry if note is None else entry | {"note": note})
 
     # --- the actions ------------------------------------------------------------------------------------
 
@@ -210,8 +214,8 @@ class TimedEvents:
 
     def _tractor_stop(self, label, e, t, d):
         dr = self._drive(label)
-        if type(dr) is StoppingDrive:
-            return  # stopping already
+        if type(dr) is StoppingDrive:  # the first stop's ramp goes on; logged as decktow logs it
+            return "not applied: the tractor is stopping already"
         dr.stop_time, dr.stop_speed = t, dr.speed
         dr.stop_decel = STOP_DECELERATION if e.deceleration is None else e.deceleration
         dr.__class__ = StoppingDrive
