@@ -181,3 +181,10 @@ def test_a_yaw_rate_of_zero_is_no_turn_to_starboard():
     assert m["what"] == "no turn (yaw rate 0 deg/s), heel 2 deg" and "starboard" not in m["label"]
     ds.attrs.update(manoeuvre_yaw_rate_deg_s=-1.5)
     assert run_manoeuvres(ds)[0]["what"] == "turn to starboard at 1.5 deg/s, heel 2 deg"
+
+
+def test_the_operability_report_says_which_events_are_not_counted():
+    from decktow.operability.report import event_notes
+
+    (note,) = event_notes([])
+    assert "not counted as fired" in note and "had broken before" in note and "stopping already" in note

@@ -68,7 +68,8 @@ def scheduled(sc) -> list[dict]:
 
 def fired(log: list[dict]) -> dict[str, float]:
     """``{name: time [s]}`` of each event of a run's log that was applied, its first time (an event logged
-    with a ``note``, not applied because its element had broken, is left out)."""
+    with a ``note``, not applied because its element had broken or its tractor was stopping already, is left
+    out)."""
     out: dict[str, float] = {}
     for e in log:
         if "note" not in e:
@@ -105,7 +106,8 @@ def automatic(sc) -> list[dict]:
 class Schedule:
     """The events of one run: the arrays they change, the condition triggers for the kernel, the log.
 
-    ``log``: one entry per applied event, ``{name, element, action, trigger, time_s}`` in time order
+    ``log``: one entry per event due, ``{name, element, action, trigger, time_s}`` in time order (one that
+    did nothing with a ``note``, :data:`NOT_APPLIED_BROKEN` or :data:`NOT_APPLIED_STOPPING`)
     (summary.json ``events``); an automatic break has trigger ``"breaking_load"`` (a rope: ``tension_N``,
     ``breaking_load_N``), ``"shear_load"`` (a tow bar: ``axial_load_N``, ``shear_load_N``) or
     ``"rated_load"`` (a chain: ``tension_N``, ``rated_load_N``). ``y0``: the run's start state (an event

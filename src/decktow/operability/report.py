@@ -242,9 +242,9 @@ def event_notes(rows: list[dict]) -> list[str]:
     notes = [
         "Per condition, each event the scenario can fire (its [[events]] and automatic breaks: a rope at its "
         "breaking load, a tow bar's shear pin, a chain at its rated load): in how many judged realisations it "
-        "fired, and the earliest, median and latest time it did. An event whose element had broken before is "
-        "not counted as fired (it did nothing). realisations.parquet has each realisation's time "
-        "(event_<name>_time_s, NaN when it did not fire)."
+        "fired, and the earliest, median and latest time it did. An event logged as not applied (its element had "
+        "broken before, or its tractor was stopping already) did nothing and is not counted as fired. "
+        "realisations.parquet has each realisation's time (event_<name>_time_s, NaN when it did not fire)."
     ]
     missing = {}
     for r in rows:

@@ -63,7 +63,8 @@ def expected_timings(scenario) -> dict[str, list[str]]:
 def timings(summary: dict[str, Any], expected: dict[str, list[str]] | None = None) -> dict[str, dict[str, Any]]:
     """When things happened in a case, from its summary: ``{metric: {name: time [s] or None}}`` for
     :data:`TIMING_METRICS`. ``event_time``: each event's first applied time (an event logged with a
-    ``note``, not applied because its element had broken, and one that did not fire: None);
+    ``note``, not applied because its element had broken or its tractor was stopping already, and one that
+    did not fire: None);
     ``manoeuvre_start`` / ``manoeuvre_steady``: the ship's manoeuvre's start and the end of its ramp (None:
     the run ended before). ``expected`` (:func:`expected_timings`) names those that may not have happened,
     first and in its order; the names the summary has beyond them follow."""
