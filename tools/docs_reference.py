@@ -435,7 +435,8 @@ def _run_entry_rows() -> list[str]:
     rows.append(
         "| `events` | | with `[[events]]` or automatic breaks only: each event that fired, in time order, "
         "`{name, element, action, trigger, time_s}` and the action's own keys (a break's load and limit, a "
-        "gust's `end_s`, `note` when not applied) |"
+        "gust's `end_s`, `note` when not applied: `not applied: the element has broken`, `not applied: the tractor is "
+        "stopping already`) |"
     )
     rows.append(
         '| `manoeuvres` | | with `[ship.manoeuvre]` only, when the run reached its start: `{kind: "manoeuvre", '

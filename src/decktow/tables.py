@@ -52,9 +52,11 @@ def _event_rows(summary: dict) -> list[tuple[str, str, str]]:
     rows = []
     for e in summary.get("events", []):
         what = _EVENT_WORDS.get((e["element"].partition(".")[0], e["action"]), e["action"])
+        label = f"event {escape(e['name'])}"
         if "note" in e:  # not applied (its element had broken, its tractor was stopping already): its note says why
             what = "not applied"
-        rows.append((e["time_s"], f"event {escape(e['name'])}", escape(e["element"]), f"{what} at {e['time_s']:.2f} s"))
+            label += f" ({escape(str(e['note']).removeprefix('not applied: '))})"
+        rows.append((e["time_s"], label, escape(e["element"]), f"{what} at {e['time_s']:.2f} s"))
     for m in summary.get("manoeuvres", []):
         label = f"manoeuvre {escape(m['name'])}: {escape(m['what'])}"
         steady = m.get("steady_s")

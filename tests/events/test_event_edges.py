@@ -135,7 +135,8 @@ def test_an_event_not_applied_has_no_tidy_row_and_is_not_marked(broken_then_set)
     plt.close(fig)
     # the command's table still lists it, saying it was not applied
     rows = {name: value for name, _, value in _event_rows(run.summary)}
-    assert rows["event front_slower"] == "not applied at 3.00 s" and rows["event front_parts"].startswith("rope parted")
+    assert rows["event front_slower (the element has broken)"] == "not applied at 3.00 s"
+    assert rows["event front_parts"].startswith("rope parted")
 
 
 def test_the_animation_leaves_out_events_not_applied():

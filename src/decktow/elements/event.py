@@ -50,7 +50,8 @@ _WHEN = re.compile(r"^\s*([a-z_][a-z0-9_]*)\.([A-Za-z0-9_\-]+)\s*(<=|>=|<|>)\s*(
 class Event(_Model):
     """One event: ``element`` does ``action`` at time ``at`` or when the condition ``when`` first holds."""
 
-    # the event's name: its label in the outputs
+    # the event's name: its label in the outputs; unique, and not the name of an automatic break the scenario has
+    # (the winch's name + "_rope_parts", the tow bar's + "_shear_pin_breaks", the chain's + "_parts")
     name: str
     # the element it acts on: "winches.<name>", "tractors.<name>", "tow_bars.<name>", "tie_downs.<name>",
     # "aircraft.gears.<name>" or "wind"
@@ -58,7 +59,8 @@ class Event(_Model):
     # winch: break, brake, release, set; tractor: stop, set; tow bar: break; tie-down: attach, release, break;
     # gear: brake, release; wind: gust (docs/assumptions.md, "Events")
     action: Literal["break", "stop", "brake", "release", "set", "attach", "gust"]
-    # time trigger: the event applies at the first time step boundary at or after it
+    # time trigger, before duration: the event applies at the first time step boundary at or after it (the final
+    # step's too, before its outputs, the last sample)
     at: Q("s", "s", Ge(0)) | None = None
     # condition trigger, "<output>.<element> <op> <value with unit>", op one of < <= > >=
     when: str | None = None
