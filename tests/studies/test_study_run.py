@@ -167,6 +167,7 @@ def test_rerun_without_resume_refused_and_resume_skips(three_runs, tmp_path):
         run_study(other, out, workers=1, resume=True)
 
 
+@pytest.mark.slow
 def test_resume_refused_when_the_code_changed(three_runs, tmp_path):
     """Cases computed by other decktow code (another fingerprint, or none recorded) are not mixed in."""
     import shutil
@@ -186,6 +187,7 @@ def test_resume_refused_when_the_code_changed(three_runs, tmp_path):
         assert {p.name: p.stat().st_mtime_ns for p in (out / "results").iterdir()} == mtimes  # nothing rerun
 
 
+@pytest.mark.slow
 def test_resume_refused_without_the_study_file(three_runs, tmp_path):
     """Finished cases but no study.json: nothing says which study nor which code computed them, so --resume
     does not mix them in (nor is a plain run told to --resume); nothing is rerun or changed."""
@@ -220,6 +222,7 @@ def test_code_fingerprint_follows_the_kernel_sources(monkeypatch, tmp_path):
     assert code_fingerprint() != first
 
 
+@pytest.mark.slow
 def test_no_timeseries_keeps_the_same_summaries_and_resumes(three_runs, tmp_path):
     """--no-timeseries: no results/<case>.nc, the same cases.csv numbers, a resume that skips, and a
     resume with the other choice refused (the two layouts are not mixed)."""
