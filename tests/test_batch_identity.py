@@ -137,13 +137,14 @@ def _copy_sources(dest):
         if src.is_dir():
             shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
         else:
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / name)
     return RESULT_SOURCES
 
 
 def test_a_byte_changed_in_any_source_that_decides_the_numbers_changes_the_fingerprint(tmp_path):
     sources = _copy_sources(tmp_path)
-    assert {"elements", "sea", "operability", "physics", "model", "analysis"} <= set(sources)
+    assert {"elements", "sea", "operability", "physics", "model", "analysis", "studies/spec.py"} <= set(sources)
     base = code_fingerprint(tmp_path)
     assert base == code_fingerprint()  # the same files: the same fingerprint wherever they lie
     for name in sources:
@@ -167,4 +168,20 @@ def test_byte_code_and_numba_caches_leave_the_fingerprint_alone(tmp_path):
     (cache / "body.cpython-311.pyc").write_bytes(b"\0" * 8)
     (cache / "body.rhs-10.py311.nbi").write_bytes(b"\1" * 8)
     (tmp_path / "elements" / "stray.nbc").write_bytes(b"\2")
+    (tmp_path / "sea" / "data" / "LICENSE-MSS.txt").write_text("another licence text", encoding="utf-8")
+    assert code_fingerprint(tmp_path) == base
+
+
+def test_the_numerical_libraries_versions_are_in_the_fingerprint(tmp_path, monkeypatch):
+    import importlib.metadata
+
+    from decktow.batch.identity import RESULT_LIBRARIES
+
+    _copy_sources(tmp_path)
+    base = code_fingerprint(tmp_path)
+    real = importlib.metadata.version
+    for lib in RESULT_LIBRARIES:
+        monkeypatch.setattr(importlib.metadata, "version", lambda name, lib=lib: "0.0" if name == lib else real(name))
+        assert code_fingerprint(tmp_path) != base, lib
+    monkeypatch.setattr(importlib.metadata, "version", real)
     assert code_fingerprint(tmp_path) == base

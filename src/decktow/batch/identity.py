@@ -31,13 +31,17 @@ RESULT_SOURCES = (
     "sea",
     "analysis",
     "operability",
+    "studies/spec.py",
     "quantities.py",
     "units.py",
     "simulate.py",
     "result.py",
 )
-#: what the fingerprint skips inside those folders: byte code and numba's caches, which the sources decide
-_NOT_SOURCES = (".pyc", ".nbi", ".nbc")
+#: what the fingerprint skips inside those folders: byte code and numba's caches, which the sources decide,
+#: and texts that decide no number (a data licence)
+_NOT_SOURCES = (".pyc", ".nbi", ".nbc", ".txt", ".md")
+#: the libraries whose version can change the last bits of a job's numbers
+RESULT_LIBRARIES = ("numpy", "numba", "llvmlite", "scipy")
 
 #: the identity file's key holding the fingerprint of the code that computed the jobs
 FINGERPRINT_KEY = "decktow"
@@ -46,12 +50,20 @@ FINGERPRINT_KEY = "decktow"
 def code_fingerprint(root: Path | None = None) -> str:
     """sha256 (first 16 hex digits) over decktow's version and every file of the sources that decide a
     job's numbers (:data:`RESULT_SOURCES`: kernel, element modules, model compiler, scenario schema and
-    presets, sea and ship data, metrics, operability realisations, units, result builder), byte code and
-    numba's caches left out. ``root``: the package folder (decktow's own unless given)."""
+    presets, sea and ship data, metrics, operability realisations, a study's cases, units, result builder),
+    byte code, numba's caches and plain texts left out, and the versions of :data:`RESULT_LIBRARIES`.
+    ``root``: the package folder (decktow's own unless given)."""
+    from importlib.metadata import PackageNotFoundError, version
+
     from .. import __version__
 
     root = Path(__file__).resolve().parents[1] if root is None else Path(root)
     digest = hashlib.sha256(__version__.encode())
+    for lib in RESULT_LIBRARIES:
+        try:
+            digest.update(f"{lib}=={version(lib)}".encode())
+        except PackageNotFoundError:
+            digest.update(f"{lib} absent".encode())
     for name in RESULT_SOURCES:
         path = root / name
         if path.is_dir():
