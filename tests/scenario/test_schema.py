@@ -183,6 +183,31 @@ def test_deck_outline_refused_naming_key_value_and_rule(raw, outline, message):
     assert "ship.deck_outline" in text and message in text, text
 
 
+def test_a_deck_outline_of_more_corners_than_a_zone_is_refused_before_its_edges_are_checked(monkeypatch):
+    """More than MAX_VERTICES corners (the zones' limit) are refused by count, naming the key, the count and
+    the rule, without the O(n^2) edge check (which takes seconds at a few thousand corners)."""
+    from decktow.elements import geometry
+    from decktow.elements.deck_surface import MAX_VERTICES
+    from decktow.errors import ScenarioError
+    from decktow.scenario.load import load_scenario
+
+    def no_check(points):
+        raise AssertionError("the edges of a refused outline were checked")
+
+    monkeypatch.setattr(geometry, "_crossing", no_check)
+    outline = [[0.01 * k, 0.0] for k in range(MAX_VERTICES)] + [[5.0, 5.0]]
+    with pytest.raises(ScenarioError) as info:
+        load_scenario("three-winch", [f"ship.deck_outline={_toml(outline)}"])
+    text = str(info.value)
+    assert "ship.deck_outline = [[0.0, 0.0], [0.01, 0.0]" in text, text
+    assert f": the rule is at most {MAX_VERTICES} corners (it has {MAX_VERTICES + 1})" in text, text
+    monkeypatch.undo()
+    circle = [
+        [30 * math.cos(a), 30 * math.sin(a)] for a in (2 * math.pi * k / MAX_VERTICES for k in range(MAX_VERTICES))
+    ]
+    assert len(load_scenario("three-winch", [f"ship.deck_outline={_toml(circle)}"]).ship.deck_outline) == MAX_VERTICES
+
+
 def _toml(value) -> str:
     if isinstance(value, list):
         return "[" + ", ".join(_toml(v) for v in value) + "]"

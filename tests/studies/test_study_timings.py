@@ -175,3 +175,63 @@ def test_a_breaking_load_study_tells_which_cases_parted_and_when_also_after_resu
     outcome = run_study(study, out, workers=1, figures=False, timeseries=False, resume=True)
     assert sorted(outcome["skipped"]) == sorted([weak, strong]) and not outcome["done"]
     assert _event_rows(out) == rows
+
+
+FALLBACK_STUDY = """
+name = "fallback"
+base = "three-winch"
+
+[grid]
+"winches.front.rope.breaking_load" = ["100 kN", "200 kN", "300 kN"]
+
+[[sweep]]
+file = "sweep.png"
+title = "peak tension"
+x = "winches.front.rope.breaking_load"
+
+[[sweep.panels]]
+variable = "rope_tension"
+window = "after_event"
+
+[[sweep.panels]]
+variable = "rope_tension"
+"""
+
+
+def test_a_sweep_marks_the_points_whose_window_no_event_started_and_its_table_says_where_each_started(
+    tmp_path, monkeypatch
+):
+    """Of three cases (the rope parted at 6 s; no event but a turn from 3 s; neither) the after_event panel
+    draws the second over a square and the third over a diamond, each with its legend entry; the whole-run
+    panel marks none; each row of the table gives its window's start and what started it."""
+    from decktow.plots import figures
+    from decktow.studies import sweep
+
+    path = tmp_path / "study.toml"
+    path.write_text(FALLBACK_STUDY, encoding="utf-8")
+    study = load_study(path)
+    names = [c.name for c in study.cases]
+    data = dict(zip(names, [_run(BREAK_AT_6), _run(TURN_ATTRS | {"events": "[]"}), _run({})], strict=True))
+    (spec,) = study.sweep
+    rows = sweep.sweep_table(study, tmp_path, spec, data)
+    got = {r["case"]: (r["window_start"], r["window_from"], r["values"]) for r in rows}
+    assert [got[n] for n in names] == [
+        (6.0, "event", [1.0, 9.0]),
+        (3.0, "manoeuvre", [4.0, 9.0]),
+        (None, "run", [9.0] * 2),
+    ]
+    drawn = {}
+    monkeypatch.setattr(figures, "save_figure", lambda fig, p: drawn.setdefault("fig", fig) and p)
+    sweep._figure(study, tmp_path, spec, data, tmp_path)
+    after, whole = drawn["fig"].axes
+    marks = {
+        ln.get_label(): (ln.get_marker(), list(zip(ln.get_xdata(), ln.get_ydata(), strict=True))) for ln in after.lines
+    }
+    assert marks["no event happened: from the ship manoeuvre's start"] == ("s", [(200e3, 4.0)])
+    assert marks["no event happened: over the whole run"] == ("D", [(300e3, 9.0)])
+    legend = [t.get_text() for t in after.get_legend().get_texts()]
+    assert (
+        "no event happened: from the ship manoeuvre's start" in legend
+        and "no event happened: over the whole run" in legend
+    )
+    assert [ln.get_marker() for ln in whole.lines] == ["o"]  # the whole-run panel: one line, nothing marked

@@ -9,7 +9,9 @@ comparison: the check sees the brush law.
 
 from __future__ import annotations
 
+import inspect
 import math
+import textwrap
 
 import numpy as np
 import pytest
@@ -34,6 +36,11 @@ CASES = {
         ["traction_start=1 s", "aircraft.gears.gear_1.tire.friction_lateral=0.05", *BRUSH],
         5.0,
     ),
+    "nose-slides-hard": (
+        "three-winch",
+        ["traction_start=1 s", "aircraft.gears.gear_1.tire.friction_lateral=0.02", *BRUSH],
+        5.0,
+    ),
     "secured-helicopter": ("secured-helicopter", BRUSH, 5.0),
     "rod-traction-ss4": ("rod-traction-ss4", [*BRUSH, *BRUSH_TRACTOR], 20.0),
 }
@@ -47,6 +54,13 @@ class _Tire:
         self.brush = BrushTire(nominal_load=nominal_load, relaxation_length_lateral=sigma_y)
 
 
+#: the largest relative difference accepted on any extreme or history: the cases measure 2.8e-9 at most (the
+#: secured helicopter's gear force history), so a margin over three hundredfold; the brush law with its sliding
+#: relaxation or its damping left out moves the nose-slides case by 5.4e-3 and 9.4e-3, within the check's own
+#: targets but far beyond this
+AGREEMENT = 1e-6
+
+
 def _check_rows(rows):
     bad = [r for r in rows if not r["pass"]]
     assert not bad, "\n".join(f"{r['quantity']} {r['element']}: {r['relative_difference']:.3g}" for r in bad)
@@ -54,6 +68,13 @@ def _check_rows(rows):
         if r["quantity"] != "run_complete":
             target = check.NRMS_TARGET if r["quantity"].endswith("_history") else check.EXTREME_TARGET
             assert r["target"] == target and r["relative_difference"] <= target
+    compared = [r for r in rows if r["quantity"] != "run_complete"]
+    worst = max(compared, key=lambda r: r["relative_difference"])
+    assert worst["relative_difference"] <= AGREEMENT, (
+        f"{worst['quantity']} {worst['element']}: {worst['decktow']!r} vs {worst['mujoco']!r} "
+        f"({worst['relative_difference']:.3g} > {AGREEMENT:g})"
+    )
+    assert {r["quantity"].endswith("_history") for r in compared} == {True, False}  # extremes and histories
 
 
 def test_load_factors_are_the_guides():
@@ -153,29 +174,87 @@ def test_brush_tires_agree(_mujoco, case):
         assert not slid.any()
 
 
-@pytest.mark.parametrize(
-    "wrong, law",
-    [
-        ("the paper tire's law", lambda tire, load: None),  # plant.GearTwin falls back on Eq. 10
-        ("no load dependence", "no_load"),
-    ],
-)
-def test_the_comparison_fails_without_the_brush_law(_mujoco, monkeypatch, wrong, law):
-    """The rod traction with every tire on the brush model, the twin's tire on another law: the comparison
-    fails on the main tires' lateral forces (measured: the paper law off by up to 8.8 % on tire_2's range and
-    8.0 % on its history; the brush law without its load dependence by 1.4 % on tire_2's range)."""
-    if law == "no_load":
+def _law_without(*pieces):
+    """The twin's brush law with each ``(source, replacement)`` piece of :meth:`brush.BrushLaw.forces` put in
+    its place, the rest of the law as it is (each piece must occur once: a rewritten law fails here, not
+    silently later)."""
+    text = textwrap.dedent(inspect.getsource(brush.BrushLaw.forces))
+    for old, new in pieces:
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    namespace = dict(vars(brush))
+    exec(text, namespace)
+    return type("MutatedLaw", (brush.BrushLaw,), {"forces": namespace["forces"]})
 
-        class NoLoad(brush.BrushLaw):
-            def __init__(self, tire, static_load):
-                super().__init__(tire, static_load)
-                self.q_c = self.q_mu = 0.0
 
-        law = NoLoad
+class _NoLoad(brush.BrushLaw):
+    def __init__(self, tire, static_load):
+        super().__init__(tire, static_load)
+        self.q_c = self.q_mu = 0.0
+
+
+# (the twin's tire law, the case, the rows that must fail): the paper law and the law without its load
+# dependence fail the check's own targets on the rod traction (measured: the paper law off by up to 8.8 % on
+# tire_2's lateral force range and 8.0 % on its history; without the load dependence by 1.4 % on the range);
+# without its sliding relaxation or its damping the law moves the nose-slides case by 5.4e-3 (the cg's lateral
+# displacement) and 9.4e-3 (the nose tire's lateral force history), within the check's own targets: AGREEMENT
+# catches them there (None: no row need fail); with a nose-tire lateral friction of 0.02 the missing relaxation
+# fails the check's own targets too (5.5 % on the cg's lateral displacement), and so does the missing damping
+# on the winch baseline (3.7 % on tire_3's lateral force history)
+WRONG_LAWS = {
+    "the paper tire's law": (
+        lambda tire, load: None,  # plant.GearTwin falls back on Eq. 10
+        "rod-traction",
+        {("lateral_tire_force_range", "tire_2"), ("lateral_tire_force_history", "tire_2")},
+    ),
+    "no load dependence": (_NoLoad, "rod-traction", {("lateral_tire_force_range", "tire_2")}),
+    "no sliding relaxation": (_law_without(("if lam_s > 1.0:", "if False:")), "nose-slides", None),
+    "no damping": (
+        _law_without(("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0")),
+        "nose-slides",
+        None,
+    ),
+    "no sliding relaxation, the nose tire at 0.02": (
+        _law_without(("if lam_s > 1.0:", "if False:")),
+        "nose-slides-hard",
+        {("cg_displacement", "y")},
+    ),
+    "no damping, the winch baseline": (
+        _law_without(("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0")),
+        "three-winch",
+        {("lateral_tire_force_history", "tire_3")},
+    ),
+}
+
+
+@pytest.mark.parametrize("wrong", WRONG_LAWS)
+def test_the_comparison_fails_without_the_brush_law(_mujoco, monkeypatch, wrong):
+    """The twin's tire on another law, or on the brush law with one of its parts left out: the comparison
+    fails on the rows named (the check's own targets), and every such run misses AGREEMENT by a thousandfold
+    at least."""
+    law, case, must_fail = WRONG_LAWS[wrong]
     monkeypatch.setattr(plant, "BrushLaw", law)
-    name, overrides, duration = CASES["rod-traction"]
+    name, overrides, duration = CASES[case]
     rows = check.compare(decktow.load_scenario(name, overrides), duration=duration, fine=False)
     failed = {(r["quantity"], r["element"]) for r in rows if not r["pass"]}
-    assert ("lateral_tire_force_range", "tire_2") in failed, (wrong, failed)
-    if wrong == "the paper tire's law":
-        assert ("lateral_tire_force_history", "tire_2") in failed, (wrong, failed)
+    assert must_fail is None or must_fail <= failed, (wrong, failed)
+    worst = max(r["relative_difference"] for r in rows if r["quantity"] != "run_complete")
+    assert worst > 1e3 * AGREEMENT, (wrong, worst)
+    with pytest.raises(AssertionError, match="> 1e-06" if must_fail is None else sorted(must_fail)[0][0]):
+        _check_rows(rows)
+
+
+def test_the_law_pieces_left_out_are_the_laws():
+    """The mutated laws differ from the twin's law only in the piece left out: off full sliding the law
+    without its sliding relaxation gives the law's forces and rates, and at zero deflection rate the law
+    without its damping does too; at full sliding (and with a rate) each differs."""
+    law = brush.BrushLaw(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
+    no_relax = _law_without(("if lam_s > 1.0:", "if False:"))(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
+    pieces = (("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0"))
+    no_damp = _law_without(*pieces)(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
+    small, large = ((0.0, 1e-4), (0.0, 0.1), 2.0, 40e3, (0.5, 0.5)), ((0.0, 0.05), (0.0, 0.3), 2.0, 40e3, (0.5, 0.5))
+    assert no_relax.forces(*small) == law.forces(*small)
+    assert no_relax.forces(*large)[3] != law.forces(*large)[3]
+    steady = ((0.0, 1e-4), (0.0, 2.0 * 1e-4 / 0.2), 2.0, 40e3, (0.5, 0.5))  # V_sy = |V_x| v / sigma: no rate
+    assert no_damp.forces(*steady) == pytest.approx(law.forces(*steady), abs=1e-9)
+    assert no_damp.forces(*small)[1] != pytest.approx(law.forces(*small)[1], rel=1e-3)

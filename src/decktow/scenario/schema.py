@@ -24,6 +24,7 @@ from ..elements import BLOCKS
 from ..elements import event as EV
 from ..elements import fatigue as FT
 from ..elements.body import Body
+from ..elements.deck_surface import MAX_VERTICES
 from ..elements.path import Path
 from ..quantities import (
     Angle,
@@ -148,6 +149,15 @@ class Ship(_Model):
                 raise ValueError("give ship.spot or its old name ship.deck_origin, not both")
             data = {("spot" if k == "deck_origin" else k): v for k, v in data.items()}
         return data
+
+    @field_validator("deck_outline", mode="before")
+    @classmethod
+    def _few_corners(cls, pts):
+        """At most MAX_VERTICES corners, the zones' limit, refused before any unit or edge is looked at
+        (the edge check is O(n^2))."""
+        if isinstance(pts, list | tuple) and len(pts) > MAX_VERTICES:
+            raise ValueError(f"the rule is at most {MAX_VERTICES} corners (it has {len(pts)})")
+        return pts
 
     @field_validator("deck_outline")
     @classmethod

@@ -4,7 +4,8 @@ Each panel reduces one output of every case's time series (``results/<case>.nc``
 largest sample, its smallest or its largest magnitude over the elements left after ``select``, over the
 whole run or from the case's first event on (``window = "after_event"``: the loads after a rope parts or
 a tractor stops; in a case in which no event happened, from its ship manoeuvre's start: the loads of the
-turn; the whole run when it has neither: :func:`window_start`). The number is drawn against the case's
+turn; the whole run when it has neither: :func:`window_start`; such a point is marked apart in the figure, and
+each row of :func:`sweep_table` says where its window started). The number is drawn against the case's
 value of the grid key ``x`` (in SI, read from the case's scenario), one line per value of the grid key
 ``lines``; a case whose verdict is unsafe is ringed red, and the limits the output is judged against in
 the cases are drawn as in the overlays.
@@ -22,7 +23,7 @@ from ..scenario.overrides import parse_value
 from .spec import Study, SweepPanel, SweepSpec
 from .store import read_case, result_paths
 
-__all__ = ["sweep_figures", "sweep_table", "panel_value", "grid_value", "window_start"]
+__all__ = ["sweep_figures", "sweep_table", "panel_value", "grid_value", "window_start", "window_origin"]
 
 
 def window_start(ds) -> float | None:
@@ -30,11 +31,25 @@ def window_start(ds) -> float | None:
     automatic break, the first of its events log); in a case without one (no event in its scenario, or
     none that fired), the start of its ship manoeuvre (``[ship.manoeuvre]``, when the run reached it);
     None, the whole run, when the case has neither."""
+    return window_origin(ds)[0]
+
+
+def window_origin(ds) -> tuple[float | None, str]:
+    """``(start [s] or None, what started it)`` of a case's ``after_event`` window (:func:`window_start`):
+    ``"event"``, ``"manoeuvre"`` (no event happened: the turn's start) or ``"run"`` (neither: the whole run)."""
     events = run_events(ds)
     if events:
-        return float(events[0]["time_s"])
+        return float(events[0]["time_s"]), "event"
     starts = [float(m["start_s"]) for m in run_manoeuvres(ds)]
-    return min(starts) if starts else None
+    return (min(starts), "manoeuvre") if starts else (None, "run")
+
+
+#: how a point of an ``after_event`` panel whose case had no event is drawn over its line's marker, and its
+#: legend entry: (marker, size, legend label) by what started the window instead
+FALLBACK_MARKS = {
+    "manoeuvre": ("s", 9, "no event happened: from the ship manoeuvre's start"),
+    "run": ("D", 9, "no event happened: over the whole run"),
+}
 
 
 def panel_value(ds, panel: SweepPanel) -> float | None:
@@ -91,7 +106,10 @@ def grid_value(case, key: str) -> tuple[float | None, str]:
 
 def sweep_table(study: Study, out: Path, spec: SweepSpec, data: dict) -> list[dict[str, Any]]:
     """One row per case with a time series: ``case``, ``x`` (SI or None), ``x_text``, ``line`` (its label),
-    ``values`` (one per panel, None where missing) and ``safe`` (the case's verdict)."""
+    ``values`` (one per panel, None where missing), ``safe`` (the case's verdict), and ``window_start`` [s]
+    and ``window_from`` (``"event"``, ``"manoeuvre"`` or ``"run"``): where the ``after_event`` panels'
+    window starts in the case and what started it (:func:`window_origin`; a ``"run"`` panel reduces the
+    whole run whatever these say)."""
     others = [k for k in study.grid if k != spec.x] if spec.lines is None else [spec.lines]
     rows = []
     for case in study.cases:
@@ -103,7 +121,11 @@ def sweep_table(study: Study, out: Path, spec: SweepSpec, data: dict) -> list[di
         record = read_case(out, case.name) or {}
         safe = ((record.get("summary") or {}).get("verdict") or {}).get("safe")
         values = [panel_value(ds, p) for p in spec.panels]
-        rows.append({"case": case.name, "x": x, "x_text": x_text, "line": line, "values": values, "safe": safe})
+        start, origin = window_origin(ds)
+        rows.append(
+            {"case": case.name, "x": x, "x_text": x_text, "line": line, "values": values, "safe": safe}
+            | {"window_start": start, "window_from": origin}
+        )
     return rows
 
 
@@ -149,7 +171,7 @@ def _figure(study: Study, out: Path, spec: SweepSpec, data: dict, folder: Path) 
         len(spec.panels), 1, sharex=True, squeeze=False, figsize=(PANEL_WIDTH, PANEL_HEIGHT * len(spec.panels) + 0.8)
     )
     for k, (ax, panel) in enumerate(zip(axes[:, 0], spec.panels, strict=True)):
-        unsafe_drawn = False
+        unsafe_drawn, fallback_drawn = False, set()
         for line in dict.fromkeys(r["line"] for r in rows):
             pts = [r for r in rows if r["line"] == line and r["values"][k] is not None]
             pts.sort(key=lambda r: r["x"] if numeric else texts.index(r["x_text"]))
@@ -161,6 +183,13 @@ def _figure(study: Study, out: Path, spec: SweepSpec, data: dict, folder: Path) 
                 label = None if unsafe_drawn else "verdict unsafe (a limit broken)"
                 ax.plot(*zip(*bad, strict=True), "o", markersize=9, mfc="none", mec="tab:red", mew=1.5, label=label)
                 unsafe_drawn = True
+            if panel.window == "after_event":
+                for origin, (marker, size, label) in FALLBACK_MARKS.items():
+                    other = [(x, y) for x, y, r in zip(xs, ys, pts, strict=True) if r["window_from"] == origin]
+                    if other:
+                        label = None if origin in fallback_drawn else label
+                        ax.plot(*zip(*other, strict=True), marker, markersize=size, mfc="none", mec="0.3", label=label)
+                        fallback_drawn.add(origin)
         limits = {}
         for name, ds in data.items():
             if panel.variable in ds.data_vars:
