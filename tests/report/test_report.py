@@ -215,6 +215,30 @@ def test_study_report_says_when_each_case_s_events_fired(short_run, tmp_path):
     assert "<td>rope_parts did not fire</td>" in html
 
 
+def test_study_report_tells_an_event_not_applied_from_one_that_did_not_fire(short_run, tmp_path):
+    """An event without a time in cases.csv is "not applied (<why>)" in a case whose events log has it with a
+    note (its element had broken before), "did not fire" in a case whose log lacks it."""
+    out, _ = short_run
+    summary = json.loads((out / "summary.json").read_text())
+    (tmp_path / "results").mkdir()
+    manifest = {"name": "mini", "base": "three-winch", "cases": {"a": ['duration="14 s"'], "b": ['duration="15 s"']}}
+    (tmp_path / "study.json").write_text(json.dumps(manifest))
+    (tmp_path / "cases.csv").write_text(
+        "case,metric,element,value,unit,status\n"
+        "a,event_time,p,2.0,s,complete\n"
+        "a,event_time,r,,s,complete\n"
+        "b,event_time,r,,s,complete\n"
+    )
+    parted = {"name": "p", "element": "winches.front", "action": "break", "trigger": "at 2 s", "time_s": 2.0}
+    again = parted | {"name": "r", "trigger": "at 3 s", "time_s": 3.0, "note": "not applied: the element has broken"}
+    for case, events in (("a", [parted, again]), ("b", [])):
+        record = {"case": case, "summary": summary | {"events": events}}
+        (tmp_path / "results" / f"{case}.json").write_text(json.dumps(record))
+    html = write_report(tmp_path, case_reports=False).read_text()
+    assert "<td>p at 2.00 s; r not applied (the element has broken)</td>" in html
+    assert "<td>r did not fire</td>" in html
+
+
 def _anim_data(html: str) -> dict:
     return json.loads(re.search(r'<script id="anim-data" type="application/json">(.*?)</script>', html, re.S)[1])
 

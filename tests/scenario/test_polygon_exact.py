@@ -121,14 +121,16 @@ def test_the_predicate_is_the_exact_one(points):
     assert {polygon_crossing(order) is None for order in _orders(points)} == {expected is None}
 
 
-def test_the_largest_zone_is_judged_in_well_under_a_second():
+@pytest.mark.slow
+def test_the_largest_zone_is_judged_in_under_five_seconds():
     """MAX_VERTICES corners, 998 of them on one line (every orientation among them is decided exactly,
-    not by the floating filter): the slowest case; a 1000-corner circle is about three times faster."""
+    not by the floating filter): the slowest case, judged in seconds, not minutes (a deck outline or zone of
+    more corners is refused by count); a 1000-corner circle is about three times faster."""
     assert MAX_VERTICES == 1000
     line = [(0.1 * k, 0.0) for k in range(998)] + [(99.7, 5.0), (0.0, 5.0)]
     _crossing.cache_clear()
     start = time.perf_counter()
     assert polygon_crossing(line) is None
-    assert time.perf_counter() - start < 5.0  # about 0.8 s on one shared core
+    assert time.perf_counter() - start < 5.0  # 1.1 to 1.4 s on a shared 2-core machine at a load average of 3.7
     circle = [(30 * math.cos(a), 30 * math.sin(a)) for a in (2 * math.pi * k / 1000 for k in range(1000))]
     assert polygon_crossing(circle) is None

@@ -58,7 +58,9 @@ def write_case_reports(folder: Path, cases: list[str] | None = None) -> dict[str
 def _happened(folder: Path) -> dict[str, str]:
     """Per case, what happened and when, from cases.csv's rows ``event_time``, ``manoeuvre_start`` and
     ``manoeuvre_steady`` (:func:`decktow.studies.store.timings`): ``"rope_parts at 12.00 s; front_rope_parts
-    did not fire"``; {} for a study without events or manoeuvres (or a cases.csv without these rows)."""
+    did not fire"``; an event without a time that the case's events log has with a note (logged, not applied:
+    its element had broken, its tractor was stopping already) reads ``"r not applied (the element has
+    broken)"``; {} for a study without events or manoeuvres (or a cases.csv without these rows)."""
     from ..studies.store import TIMING_METRICS
 
     path = folder / "cases.csv"
@@ -70,15 +72,37 @@ def _happened(folder: Path) -> dict[str, str]:
         "manoeuvre_steady": ("steady at", None),
     }
     cells: dict[str, list[str]] = {}
+    notes: dict[str, dict[str, str]] = {}
     for r in read_csv(path):
         if r.get("metric") not in TIMING_METRICS:
             continue
         when, never = words[r["metric"]]
         if r.get("value"):
             cells.setdefault(r["case"], []).append(f"{r['element']} {when} {float(r['value']):.2f} s")
+        elif r["metric"] == "event_time" and r["element"] in _notes(folder, r["case"], notes):
+            reason = notes[r["case"]][r["element"]].removeprefix("not applied: ")
+            cells.setdefault(r["case"], []).append(f"{r['element']} not applied ({reason})")
         elif never is not None:
             cells.setdefault(r["case"], []).append(f"{r['element']} {never}")
     return {case: "; ".join(texts) for case, texts in cells.items()}
+
+
+def _notes(folder: Path, case: str, cache: dict[str, dict[str, str]]) -> dict[str, str]:
+    """``{event name: its first note}`` of the events a case's log has with a note (logged, not applied),
+    read once per case into ``cache``."""
+    from ..studies.store import read_case
+
+    if case in cache:
+        return cache[case]
+    cache[case] = {}
+    try:
+        events = ((read_case(folder, case) or {}).get("summary") or {}).get("events") or []
+    except (OSError, ValueError):
+        return {}
+    for e in events:
+        if isinstance(e, dict) and "note" in e:
+            cache[case].setdefault(str(e.get("name")), str(e["note"]))
+    return cache[case]
 
 
 def _case_rows(folder: Path, names: list[str], links: dict[str, Path]) -> tuple[list[list[str]], dict[str, str]]:
