@@ -2,9 +2,10 @@
 
 The twin's law is checked against the guide's closed forms (docs/guides/tire-models.md) and, state by state,
 against the kernel's (physics/tire.brush_tire, which the check itself never imports); the integration by
-``compare`` on short runs in which every tire is a brush tire, within the check's targets. The same runs
-with the twin's tire put back on the paper law, or with the brush law's load dependence left out, fail the
-comparison: the check sees the brush law.
+``compare`` on short runs in which every tire is a brush tire, within the check's targets and, tighter,
+within AGREEMENT on every extreme and history. The same runs with the twin's tire put back on the paper
+law, or with the brush law's load dependence, its sliding relaxation or its damping left out, fail: the
+check sees each part of the brush law.
 """
 
 from __future__ import annotations
@@ -25,7 +26,8 @@ BRUSH = ['aircraft.gears.*.tire.model="brush"']
 BRUSH_TRACTOR = ['tractors.*.gears.*.tire.model="brush"']
 # (preset, overrides, duration [s]): the winch traction started at 1 s (test_mujoco_check.WINCH_5S); the rod
 # traction with the tractor's tires on the brush model too (driven, steered by the tow bar); the winch traction
-# with a nose tire of lateral friction 0.05, which fully slides (the brush law's sliding relaxation); the
+# with a nose tire of lateral friction 0.05, which fully slides (the brush law's sliding relaxation), and the
+# same at 0.02, where the relaxation back to full sliding moves the aircraft by more than the targets; the
 # parked aircraft held by chains and its braked main wheels on a deck in sea state 4 (standstill, the patch a
 # spring); sea state 4 under the rod traction, where the tractor's driven tires slide (slow)
 CASES = {
@@ -146,7 +148,12 @@ def _mujoco():
     return pytest.importorskip("mujoco", reason="the MuJoCo check needs `pip install '.[validation]'` (package mujoco)")
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if CASES[c][2] > 5.0 else c for c in CASES])
+#: the cases beyond the quick loop: the 20 s run, and the nose tire at 0.02 (the nose-slides case at 0.05 covers
+#: the full sliding there)
+SLOW_CASES = {"rod-traction-ss4", "nose-slides-hard"}
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c in SLOW_CASES else c for c in CASES])
 def test_brush_tires_agree(_mujoco, case):
     """Every tire on the brush model: decktow and MuJoCo agree on every compared quantity within the check's
     targets, over a window in which the tires carry load sideways (and the nose tire, or the tractor's driven
@@ -166,7 +173,7 @@ def test_brush_tires_agree(_mujoco, case):
     else:
         assert extremes[("cg_displacement", "x")] > 1.0
     slid = ds["sliding"].sum("time").values
-    if case == "nose-slides":
+    if case.startswith("nose-slides"):
         assert slid[0] > 100 and not slid[1:].any()  # the nose tire at full sliding on most samples
     elif case == "rod-traction-ss4":
         assert slid[-2:].min() > 100 and not slid[:-2].any()  # the tractor's two driven tires
@@ -185,6 +192,11 @@ def _law_without(*pieces):
     namespace = dict(vars(brush))
     exec(text, namespace)
     return type("MutatedLaw", (brush.BrushLaw,), {"forces": namespace["forces"]})
+
+
+# the pieces of the law's source left out: the relaxation back to full sliding, the damping in the demand
+NO_RELAXATION = (("if lam_s > 1.0:", "if False:"),)
+NO_DAMPING = (("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0"))
 
 
 class _NoLoad(brush.BrushLaw):
@@ -208,26 +220,28 @@ WRONG_LAWS = {
         {("lateral_tire_force_range", "tire_2"), ("lateral_tire_force_history", "tire_2")},
     ),
     "no load dependence": (_NoLoad, "rod-traction", {("lateral_tire_force_range", "tire_2")}),
-    "no sliding relaxation": (_law_without(("if lam_s > 1.0:", "if False:")), "nose-slides", None),
-    "no damping": (
-        _law_without(("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0")),
-        "nose-slides",
-        None,
-    ),
+    "no sliding relaxation": (_law_without(*NO_RELAXATION), "nose-slides", None),
+    "no damping": (_law_without(*NO_DAMPING), "nose-slides", None),
     "no sliding relaxation, the nose tire at 0.02": (
-        _law_without(("if lam_s > 1.0:", "if False:")),
+        _law_without(*NO_RELAXATION),
         "nose-slides-hard",
         {("cg_displacement", "y")},
     ),
     "no damping, the winch baseline": (
-        _law_without(("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0")),
+        _law_without(*NO_DAMPING),
         "three-winch",
         {("lateral_tire_force_history", "tire_3")},
     ),
 }
 
 
-@pytest.mark.parametrize("wrong", WRONG_LAWS)
+#: the mutations beyond the quick loop: those the quick ones already see on another case
+SLOW_WRONG = {"no sliding relaxation, the nose tire at 0.02", "no damping, the winch baseline"}
+
+
+@pytest.mark.parametrize(
+    "wrong", [pytest.param(w, marks=pytest.mark.slow) if w in SLOW_WRONG else w for w in WRONG_LAWS]
+)
 def test_the_comparison_fails_without_the_brush_law(_mujoco, monkeypatch, wrong):
     """The twin's tire on another law, or on the brush law with one of its parts left out: the comparison
     fails on the rows named (the check's own targets), and every such run misses AGREEMENT by a thousandfold
@@ -249,10 +263,9 @@ def test_the_law_pieces_left_out_are_the_laws():
     without its sliding relaxation gives the law's forces and rates, and at zero deflection rate the law
     without its damping does too; at full sliding (and with a rate) each differs."""
     law = brush.BrushLaw(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
-    no_relax = _law_without(("if lam_s > 1.0:", "if False:"))(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
-    pieces = (("c_x * r_x / stiff_x", "0.0"), ("c_y * r_y / stiff_y", "0.0"))
-    no_damp = _law_without(*pieces)(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
-    small, large = ((0.0, 1e-4), (0.0, 0.1), 2.0, 40e3, (0.5, 0.5)), ((0.0, 0.05), (0.0, 0.3), 2.0, 40e3, (0.5, 0.5))
+    no_relax = _law_without(*NO_RELAXATION)(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
+    no_damp = _law_without(*NO_DAMPING)(_Tire(nominal_load=40e3, sigma_y=0.2), 40e3)
+    small, large = ((0.0, 1e-4), (0.0, 0.1), 2.0, 40e3, (0.5, 0.5)), ((0.0, 0.1), (0.0, 0.3), 2.0, 40e3, (0.5, 0.5))
     assert no_relax.forces(*small) == law.forces(*small)
     assert no_relax.forces(*large)[3] != law.forces(*large)[3]
     steady = ((0.0, 1e-4), (0.0, 2.0 * 1e-4 / 0.2), 2.0, 40e3, (0.5, 0.5))  # V_sy = |V_x| v / sigma: no rate
