@@ -15,7 +15,9 @@ and a figure pays before it does anything. Timed, best of --repeat each:
 - run_no_figures_s: the same with ``--no-figures``;
 - stack_floor_s: numpy, xarray and numba with one small cached kernel loaded and called: the least any
   numba-and-xarray tool pays, whatever it computes (numba's import and the set-up of its CPU target);
-- stack_floor_figures_s: that, plus matplotlib drawing and saving 12 one-panel figures of one line each
+- stack_floor_halves_s: its two halves (numpy with the kernel; numpy with xarray) started together, until
+  both end: the most a run split into two processes could gain over stack_floor_s;
+- stack_floor_figures_s: the stack floor, plus matplotlib drawing and saving 12 one-panel figures of one line each
   (a run of the winch baseline writes 12 figures, most with more panels and lines);
 - ratios: each command's best over the floor's best (the goals: --version at most 0.25, run at most 2,
   run --no-figures at most 1.3).
@@ -62,6 +64,9 @@ def kernel(y, n):
     return y[0]
 """
 STACK_FLOOR = "import numpy, xarray, floor_kernel; floor_kernel.kernel(numpy.ones(3), 10)"
+#: the stack floor's two halves, started together: what a run split into two processes could overlap at best
+HALF_KERNEL = "import numpy, floor_kernel; floor_kernel.kernel(numpy.ones(3), 10)"
+HALF_XARRAY = "import numpy, xarray"
 FLOOR_FIGURES = 12
 STACK_FLOOR_FIGURES = (
     STACK_FLOOR + "; import matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot as plt\n"
@@ -89,13 +94,20 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _timed(cmd: list[str], env: dict, cwd: str) -> tuple[float, float]:
-    """(wall, CPU) seconds of one command: the CPU of the process and of its children, once all are reaped."""
+def _timed(cmd: list, env: dict, cwd: str) -> tuple[float, float]:
+    """(wall, CPU) seconds of one command, or of several started together when ``cmd`` is a list of argvs
+    (until the last ends): the CPU of the processes and of their children, once all are reaped."""
+    cmds = cmd if isinstance(cmd[0], list) else [cmd]
     c0, t0 = _children_cpu(), time.perf_counter()
-    res = subprocess.run(cmd, env=env, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    procs = [
+        subprocess.Popen(c, env=env, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        for c in cmds
+    ]
+    errs = [p.communicate()[1] for p in procs]
     wall, cpu = time.perf_counter() - t0, _children_cpu() - c0
-    if res.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} exited {res.returncode}:\n{res.stderr[-3000:]}")
+    for c, p, err in zip(cmds, procs, errs, strict=True):
+        if p.returncode != 0:
+            raise SystemExit(f"{' '.join(c)} exited {p.returncode}:\n{err[-3000:]}")
     return wall, cpu
 
 
@@ -113,6 +125,7 @@ def commands(scenario: str, out: Path) -> dict[str, list[str]]:
     return {
         "floor": [*py, FLOOR],
         "stack_floor": [*py, STACK_FLOOR],
+        "stack_floor_halves": [[*py, HALF_KERNEL], [*py, HALF_XARRAY]],
         "stack_floor_figures": [*py, STACK_FLOOR_FIGURES],
         "version": [*py, CLI, "--version"],
         "help": [*py, CLI, "--help"],

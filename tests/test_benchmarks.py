@@ -106,7 +106,8 @@ def test_ab_trees(tmp_path, short):
 def test_bench_commands(tmp_path, short):
     out = run_json("bench_commands.py", "--scenario", short, "--repeat", 1, cwd=tmp_path)
     has(out, "scenario", "rounds", "cpu", "cpu_count", "date_utc", "median_s", "ratios")
-    names = ["floor", "stack_floor", "stack_floor_figures", "version", "help", "presets", "run", "run_no_figures"]
+    names = ["floor", "stack_floor", "stack_floor_halves", "stack_floor_figures", "version", "help", "presets"]
+    names += ["run", "run_no_figures"]
     for name in names:
         assert out[f"{name}_s"] > 0 and out["median_s"][name] >= out[f"{name}_s"]
     assert sorted(out["ratios"]) == sorted(names[1:]) and out["rounds"] == 1
