@@ -7,17 +7,31 @@ and shown on the first screen of its report.
 The scenario hash is the SHA-256 of the resolved scenario's canonical JSON (its values in SI, keys
 sorted, no whitespace): every value counts, the notes (where each value comes from) do not, so two
 routes to the same values (a --set, an edited file, the scenario.toml a run wrote) give the same hash.
+The data files a scenario names (``ship.rao`` when it is a file, its WAMIT ``.out`` beside a ``.4``,
+``sea.motion``, ``sea.table``) count by their bytes as well as their paths: an edited RAO file gives
+another hash. A scenario naming no data file (a packaged RAO set is a name: decktow's own data, part of
+its code fingerprint) has the hash of its values alone.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shlex
 import sys
 from datetime import UTC, datetime
+from pathlib import Path
 
-__all__ = ["scenario_hash", "provenance", "set_command_line", "command_line", "PROVENANCE_KEYS"]
+__all__ = [
+    "scenario_hash",
+    "data_files",
+    "file_digest",
+    "provenance",
+    "set_command_line",
+    "command_line",
+    "PROVENANCE_KEYS",
+]
 
 #: the Dataset attributes of :func:`provenance` (summary.json ``provenance`` has the same keys)
 PROVENANCE_KEYS = ("date_created", "decktow_version", "command_line", "scenario_sha256")
@@ -38,12 +52,66 @@ def decktow_version() -> str:
 def scenario_hash(scenario) -> str:
     """The SHA-256 (hex) of ``scenario``'s canonical JSON: its values without its notes and its
     description (prose: a --set adds what it changed to the description, and a --set to the value
-    a scenario already has changes no value)."""
+    a scenario already has changes no value); then, when it names data files (:func:`data_files`),
+    the SHA-256 of each file's bytes (:func:`file_digest`)."""
     data = scenario.model_dump(mode="json")
     data.pop("notes", None)
     data.pop("description", None)
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=True)
+    files = data_files(data)
+    if files:  # after the values' object: a scenario without data files keeps the hash of its values
+        digests = {key: [[str(f), file_digest(f)] for f in paths] for key, paths in files.items()}
+        text += json.dumps({"data_files": digests}, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def data_files(data: dict) -> dict[str, list[Path]]:
+    """The data files a scenario's values (``model_dump`` of it) name, by key: ``ship.rao`` when it is a
+    file (not a packaged set's name; a WAMIT ``.4`` with its run's ``.out`` beside it), ``sea.motion``,
+    ``sea.table``."""
+    from .sea.rao import PACKAGED
+
+    ship, sea = data.get("ship") or {}, data.get("sea") or {}
+    out: dict[str, list[Path]] = {}
+    rao = ship.get("rao")
+    if isinstance(rao, str) and rao not in PACKAGED:
+        path = Path(rao)
+        out["ship.rao"] = [path]
+        if path.suffix.lower() == ".4":  # read_wamit's Length scale comes from the .out beside it
+            beside = [p for p in (path.with_suffix(".out"), path.with_suffix(".OUT")) if p.is_file()]
+            out["ship.rao"] += beside[:1]
+    for key in ("motion", "table"):
+        if isinstance(sea.get(key), str):
+            out[f"sea.{key}"] = [Path(sea[key])]
+    return out
+
+
+_DIGESTS: dict[str, tuple[tuple, str]] = {}  # path -> (its stat when hashed, the digest)
+
+
+def file_digest(path) -> str:
+    """The SHA-256 (hex) of a file's bytes; ``missing`` when it cannot be read. Kept per process while the
+    file's size, modification and change times and inode stay those it had when hashed: a study's
+    thousand cases naming one RAO file read it once."""
+    key = os.fspath(path)
+    try:
+        st = os.stat(key)
+    except OSError:
+        _DIGESTS.pop(key, None)
+        return "missing"
+    stamp = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+    kept = _DIGESTS.get(key)
+    if kept is not None and kept[0] == stamp:
+        return kept[1]
+    digest = hashlib.sha256()
+    try:
+        with open(key, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+    except OSError:
+        return "missing"
+    _DIGESTS[key] = (stamp, digest.hexdigest())
+    return digest.hexdigest()
 
 
 def set_command_line(args: list[str] | None) -> None:

@@ -23,7 +23,7 @@ import itertools
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, wait
 
-from .identity import IdentityRule, check_out, code_fingerprint, keyed_differences, read_identity
+from .identity import IdentityRule, check_out, check_scenarios, code_fingerprint, keyed_differences, read_identity
 from .procs import keep_heap, local_pool, sigint_blocked, stop_workers, warm_kernel, worker_start
 
 __all__ = [
@@ -31,6 +31,7 @@ __all__ = [
     "engine",
     "IdentityRule",
     "check_out",
+    "check_scenarios",
     "code_fingerprint",
     "keyed_differences",
     "read_identity",

@@ -4,8 +4,10 @@ rule both commands apply before they run anything there:
 
 - an --out holding finished jobs is refused without --resume;
 - --resume is refused when the identity file names another study (what differs is said), when the
-  finished jobs were computed by other decktow code (:func:`code_fingerprint`), and when there are
-  finished jobs but no identity file (nothing says what computed them).
+  finished jobs were computed by other decktow code (:func:`code_fingerprint`), when there are
+  finished jobs but no identity file (nothing says what computed them), and when a finished job was
+  computed from another scenario than the one this study gives it (:func:`check_scenarios`: an edited
+  base scenario, or an edited data file it names).
 
 What counts as a finished job, the identity and its differences, the error class and the nouns of the
 messages are the caller's (:class:`IdentityRule`).
@@ -19,7 +21,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["IdentityRule", "check_out", "code_fingerprint", "keyed_differences", "read_identity", "RESULT_SOURCES"]
+__all__ = [
+    "IdentityRule",
+    "check_out",
+    "check_scenarios",
+    "code_fingerprint",
+    "keyed_differences",
+    "read_identity",
+    "RESULT_SOURCES",
+]
 
 # the sources that decide a job's numbers: a --resume across a change of any of them is refused (the
 # element modules, the sea and its ship data, the operability realisations and the units included)
@@ -151,3 +161,20 @@ def check_out(
             "all results of a study: use another --out"
         )
     return old
+
+
+def check_scenarios(out: Path, rule: IdentityRule, differing: list[str], shown: int = 3) -> None:
+    """Refuse a --resume whose finished jobs ``differing`` (their names) were computed from another
+    scenario than this study gives them (their recorded scenario SHA-256, :func:`decktow.provenance.
+    scenario_hash`, is not this study's): the base scenario or a data file it names (ship.rao,
+    sea.motion, sea.table) changed since. A few names, not all of them."""
+    if not differing:
+        return
+    more = f" and {len(differing) - shown} more" if len(differing) > shown else ""
+    raise rule.error(
+        f"--resume: {len(differing)} of the {rule.jobs} in {out} were computed from another scenario than this "
+        f"study's ({', '.join(differing[:shown])}{more}): their recorded scenario sha256 is not that of the "
+        "scenario this study gives them (the base scenario, or a data file it names: ship.rao, sea.motion, "
+        "sea.table, changed since); the rule is the same scenarios as the run that wrote them: run the study "
+        "into another --out"
+    )

@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from ..batch import IdentityRule, check_out, code_fingerprint, engine, warm_kernel
+from ..batch import IdentityRule, check_out, check_scenarios, code_fingerprint, engine, warm_kernel
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from ..result import SAFETY_STOPS
 from .spec import Study
@@ -201,6 +201,7 @@ def run_study(
         out = Path(folder.path)
         manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
         have_any, have = _check_out(out, manifest, resume, timeseries, folder.old)  # reads only
+        check_scenarios(out, STUDY_IDENTITY, _other_scenarios(study, out, have))
         own_client = client is None and scheduler is not None
         if own_client:
             client = connect_scheduler(scheduler, connect_timeout)  # before anything is written
@@ -246,6 +247,26 @@ def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool, listed
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     check_out(out, STUDY_IDENTITY, manifest, len(have_any), resume, manifest["decktow"])
     return have_any, have
+
+
+def _other_scenarios(study: Study, out: Path, have: set) -> list[str]:
+    """The finished cases --resume would keep whose record names another scenario than this study gives
+    them: their summary's ``provenance.scenario_sha256`` (the hash of the scenario the case ran, data files'
+    bytes included) is not :func:`decktow.provenance.scenario_hash` of the case's scenario now (an edited
+    base scenario, or an edited RAO or motion file). In the study's order."""
+    from ..provenance import scenario_hash
+
+    differing = []
+    for case in study.cases:
+        if case.name not in have:
+            continue
+        try:
+            recorded = (read_case(out, case.name) or {}).get("summary", {}).get("provenance", {}).get("scenario_sha256")
+        except (OSError, ValueError, AttributeError):  # a damaged record: no hash of what it ran
+            recorded = None
+        if recorded != scenario_hash(case.scenario):
+            differing.append(case.name)
+    return differing
 
 
 def _differences(old: dict, new: dict, shown: int = 3) -> list[str]:
