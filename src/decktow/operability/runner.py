@@ -24,7 +24,6 @@ with it (Linux: PR_SET_PDEATHSIG), so no worker writes into the folder after it.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import math
 import os
@@ -33,8 +32,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from ..batch import IdentityRule, check_out, code_fingerprint, keyed_differences, read_identity
+from ..batch import IdentityRule, check_out, check_scenarios, code_fingerprint, keyed_differences, read_identity
 from ..io import atomic_write_text, claim, writing
+from ..provenance import data_files, file_digest, scenario_hash
 from .seeds import condition_hash, realisation_seed
 from .spec import OperabilityStudy
 
@@ -86,13 +86,17 @@ def _condition(task: dict):
         from .realisation import criteria_of
 
         sc = Scenario.model_validate(task["scenario"])
+        # a RAO file by its path and its bytes: an edited file is read again by a worker that outlives a study
         source = str(sc.ship.rao) if sc.ship.rao is not None else json.dumps(sc.ship.model_dump(), default=str)
+        files = data_files({"ship": {"rao": sc.ship.rao}}).get("ship.rao", [])
+        source = json.dumps([source, [file_digest(f) for f in files]])
         if source not in _WORKER["rao"]:
             _WORKER["rao"][source] = ship_rao(sc)
         if len(cache) >= 4:  # bounded memory: a worker holds a few conditions' models
             cache.pop(next(iter(cache)))
         model, rao = compile_model(sc), _WORKER["rao"][source]
-        cache[key] = (sc, model, criteria_of(sc), rao, sea_plan(sc, rao))  # the sea's seed-free part: once
+        plan = sea_plan(sc, rao)  # the sea's seed-free part: once
+        cache[key] = (sc, model, criteria_of(sc), rao, plan, scenario_hash(sc))
     return cache[key]
 
 
@@ -110,7 +114,7 @@ def run_batch(task: dict) -> dict:
     from ..io import write_netcdf
     from .realisation import run_realisation
 
-    sc, model, criteria, rao, plan = _condition(task)
+    sc, model, criteria, rao, plan, digest = _condition(task)
     path = Path(task["path"])
     records: list[dict] = []
     for index, seed in zip(task["indices"], task["seeds"], strict=True):
@@ -134,7 +138,8 @@ def run_batch(task: dict) -> dict:
         if ds is not None and index < task["keep_timeseries"]:
             write_netcdf(ds, Path(task["timeseries"]) / f"r{index:06d}.nc")
         records.append({"index": int(index), **rec, "wall_time_s": time.perf_counter() - t0})
-        doc = {"format": FORMAT, "condition": task["name"], "key": task["key"], "records": records}
+        doc = {"format": FORMAT, "condition": task["name"], "key": task["key"], "scenario_sha256": digest}
+        doc["records"] = records  # the scenario they were computed from first: --resume compares it
         atomic_write_text(path, json.dumps(doc, separators=(",", ":")) + "\n")
     return {"key": task["key"], "records": records}
 
@@ -264,7 +269,25 @@ def _check_out(out: Path, study: OperabilityStudy, resume: bool, keep_timeseries
     }
     finished = len(_batch_files(out, listed))
     check_out(out, OPERABILITY_IDENTITY, manifest, finished, resume, manifest["decktow"])
+    if resume and finished:
+        check_scenarios(out, OPERABILITY_IDENTITY, _other_scenarios(out, study, listed))
     return manifest
+
+
+def _other_scenarios(out: Path, study: OperabilityStudy, listed=None) -> list[str]:
+    """The conditions whose batch files in ``out`` were computed from another scenario than the one this
+    study gives the condition: the ``scenario_sha256`` a batch file records (:func:`decktow.provenance.
+    scenario_hash` of the condition's scenario in the worker, data files' bytes included) is not this
+    study's (an edited base scenario, or an edited RAO or motion file). In the study's order."""
+    differing = []
+    for c in study.conditions:
+        folder = condition_folder(out, c.key)
+        files = sorted(folder.glob("*.json")) if folder.is_dir() else []
+        docs = [_read_json(f) for f in files if listed is None or f.relative_to(out).as_posix() in listed]
+        recorded = {d.get("scenario_sha256") for d in docs if d.get("key") == c.key}
+        if recorded and recorded != {scenario_hash(c.scenario)}:
+            differing.append(c.name)
+    return differing
 
 
 def _targets_round(study, targets, records):
@@ -412,7 +435,7 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
     tasks = []
     for c, missing in todo:
         dump = c.scenario.model_dump()
-        scenario_id = hashlib.sha256(json.dumps(dump, sort_keys=True, default=str).encode()).hexdigest()
+        scenario_id = scenario_hash(c.scenario)  # the worker's cache key: the values and the data files' bytes
         folder = condition_folder(out, c.key)
         folder.mkdir(parents=True, exist_ok=True)
         ts = out / "timeseries" / c.name
