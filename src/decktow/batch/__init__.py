@@ -14,6 +14,10 @@ with the caller's file, identity, finished jobs and error as parameters.
   (``around``, a context manager, wraps the jobs, e.g. one BLAS thread).
 - :meth:`Engine.run` runs the jobs; on any exception or Ctrl-C it stops the workers (killed, pending
   jobs cancelled) and re-raises; :meth:`Engine.close` shuts a finished engine down.
+- On a cluster every job runs only on a worker whose decktow code is this process's (its
+  :func:`code_fingerprint`, computed once per worker process: :func:`worker_fingerprint`); a worker with
+  other code runs nothing and its answer stops the batch with :class:`ForeignCode` (the local pool's
+  workers are forks of this process: its code).
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ from .procs import keep_heap, local_pool, sigint_blocked, stop_workers, warm_ker
 __all__ = [
     "Engine",
     "engine",
+    "ForeignCode",
+    "worker_fingerprint",
     "IdentityRule",
     "check_out",
     "check_scenarios",
@@ -108,12 +114,52 @@ class _Local(Engine):
         self.pool.shutdown(wait=True)
 
 
+class ForeignCode(RuntimeError):
+    """A cluster's worker runs other decktow code than this process (another install or version): it ran
+    none of the jobs, and the batch stopped. ``worker``: its address; ``fingerprint``: its code's."""
+
+    def __init__(self, worker: str, fingerprint: str, expected: str):
+        self.worker, self.fingerprint, self.expected = worker, fingerprint, expected
+        super().__init__(
+            f"worker {worker} of the dask cluster runs other decktow code (fingerprint {fingerprint}, this is "
+            f"{expected}) and ran none of its jobs; the rule is one decktow for all results of a study: install "
+            "this decktow on every worker"
+        )
+
+
+_FINGERPRINT: list[str] = []  # this process's code fingerprint, once computed (a worker's)
+
+
+def worker_fingerprint() -> str:
+    """:func:`code_fingerprint` of this process's decktow, computed once per process (a cluster's worker
+    runs thousands of jobs; its code does not change under it)."""
+    if not _FINGERPRINT:
+        _FINGERPRINT.append(code_fingerprint())
+    return _FINGERPRINT[0]
+
+
+def _checked_job(expected: str, fn: Callable, *args):
+    """A job on a cluster's worker: ``(its fingerprint, its address, fn(*args))`` when the worker's code is
+    ``expected`` (the client's), else ``(its fingerprint, its address, None)`` with nothing run."""
+    mine = worker_fingerprint()
+    try:
+        from dask.distributed import get_worker
+
+        where = get_worker().address
+    except (ImportError, ValueError):  # not in a dask worker
+        where = "(unknown address)"
+    if mine != expected:
+        return mine, where, None
+    return mine, where, fn(*args)
+
+
 class _Dask(Engine):
     remote = True
 
-    def __init__(self, client, in_flight: int = DASK_IN_FLIGHT):
+    def __init__(self, client, in_flight: int = DASK_IN_FLIGHT, fingerprint: str | None = None):
         self.client, self.in_flight, self.futures = client, in_flight, []
         self._ids = itertools.count()
+        self.fingerprint = fingerprint or code_fingerprint()  # what every worker must run
 
     def _run(self, jobs, finished) -> None:
         from dask.distributed import as_completed
@@ -124,12 +170,15 @@ class _Dask(Engine):
                 return None
             fn, args = job
             key = f"decktow-{getattr(fn, '__name__', 'job')}-{id(self)}-{next(self._ids)}"
-            return self.client.submit(fn, *args, key=key, pure=False)
+            return self.client.submit(_checked_job, self.fingerprint, fn, *args, key=key, pure=False)
 
         self.futures = [f for f in (submit() for _ in range(self.in_flight)) if f is not None]
         running = as_completed(self.futures, loop=self.client.loop)  # the client need not be the default one
         for f in running:
-            finished(f.result())
+            fingerprint, where, result = f.result()
+            if fingerprint != self.fingerprint:  # not stored: the caller stops the batch
+                raise ForeignCode(where, fingerprint, self.fingerprint)
+            finished(result)
             nxt = submit()
             if nxt is not None:
                 self.futures.append(nxt)
@@ -149,13 +198,15 @@ def engine(
     initargs=(),
     around=None,
     in_flight: int | None = None,
+    fingerprint: str | None = None,
 ) -> Engine:
     """The engine for a batch: a dask ``client``'s cluster; else ``workers`` local processes (``warm``
     runs here before they are forked, ``initializer(*initargs)`` in each); else this process, the jobs
     inside ``around()`` when given. ``in_flight``: jobs submitted to a cluster at a time (default
-    :data:`DASK_IN_FLIGHT`)."""
+    :data:`DASK_IN_FLIGHT`); ``fingerprint``: the code every worker of a cluster must run (default this
+    process's :func:`code_fingerprint`: the one the batch's identity file records)."""
     if client is not None:
-        return _Dask(client, in_flight or DASK_IN_FLIGHT)
+        return _Dask(client, in_flight or DASK_IN_FLIGHT, fingerprint)
     if workers > 1:
         return _Local(workers, warm, initializer, initargs)
     return _Serial(around)

@@ -32,7 +32,15 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from ..batch import IdentityRule, check_out, check_scenarios, code_fingerprint, keyed_differences, read_identity
+from ..batch import (
+    ForeignCode,
+    IdentityRule,
+    check_out,
+    check_scenarios,
+    code_fingerprint,
+    keyed_differences,
+    read_identity,
+)
 from ..io import atomic_write_text, claim, writing
 from ..provenance import data_files, file_digest, scenario_hash
 from .seeds import condition_hash, realisation_seed
@@ -223,16 +231,23 @@ def _one_blas_thread():
             set_blas_threads(old[0])
 
 
-def _engine(study: OperabilityStudy, workers: int, client):
-    """The batch engine of a study's realisations (decktow.batch): a cluster, local processes that
-    run OpenBLAS on one thread (forked after the kernel was compiled here), or this process."""
+def _engine(study: OperabilityStudy, workers: int, client, fingerprint: str):
+    """The batch engine of a study's realisations (decktow.batch): a cluster (whose workers must run the
+    code of ``fingerprint``), local processes that run OpenBLAS on one thread (forked after the kernel was
+    compiled here), or this process."""
     import functools
 
     from ..batch import engine, warm_kernel
 
     warm = functools.partial(warm_kernel, study.conditions[0].scenario)
     return engine(
-        workers=workers, client=client, warm=warm, initializer=set_blas_threads, initargs=(1,), around=_one_blas_thread
+        workers=workers,
+        client=client,
+        warm=warm,
+        initializer=set_blas_threads,
+        initargs=(1,),
+        around=_one_blas_thread,
+        fingerprint=fingerprint,
     )
 
 
@@ -375,6 +390,7 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
     """run_operability in its opened --out (decktow.io.writing), with the scheduler's client connected."""
     out = Path(folder.path)
     identity = _check_out(out, study, resume, keep_timeseries, folder.old)
+    fingerprint = identity["decktow"]
     t0 = time.perf_counter()
     records = {c.key: read_records(out, c.key, folder.old) for c in study.conditions}
     targets = {c.key: study.realisations for c in study.conditions}
@@ -398,7 +414,7 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
                 identity = None
             if todo:
                 if executor is None:
-                    executor = _engine(study, n_workers, client)
+                    executor = _engine(study, n_workers, client, fingerprint)
 
                 def finished(res, _total=total):
                     nonlocal done, ran
@@ -410,7 +426,12 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
                         progress(done, _total)
 
                 remote = executor.remote  # a cluster's worker sets its own BLAS threads and heap (run_batch)
-                executor.run(((run_batch, ({**t, "remote": remote},)) for t in tasks), finished)  # stops on error
+                try:
+                    executor.run(((run_batch, ({**t, "remote": remote},)) for t in tasks), finished)  # stops on error
+                except ForeignCode as exc:  # its batches were not run; those of workers with this code stay
+                    raise OperabilityError(
+                        f"{exc}; the finished realisations stay in {out}/, --resume runs the rest"
+                    ) from None
             if not _targets_round(study, targets, records):
                 break
     finally:

@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from ..batch import IdentityRule, check_out, check_scenarios, code_fingerprint, engine, warm_kernel
+from ..batch import ForeignCode, IdentityRule, check_out, check_scenarios, code_fingerprint, engine, warm_kernel
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from ..result import SAFETY_STOPS
 from .spec import Study
@@ -210,7 +210,7 @@ def run_study(
             claim(p for c in study.cases for p in result_paths(out, c.name))
             (out / "results").mkdir(parents=True, exist_ok=True)
             atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
-            outcome = _run_cases(study, out, have, workers, client, progress, timeseries)
+            outcome = _run_cases(study, out, have, workers, client, progress, timeseries, manifest["decktow"])
         finally:
             if own_client:
                 client.close()
@@ -336,7 +336,7 @@ def connect_scheduler(
         ) from None
 
 
-def _run_cases(study, out, have, workers, client, progress, timeseries) -> StudyOutcome:
+def _run_cases(study, out, have, workers, client, progress, timeseries, fingerprint) -> StudyOutcome:
     names = [c.name for c in study.cases]
     skipped = [n for n in names if n in have]
     todo = [c for c in study.cases if c.name not in have]
@@ -374,13 +374,19 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
         if todo:
             n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
             jobs = ((run_case, (c.name, c.scenario.model_dump(), str(out), timeseries)) for c in todo)
-            runner = engine(workers=n, client=client, warm=functools.partial(warm_kernel, todo[0].scenario))
+            warm = functools.partial(warm_kernel, todo[0].scenario)
+            runner = engine(workers=n, client=client, warm=warm, fingerprint=fingerprint)
             runner.run(jobs, finished)  # stops its workers on any error or Ctrl-C
             runner.close()
-    except (StudyFailed, BrokenProcessPool) as exc:
+    except (StudyFailed, BrokenProcessPool, ForeignCode) as exc:
         _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
         if isinstance(exc, StudyFailed):
             raise
+        if isinstance(exc, ForeignCode):  # its jobs were not run; those of workers with this code stay
+            raise StudyFailed(
+                f"{exc}; the {len(done)} case(s) finished now and the earlier ones stay in {out}/, --resume "
+                "runs the rest"
+            ) from None
         raise StudyFailed(
             f"a worker process ended abruptly ({exc}); {_disk_note(out)}the finished cases stay in {out}/, "
             "--resume runs the rest"
