@@ -36,6 +36,9 @@ __all__ = [
 #: the Dataset attributes of :func:`provenance` (summary.json ``provenance`` has the same keys)
 PROVENANCE_KEYS = ("date_created", "decktow_version", "command_line", "scenario_sha256")
 
+#: the packaged RAO sets' names (decktow.sea.rao.PACKAGED, a layer above): decktow's data, not a user's file
+PACKAGED_RAO = ("s175", "supply")
+
 _COMMAND: list[str] | None = None  # the decktow command line of this process, set by the CLI
 
 
@@ -69,12 +72,10 @@ def data_files(data: dict) -> dict[str, list[Path]]:
     """The data files a scenario's values (``model_dump`` of it) name, by key: ``ship.rao`` when it is a
     file (not a packaged set's name; a WAMIT ``.4`` with its run's ``.out`` beside it), ``sea.motion``,
     ``sea.table``."""
-    from .sea.rao import PACKAGED
-
     ship, sea = data.get("ship") or {}, data.get("sea") or {}
     out: dict[str, list[Path]] = {}
     rao = ship.get("rao")
-    if isinstance(rao, str) and rao not in PACKAGED:
+    if isinstance(rao, str) and rao not in PACKAGED_RAO:
         path = Path(rao)
         out["ship.rao"] = [path]
         if path.suffix.lower() == ".4":  # read_wamit's Length scale comes from the .out beside it

@@ -75,7 +75,7 @@ GLOBAL_ATTRIBUTES = {
     "date_created": "when the run was made (UTC, ISO 8601)",
     "decktow_version": "the version of decktow that made it",
     "command_line": "the command that made it",
-    "scenario_sha256": "SHA-256 of the scenario's values (without its notes and description)",
+    "scenario_sha256": "SHA-256 of the scenario's values (without its notes and description) and its data files' bytes",
 }
 
 

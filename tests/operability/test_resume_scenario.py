@@ -1,6 +1,6 @@
 """--resume of an operability study keeps a condition's realisations only when they were computed from
 the scenario this study gives the condition: an edited base scenario or an edited RAO file is refused,
-naming the condition; the unchanged study resumes."""
+naming the condition; the unchanged study resumes, and the batch files it kept stay on disk."""
 
 from __future__ import annotations
 
@@ -58,8 +58,6 @@ def test_an_edited_base_or_rao_file_is_refused_on_resume_naming_the_condition(tm
     out = tmp_path / "o"
     run_operability(st, out, workers=1, figures=False)
     cond = st.conditions[0]
-    docs = [json.loads(f.read_text()) for f in condition_folder(out, cond.key).glob("*.json")]
-    assert [d["scenario_sha256"] for d in docs] == [scenario_hash(cond.scenario)]  # recorded by the worker
 
     (tmp_path / "base.toml").write_text(BASE.replace("13000 kg", "26000 kg"), encoding="utf-8")
     msg = _refusal(_study(tmp_path, 2), out)
@@ -75,3 +73,7 @@ def test_an_edited_base_or_rao_file_is_refused_on_resume_naming_the_condition(tm
     (tmp_path / "ship.nc").write_bytes(original)
     res = run_operability(_study(tmp_path, 2), out, workers=1, resume=True, figures=False)
     assert res["ran"] == 1
+    docs = [json.loads(f.read_text()) for f in condition_folder(out, cond.key).glob("*.json")]
+    assert [d["scenario_sha256"] for d in docs] == [scenario_hash(cond.scenario)] * 2  # recorded by the worker
+    # the first run's batch file stayed on disk through the resume: a second --resume has nothing to run
+    assert run_operability(_study(tmp_path, 2), out, workers=1, resume=True, figures=False)["ran"] == 0

@@ -116,6 +116,13 @@ def test_the_scenario_hash_covers_the_bytes_of_the_files_it_names(tmp_path):
     assert scenario_hash(load_scenario("three-winch-irregular")) == _values_hash(load_scenario("three-winch-irregular"))
 
 
+def test_the_packaged_rao_names_are_those_of_the_sea():
+    from decktow.provenance import PACKAGED_RAO
+    from decktow.sea.rao import PACKAGED
+
+    assert sorted(PACKAGED_RAO) == sorted(PACKAGED)
+
+
 def _values_hash(scenario) -> str:
     import hashlib
 

@@ -393,6 +393,8 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
     fingerprint = identity["decktow"]
     t0 = time.perf_counter()
     records = {c.key: read_records(out, c.key, folder.old) for c in study.conditions}
+    # the finished realisations stay on disk: the folder rule removes what a run does not write again
+    claim(out / rel for rel in sorted(folder.old) if rel.startswith(("realisations/", "timeseries/")))
     targets = {c.key: study.realisations for c in study.conditions}
     n_workers = max(1, workers or os.cpu_count() or 1)
     executor = None
