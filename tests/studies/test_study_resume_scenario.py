@@ -9,7 +9,9 @@ import shutil
 import time
 
 import pytest
+from typer.testing import CliRunner
 
+from decktow.cli import app
 from decktow.provenance import scenario_hash
 from decktow.sea.rao import packaged
 from decktow.studies import StudyError, load_study, run_study
@@ -78,6 +80,9 @@ def test_an_edited_base_scenario_is_refused_on_resume_naming_the_case(tmp_path):
     assert "1 of the finished case(s)" in msg and "another scenario than this study's (a)" in msg
     assert "another --out" in msg
     assert {p: p.stat().st_mtime_ns for p in out.rglob("*")} == before  # refused before anything ran
+    res = CliRunner().invoke(app, ["study", str(sweep), "--out", str(out), "--resume"], catch_exceptions=False)
+    assert res.exit_code == 2 and "another scenario than this study's (a)" in " ".join(res.output.split())
+    assert {p: p.stat().st_mtime_ns for p in out.rglob("*")} == before
     # the same study unchanged resumes: the kept case's record is that of its scenario
     _write(tmp_path, "base.toml", BASE)
     st = load_study(sweep)
