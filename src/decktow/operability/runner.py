@@ -24,7 +24,6 @@ with it (Linux: PR_SET_PDEATHSIG), so no worker writes into the folder after it.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import math
 import os
@@ -33,8 +32,17 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from ..batch import IdentityRule, check_out, code_fingerprint, keyed_differences, read_identity
+from ..batch import (
+    ForeignCode,
+    IdentityRule,
+    check_out,
+    check_scenarios,
+    code_fingerprint,
+    keyed_differences,
+    read_identity,
+)
 from ..io import atomic_write_text, claim, writing
+from ..provenance import data_files, file_digest, scenario_hash
 from .seeds import condition_hash, realisation_seed
 from .spec import OperabilityStudy
 
@@ -86,13 +94,17 @@ def _condition(task: dict):
         from .realisation import criteria_of
 
         sc = Scenario.model_validate(task["scenario"])
+        # a RAO file by its path and its bytes: an edited file is read again by a worker that outlives a study
         source = str(sc.ship.rao) if sc.ship.rao is not None else json.dumps(sc.ship.model_dump(), default=str)
+        files = data_files({"ship": {"rao": sc.ship.rao}}).get("ship.rao", [])
+        source = json.dumps([source, [file_digest(f) for f in files]])
         if source not in _WORKER["rao"]:
             _WORKER["rao"][source] = ship_rao(sc)
         if len(cache) >= 4:  # bounded memory: a worker holds a few conditions' models
             cache.pop(next(iter(cache)))
         model, rao = compile_model(sc), _WORKER["rao"][source]
-        cache[key] = (sc, model, criteria_of(sc), rao, sea_plan(sc, rao))  # the sea's seed-free part: once
+        plan = sea_plan(sc, rao)  # the sea's seed-free part: once
+        cache[key] = (sc, model, criteria_of(sc), rao, plan, scenario_hash(sc))
     return cache[key]
 
 
@@ -110,7 +122,7 @@ def run_batch(task: dict) -> dict:
     from ..io import write_netcdf
     from .realisation import run_realisation
 
-    sc, model, criteria, rao, plan = _condition(task)
+    sc, model, criteria, rao, plan, digest = _condition(task)
     path = Path(task["path"])
     records: list[dict] = []
     for index, seed in zip(task["indices"], task["seeds"], strict=True):
@@ -134,7 +146,8 @@ def run_batch(task: dict) -> dict:
         if ds is not None and index < task["keep_timeseries"]:
             write_netcdf(ds, Path(task["timeseries"]) / f"r{index:06d}.nc")
         records.append({"index": int(index), **rec, "wall_time_s": time.perf_counter() - t0})
-        doc = {"format": FORMAT, "condition": task["name"], "key": task["key"], "records": records}
+        doc = {"format": FORMAT, "condition": task["name"], "key": task["key"], "scenario_sha256": digest}
+        doc["records"] = records  # the scenario they were computed from first: --resume compares it
         atomic_write_text(path, json.dumps(doc, separators=(",", ":")) + "\n")
     return {"key": task["key"], "records": records}
 
@@ -218,16 +231,23 @@ def _one_blas_thread():
             set_blas_threads(old[0])
 
 
-def _engine(study: OperabilityStudy, workers: int, client):
-    """The batch engine of a study's realisations (decktow.batch): a cluster, local processes that
-    run OpenBLAS on one thread (forked after the kernel was compiled here), or this process."""
+def _engine(study: OperabilityStudy, workers: int, client, fingerprint: str):
+    """The batch engine of a study's realisations (decktow.batch): a cluster (whose workers must run the
+    code of ``fingerprint``), local processes that run OpenBLAS on one thread (forked after the kernel was
+    compiled here), or this process."""
     import functools
 
     from ..batch import engine, warm_kernel
 
     warm = functools.partial(warm_kernel, study.conditions[0].scenario)
     return engine(
-        workers=workers, client=client, warm=warm, initializer=set_blas_threads, initargs=(1,), around=_one_blas_thread
+        workers=workers,
+        client=client,
+        warm=warm,
+        initializer=set_blas_threads,
+        initargs=(1,),
+        around=_one_blas_thread,
+        fingerprint=fingerprint,
     )
 
 
@@ -264,7 +284,25 @@ def _check_out(out: Path, study: OperabilityStudy, resume: bool, keep_timeseries
     }
     finished = len(_batch_files(out, listed))
     check_out(out, OPERABILITY_IDENTITY, manifest, finished, resume, manifest["decktow"])
+    if resume and finished:
+        check_scenarios(out, OPERABILITY_IDENTITY, _other_scenarios(out, study, listed))
     return manifest
+
+
+def _other_scenarios(out: Path, study: OperabilityStudy, listed=None) -> list[str]:
+    """The conditions whose batch files in ``out`` were computed from another scenario than the one this
+    study gives the condition: the ``scenario_sha256`` a batch file records (:func:`decktow.provenance.
+    scenario_hash` of the condition's scenario in the worker, data files' bytes included) is not this
+    study's (an edited base scenario, or an edited RAO or motion file). In the study's order."""
+    differing = []
+    for c in study.conditions:
+        folder = condition_folder(out, c.key)
+        files = sorted(folder.glob("*.json")) if folder.is_dir() else []
+        docs = [_read_json(f) for f in files if listed is None or f.relative_to(out).as_posix() in listed]
+        recorded = {d.get("scenario_sha256") for d in docs if d.get("key") == c.key}
+        if recorded and recorded != {scenario_hash(c.scenario)}:
+            differing.append(c.name)
+    return differing
 
 
 def _targets_round(study, targets, records):
@@ -352,8 +390,11 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
     """run_operability in its opened --out (decktow.io.writing), with the scheduler's client connected."""
     out = Path(folder.path)
     identity = _check_out(out, study, resume, keep_timeseries, folder.old)
+    fingerprint = identity["decktow"]
     t0 = time.perf_counter()
     records = {c.key: read_records(out, c.key, folder.old) for c in study.conditions}
+    # the finished realisations stay on disk: the folder rule removes what a run does not write again
+    claim(out / rel for rel in sorted(folder.old) if rel.startswith(("realisations/", "timeseries/")))
     targets = {c.key: study.realisations for c in study.conditions}
     n_workers = max(1, workers or os.cpu_count() or 1)
     executor = None
@@ -375,7 +416,7 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
                 identity = None
             if todo:
                 if executor is None:
-                    executor = _engine(study, n_workers, client)
+                    executor = _engine(study, n_workers, client, fingerprint)
 
                 def finished(res, _total=total):
                     nonlocal done, ran
@@ -387,7 +428,12 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
                         progress(done, _total)
 
                 remote = executor.remote  # a cluster's worker sets its own BLAS threads and heap (run_batch)
-                executor.run(((run_batch, ({**t, "remote": remote},)) for t in tasks), finished)  # stops on error
+                try:
+                    executor.run(((run_batch, ({**t, "remote": remote},)) for t in tasks), finished)  # stops on error
+                except ForeignCode as exc:  # its batches were not run; those of workers with this code stay
+                    raise OperabilityError(
+                        f"{exc}; the finished realisations stay in {out}/, --resume runs the rest"
+                    ) from None
             if not _targets_round(study, targets, records):
                 break
     finally:
@@ -412,7 +458,7 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
     tasks = []
     for c, missing in todo:
         dump = c.scenario.model_dump()
-        scenario_id = hashlib.sha256(json.dumps(dump, sort_keys=True, default=str).encode()).hexdigest()
+        scenario_id = scenario_hash(c.scenario)  # the worker's cache key: the values and the data files' bytes
         folder = condition_folder(out, c.key)
         folder.mkdir(parents=True, exist_ok=True)
         ts = out / "timeseries" / c.name

@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from ..batch import IdentityRule, check_out, code_fingerprint, engine, warm_kernel
+from ..batch import ForeignCode, IdentityRule, check_out, check_scenarios, code_fingerprint, engine, warm_kernel
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from ..result import SAFETY_STOPS
 from .spec import Study
@@ -201,6 +201,7 @@ def run_study(
         out = Path(folder.path)
         manifest = {**study.manifest(), "timeseries": timeseries, "decktow": code_fingerprint()}
         have_any, have = _check_out(out, manifest, resume, timeseries, folder.old)  # reads only
+        check_scenarios(out, STUDY_IDENTITY, _other_scenarios(study, out, have))
         own_client = client is None and scheduler is not None
         if own_client:
             client = connect_scheduler(scheduler, connect_timeout)  # before anything is written
@@ -209,7 +210,7 @@ def run_study(
             claim(p for c in study.cases for p in result_paths(out, c.name))
             (out / "results").mkdir(parents=True, exist_ok=True)
             atomic_write_text(out / "study.json", json.dumps(manifest, indent=1) + "\n")
-            outcome = _run_cases(study, out, have, workers, client, progress, timeseries)
+            outcome = _run_cases(study, out, have, workers, client, progress, timeseries, manifest["decktow"])
         finally:
             if own_client:
                 client.close()
@@ -246,6 +247,26 @@ def _check_out(out: Path, manifest: dict, resume: bool, timeseries: bool, listed
     have = {c for c in have_any if result_paths(out, c)[0].is_file()} if timeseries else have_any
     check_out(out, STUDY_IDENTITY, manifest, len(have_any), resume, manifest["decktow"])
     return have_any, have
+
+
+def _other_scenarios(study: Study, out: Path, have: set) -> list[str]:
+    """The finished cases --resume would keep whose record names another scenario than this study gives
+    them: their summary's ``provenance.scenario_sha256`` (the hash of the scenario the case ran, data files'
+    bytes included) is not :func:`decktow.provenance.scenario_hash` of the case's scenario now (an edited
+    base scenario, or an edited RAO or motion file). In the study's order."""
+    from ..provenance import scenario_hash
+
+    differing = []
+    for case in study.cases:
+        if case.name not in have:
+            continue
+        try:
+            recorded = (read_case(out, case.name) or {}).get("summary", {}).get("provenance", {}).get("scenario_sha256")
+        except (OSError, ValueError, AttributeError):  # a damaged record: no hash of what it ran
+            recorded = None
+        if recorded != scenario_hash(case.scenario):
+            differing.append(case.name)
+    return differing
 
 
 def _differences(old: dict, new: dict, shown: int = 3) -> list[str]:
@@ -315,7 +336,7 @@ def connect_scheduler(
         ) from None
 
 
-def _run_cases(study, out, have, workers, client, progress, timeseries) -> StudyOutcome:
+def _run_cases(study, out, have, workers, client, progress, timeseries, fingerprint) -> StudyOutcome:
     names = [c.name for c in study.cases]
     skipped = [n for n in names if n in have]
     todo = [c for c in study.cases if c.name not in have]
@@ -353,13 +374,19 @@ def _run_cases(study, out, have, workers, client, progress, timeseries) -> Study
         if todo:
             n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
             jobs = ((run_case, (c.name, c.scenario.model_dump(), str(out), timeseries)) for c in todo)
-            runner = engine(workers=n, client=client, warm=functools.partial(warm_kernel, todo[0].scenario))
+            warm = functools.partial(warm_kernel, todo[0].scenario)
+            runner = engine(workers=n, client=client, warm=warm, fingerprint=fingerprint)
             runner.run(jobs, finished)  # stops its workers on any error or Ctrl-C
             runner.close()
-    except (StudyFailed, BrokenProcessPool) as exc:
+    except (StudyFailed, BrokenProcessPool, ForeignCode) as exc:
         _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
         if isinstance(exc, StudyFailed):
             raise
+        if isinstance(exc, ForeignCode):  # its jobs were not run; those of workers with this code stay
+            raise StudyFailed(
+                f"{exc}; the {len(done)} case(s) finished now and the earlier ones stay in {out}/, --resume "
+                "runs the rest"
+            ) from None
         raise StudyFailed(
             f"a worker process ended abruptly ({exc}); {_disk_note(out)}the finished cases stay in {out}/, "
             "--resume runs the rest"
