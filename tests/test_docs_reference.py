@@ -225,3 +225,18 @@ def test_an_attribute_the_contract_lacks_is_found():
     text = (DOCS / "reference" / "outputs.md").read_text(encoding="utf-8")
     attrs = {"limits": "{}", "sea_hs_m": 2.0, "manoeuvre_heel_deg": 1.0, "crane_reach_m": 3.0}
     assert _undeclared_attributes(attrs, text) == ["crane_reach_m"]
+
+
+def test_no_placeholder_of_the_generated_pages_can_be_read_as_an_html_tag():
+    """A ``<name>`` outside a code span is an HTML tag to Markdown, and the page loses it: written as entities."""
+    import re
+
+    for name, text in docs_reference.pages().items():
+        for line in text.splitlines():
+            outside = "".join(line.split("`")[0::2])
+            assert not re.search(r"<[A-Za-z/]", outside), (name, line)  # an HTML comment is fine
+
+
+def test_a_table_cell_escapes_angle_brackets_outside_code_only():
+    cell = docs_reference._cell("the element label is <body>.<name>, `winches.<name>` and a < b & c")
+    assert cell == "the element label is &lt;body&gt;.&lt;name&gt;, `winches.<name>` and a &lt; b &amp; c"

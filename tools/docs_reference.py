@@ -253,8 +253,13 @@ def _summary_line(cls: type) -> str:
 
 
 def _cell(text: str) -> str:
-    """Text fit for a Markdown table cell."""
-    return " ".join(str(text).split()).replace("|", "\\|")
+    """Text fit for a Markdown table cell: ``|`` escaped, and ``<``, ``>`` and ``&`` outside code spans written
+    as HTML entities (a placeholder such as ``winches.<name>`` would otherwise be read as an HTML tag and
+    vanish from the page)."""
+    parts = " ".join(str(text).split()).replace("|", "\\|").split("`")
+    for i in range(0, len(parts), 2):  # the even parts lie outside code spans
+        parts[i] = parts[i].replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return "`".join(parts)
 
 
 # ---------------------------------------------------------------------------------------------------
