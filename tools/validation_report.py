@@ -98,7 +98,8 @@ contact-patch deflections with the other states. The agreement shows that the br
 integrated, its slip velocities, rolling speed and contact point computed and its forces applied in the right
 frames; not that the brush model or its defaults (assumptions, not fitted to aircraft tires) are right,
 since both sides follow the same definitions. Measured (`tests/validation/test_mujoco_brush.py`, 5 s runs
-at the scenario's step, every tire on the brush model): the winch baseline with traction from 1 s, largest
+at the scenario's step, every tire on the brush model, on the 2-core AMD EPYC on 2026-12-24): the winch
+baseline with traction from 1 s, largest
 relative difference 5.4e-12 on the extremes and 4.0e-11 on the histories; the rod baseline (the tractor's
 driven tires too), 3.0e-10 and 1.8e-10; the winch case with a nose-tire lateral friction of 0.05 (the nose
 tire at full sliding on 194 of 251 samples), 6.4e-12 and 2.0e-11; MuJoCo at a quarter of the step moves by
