@@ -21,6 +21,7 @@ import decktow
 from decktow.elements.gear import BrushTire
 from decktow.validation import mujoco as check
 from decktow.validation.mujoco import brush, plant
+from mujoco_rows import check_rows
 
 BRUSH = ['aircraft.gears.*.tire.model="brush"']
 BRUSH_TRACTOR = ['tractors.*.gears.*.tire.model="brush"']
@@ -61,22 +62,6 @@ class _Tire:
 #: relaxation or its damping left out moves the nose-slides case by 5.4e-3 and 9.4e-3, within the check's own
 #: targets but far beyond this
 AGREEMENT = 1e-6
-
-
-def _check_rows(rows):
-    bad = [r for r in rows if not r["pass"]]
-    assert not bad, "\n".join(f"{r['quantity']} {r['element']}: {r['relative_difference']:.3g}" for r in bad)
-    for r in rows:
-        if r["quantity"] != "run_complete":
-            target = check.NRMS_TARGET if r["quantity"].endswith("_history") else check.EXTREME_TARGET
-            assert r["target"] == target and r["relative_difference"] <= target
-    compared = [r for r in rows if r["quantity"] != "run_complete"]
-    worst = max(compared, key=lambda r: r["relative_difference"])
-    assert worst["relative_difference"] <= AGREEMENT, (
-        f"{worst['quantity']} {worst['element']}: {worst['decktow']!r} vs {worst['mujoco']!r} "
-        f"({worst['relative_difference']:.3g} > {AGREEMENT:g})"
-    )
-    assert {r["quantity"].endswith("_history") for r in compared} == {True, False}  # extremes and histories
 
 
 def test_load_factors_are_the_guides():
@@ -163,7 +148,7 @@ def test_brush_tires_agree(_mujoco, case):
     assert check.unmodelled(sc) == []
     runs = {}
     rows = check.compare(sc, duration=duration, fine=False, _runs=runs)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     ds = runs["decktow"]
     extremes = {(r["quantity"], r["element"]): r["decktow"] for r in rows}
     assert max(v for (q, _), v in extremes.items() if q == "lateral_tire_force_range") > 2e3
@@ -255,7 +240,7 @@ def test_the_comparison_fails_without_the_brush_law(_mujoco, monkeypatch, wrong)
     worst = max(r["relative_difference"] for r in rows if r["quantity"] != "run_complete")
     assert worst > 1e3 * AGREEMENT, (wrong, worst)
     with pytest.raises(AssertionError, match="> 1e-06" if must_fail is None else sorted(must_fail)[0][0]):
-        _check_rows(rows)
+        check_rows(rows, AGREEMENT)
 
 
 def test_the_law_pieces_left_out_are_the_laws():

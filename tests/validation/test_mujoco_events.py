@@ -23,6 +23,7 @@ from decktow.scenario.schema import Scenario
 from decktow.validation import mujoco as check
 from decktow.validation.mujoco import comparison
 from decktow.validation.mujoco import events as mjevents
+from mujoco_rows import check_rows
 
 T_BREAK = 3.0
 ROPE_BREAK = [
@@ -72,26 +73,6 @@ TRACTOR_ACTIONS = [
 AGREEMENT = 1e-6
 
 
-def _check_rows(rows):
-    bad = [r for r in rows if not r["pass"]]
-    assert rows and not bad, "\n".join(
-        f"{r['quantity']} {r['element']}: {r['decktow']:.6g} vs {r['mujoco']:.6g} "
-        f"({100 * r['relative_difference']:.3g} %)"
-        for r in bad
-    )
-    for r in rows:
-        if r["quantity"] != "run_complete":
-            target = check.NRMS_TARGET if r["quantity"].endswith("_history") else check.EXTREME_TARGET
-            assert r["target"] == target and r["relative_difference"] <= target
-    compared = [r for r in rows if r["quantity"] != "run_complete"]
-    worst = max(compared, key=lambda r: r["relative_difference"])
-    assert worst["relative_difference"] <= AGREEMENT, (
-        f"{worst['quantity']} {worst['element']}: {worst['decktow']!r} vs {worst['mujoco']!r} "
-        f"({worst['relative_difference']:.3g} > {AGREEMENT:g})"
-    )
-    assert {r["quantity"].endswith("_history") for r in compared} == {True, False}  # extremes and histories
-
-
 def _same_events(runs, sc, logged=None):
     """MuJoCo applied every event (``logged``: how many decktow logs, default all), at the time decktow's log
     gives it, and left out those decktow leaves out (an event on a broken element)."""
@@ -120,7 +101,7 @@ def _mujoco():
 
 def test_a_rope_that_parts_at_a_time_agrees_and_carries_nothing_after(_mujoco):
     sc, rows, runs = _compare("three-winch", ROPE_BREAK, 5.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc)
     for side in ("decktow", "mujoco"):
         ds = runs[side]
@@ -140,7 +121,7 @@ def test_an_event_on_a_parted_rope_is_left_out_on_both_sides(_mujoco):
         '{name="front_again", element="winches.front", action="break", at="3.5 s"}]'
     ]
     sc, rows, runs = _compare("three-winch", overrides, 5.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc, logged=2)
     applied = json.loads(runs["mujoco"].attrs["events"])
     assert applied[1]["note"] == "not applied: the element has broken"
@@ -150,7 +131,7 @@ def test_an_event_on_a_parted_rope_is_left_out_on_both_sides(_mujoco):
 
 def test_a_tow_bar_that_breaks_agrees_and_carries_nothing_after(_mujoco):
     sc, rows, runs = _compare("rod-traction", BAR_BREAK, 5.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc)
     for side in ("decktow", "mujoco"):
         ds = runs[side]
@@ -161,7 +142,7 @@ def test_a_tow_bar_that_breaks_agrees_and_carries_nothing_after(_mujoco):
 
 def test_chains_released_and_broken_agree(_mujoco):
     sc, rows, runs = _compare("secured-helicopter", CHAINS_OFF, 5.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc)
     for side in ("decktow", "mujoco"):
         ds, t = runs[side], runs[side].time.values
@@ -182,7 +163,7 @@ def test_a_chain_hooked_on_later_agrees(_mujoco):
     assert check.unmodelled(sc) == []
     runs = {}
     rows = check.compare(sc, fine=False, _runs=runs)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     assert [(e["name"], e["time_s"]) for e in json.loads(runs["mujoco"].attrs["events"])] == [("hook", 2.5)]
     for side in ("decktow", "mujoco"):
         ds, t = runs[side], runs[side].time.values
@@ -195,7 +176,7 @@ def test_a_chain_hooked_on_later_agrees(_mujoco):
 
 def test_winch_brakes_releases_set_points_a_gust_and_a_parking_brake_agree(_mujoco):
     sc, rows, runs = _compare("three-winch", WINCH_ACTIONS, 5.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc)
     ds = runs["decktow"]
     t = ds.time.values
@@ -210,7 +191,7 @@ def test_winch_brakes_releases_set_points_a_gust_and_a_parking_brake_agree(_mujo
 
 def test_events_at_the_start_and_between_steps_agree(_mujoco):
     sc, rows, runs = _compare("secured-helicopter", PARKED_ACTIONS, 3.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc)
     for side in ("decktow", "mujoco"):
         ds, t = runs[side], runs[side].time.values
@@ -221,7 +202,7 @@ def test_events_at_the_start_and_between_steps_agree(_mujoco):
 @pytest.mark.slow
 def test_a_tractor_stop_its_restart_and_a_step_gust_agree(_mujoco):
     sc, rows, runs = _compare("rod-traction", TRACTOR_ACTIONS, 8.0)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     _same_events(runs, sc)
     ds = runs["decktow"]
     t, setpoint = ds.time.values, ds.tractor_speed_setpoint.sel(drive="tractor").values
@@ -278,7 +259,7 @@ def test_a_twin_half_a_percent_off_meets_the_targets_but_not_the_agreement(_mujo
     sc, rows, runs = _compare("three-winch", WINCH_ACTIONS, 5.0)
     assert all(r["pass"] for r in rows)
     with pytest.raises(AssertionError, match="> 1e-06"):
-        _check_rows(rows)
+        check_rows(rows, AGREEMENT)
 
 
 WHEN = 'events=[{name="front_parts", element="winches.front", action="break", when="rope_tension.front > 30 kN"}]'
@@ -341,7 +322,7 @@ def test_a_rope_break_agrees_at_a_quarter_step_too(_mujoco):
         'events=[{name="front_parts", element="winches.front", action="break", at="12 s"}]',
     ]
     sc, rows, runs = _compare("three-winch", overrides, 20.0, fine=True)
-    _check_rows(rows)
+    check_rows(rows, AGREEMENT)
     for side in ("mujoco", "mujoco_fine"):
         assert [(e["name"], e["time_s"]) for e in json.loads(runs[side].attrs["events"])] == [("front_parts", 12.0)]
     fine = runs["mujoco_fine"]
