@@ -190,16 +190,17 @@ def _sigint_stops():
 
 
 def _warm(model: Model) -> bool:
-    """Compile the kernel, or load it from numba's cache (a span of no step). True when numba compiled it
-    (its own count of cache misses grew), False when it was loaded from the cache."""
+    """Compile the kernel, or load it (its native entry, or numba's cache): a span of no step. True when
+    numba compiled it (its own count of cache misses grew), False when it was loaded."""
+    from .physics._jit import cache_misses
     from .physics.integrate import rk4_span
 
-    misses = sum(rk4_span.stats.cache_misses.values())
+    misses = cache_misses(rk4_span)
     work, out, rec, rec_state = allocate_for(
         {kind: model.count(kind) for kind in model.names}, nstate=model.nstate, nsamples=1
     )
     rk4_span(model.arrays, model.y0, 0.0, model.dt, max(model.nsteps, 1), model.stride, work, out, rec, rec_state, 0, 0)
-    return sum(rk4_span.stats.cache_misses.values()) > misses
+    return cache_misses(rk4_span) > misses
 
 
 def simulate(
@@ -243,9 +244,10 @@ def simulate(
         sc = load_scenario(scenario, overrides)
         model = compile_model(sc)
     check_budget(model, max_memory, max_steps)
+    from .physics._jit import loaded
     from .physics.integrate import rk4_span
 
-    first_call = len(rk4_span.overloads) == 0  # this call compiles the kernel or loads it from numba's cache
+    first_call = not loaded(rk4_span)  # this call compiles the kernel or loads it
     t0 = time.perf_counter()
     compiled, warm_s = False, 0.0
     with _sigint_stops() if interruptible else contextlib.nullcontext(({}, None)) as (state, stop):

@@ -13,7 +13,12 @@ import decktow.physics as physics
 from decktow.physics import STAMP, _invalidate_stale_cache, _kernel_digest, _numba_cache_subpath
 
 PHYSICS = Path(physics.__file__).parent
-STALE = ["system.rhs-218.py311.nbi", "system.rhs-218.py311.1.nbc", "frames.vadd-18.py311.2.nbc"]
+STALE = [
+    "system.rhs-218.py311.nbi",
+    "system.rhs-218.py311.1.nbc",
+    "frames.vadd-18.py311.2.nbc",
+    "decktow-native-0123456789abcdef0123456789abcdef.bin",  # a native entry (physics/native.py)
+]
 OTHERS = [  # other packages' caches, another checkout's decktow kernel, a file at the top level
     "otherpkg_0123456789abcdef0123456789abcdef01234567/model.step-10.py311.nbi",
     "otherpkg_0123456789abcdef0123456789abcdef01234567/model.step-10.py311.1.nbc",

@@ -4,7 +4,8 @@ numba's ``cache=True`` keys each cached function on its own source file only, so
 in another module would leave stale machine code in the callers' caches. On import we hash all
 kernel sources and clear this package's cache files when the hash changes.
 
-Only this package's own cache files are deleted. numba writes them (``<module>.<function>-<line>.py311.nbi``
+Only this package's own cache files are deleted (numba's and the native entries of
+:mod:`decktow.physics.native`). numba writes them (``<module>.<function>-<line>.py311.nbi``
 and ``....<n>.nbc``) either to ``__pycache__`` beside the sources or, with ``NUMBA_CACHE_DIR`` set, to
 the folder ``<NUMBA_CACHE_DIR>/physics_<sha1 of this folder's absolute path>``; everything else in
 ``NUMBA_CACHE_DIR`` (other packages, other checkouts of decktow) is left alone. The stamp with the
@@ -23,8 +24,9 @@ from pathlib import Path
 # messages are its own; numba's highlighting is off unless the user sets the variable (before numba loads).
 os.environ.setdefault("NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING", "1")
 
-# numba's cache file names: <module>.<qualname>-<first line>.py<major><minor><abiflags>.nbi | .<n>.nbc
-_NUMBA_CACHE_FILE = re.compile(r"^[A-Za-z_]\w*\..+-\d+\.py\d+\w*\.(nbi|\d+\.nbc)$")
+# numba's cache file names: <module>.<qualname>-<first line>.py<major><minor><abiflags>.nbi | .<n>.nbc, and
+# the kernel's native entries beside them (physics/native.py): decktow-native-<key>.bin
+_NUMBA_CACHE_FILE = re.compile(r"^([A-Za-z_]\w*\..+-\d+\.py\d+\w*\.(nbi|\d+\.nbc)|decktow-native-[0-9a-f]{32}\.bin)$")
 STAMP = "decktow-kernel.stamp"
 
 

@@ -20,9 +20,7 @@ moving along the telescopic struts of section 2.1.3.
 
 from __future__ import annotations
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .frames import (
     cardan_angles,
     matTmat,

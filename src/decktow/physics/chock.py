@@ -35,9 +35,7 @@ docs/assumptions.md, "Wheel chocks".
 
 from __future__ import annotations
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .body import add_load, pose_of
 from .frames import matTvec, matvec, vadd, vcross, vdot, vnorm, vscale, vsub
 from .gear import GF_AX, GF_AY, GF_AZ, GF_R, GF_X, GF_Y, GF_Z, GI_BODY, GI_STATE

@@ -17,9 +17,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _STAGE
+from ._jit import _STAGE, njit
 from .frames import vadd, vcross, vdot, vnorm, vscale, vsub
 from .tire import brush_tire, friction_ellipse, spin_acceleration, stick_slip
 

@@ -8,9 +8,7 @@ contact point; outside every zone its own coefficients. The gear stage (physics/
 
 from __future__ import annotations
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .frames import matTvec, matvec, vadd, vsub
 
 # zones: friction values (absolute, or factors on the tire's own) and the polygon's bounding box [m]

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .body import pose_of
 from .control import drive_force_rate
 from .frames import vdot, vnorm, vscale, vsub

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT
+from ._jit import _JIT, njit
 
 
 @njit(**_JIT)

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .body import add_load, add_wheel
 from .contact import brush_contact, heading_angle, steered_heading, wheel_contact, wheel_loads
 from .deck_surface import contact_friction

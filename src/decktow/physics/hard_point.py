@@ -11,9 +11,7 @@ docs/criteria.md, "Hard points".
 
 from __future__ import annotations
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .frames import vdot
 
 HF_X, HF_Y, HF_Z, HF_MAX_PENETRATION = 0, 1, 2, 3  # point from the CG, body axes [m]; stop depth [m]

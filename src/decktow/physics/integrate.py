@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT
+from ._jit import _JIT, njit
 from .system import (
     EI_ARMED,
     EI_COLUMN,

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from numba import njit
-
-from ._jit import _JIT
+from ._jit import _JIT, njit
 
 
 @njit(**_JIT)

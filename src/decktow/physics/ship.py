@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT
+from ._jit import _JIT, njit
 from .frames import matmul, matvec, rot_x, rot_y, rot_z, vadd, vcross, vsub
 
 # outputs (one row): the reference point's six motions (surge, sway, heave [m], roll, pitch, yaw

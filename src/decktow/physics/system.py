@@ -20,9 +20,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
-from ._jit import _JIT
+from ._jit import _JIT, njit
 from .body import body_stage, solve_stage
 from .chock import chock_stage
 from .drive import drive_reset, drive_stage

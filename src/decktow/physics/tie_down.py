@@ -18,9 +18,7 @@ line without sag or mass.
 
 from __future__ import annotations
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .body import add_load, pose_of
 from .frames import matTvec, matvec, vadd, vcross, vdot, vnorm, vscale, vsub
 from .ship import deck_point

@@ -24,9 +24,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .body import B_MASS, BO_MARGIN, BO_MARGIN_ANGLE, BO_TIP_LAT, BO_TIP_LON
 from .frames import vcross, vdot, vnorm, vscale, vsub
 from .gear import GF_MW, GI_BODY

@@ -16,9 +16,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT
+from ._jit import _JIT, njit
 
 # Rolling resistance fades to zero below this rolling speed [m/s] (sign regularisation). It makes a
 # standstill damping mu_r Fn / v0 on the wheel spin, a fast mode that model.compile's step check

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT, _STAGE
+from ._jit import _JIT, _STAGE, njit
 from .body import add_load, pose_of
 from .control import pid
 from .frames import matTvec, matvec, vadd, vcross, vdot, vnorm, vscale, vsub

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from ._jit import _JIT
+from ._jit import _JIT, njit
 
 WIND_LAW_WINCH_PAPER = 0
 WIND_LAW_DRAG = 1

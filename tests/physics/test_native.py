@@ -1,0 +1,196 @@
+"""The kernel's native entries (decktow/physics/native.py): the same bits as numba, numba not imported when
+every call has one, and numba again whenever an entry is missing, damaged, switched off or cannot take
+the arguments."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from typing import NamedTuple
+
+import numba
+import numpy as np
+import pytest
+import xarray as xr
+
+import decktow
+from decktow.model.compile import compile_model
+from decktow.physics import _jit, native
+from decktow.physics import integrate as I
+from decktow.physics import ship as S
+from decktow.simulate import allocate
+
+
+class Pair(NamedTuple):
+    a: np.ndarray
+    b: np.ndarray
+
+
+def _frozen(a):
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
+
+
+VALUES = [
+    1.5,
+    np.float64(-2.0),
+    3,
+    np.int64(-7),
+    np.zeros(4),
+    np.zeros((3, 2), np.int64),
+    np.zeros((3, 2), order="F"),
+    np.zeros((4, 6))[:, ::2],
+    _frozen(np.ones(3)),
+    (1.0, 2.0, 3.0),
+    (np.zeros(2), 1, 2.5),
+    Pair(np.zeros(2), _frozen(np.zeros((2, 2)))),
+]
+
+
+@pytest.mark.parametrize("value", VALUES, ids=lambda v: type(v).__name__)
+def test_a_layout_is_described_as_numba_types_it(value):
+    assert native.describe(value) == native.describe_numba(numba.typeof(value))
+
+
+@pytest.mark.parametrize(
+    "value", [True, np.float32(1.0), np.zeros(3, np.float32), np.zeros(3, ">f8"), 2**63, "text", None, [1.0]]
+)
+def test_layouts_no_entry_takes_are_left_to_numba(value):
+    with pytest.raises(native.Unsupported):
+        native.describe(value)
+
+
+def test_layouts_that_differ_have_different_descriptors():
+    a = np.zeros((3, 2))
+    descs = {native.describe(v) for v in (a, np.asfortranarray(a), a[:, :1], _frozen(a.copy()), a.astype(np.int64))}
+    assert len(descs) == 5
+
+
+def _entry_for(kernel, args):
+    """The native entry of ``kernel`` for ``args`` (written from this process's numba overload if missing)."""
+    native.record(kernel, kernel.dispatcher, args)
+    native._entries.clear()  # look it up again from the file
+    return native.call
+
+
+def test_the_kernel_entry_gives_numbas_bits():
+    """rk4_span through its native entry and through numba, from the same start: every sample equal."""
+    model = compile_model(decktow.load_scenario("three-winch", ["duration=14"]))
+    runs = []
+    for use_native in (False, True):
+        work, out, rec, rec_state = allocate(model)
+        args = (model.arrays, model.y0, 0.0, model.dt, model.nsteps, model.stride, work, out, rec, rec_state)
+        if use_native:
+            done, ret = _entry_for(I.rk4_span, (*args, 0, 0))(I.rk4_span, (*args, 0, model.nsteps))
+            assert done, "no native entry for rk4_span"
+        else:
+            ret = I.rk4_span(*args, 0, model.nsteps)
+        runs.append((ret, [r.tobytes() for r in rec], rec_state.tobytes(), work.rk4_stages.tobytes()))
+    assert runs[0][0][1] == 0 and runs[0][0][0] > 100
+    assert runs[0] == runs[1]
+
+
+def test_a_small_function_entry_returns_numbas_tuple():
+    ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
+    args = (ship, 1.25)
+    expected = S.harmonic_state(*args)
+    done, got = _entry_for(S.harmonic_state, args)(S.harmonic_state, args)
+    assert done and got == expected
+
+
+def test_a_damaged_or_foreign_entry_is_not_loaded(tmp_path):
+    ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
+    args = (ship, 0.5)
+    desc = ("t", tuple(native.describe(a) for a in args))
+    native.record(S.harmonic_state, S.harmonic_state.dispatcher, args)
+    key = native._key(S.harmonic_state, desc)
+    good = native._path(key).read_bytes()
+    assert native._load(native._path(key), key) is not None
+    for name, data in [
+        ("truncated", good[:-100]),
+        ("flipped", good[:-50] + bytes([good[-50] ^ 1]) + good[-49:]),
+        ("no magic", b"x" + good),
+    ]:
+        p = tmp_path / name
+        p.write_bytes(data)
+        assert native._load(p, key) is None, name
+    assert native._load(native._path(key), "0" * 32) is None  # another key's file
+    assert native._load(tmp_path / "missing.bin", key) is None
+
+
+def test_entries_are_off_with_the_switch(monkeypatch):
+    monkeypatch.setenv("DECKTOW_NATIVE", "0")
+    assert not native.enabled()
+    monkeypatch.setenv("DECKTOW_NATIVE", "1")
+    monkeypatch.setenv("NUMBA_DISABLE_JIT", "1")
+    assert not native.enabled()
+
+
+def test_kernels_keep_their_python_function_and_name():
+    assert isinstance(I.rk4_span, _jit.Kernel)
+    assert I.rk4_span.__name__ == "rk4_span" and I.rk4_span.py_func.__module__ == "decktow.physics.integrate"
+    assert I.rk4_span.options["cache"] and I.rk4_span.options["_nrt"] is False
+    import pickle
+
+    assert pickle.loads(pickle.dumps(I.rk4_span)) is I.rk4_span
+
+
+RUN = """
+import json, sys
+import decktow
+r = decktow.simulate(decktow.load_scenario({scenario!r}, {overrides!r}))
+r.data.to_netcdf({path!r})
+json.dump({{"numba": "numba" in sys.modules, "status": r.status}}, open({path!r} + ".json", "w"))
+"""
+
+
+def _run(tmp_path, scenario, overrides, name, **env):
+    path = str(tmp_path / f"{name}.nc")
+    code = RUN.format(scenario=scenario, overrides=overrides, path=path)
+    full_env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path), **env)
+    full_env.pop("DECKTOW_NATIVE", None)
+    full_env.update(env)
+    res = subprocess.run([sys.executable, "-c", code], env=full_env, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+    with open(path + ".json") as f:
+        info = json.load(f)
+    with xr.open_dataset(path) as ds:
+        return info, {v: ds[v].values.tobytes() for v in ds.variables}
+
+
+def _same_both_ways(tmp_path, scenario, overrides):
+    a_info, a = _run(tmp_path, scenario, overrides, "numba", DECKTOW_NATIVE="0")
+    _run(tmp_path, scenario, overrides, "first")  # writes any entry still missing
+    b_info, b = _run(tmp_path, scenario, overrides, "native")
+    assert a_info["numba"] and not b_info["numba"], "numba imported although every call had an entry"
+    assert a_info["status"] == b_info["status"]
+    assert sorted(a) == sorted(b)
+    assert [v for v in a if a[v] != b[v]] == []
+
+
+def test_a_run_without_numba_gives_numbas_bits(tmp_path):
+    _same_both_ways(tmp_path, "three-winch", ["duration=14"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "scenario, overrides",
+    [
+        ("rod-traction", ["duration=6"]),
+        ("secured-helicopter", ["duration=6"]),
+        ("chocked-helicopter", ["duration=6"]),
+        ("three-winch-irregular", ["duration=14"]),
+        (  # a timed event: the kernel in spans, the model's arrays changed between them
+            "three-winch",
+            [
+                'duration="16 s"',
+                'events=[{name="slower", element="winches.front", action="set", speed="3 km/h", at="12 s"}]',
+            ],
+        ),
+    ],
+)
+def test_every_kind_of_run_without_numba_gives_numbas_bits(tmp_path, scenario, overrides):
+    _same_both_ways(tmp_path, scenario, overrides)
