@@ -26,7 +26,7 @@ def run_files(figures: bool = True) -> list[str]:
     one of these names that decktow did not write is refused before the run."""
     if not figures:
         return list(RUN_FILES)
-    from .plots.render import figure_names
+    from .plots.names import figure_names
 
     return [*RUN_FILES, *(f"figures/{name}" for name in figure_names())]
 

@@ -10,10 +10,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .limits import LEGEND_OUTSIDE  # noqa: E402
+from .names import FATIGUE_FILE as FILE  # noqa: E402
 
 __all__ = ["FILE", "TITLE", "exceedance", "spectra_figure"]
 
-FILE, TITLE = "fatigue_spectra.png", "Load spectra: rainflow cycles exceeding each load range"
+TITLE = "Load spectra: rainflow cycles exceeding each load range"
 
 
 def exceedance(counts: np.ndarray, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -135,10 +135,11 @@ def drawing_order(names: list[str]) -> list[str]:
 
 def figure_names() -> list[str]:
     """Every file name :func:`paper_figures` may write (the winch and the rod paper's sets and the declared
-    figures): what a run claims in ``--out/figures`` before it simulates."""
-    empty = xr.Dataset()
-    plans = (F._paper_plan(empty), F._rod_plan(empty), F._declared_plan(empty))
-    return sorted({name for plan in plans for name, _, _ in plan})
+    figures): what a run claims in ``--out/figures`` before it simulates (:func:`.names.figure_names`,
+    without matplotlib)."""
+    from .names import figure_names as names
+
+    return names()
 
 
 def _stop(pool) -> None:

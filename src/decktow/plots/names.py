@@ -1,0 +1,44 @@
+"""The file names of a run's figures, without matplotlib: what a run claims in ``--out/figures`` before it
+simulates (:func:`figure_names`). The figures themselves are in :mod:`.figures`; ``tests/plots`` checks
+that these names are its plans' names."""
+
+from __future__ import annotations
+
+__all__ = ["WINCH_PAPER", "ROD_PAPER", "FATIGUE_FILE", "figure_names"]
+
+#: the winch paper's figure set (section 3), in the order :func:`decktow.plots.figures._paper_plan` draws it
+WINCH_PAPER = (
+    "fig12_front_rope_force.png",
+    "fig13a_gear_force.png",
+    "fig13b_tire_vertical_force.png",
+    "fig13c_tire_friction_force.png",
+    "fig13d_tire_lateral_force.png",
+    "fig14a_cg_displacement.png",
+    "fig14b_cg_velocity.png",
+    "fig14c_euler_angles.png",
+    "sideslip_offground.png",
+    "deck_motion.png",
+)
+#: the rod paper's figure set (Figs. 7-10) and a tow-bar run's other figures (:func:`.figures._rod_plan`)
+ROD_PAPER = (
+    "fig7_euler_angles.png",
+    "fig8_towbar_force.png",
+    "fig9_aircraft_tire_lateral_force.png",
+    "fig10_tractor_tire_lateral_force.png",
+    "tire_vertical_force.png",
+    "gear_force.png",
+    "tractor_speed_drive_force.png",
+    "sideslip_offground.png",
+    "deck_motion.png",
+)
+#: the fatigue elements' load spectra (:mod:`.fatigue`)
+FATIGUE_FILE = "fatigue_spectra.png"
+
+
+def figure_names() -> list[str]:
+    """Every file name a run may write into ``figures/``: both papers' sets, the figures element blocks
+    declare with their outputs (``Output.figure``) and the load spectra."""
+    from ..elements import BLOCKS
+
+    declared = [o.figure[0] for blk in BLOCKS for o in blk.OUTPUTS if o.figure is not None]
+    return sorted({*WINCH_PAPER, *ROD_PAPER, *declared, FATIGUE_FILE})
