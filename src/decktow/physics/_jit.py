@@ -11,9 +11,11 @@ imported only when a call needs it. A call from Python first tries the function'
 its argument layout (:mod:`decktow.physics.native`: numba's own machine code, kept beside numba's cache
 and loaded without numba); without one, numba is imported, every kernel function becomes a numba
 dispatcher (compiled or loaded from numba's cache as before), the call runs there and its entry is
-written for the next process. The module globals of ``decktow.physics`` keep the Kernel objects; while
-numba types a function they hold the dispatchers, so numba sees, inlines and caches the same functions
-as with ``numba.njit`` itself.
+written for the next process (numba's first call of the function in this process, and any call that
+gave numba a new overload, writes the entry its arguments lack). The module globals of
+``decktow.physics`` keep the Kernel objects: a signature numba has to compile fails to type with them
+(a Kernel is no numba type), and is compiled again while the globals hold the dispatchers, so numba
+sees, inlines and caches the same functions as with ``numba.njit`` itself.
 """
 
 from __future__ import annotations
@@ -40,10 +42,12 @@ class Kernel:
         self.options = dict(options)
         self.dispatcher = None  # the numba dispatcher once numba is loaded
         self.calls = 0  # calls from Python in this process (native or numba)
+        self.numba_calls = 0  # of which numba ran
 
     def __call__(self, *args):
         self.calls += 1
-        if self.dispatcher is None:
+        disp = self.dispatcher
+        if disp is None:
             from . import native
 
             if native.enabled():
@@ -51,19 +55,26 @@ class Kernel:
                 if done:
                     return value
             realize()
-        disp = self.dispatcher
-        if not _has_overload(disp, args):
-            with _lock, _dispatchers_in_globals():  # numba reads the callees from the module globals
-                disp.compile(tuple(disp.typeof_pyval(a) for a in args))
-        value = disp(*args)
-        from . import native
+            disp = self.dispatcher
+        n = len(disp.overloads)
+        from numba.core.errors import TypingError
 
-        if native.enabled():
-            native.record(self, disp, args)
+        try:
+            value = disp(*args)
+        except TypingError:  # a new signature whose callees numba looked up among the module globals
+            with _lock, _dispatchers_in_globals():
+                disp.compile(tuple(disp.typeof_pyval(a) for a in args))
+            value = disp(*args)
+        first, self.numba_calls = self.numba_calls == 0, self.numba_calls + 1
+        if first or len(disp.overloads) != n:  # its entry, if it has none: the next process runs without numba
+            from . import native
+
+            if native.enabled():
+                native.record(self, disp, args)
         return value
 
     def __getattr__(self, name):  # overloads, stats, signatures, inspect_*: numba's dispatcher
-        if name.startswith("__") or name in ("dispatcher", "py_func", "options", "calls"):
+        if name.startswith("__") or name in ("dispatcher", "py_func", "options", "calls", "numba_calls"):
             raise AttributeError(name)
         realize()
         return getattr(self.dispatcher, name)
@@ -110,13 +121,6 @@ def realize() -> None:
         for k in _KERNELS:
             _dispatch(k)
         _realized = True
-
-
-def _has_overload(disp, args) -> bool:
-    try:
-        return tuple(disp.typeof_pyval(a) for a in args) in disp.overloads
-    except Exception:  # numba cannot type it: let the call raise numba's own error
-        return True
 
 
 class _dispatchers_in_globals:
