@@ -85,6 +85,7 @@ MATH_PAGES = {
     "step-study.md": 5,
     "sea.md": 180,
     "operability.md": 10,
+    "ship-data.md": 25,
 }
 
 
@@ -126,6 +127,7 @@ PLAIN_FREE_PAGES = (
     "paper-comparison.md",
     "sea.md",
     "operability.md",
+    "ship-data.md",
 )
 #: a code span that is a key (``gamma``) or a call with plain arguments (``jonswap(omega, hs, tp, gamma=3.3)``)
 IDENTIFIER = re.compile(r"[\w.*<>-]+|[\w.]+\((?:\s*[\w.]+(?:=[\w.]+)?\s*,?)*\)")
