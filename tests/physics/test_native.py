@@ -4,6 +4,8 @@ the arguments."""
 
 from __future__ import annotations
 
+import ctypes
+import enum
 import json
 import os
 import subprocess
@@ -17,7 +19,7 @@ import xarray as xr
 
 import decktow
 from decktow.model.compile import compile_model
-from decktow.physics import _jit, native
+from decktow.physics import _jit, frames, native
 from decktow.physics import integrate as I
 from decktow.physics import ship as S
 from decktow.simulate import allocate
@@ -55,8 +57,14 @@ def test_a_layout_is_described_as_numba_types_it(value):
     assert native.describe(value) == native.describe_numba(numba.typeof(value))
 
 
+class Mode(enum.IntEnum):
+    A = 1
+
+
 @pytest.mark.parametrize(
-    "value", [True, np.float32(1.0), np.zeros(3, np.float32), np.zeros(3, ">f8"), 2**63, "text", None, [1.0]]
+    "value",
+    [True, np.float32(1.0), np.zeros(3, np.float32), np.zeros(3, ">f8"), 2**63, "text", None, [1.0]]
+    + [np.ma.masked_array(np.zeros(3)), Mode.A, np.bool_(True)],
 )
 def test_layouts_no_entry_takes_are_left_to_numba(value):
     with pytest.raises(native.Unsupported):
@@ -71,14 +79,17 @@ def test_layouts_that_differ_have_different_descriptors():
 
 def _entry_for(kernel, args):
     """The native entry of ``kernel`` for ``args`` (written from this process's numba overload if missing)."""
+    _jit.realize()
     native.record(kernel, kernel.dispatcher, args)
     native._entries.clear()  # look it up again from the file
     return native.call
 
 
 def test_the_kernel_entry_gives_numbas_bits():
-    """rk4_span through its native entry and through numba, from the same start: every sample equal."""
+    """rk4_span through its native entry and through numba's dispatcher, from the same start: every sample
+    and the final state equal."""
     model = compile_model(decktow.load_scenario("three-winch", ["duration=14"]))
+    _jit.realize()
     runs = []
     for use_native in (False, True):
         work, out, rec, rec_state = allocate(model)
@@ -87,7 +98,7 @@ def test_the_kernel_entry_gives_numbas_bits():
             done, ret = _entry_for(I.rk4_span, (*args, 0, 0))(I.rk4_span, (*args, 0, model.nsteps))
             assert done, "no native entry for rk4_span"
         else:
-            ret = I.rk4_span(*args, 0, model.nsteps)
+            ret = I.rk4_span.dispatcher(*args, 0, model.nsteps)
         runs.append((ret, [r.tobytes() for r in rec], rec_state.tobytes(), work.rk4_stages.tobytes()))
     assert runs[0][0][1] == 0 and runs[0][0][0] > 100
     assert runs[0] == runs[1]
@@ -96,9 +107,90 @@ def test_the_kernel_entry_gives_numbas_bits():
 def test_a_small_function_entry_returns_numbas_tuple():
     ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
     args = (ship, 1.25)
-    expected = S.harmonic_state(*args)
+    _jit.realize()
+    expected = S.harmonic_state.dispatcher(*args)
     done, got = _entry_for(S.harmonic_state, args)(S.harmonic_state, args)
     assert done and got == expected
+
+
+def test_an_entry_lists_only_symbols_this_process_has():
+    ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
+    args = (ship, 0.75)
+    _entry_for(S.harmonic_state, args)
+    key = native._key(S.harmonic_state, ("t", tuple(native.describe(a) for a in args)))
+    data = native._path(key).read_bytes()
+    n = int.from_bytes(data[len(native.MAGIC) : len(native.MAGIC) + 8], "little")
+    head = json.loads(data[len(native.MAGIC) + 8 : len(native.MAGIC) + 8 + n])
+    undefined = native._elf_undefined(data[len(native.MAGIC) + 8 + n :])
+    assert undefined == head["externals"] and {"sin", "cos", "sincos"} & set(undefined)
+    assert all(native._resolvable(name) for name in undefined)
+    assert not native._resolvable("numba_do_raise") and not native._resolvable("no_such_symbol_anywhere")
+    assert native._elf_undefined(b"MZ not an ELF object") is None
+
+
+def test_an_error_status_raises_instead_of_running_the_call_again():
+    failing = ctypes.CFUNCTYPE(ctypes.c_int32, ctypes.c_void_p, ctypes.c_void_p)(lambda a, r: 1)
+    entry = native._Entry(ctypes.cast(failing, ctypes.c_void_p).value, ("t", (("f8",),)), ("f8",), "f")
+    with pytest.raises(RuntimeError, match="error status 1"):
+        entry((1.0,))
+
+
+def test_no_entry_is_written_from_sources_changed_under_the_process(monkeypatch):
+    import decktow.physics as physics
+
+    args = ((1, 2, 3), (4, 5, 6))  # integer tuples: a layout no run uses
+    _jit.realize()
+    desc = ("t", tuple(native.describe(a) for a in args))
+    path = native._path(native._key(frames.vadd, desc))
+    path.unlink(missing_ok=True)
+    frames.vadd.dispatcher(*args)
+    monkeypatch.setattr(physics, "KERNEL_DIGEST", "the sources this process imported")
+    monkeypatch.setattr(native, "_unwritable", False)
+    monkeypatch.setattr(native, "_recorded", set())
+    native.record(frames.vadd, frames.vadd.dispatcher, args)
+    assert not path.exists() and native._unwritable
+
+
+def test_an_unwritable_folder_is_not_emitted_for(monkeypatch, tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    monkeypatch.setattr(native, "cache_dir", lambda environ=None: blocker / "cache")
+    monkeypatch.setattr(native, "_unwritable", False)
+    monkeypatch.setattr(native, "_recorded", set())
+    monkeypatch.setattr(native, "_emit", lambda *a: pytest.fail("emitted for a folder that cannot be written"))
+    _jit.realize()
+    native.record(frames.vadd, frames.vadd.dispatcher, ((1.0, 2.0, 3.0), (1.0, 1.0, 1.0)))
+    assert native._unwritable
+
+
+def test_a_failed_call_does_not_count_as_loaded():
+    before = frames.vadd.calls
+    from numba.core.errors import TypingError
+
+    with pytest.raises(TypingError):
+        frames.vadd("a", "b")
+    assert frames.vadd.calls == before
+
+
+def test_numba_running_python_runs_the_kernels(tmp_path):
+    code = "from decktow.physics import frames; print(frames.vadd((1.0, 2.0, 3.0), (1.0, 1.0, 1.0)))"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path), NUMBA_DISABLE_JIT="1")
+    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.stdout.strip() == "(2.0, 3.0, 4.0)"
+
+
+def test_a_numba_config_file_turns_entries_off(monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)
+    assert native.enabled()
+    (tmp_path / ".numba_config.yaml").write_text("opt: 0\n")
+    assert not native.enabled()
+
+
+def test_results_that_are_not_numbers_get_no_entry():
+    assert native._scalars(("t", (("i8",), ("f8",), ("t", (("f8",),)))))
+    assert not native._scalars(("a", "<f8", 1, "C", False, True))
+    assert not native._scalars(("n", "m.P", (("f8",),)))
 
 
 def test_a_damaged_or_foreign_entry_is_not_loaded(tmp_path):
@@ -127,6 +219,15 @@ def test_entries_are_off_with_the_switch(monkeypatch):
     monkeypatch.setenv("DECKTOW_NATIVE", "1")
     monkeypatch.setenv("NUMBA_DISABLE_JIT", "1")
     assert not native.enabled()
+
+
+def test_kernels_type_and_inline_as_their_dispatchers():
+    _jit.realize()
+    assert numba.typeof(I.rk4_span) == numba.typeof(I.rk4_span.dispatcher)
+    assert I.rk4_span.targetoptions is I.rk4_span.dispatcher.targetoptions
+    from decktow.physics import body
+
+    assert body.body_stage.targetoptions["inline"] == "always"
 
 
 def test_kernels_keep_their_python_function_and_name():

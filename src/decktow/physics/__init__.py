@@ -25,8 +25,11 @@ from pathlib import Path
 os.environ.setdefault("NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING", "1")
 
 # numba's cache file names: <module>.<qualname>-<first line>.py<major><minor><abiflags>.nbi | .<n>.nbc, and
-# the kernel's native entries beside them (physics/native.py): decktow-native-<key>.bin
-_NUMBA_CACHE_FILE = re.compile(r"^([A-Za-z_]\w*\..+-\d+\.py\d+\w*\.(nbi|\d+\.nbc)|decktow-native-[0-9a-f]{32}\.bin)$")
+# the kernel's native entries beside them (physics/native.py): decktow-native-<key>.bin, and the temporary
+# file of one whose write was cut short (.decktow-native-<key>.bin.<8 hex>.tmp, decktow.io's temporaries)
+_NUMBA_CACHE_FILE = re.compile(
+    r"^([A-Za-z_]\w*\..+-\d+\.py\d+\w*\.(nbi|\d+\.nbc)|\.?decktow-native-[0-9a-f]{32}\.bin(\.[0-9a-f]{8}\.tmp)?)$"
+)
 STAMP = "decktow-kernel.stamp"
 
 
@@ -56,7 +59,8 @@ def _kernel_digest(here: Path) -> str:
     return digest.hexdigest()
 
 
-def _invalidate_stale_cache(here: Path | None = None, environ=os.environ) -> None:
+def _invalidate_stale_cache(here: Path | None = None, environ=os.environ) -> str:
+    """Delete this package's cache files made from other sources; return the sources' hash."""
     here = Path(__file__).parent if here is None else here
     stamp_value = _kernel_digest(here)
     for cache_dir in _cache_dirs(here, environ):
@@ -74,6 +78,8 @@ def _invalidate_stale_cache(here: Path | None = None, environ=os.environ) -> Non
             atomic_write_text(stamp, stamp_value)
         except OSError:  # read-only install: numba falls back to its user-wide cache
             pass
+    return stamp_value
 
 
-_invalidate_stale_cache()
+#: the hash of the kernel sources this process imported (the native entries' key: physics/native.py)
+KERNEL_DIGEST = _invalidate_stale_cache()

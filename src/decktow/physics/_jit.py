@@ -9,20 +9,19 @@ inlined, it is within 1.2 % of the single-function kernel.
 ``njit(**options)`` makes a :class:`Kernel`: the Python function and its numba options, with numba
 imported only when a call needs it. A call from Python first tries the function's native entry for
 its argument layout (:mod:`decktow.physics.native`: numba's own machine code, kept beside numba's cache
-and loaded without numba); without one, numba is imported, every kernel function becomes a numba
-dispatcher (compiled or loaded from numba's cache as before), the call runs there and its entry is
-written for the next process (numba's first call of the function in this process, and any call that
-gave numba a new overload, writes the entry its arguments lack). The module globals of
-``decktow.physics`` keep the Kernel objects: a signature numba has to compile fails to type with them
-(a Kernel is no numba type), and is compiled again while the globals hold the dispatchers, so numba
-sees, inlines and caches the same functions as with ``numba.njit`` itself.
+and loaded without numba); without one, numba is imported, every kernel function gets its numba
+dispatcher (compiled or loaded from numba's cache as before), the call runs there, and the entry its
+arguments lack is written for the next process (at numba's first call of the function in this process,
+and at any call that gave numba a new overload). The module globals of ``decktow.physics`` hold the
+Kernel objects; numba types one as its dispatcher (``_numba_type_``) and inlines it by its
+``targetoptions`` and ``py_func``, as it does a dispatcher, so what numba compiles, inlines and caches is
+what ``numba.njit`` itself would.
 """
 
 from __future__ import annotations
 
 import functools
 import importlib
-import sys
 import threading
 
 _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
@@ -41,37 +40,46 @@ class Kernel:
         self.py_func = py_func
         self.options = dict(options)
         self.dispatcher = None  # the numba dispatcher once numba is loaded
-        self.calls = 0  # calls from Python in this process (native or numba)
+        self.calls = 0  # calls from Python in this process that returned (native entry or numba)
         self.numba_calls = 0  # of which numba ran
 
-    def __call__(self, *args):
-        self.calls += 1
+    def __call__(self, *args, **kwargs):
         disp = self.dispatcher
         if disp is None:
             from . import native
 
-            if native.enabled():
+            if not kwargs and native.enabled():
                 done, value = native.call(self, args)
                 if done:
+                    self.calls += 1
                     return value
             realize()
             disp = self.dispatcher
-        n = len(disp.overloads)
-        from numba.core.errors import TypingError
-
-        try:
-            value = disp(*args)
-        except TypingError:  # a new signature whose callees numba looked up among the module globals
-            with _lock, _dispatchers_in_globals():
-                disp.compile(tuple(disp.typeof_pyval(a) for a in args))
-            value = disp(*args)
+        overloads = getattr(disp, "overloads", None)
+        if overloads is None:  # NUMBA_DISABLE_JIT: numba gave back the Python function
+            value = disp(*args, **kwargs)
+            self.calls += 1
+            return value
+        n = len(overloads)
+        value = disp(*args, **kwargs)
+        self.calls += 1
         first, self.numba_calls = self.numba_calls == 0, self.numba_calls + 1
-        if first or len(disp.overloads) != n:  # its entry, if it has none: the next process runs without numba
+        if not kwargs and (first or len(disp.overloads) != n):  # the entry for these arguments, if none yet
             from . import native
 
             if native.enabled():
                 native.record(self, disp, args)
         return value
+
+    @property
+    def _numba_type_(self):  # numba's type of this object as a global of a jitted function: its dispatcher's
+        realize()
+        return self.dispatcher._numba_type_
+
+    @property
+    def targetoptions(self):  # what numba's inlining pass reads (``inline``)
+        realize()
+        return self.dispatcher.targetoptions
 
     def __getattr__(self, name):  # overloads, stats, signatures, inspect_*: numba's dispatcher
         if name.startswith("__") or name in ("dispatcher", "py_func", "options", "calls", "numba_calls"):
@@ -123,28 +131,8 @@ def realize() -> None:
         _realized = True
 
 
-class _dispatchers_in_globals:
-    """While numba compiles or loads a function: the globals of decktow.physics hold the dispatchers."""
-
-    def __enter__(self):
-        self.swapped = []
-        for name, mod in list(sys.modules.items()):
-            if name == "decktow.physics" or name.startswith("decktow.physics."):
-                g = vars(mod)
-                for attr, value in list(g.items()):
-                    if isinstance(value, Kernel) and value.dispatcher is not None:
-                        g[attr] = value.dispatcher
-                        self.swapped.append((g, attr, value))
-        return self
-
-    def __exit__(self, *exc):
-        for g, attr, value in self.swapped:
-            g[attr] = value
-        return False
-
-
 def loaded(kernel) -> bool:
-    """True once the function has been called from Python in this process (native entry or numba)."""
+    """True once a call of the function from Python returned in this process (native entry or numba)."""
     return kernel.calls > 0
 
 

@@ -19,12 +19,17 @@ An entry is used only when everything that could change the code matches its key
 (the package's hash, as for numba's cache), the function, the exact argument layout (dtype,
 dimensions, memory layout, read-only and aligned flags of each array; float or integer scalars;
 tuples and named tuples), numba's and llvmlite's versions, the Python version, the CPU (LLVM triple,
-name and features) and every ``NUMBA_*`` variable. The symbols the object needs from outside (libm's
-functions) are checked before it is loaded. Anything else (a bool or a float32 argument, a big
-integer, a non-native byte order, a failed write) leaves the call to numba. ``DECKTOW_NATIVE=0``
-turns entries off (numba runs every call); ``NUMBA_DISABLE_JIT`` does too. An entry that returned an
-error status would leave the call to numba as well, which runs it again; the physics functions raise
-nothing (numpy's error model, no ``raise``), so their entries never do.
+name and features) and every ``NUMBA_*`` variable; the sources are hashed when the process imports them,
+and a process whose sources were changed on disk under it writes no entry. The object's undefined
+symbols (read from its ELF symbol table: libm's functions) are checked in this process before it is
+loaded, where an unresolved one would abort the process inside LLVM; an object that needs numba's own
+helpers (exceptions, allocation), or that is not ELF, gets no entry. Anything else (a bool or a float32
+argument, a big integer, a masked array, a non-native byte order, an array or a named tuple returned, a
+folder that cannot be written) leaves the call to numba. ``DECKTOW_NATIVE=0`` turns entries off (numba
+runs every call); ``NUMBA_DISABLE_JIT`` and a ``.numba_config.yaml`` in the working folder do too. An
+entry that returns an error status raises RuntimeError (numba would have raised; the call is not run
+again, since it may have written into its arrays): the physics functions raise nothing (numpy's error
+model, no ``raise``, no bounds checks), so their entries never do.
 
 Entries live where numba caches the kernel (``physics/__pycache__``, or the package's folder in
 ``NUMBA_CACHE_DIR``); a change of the sources deletes them with numba's files (``physics/__init__``).
@@ -52,6 +57,7 @@ _entries: dict = {}  # (kernel id, descriptor) -> _Entry or None (no usable entr
 _recorded: set = set()  # (kernel id, descriptor) of the calls already recorded (or found unusable) here
 _engine = None  # llvmlite's MCJIT engine holding every loaded object (never freed)
 _env_key = None
+_unwritable = False  # the entries' folder cannot be written, or the sources changed under this process
 
 
 class Unsupported(Exception):
@@ -59,8 +65,11 @@ class Unsupported(Exception):
 
 
 def enabled() -> bool:
-    """Native entries are on unless ``DECKTOW_NATIVE=0`` or numba runs Python (``NUMBA_DISABLE_JIT``)."""
+    """Native entries are on unless ``DECKTOW_NATIVE=0``, numba runs Python (``NUMBA_DISABLE_JIT``), or a
+    ``.numba_config.yaml`` in the working folder sets numba's options (numba reads it; the key could not)."""
     if os.environ.get("DECKTOW_NATIVE", "1").strip() in ("0", "false", "no", "off"):
+        return False
+    if os.path.exists(".numba_config.yaml"):
         return False
     return os.environ.get("NUMBA_DISABLE_JIT", "0").strip() in ("", "0")
 
@@ -76,23 +85,21 @@ _I64_MAX = 2**63
 
 def describe(value):
     """The descriptor of one Python value, as numba would type it; Unsupported if no entry can take it."""
-    if isinstance(value, np.ndarray):
+    if type(value) is np.ndarray:  # not a subclass (a masked array), which numba refuses or types otherwise
         if value.dtype not in (np.float64, np.int64) or not value.dtype.isnative:
             raise Unsupported(value.dtype)
         flags = value.flags
         layout = "C" if flags.c_contiguous else "F" if flags.f_contiguous else "A"
         return ("a", value.dtype.str, value.ndim, layout, not flags.writeable, bool(flags.aligned))
-    if isinstance(value, bool | np.bool_):
-        raise Unsupported("bool")
-    if isinstance(value, float | np.float64):
+    if type(value) in (float, np.float64):  # exact types: a bool, an IntEnum member are numba types of their own
         return ("f8",)
-    if isinstance(value, int | np.int64):
+    if type(value) in (int, np.int64):
         if not -_I64_MAX <= int(value) < _I64_MAX:
             raise Unsupported("integer beyond int64")
         return ("i8",)
-    if isinstance(value, tuple):
+    if isinstance(value, tuple) and (type(value) is tuple or hasattr(type(value), "_fields")):
         items = tuple(describe(v) for v in value)
-        if hasattr(type(value), "_fields"):
+        if type(value) is not tuple:
             return ("n", f"{type(value).__module__}.{type(value).__qualname__}", items)
         return ("t", items)
     raise Unsupported(type(value).__name__)
@@ -116,6 +123,13 @@ def describe_numba(ty):
     if isinstance(ty, types.BaseTuple):
         return ("t", tuple(describe_numba(t) for t in ty.types))
     raise Unsupported(ty)
+
+
+def _scalars(desc) -> bool:
+    """A result the entry can give back: float64 and int64 values, in plain tuples."""
+    if desc[0] in ("f8", "i8"):
+        return True
+    return desc[0] == "t" and all(_scalars(d) for d in desc[1])
 
 
 def _leaves(desc) -> int:
@@ -179,11 +193,11 @@ def _environment_key() -> dict:
         import llvmlite
         import llvmlite.binding as ll
 
-        from . import _kernel_digest
+        from . import KERNEL_DIGEST
 
         _init_llvm()
         _env_key = {
-            "kernel": _kernel_digest(_HERE),
+            "kernel": KERNEL_DIGEST,  # the sources this process runs, hashed when it imported them
             "numba": _numba_version(),
             "llvmlite": llvmlite.__version__,
             "python": sys.version,
@@ -222,9 +236,9 @@ def _init_llvm() -> None:
 
 
 class _Entry:
-    def __init__(self, address: int, args_desc, result_desc):
+    def __init__(self, address: int, args_desc, result_desc, function: str):
         self.call_c = ctypes.CFUNCTYPE(ctypes.c_int32, ctypes.c_void_p, ctypes.c_void_p)(address)  # releases the GIL
-        self.args_desc, self.result_desc = args_desc, result_desc
+        self.args_desc, self.result_desc, self.function = args_desc, result_desc, function
         self.nargs = _leaves(args_desc)
         self.nresult = 0 if result_desc is None else _leaves(result_desc)
 
@@ -233,11 +247,47 @@ class _Entry:
         _fill(buf, buf.view(np.float64), self.args_desc, args, 0)
         ret = np.zeros(max(self.nresult, 1), np.int64)
         status = self.call_c(buf.ctypes.data, ret.ctypes.data)
-        if status != 0:
-            return False, None
+        if status != 0:  # not run again in numba: the call may have written into its arrays already
+            raise RuntimeError(
+                f"{self.function}: its native entry returned the error status {status} (numba would have raised); "
+                "run with DECKTOW_NATIVE=0 for numba's own message"
+            )
         if self.result_desc is None:
-            return True, None
-        return True, _unpack(ret, ret.view(np.float64), self.result_desc, 0)[0]
+            return None
+        return _unpack(ret, ret.view(np.float64), self.result_desc, 0)[0]
+
+
+def _resolvable(name: str) -> bool:
+    """Whether this process has the symbol ``name`` (libm's functions): what the engine links the object to.
+    numba's own helpers are not (they are registered with LLVM only once numba is imported)."""
+    if name.startswith(("numba", "NRT", "_numba")):
+        return False
+    try:
+        return hasattr(ctypes.CDLL(None), name)
+    except (OSError, TypeError, ValueError):
+        return False
+
+
+def _elf_undefined(obj: bytes) -> list[str] | None:
+    """The undefined symbols of a 64-bit little-endian ELF object (None for any other format)."""
+    import struct
+
+    if obj[:4] != b"\x7fELF" or obj[4] != 2 or obj[5] != 1:
+        return None
+    (shoff,) = struct.unpack_from("<Q", obj, 0x28)
+    shentsize, shnum = struct.unpack_from("<HH", obj, 0x3A)
+    sections = [struct.unpack_from("<IIQQQQIIQQ", obj, shoff + i * shentsize) for i in range(shnum)]
+    names = set()
+    for sh in sections:
+        if sh[1] != 2:  # SHT_SYMTAB
+            continue
+        strings = sections[sh[6]][4]  # its string table's offset
+        for k in range(sh[5] // 24):
+            st_name, _, _, st_shndx, _, _ = struct.unpack_from("<IBBHQQ", obj, sh[4] + 24 * k)
+            if st_shndx == 0 and st_name:  # SHN_UNDEF, named
+                start = strings + st_name
+                names.add(obj[start : obj.index(b"\0", start)].decode())
+    return sorted(names - {"_GLOBAL_OFFSET_TABLE_"})  # the linker's own (RuntimeDyld makes it)
 
 
 def _load(path: Path, key: str):
@@ -261,11 +311,12 @@ def _load(path: Path, key: str):
             return None
     except (ValueError, KeyError, TypeError):
         return None
+    undefined = _elf_undefined(obj)
+    if undefined is None or any(not _resolvable(name) for name in undefined):
+        return None  # an unresolved symbol would abort the process inside LLVM
     import llvmlite.binding as ll
 
     _init_llvm()
-    if any(not ll.address_of_symbol(name) for name in head["externals"] if not name.startswith("llvm.")):
-        return None  # an unresolved symbol would abort the process inside LLVM
     if _engine is None:
         tm = ll.Target.from_default_triple().create_target_machine(jit=True)
         _engine = ll.create_mcjit_compiler(ll.parse_assembly(""), tm)
@@ -274,7 +325,8 @@ def _load(path: Path, key: str):
     address = _engine.get_function_address(head["symbol"])
     if not address:
         return None
-    return _Entry(address, _untuple(head["args"]), None if head["result"] is None else _untuple(head["result"]))
+    result = None if head["result"] is None else _untuple(head["result"])
+    return _Entry(address, _untuple(head["args"]), result, head["function"])
 
 
 def _untuple(x):
@@ -283,7 +335,7 @@ def _untuple(x):
 
 def call(kernel, args):
     """``(True, result)`` from the kernel's native entry for these arguments, or ``(False, None)``
-    when there is none (the caller runs numba)."""
+    when there is none (the caller runs numba). An entry that reports an error raises RuntimeError."""
     try:
         desc = ("t", tuple(describe(a) for a in args))
     except Unsupported:
@@ -302,7 +354,7 @@ def call(kernel, args):
                 _entries[slot] = entry
     if entry is None:
         return False, None
-    return entry(args)
+    return True, entry(args)
 
 
 # -- writing ---------------------------------------------------------------------------------------
@@ -310,7 +362,12 @@ def call(kernel, args):
 
 def record(kernel, dispatcher, args) -> None:
     """Write the native entry of the overload numba ran for ``args``, if there is none yet (numba loaded).
-    Failures are silent: without an entry the next process runs numba, as before."""
+    Nothing is written when the sources on disk are no longer those this process imported (its code would
+    be filed under their key) or the folder cannot be written (remembered: no second try). Failures are
+    silent: without an entry the next process runs numba, as before."""
+    global _unwritable
+    if _unwritable:
+        return
     try:
         desc = ("t", tuple(describe(a) for a in args))
     except Unsupported:
@@ -320,9 +377,22 @@ def record(kernel, dispatcher, args) -> None:
         return
     _recorded.add(slot)
     try:
+        from . import KERNEL_DIGEST, _kernel_digest
+
+        if _kernel_digest(_HERE) != KERNEL_DIGEST:
+            _unwritable = True  # the package was edited or reinstalled under this process
+            return
         key = _key(kernel, desc)
         path = _path(key)
         if path.exists():
+            return
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            _unwritable = True
+            return
+        if not os.access(path.parent, os.W_OK):
+            _unwritable = True  # a read-only installation: no entry, and no emitting for nothing
             return
         sig = tuple(dispatcher.typeof_pyval(a) for a in args)
         cres = dispatcher.overloads.get(sig)
@@ -332,7 +402,6 @@ def record(kernel, dispatcher, args) -> None:
         if blob is not None:
             from ..io import atomic_write_bytes
 
-            path.parent.mkdir(parents=True, exist_ok=True)
             atomic_write_bytes(path, blob)
     except Exception:
         return
@@ -347,6 +416,8 @@ def _emit(cres, desc, key: str) -> bytes | None:
     ctx, fndesc = cres.target_context, cres.fndesc
     argtys, resty = list(fndesc.argtypes), fndesc.restype
     result_desc = None if resty == types.none else describe_numba(resty)
+    if result_desc is not None and not _scalars(result_desc):
+        return None  # an array or a named tuple returned: numba boxes those, the entry does not
     shared = cres.library._get_module_for_linking()
     mod = ll.parse_bitcode(shared.as_bitcode())  # a copy: numba's module is left as it is
     symbol = f"decktow_entry_{key}"
@@ -386,13 +457,10 @@ def _emit(cres, desc, key: str) -> bytes | None:
     mpm.add_global_dead_code_eliminate_pass()  # only what the entry reaches: no CPython wrapper
     mpm.add_strip_dead_prototype_pass()
     mpm.run(mod, ll.create_pass_builder(tm, ll.create_pipeline_tuning_options()))
-    externals = sorted(
-        {f.name for f in mod.functions if f.is_declaration} | {g.name for g in mod.global_variables if g.is_declaration}
-    )
-    process = ctypes.CDLL(None)  # the symbols of this process without numba's own (libm's functions)
-    if any(n.startswith(("numba", "NRT")) or not hasattr(process, n) for n in externals if not n.startswith("llvm.")):
-        return None  # needs numba's helpers (exceptions, allocation): numba runs it
     obj = tm.emit_object(mod)
+    externals = _elf_undefined(obj)
+    if externals is None or any(not _resolvable(n) for n in externals):
+        return None  # not ELF, or needs numba's helpers (exceptions, allocation): numba runs it
     head = json.dumps(
         {
             "key": key,
