@@ -23,7 +23,7 @@ name and features) and every ``NUMBA_*`` variable; the sources are hashed when t
 and a process whose sources were changed on disk under it writes no entry. The object's undefined
 symbols (read from its ELF symbol table: libm's functions) are checked in this process before it is
 loaded, where an unresolved one would abort the process inside LLVM; an object that needs numba's own
-helpers (exceptions, allocation), or that is not ELF, gets no entry. Anything else (a bool or a float32
+runtime functions (exceptions, allocation), or that is not ELF, gets no entry. Anything else (a bool or a float32
 argument, a big integer, a masked array, a non-native byte order, an array or a named tuple returned, a
 folder that cannot be written) leaves the call to numba. ``DECKTOW_NATIVE=0`` turns entries off (numba
 runs every call); ``NUMBA_DISABLE_JIT`` and a ``.numba_config.yaml`` in the working folder do too. An
@@ -259,7 +259,7 @@ class _Entry:
 
 def _resolvable(name: str) -> bool:
     """Whether this process has the symbol ``name`` (libm's functions): what the engine links the object to.
-    numba's own helpers are not (they are registered with LLVM only once numba is imported)."""
+    numba's own runtime functions are not (they are registered with LLVM only once numba is imported)."""
     if name.startswith(("numba", "NRT", "_numba")):
         return False
     try:
@@ -460,7 +460,7 @@ def _emit(cres, desc, key: str) -> bytes | None:
     obj = tm.emit_object(mod)
     externals = _elf_undefined(obj)
     if externals is None or any(not _resolvable(n) for n in externals):
-        return None  # not ELF, or needs numba's helpers (exceptions, allocation): numba runs it
+        return None  # not ELF, or needs numba's runtime functions (exceptions, allocation): numba runs it
     head = json.dumps(
         {
             "key": key,
