@@ -165,10 +165,8 @@ def test_an_unwritable_folder_is_not_emitted_for(monkeypatch, tmp_path):
 
 def test_a_failed_call_does_not_count_as_loaded():
     before = frames.vadd.calls
-    from numba.core.errors import TypingError
-
-    with pytest.raises(TypingError):
-        frames.vadd("a", "b")
+    with pytest.raises(TypeError):
+        frames.vadd((1.0, 2.0, 3.0))  # one argument short: refused before anything runs
     assert frames.vadd.calls == before
 
 
