@@ -8,8 +8,10 @@ import ctypes
 import enum
 import json
 import os
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 from typing import NamedTuple
 
 import numba
@@ -80,6 +82,7 @@ def test_layouts_that_differ_have_different_descriptors():
 def _entry_for(kernel, args):
     """The native entry of ``kernel`` for ``args`` (written from this process's numba overload if missing)."""
     _jit.realize()
+    kernel.dispatcher(*args)  # numba's overload for these arguments, compiled or loaded
     native.record(kernel, kernel.dispatcher, args)
     native._entries.clear()  # look it up again from the file
     return native.call
@@ -113,7 +116,7 @@ def test_a_small_function_entry_returns_numbas_tuple():
     assert done and got == expected
 
 
-def test_an_entry_lists_only_symbols_this_process_has():
+def test_an_entry_lists_only_symbols_this_process_has(tmp_path):
     ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
     args = (ship, 0.75)
     _entry_for(S.harmonic_state, args)
@@ -123,6 +126,11 @@ def test_an_entry_lists_only_symbols_this_process_has():
     head = json.loads(data[len(native.MAGIC) + 8 : len(native.MAGIC) + 8 + n])
     undefined = native._elf_undefined(data[len(native.MAGIC) + 8 + n :])
     assert undefined == head["externals"] and {"sin", "cos", "sincos"} & set(undefined)
+    if shutil.which("nm"):  # the parser against binutils' own reading of the object
+        obj = tmp_path / "entry.o"
+        obj.write_bytes(data[len(native.MAGIC) + 8 + n :])
+        nm = subprocess.run(["nm", "-u", str(obj)], capture_output=True, text=True, check=True).stdout
+        assert sorted(line.split()[-1] for line in nm.splitlines() if line.strip()) == undefined
     assert all(native._resolvable(name) for name in undefined)
     assert not native._resolvable("numba_do_raise") and not native._resolvable("no_such_symbol_anywhere")
     assert native._elf_undefined(b"MZ not an ELF object") is None
@@ -163,6 +171,55 @@ def test_an_unwritable_folder_is_not_emitted_for(monkeypatch, tmp_path):
     assert native._unwritable
 
 
+def test_a_folder_the_process_may_not_write_is_not_emitted_for(monkeypatch):
+    monkeypatch.setattr(native.os, "access", lambda path, mode: False)  # as a read-only installation answers
+    monkeypatch.setattr(native, "_unwritable", False)
+    monkeypatch.setattr(native, "_recorded", set())
+    monkeypatch.setattr(native, "_emit", lambda *a: pytest.fail("emitted for a folder that cannot be written"))
+    args = ((3.0, 2.0, 1.0), (1.0, 1.0, 1.0))
+    _jit.realize()
+    desc = ("t", tuple(native.describe(a) for a in args))
+    monkeypatch.setattr(native, "_path", lambda key: native.cache_dir() / "decktow-native-not-there.bin")
+    native.record(frames.vadd, frames.vadd.dispatcher, args)
+    assert native._unwritable and desc
+
+
+def test_a_changed_numba_setting_writes_no_entry(monkeypatch):
+    native._environment_key()
+    monkeypatch.setattr(native, "_unwritable", False)
+    monkeypatch.setattr(native, "_recorded", set())
+    monkeypatch.setenv("NUMBA_OPT", "0")
+    monkeypatch.setattr(native, "_emit", lambda *a: pytest.fail("emitted under the key of other settings"))
+    _jit.realize()
+    native.record(frames.vadd, frames.vadd.dispatcher, ((5.0, 2.0, 1.0), (1.0, 1.0, 1.0)))
+    assert native._unwritable
+
+
+def test_every_kernel_module_is_imported_with_the_package():
+    """Imported from the sources the package hashed: none later, from files changed since."""
+    code = (
+        "import json, sys, decktow.physics; "
+        "print(json.dumps([m for m in sys.modules if m.startswith('decktow.physics.')]))"
+    )
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr[-2000:]
+    kernel_modules = {p.stem for p in Path(I.__file__).parent.glob("*.py")} - {"__init__", "native"}
+    assert {m.rsplit(".", 1)[1] for m in json.loads(res.stdout)} >= kernel_modules
+
+
+def test_probing_a_kernel_for_attributes_imports_no_numba():
+    code = (
+        "import sys, rich.pretty; from decktow.physics import integrate as I; rich.pretty.pretty_repr(I.rk4_span); "
+        "print(hasattr(I.rk4_span, '_repr_html_'), 'numba' in sys.modules)"
+    )
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    env.pop("DECKTOW_NATIVE", None)
+    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.stdout.split() == ["False", "False"]
+
+
 def test_a_failed_call_does_not_count_as_loaded():
     before = frames.vadd.calls
     with pytest.raises(TypeError):
@@ -171,11 +228,15 @@ def test_a_failed_call_does_not_count_as_loaded():
 
 
 def test_numba_running_python_runs_the_kernels(tmp_path):
-    code = "from decktow.physics import frames; print(frames.vadd((1.0, 2.0, 3.0), (1.0, 1.0, 1.0)))"
+    code = (
+        "import decktow; from decktow.physics import frames; print(frames.vadd((1.0, 2.0, 3.0), (1.0, 1.0, 1.0))); "
+        "r = decktow.simulate(decktow.load_scenario('three-winch', ['duration=0.04', 'traction_start=0'])); "
+        "print(r.status, r.kernel_compiled)"
+    )
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path), NUMBA_DISABLE_JIT="1")
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr[-2000:]
-    assert res.stdout.strip() == "(2.0, 3.0, 4.0)"
+    assert res.stdout.split("\n")[:2] == ["(2.0, 3.0, 4.0)", "complete False"]
 
 
 def test_a_numba_config_file_turns_entries_off(monkeypatch, tmp_path):
@@ -195,7 +256,7 @@ def test_a_damaged_or_foreign_entry_is_not_loaded(tmp_path):
     ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
     args = (ship, 0.5)
     desc = ("t", tuple(native.describe(a) for a in args))
-    native.record(S.harmonic_state, S.harmonic_state.dispatcher, args)
+    _entry_for(S.harmonic_state, args)
     key = native._key(S.harmonic_state, desc)
     good = native._path(key).read_bytes()
     assert native._load(native._path(key), key) is not None

@@ -52,10 +52,19 @@ def _cache_dirs(here: Path, environ=os.environ) -> list[Path]:
 
 
 def _kernel_digest(here: Path) -> str:
+    """SHA-256 of the package's sources: each ``*.py`` file's name and bytes, in name order. Hidden files
+    (an editor's lock ``.#frames.py``, a ``._x.py``) are no source and are left out, as is one that cannot
+    be read (a dangling link)."""
     digest = hashlib.sha256()
     for src in sorted(here.glob("*.py")):
+        if src.name.startswith("."):
+            continue
+        try:
+            data = src.read_bytes()
+        except OSError:
+            continue
         digest.update(src.name.encode())
-        digest.update(src.read_bytes())
+        digest.update(data)
     return digest.hexdigest()
 
 
@@ -83,3 +92,8 @@ def _invalidate_stale_cache(here: Path | None = None, environ=os.environ) -> str
 
 #: the hash of the kernel sources this process imported (the native entries' key: physics/native.py)
 KERNEL_DIGEST = _invalidate_stale_cache()
+
+# Every kernel module now, from the sources just hashed: a module imported later could hold code the
+# hash does not describe (the package edited or upgraded under a long-lived process), and its native
+# entries would then be looked up under the older code's key.
+from . import integrate as _integrate  # noqa: E402, F401  (system and every stage module with it)

@@ -22,10 +22,20 @@ from __future__ import annotations
 
 import functools
 import importlib
+import os
+import sys
 import threading
 
 _JIT = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", _nrt=False)
 _STAGE = dict(inline="always", **_JIT)
+
+#: what a Kernel forwards to its numba dispatcher before numba is imported (importing it); once numba is
+#: imported, every attribute is forwarded (numba may read others of a global it types)
+DISPATCHER_API = frozenset(
+    "overloads stats signatures nopython_signatures compile recompile typeof_pyval get_compile_result "
+    "get_metadata get_call_template inspect_types inspect_llvm inspect_asm inspect_cfg parallel_diagnostics "
+    "targetdescr enable_caching disable_compile".split()
+)
 
 _KERNELS: list[Kernel] = []
 _lock = threading.RLock()
@@ -84,6 +94,8 @@ class Kernel:
     def __getattr__(self, name):  # overloads, stats, signatures, inspect_*: numba's dispatcher
         if name.startswith("__") or name in ("dispatcher", "py_func", "options", "calls", "numba_calls"):
             raise AttributeError(name)
+        if self.dispatcher is None and name not in DISPATCHER_API and "numba" not in sys.modules:
+            raise AttributeError(name)  # a probe (rich's, IPython's) does not import numba
         realize()
         return getattr(self.dispatcher, name)
 
@@ -126,6 +138,10 @@ def realize() -> None:
     with _lock:
         if _realized:
             return
+        if os.path.exists(".numba_config.yaml"):  # numba reads its options from it now: no entry may be
+            from . import native  # filed under a key that does not hold them
+
+            native.stop_recording()
         for k in _KERNELS:
             _dispatch(k)
         _realized = True
@@ -137,7 +153,7 @@ def loaded(kernel) -> bool:
 
 
 def cache_misses(kernel) -> int:
-    """numba's count of cache misses (compiles) of the function in this process; 0 before numba loads."""
-    if kernel.dispatcher is None:
-        return 0
-    return sum(kernel.dispatcher.stats.cache_misses.values())
+    """numba's count of cache misses (compiles) of the function in this process; 0 before numba loads
+    (and with ``NUMBA_DISABLE_JIT``, where numba compiles nothing)."""
+    stats = getattr(kernel.dispatcher, "stats", None)
+    return 0 if stats is None else sum(stats.cache_misses.values())

@@ -37,6 +37,7 @@ Entries live where numba caches the kernel (``physics/__pycache__``, or the pack
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import hashlib
 import json
@@ -204,9 +205,13 @@ def _environment_key() -> dict:
             "triple": ll.get_process_triple(),
             "cpu": ll.get_host_cpu_name(),
             "features": ll.get_host_cpu_features().flatten(),
-            "env": sorted((k, v) for k, v in os.environ.items() if k.startswith("NUMBA_")),
+            "env": _numba_environment(),
         }
     return _env_key
+
+
+def _numba_environment() -> list:
+    return sorted([k, v] for k, v in os.environ.items() if k.startswith("NUMBA_"))
 
 
 def _key(kernel, desc) -> str:
@@ -316,13 +321,14 @@ def _load(path: Path, key: str):
         return None  # an unresolved symbol would abort the process inside LLVM
     import llvmlite.binding as ll
 
-    _init_llvm()
-    if _engine is None:
-        tm = ll.Target.from_default_triple().create_target_machine(jit=True)
-        _engine = ll.create_mcjit_compiler(ll.parse_assembly(""), tm)
-    _engine.add_object_file(ll.ObjectFileRef.from_data(obj))
-    _engine.finalize_object()
-    address = _engine.get_function_address(head["symbol"])
+    with _llvm_lock():
+        _init_llvm()
+        if _engine is None:
+            tm = ll.Target.from_default_triple().create_target_machine(jit=True)
+            _engine = ll.create_mcjit_compiler(ll.parse_assembly(""), tm)
+        _engine.add_object_file(ll.ObjectFileRef.from_data(obj))
+        _engine.finalize_object()
+        address = _engine.get_function_address(head["symbol"])
     if not address:
         return None
     result = None if head["result"] is None else _untuple(head["result"])
@@ -360,6 +366,22 @@ def call(kernel, args):
 # -- writing ---------------------------------------------------------------------------------------
 
 
+def stop_recording() -> None:
+    """No entry is written by this process from now on."""
+    global _unwritable
+    _unwritable = True
+
+
+def _llvm_lock():
+    """numba's compiler lock when numba is imported (LLVM is not thread-safe; the kernels run without the
+    GIL, so another thread may be compiling), else nothing to hold."""
+    if "numba" in sys.modules:
+        from numba.core.compiler_lock import global_compiler_lock
+
+        return global_compiler_lock
+    return contextlib.nullcontext()
+
+
 def record(kernel, dispatcher, args) -> None:
     """Write the native entry of the overload numba ran for ``args``, if there is none yet (numba loaded).
     Nothing is written when the sources on disk are no longer those this process imported (its code would
@@ -382,6 +404,9 @@ def record(kernel, dispatcher, args) -> None:
         if _kernel_digest(_HERE) != KERNEL_DIGEST:
             _unwritable = True  # the package was edited or reinstalled under this process
             return
+        if _numba_environment() != _environment_key()["env"]:
+            _unwritable = True  # numba's settings changed after the key's snapshot
+            return
         key = _key(kernel, desc)
         path = _path(key)
         if path.exists():
@@ -398,7 +423,8 @@ def record(kernel, dispatcher, args) -> None:
         cres = dispatcher.overloads.get(sig)
         if cres is None or describe_numba(__import__("numba").types.Tuple(sig)) != desc:
             return
-        blob = _emit(cres, desc, key)
+        with _llvm_lock():
+            blob = _emit(cres, desc, key)
         if blob is not None:
             from ..io import atomic_write_bytes
 
