@@ -15,21 +15,22 @@ same target machine, and the functions no entry point reaches (numba's CPython a
 removed before the object is emitted. The results are bit-identical to numba's; tests compare every
 output of a run both ways.
 
-An entry is used only when everything that could change the code matches its key: the kernel sources
-(the package's hash, as for numba's cache), the function, the exact argument layout (dtype,
-dimensions, memory layout, read-only and aligned flags of each array; float or integer scalars;
-tuples and named tuples), numba's and llvmlite's versions, the Python version, the CPU (LLVM triple,
-name and features) and every ``NUMBA_*`` variable; the sources are hashed when the process imports them,
-and a process whose sources were changed on disk under it writes no entry. The object's undefined
-symbols (read from its ELF symbol table: libm's functions) are checked in this process before it is
-loaded, where an unresolved one would abort the process inside LLVM; an object that needs numba's own
-runtime functions (exceptions, allocation), or that is not ELF, gets no entry. Anything else (a bool or a float32
-argument, a big integer, a masked array, a non-native byte order, an array or a named tuple returned, a
-folder that cannot be written) leaves the call to numba. ``DECKTOW_NATIVE=0`` turns entries off (numba
-runs every call); ``NUMBA_DISABLE_JIT`` and a ``.numba_config.yaml`` in the working folder do too. An
-entry that returns an error status raises RuntimeError (numba would have raised; the call is not run
-again, since it may have written into its arrays): the physics functions raise nothing (numpy's error
-model, no ``raise``, no bounds checks), so their entries never do.
+An entry is used only when everything that could change the code matches its key: the kernel sources (the
+package's hash, as for numba's cache), the function, the exact argument layout (dtype, dimensions, memory
+layout, read-only and aligned flags of each array; float or integer scalars; tuples and named tuples),
+numba's and llvmlite's versions, the Python version, the CPU (LLVM triple, name and features) and every
+``NUMBA_*`` variable; the sources are hashed when the process imports the package, which imports every
+kernel module then, and a process whose sources or numba settings changed under it writes no entry. numba's
+compiler lock is held around every use of LLVM once numba is imported. The object's undefined symbols (read
+from its ELF symbol table: libm's functions) are checked in this process before it is loaded, where an
+unresolved one would abort the process inside LLVM; an object that needs numba's own runtime functions
+(exceptions, allocation), or that is not ELF, gets no entry. Anything else (a bool or a float32 argument, a
+big integer, a masked array, a non-native byte order, an array or a named tuple returned, a folder that
+cannot be written) leaves the call to numba. ``DECKTOW_NATIVE=0`` turns entries off (numba runs every call);
+``NUMBA_DISABLE_JIT`` and a ``.numba_config.yaml`` in the working folder do too. An entry that returns an
+error status raises RuntimeError (numba would have raised; the call is not run again, since it may have
+written into its arrays): the physics functions raise nothing (numpy's error model, no ``raise``, no bounds
+checks), so their entries never do.
 
 Entries live where numba caches the kernel (``physics/__pycache__``, or the package's folder in
 ``NUMBA_CACHE_DIR``); a change of the sources deletes them with numba's files (``physics/__init__``).
