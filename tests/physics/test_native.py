@@ -195,6 +195,7 @@ def test_a_changed_numba_setting_writes_no_entry(monkeypatch):
     assert native._unwritable
 
 
+@pytest.mark.slow  # a fresh interpreter
 def test_every_kernel_module_is_imported_with_the_package():
     """Imported from the sources the package hashed: none later, from files changed since."""
     code = (
@@ -208,6 +209,7 @@ def test_every_kernel_module_is_imported_with_the_package():
     assert {m.rsplit(".", 1)[1] for m in json.loads(res.stdout)} >= kernel_modules
 
 
+@pytest.mark.slow  # a fresh interpreter
 def test_probing_a_kernel_for_attributes_imports_no_numba():
     code = (
         "import sys, rich.pretty; from decktow.physics import integrate as I; rich.pretty.pretty_repr(I.rk4_span); "
@@ -227,6 +229,7 @@ def test_a_failed_call_does_not_count_as_loaded():
     assert frames.vadd.calls == before
 
 
+@pytest.mark.slow  # a fresh interpreter, the kernel in Python
 def test_numba_running_python_runs_the_kernels(tmp_path):
     code = (
         "import decktow; from decktow.physics import frames; print(frames.vadd((1.0, 2.0, 3.0), (1.0, 1.0, 1.0))); "

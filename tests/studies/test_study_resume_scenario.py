@@ -138,6 +138,7 @@ def _values_hash(scenario) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+@pytest.mark.slow  # 1000 cases written and checked
 def test_the_check_of_1000_finished_cases_takes_well_under_two_seconds(tmp_path):
     """The check reads every kept case's record and hashes its scenario: 1000 cases in well under 2 s."""
     from decktow.studies.run import _other_scenarios
