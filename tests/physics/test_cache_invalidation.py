@@ -1,4 +1,5 @@
-"""The numba cache invalidator (decktow/physics/__init__.py) deletes decktow's own cache files only."""
+"""The numba cache invalidator (decktow/physics/_cache.py, run when decktow.physics is imported) deletes
+decktow's own cache files only."""
 
 from __future__ import annotations
 

@@ -144,7 +144,7 @@ def test_an_error_status_raises_instead_of_running_the_call_again():
 
 
 def test_no_entry_is_written_from_sources_changed_under_the_process(monkeypatch):
-    import decktow.physics as physics
+    from decktow.physics import _cache
 
     args = ((1, 2, 3), (4, 5, 6))  # integer tuples: a layout no run uses
     _jit.realize()
@@ -152,7 +152,7 @@ def test_no_entry_is_written_from_sources_changed_under_the_process(monkeypatch)
     path = native._path(native._key(frames.vadd, desc))
     path.unlink(missing_ok=True)
     frames.vadd.dispatcher(*args)
-    monkeypatch.setattr(physics, "KERNEL_DIGEST", "the sources this process imported")
+    monkeypatch.setattr(_cache, "KERNEL_DIGEST", "the sources this process imported")
     monkeypatch.setattr(native, "_unwritable", False)
     monkeypatch.setattr(native, "_recorded", set())
     native.record(frames.vadd, frames.vadd.dispatcher, args)

@@ -33,7 +33,7 @@ written into its arrays): the physics functions raise nothing (numpy's error mod
 checks), so their entries never do.
 
 Entries live where numba caches the kernel (``physics/__pycache__``, or the package's folder in
-``NUMBA_CACHE_DIR``); a change of the sources deletes them with numba's files (``physics/__init__``).
+``NUMBA_CACHE_DIR``); a change of the sources deletes them with numba's files (``physics/_cache``).
 """
 
 from __future__ import annotations
@@ -195,11 +195,11 @@ def _environment_key() -> dict:
         import llvmlite
         import llvmlite.binding as ll
 
-        from . import KERNEL_DIGEST
+        from . import _cache
 
         _init_llvm()
         _env_key = {
-            "kernel": KERNEL_DIGEST,  # the sources this process runs, hashed when it imported them
+            "kernel": _cache.KERNEL_DIGEST,  # the sources this process runs, hashed when it imported them
             "numba": _numba_version(),
             "llvmlite": llvmlite.__version__,
             "python": sys.version,
@@ -221,8 +221,8 @@ def _key(kernel, desc) -> str:
 
 
 def cache_dir(environ=os.environ) -> Path:
-    """The folder of the entries: where numba caches this package (``physics/__init__._cache_dirs``)."""
-    from . import _cache_dirs
+    """The folder of the entries: where numba caches this package (``physics/_cache._cache_dirs``)."""
+    from ._cache import _cache_dirs
 
     return _cache_dirs(_HERE, environ)[-1]
 
@@ -400,9 +400,9 @@ def record(kernel, dispatcher, args) -> None:
         return
     _recorded.add(slot)
     try:
-        from . import KERNEL_DIGEST, _kernel_digest
+        from . import _cache
 
-        if _kernel_digest(_HERE) != KERNEL_DIGEST:
+        if _cache._kernel_digest(_HERE) != _cache.KERNEL_DIGEST:
             _unwritable = True  # the package was edited or reinstalled under this process
             return
         if _numba_environment() != _environment_key()["env"]:
