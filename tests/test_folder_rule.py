@@ -16,22 +16,14 @@ import pytest
 
 from cli_helpers import flat, invoke
 from decktow.io import MANIFEST_NAME, OutFolderError, atomic_write_text, open_out, recording, writing
+from tiny_inputs import TINY_OPERABILITY
 
 SHORT = ["--set", 'duration="3 s"', "--set", 'traction_start="1 s"']
 STUDY = (
     'name = "s"\nbase = "three-winch"\nset = { duration = "2 s", traction_start = "1 s" }\n'
     '[[cases]]\nname = "a"\n[[cases]]\nname = "b"\nset = { "wind.speed" = "3 m/s" }\n'
 )
-OPERABILITY = """
-name = "tiny"
-base = "three-winch-irregular"
-set = { traction_start = "4 s", "sea.ramp" = "4 s", duration = "5 s" }
-realisations = 1
-seed = 1
-acceptance = 0.05
-[conditions]
-"sea.hs" = ["3 m"]
-"""
+OPERABILITY = TINY_OPERABILITY
 
 
 def _tree(folder):

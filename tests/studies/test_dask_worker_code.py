@@ -12,33 +12,11 @@ import decktow.batch as batch
 from decktow.operability import OperabilityError, load_operability, run_operability
 from decktow.studies import StudyFailed, load_study, run_study
 from decktow.studies.store import finished_cases
+from tiny_inputs import SHORT_STUDY, TINY_OPERABILITY
 
 OTHER = "0123456789abcdef"
 
-SHORT = """
-name = "short"
-base = "three-winch"
-set = { duration = "2 s", traction_start = "1 s", steady_start = "1.5 s" }
-
-[[cases]]
-name = "a"
-
-[[cases]]
-name = "b"
-set = { "wind.speed" = "7 m/s" }
-"""
-
-OPERABILITY = """
-name = "t"
-base = "three-winch-irregular"
-set = { traction_start = "4 s", "sea.ramp" = "4 s", duration = "5 s" }
-realisations = 1
-seed = 1
-acceptance = 0.05
-
-[conditions]
-"sea.hs" = ["3 m"]
-"""
+SHORT, OPERABILITY = SHORT_STUDY, TINY_OPERABILITY
 
 
 @pytest.fixture(scope="module")

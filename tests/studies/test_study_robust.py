@@ -20,6 +20,7 @@ from decktow.errors import ScenarioError
 from decktow.io import MANIFEST_NAME
 from decktow.studies import StudyError, load_study, run_study
 from decktow.studies.store import finished_cases
+from tiny_inputs import SHORT_STUDY
 
 SIX_CASES = """
 name = "six"
@@ -27,18 +28,7 @@ base = "three-winch"
 set = { duration = "20 s", time_step = "0.5 ms" }
 """ + "".join(f'\n[[cases]]\nname = "w{i}"\nset = {{ "wind.speed" = "{i + 1} m/s" }}\n' for i in range(6))
 
-SHORT = """
-name = "short"
-base = "three-winch"
-set = { duration = "2 s", traction_start = "1 s", steady_start = "1.5 s" }
-
-[[cases]]
-name = "a"
-
-[[cases]]
-name = "b"
-set = { "wind.speed" = "7 m/s" }
-"""
+SHORT = SHORT_STUDY
 
 
 def _write(folder, name, text):
