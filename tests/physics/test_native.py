@@ -120,15 +120,13 @@ def test_an_entry_lists_only_symbols_this_process_has(tmp_path):
     ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
     args = (ship, 0.75)
     _entry_for(S.harmonic_state, args)
-    key = native._key(S.harmonic_state, ("t", tuple(native.describe(a) for a in args)))
-    data = native._path(key).read_bytes()
-    n = int.from_bytes(data[len(native.MAGIC) : len(native.MAGIC) + 8], "little")
-    head = json.loads(data[len(native.MAGIC) + 8 : len(native.MAGIC) + 8 + n])
-    undefined = native._elf_undefined(data[len(native.MAGIC) + 8 + n :])
+    key = native._key(S.harmonic_state, native.describe_args(args))
+    head, code = native.read_entry(native._path(key), key)
+    undefined = native._elf_undefined(code)
     assert undefined == head["externals"] and {"sin", "cos", "sincos"} & set(undefined)
     if shutil.which("nm"):  # the parser against binutils' own reading of the object
         obj = tmp_path / "entry.o"
-        obj.write_bytes(data[len(native.MAGIC) + 8 + n :])
+        obj.write_bytes(code)
         nm = subprocess.run(["nm", "-u", str(obj)], capture_output=True, text=True, check=True).stdout
         assert sorted(line.split()[-1] for line in nm.splitlines() if line.strip()) == undefined
     assert all(native._resolvable(name) for name in undefined)
@@ -148,7 +146,7 @@ def test_no_entry_is_written_from_sources_changed_under_the_process(monkeypatch)
 
     args = ((1, 2, 3), (4, 5, 6))  # integer tuples: a layout no run uses
     _jit.realize()
-    desc = ("t", tuple(native.describe(a) for a in args))
+    desc = native.describe_args(args)
     path = native._path(native._key(frames.vadd, desc))
     path.unlink(missing_ok=True)
     frames.vadd.dispatcher(*args)
@@ -178,7 +176,7 @@ def test_a_folder_the_process_may_not_write_is_not_emitted_for(monkeypatch):
     monkeypatch.setattr(native, "_emit", lambda *a: pytest.fail("emitted for a folder that cannot be written"))
     args = ((3.0, 2.0, 1.0), (1.0, 1.0, 1.0))
     _jit.realize()
-    desc = ("t", tuple(native.describe(a) for a in args))
+    desc = native.describe_args(args)
     monkeypatch.setattr(native, "_path", lambda key: native.cache_dir() / "decktow-native-not-there.bin")
     native.record(frames.vadd, frames.vadd.dispatcher, args)
     assert native._unwritable and desc
@@ -258,7 +256,7 @@ def test_results_that_are_not_numbers_get_no_entry():
 def test_a_damaged_or_foreign_entry_is_not_loaded(tmp_path):
     ship = compile_model(decktow.load_scenario("three-winch")).arrays.ship
     args = (ship, 0.5)
-    desc = ("t", tuple(native.describe(a) for a in args))
+    desc = native.describe_args(args)
     _entry_for(S.harmonic_state, args)
     key = native._key(S.harmonic_state, desc)
     good = native._path(key).read_bytes()

@@ -65,14 +65,12 @@ class Kernel:
                     return value
             realize()
             disp = self.dispatcher
-        overloads = getattr(disp, "overloads", None)
-        if overloads is None:  # NUMBA_DISABLE_JIT: numba gave back the Python function
-            value = disp(*args, **kwargs)
-            self.calls += 1
-            return value
-        n = len(overloads)
+        overloads = getattr(disp, "overloads", None)  # None with NUMBA_DISABLE_JIT: the Python function
+        n = None if overloads is None else len(overloads)
         value = disp(*args, **kwargs)
         self.calls += 1
+        if n is None:
+            return value
         first, self.numba_calls = self.numba_calls == 0, self.numba_calls + 1
         if not kwargs and (first or len(disp.overloads) != n):  # the entry for these arguments, if none yet
             from . import native

@@ -107,6 +107,11 @@ def describe(value):
     raise Unsupported(type(value).__name__)
 
 
+def describe_args(args) -> tuple:
+    """The descriptor of a call's arguments (a tuple of them); Unsupported if no entry can take one."""
+    return ("t", tuple(describe(a) for a in args))
+
+
 def describe_numba(ty):
     """The descriptor of a numba type (the same as :func:`describe` of a value numba types so)."""
     from numba.core import types
@@ -296,10 +301,10 @@ def _elf_undefined(obj: bytes) -> list[str] | None:
     return sorted(names - {"_GLOBAL_OFFSET_TABLE_"})  # the linker's own (RuntimeDyld makes it)
 
 
-def _load(path: Path, key: str):
-    """The entry in ``path`` loaded into this process's engine, or None (missing, another key, damaged,
-    or a symbol this process does not have)."""
-    global _engine
+def read_entry(path: Path, key: str):
+    """``(header, object code)`` of the entry file ``path`` written under ``key``, or None (missing,
+    another key's, damaged). The file: MAGIC, the header's length (8 bytes, little-endian), the header
+    (JSON), the object code."""
     try:
         data = path.read_bytes()
     except OSError:
@@ -317,6 +322,17 @@ def _load(path: Path, key: str):
             return None
     except (ValueError, KeyError, TypeError):
         return None
+    return head, obj
+
+
+def _load(path: Path, key: str):
+    """The entry in ``path`` loaded into this process's engine, or None (no usable file, see
+    :func:`read_entry`, or a symbol this process does not have)."""
+    global _engine
+    entry = read_entry(path, key)
+    if entry is None:
+        return None
+    head, obj = entry
     undefined = _elf_undefined(obj)
     if undefined is None or any(not _resolvable(name) for name in undefined):
         return None  # an unresolved symbol would abort the process inside LLVM
@@ -344,7 +360,7 @@ def call(kernel, args):
     """``(True, result)`` from the kernel's native entry for these arguments, or ``(False, None)``
     when there is none (the caller runs numba). An entry that reports an error raises RuntimeError."""
     try:
-        desc = ("t", tuple(describe(a) for a in args))
+        desc = describe_args(args)
     except Unsupported:
         return False, None
     slot = (id(kernel), desc)
@@ -392,7 +408,7 @@ def record(kernel, dispatcher, args) -> None:
     if _unwritable:
         return
     try:
-        desc = ("t", tuple(describe(a) for a in args))
+        desc = describe_args(args)
     except Unsupported:
         return
     slot = (id(kernel), desc)
