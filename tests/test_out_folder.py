@@ -4,6 +4,9 @@ the run."""
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
 
 import pytest
 
@@ -76,6 +79,27 @@ def test_temporaries_of_a_killed_write_are_removed(tmp_path):
     (out / ".a.txt.0123abcd.tmp").write_text("half")  # a write of a.txt (in the manifest) killed
     open_out(out).release()
     assert not (out / ".a.txt.0123abcd.tmp").exists()
+
+
+def test_a_first_write_killed_before_its_rename_leaves_a_folder_the_next_run_accepts(tmp_path):
+    out = tmp_path / "out"
+    _write(open_out(out), ["a.txt"])
+    # kill -9 inside the first write of b.txt: claimed in the manifest, its temporary half written, no b.txt
+    code = (
+        "import os, signal, sys\n"
+        "from decktow.io import atomic_path, open_out, recording\n"
+        "with recording(open_out(sys.argv[1])) as folder:\n"
+        "    with atomic_path(folder.path / 'sub' / 'b.txt') as tmp:\n"
+        "        tmp.write_text('half')\n"
+        "        os.kill(os.getpid(), signal.SIGKILL)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code, str(out)], check=False)
+    assert proc.returncode == -signal.SIGKILL
+    (left,) = (out / "sub").iterdir()
+    assert left.name.startswith(".b.txt.") and left.name.endswith(".tmp") and not (out / "sub" / "b.txt").exists()
+    assert "sub/b.txt" in _manifest(out)
+    open_out(out).release()  # not refused: the temporary is of a name decktow claimed
+    assert not left.exists()
 
 
 def test_a_temporary_of_a_file_decktow_never_listed_is_foreign_and_kept(tmp_path):

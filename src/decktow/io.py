@@ -572,16 +572,19 @@ def _open_locked(path, root, fd, created, overwrite, command, expect, add) -> Ou
     kind, listed, others = _read_manifest(root)
     if add:
         command = kind or command
-    kinds = {k: {f for f in v if _regular(root, f)} for k, v in {**others, kind or command: listed}.items()}
+    named = {**others, kind or command: listed}
+    kinds = {k: {f for f in v if _regular(root, f)} for k, v in named.items()}
     listed = set().union(*kinds.values())  # no entry under a link, nor a link itself
     ours = kinds.pop(command, set())
     theirs = sorted(listed - ours)
     kind = ", ".join(f"`decktow {k}`" for k, v in sorted(kinds.items()) if v)
+    # a write killed before its first rename leaves a temporary of a name the manifest claims but no file
+    claimed = set(named.get(command, ()))
     temporaries = [
         f
         for f in files
         if _TEMPORARY.match(Path(f).name)
-        and (Path(f).parent / Path(f).name[1:-13]).as_posix() in ours
+        and (Path(f).parent / Path(f).name[1:-13]).as_posix() in claimed
         and _regular(root, f)
     ]
     foreign = [f for f in files if f not in listed and f != MANIFEST_NAME and f not in temporaries]
