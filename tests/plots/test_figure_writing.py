@@ -97,9 +97,15 @@ def test_a_renderer_without_the_shared_dataset_refuses_and_the_caller_draws(tmp_
 
 
 def test_the_costliest_figures_are_handed_out_first():
-    names = ["fig12_front_rope_force.png", "fig14a_cg_displacement.png", "deck_motion.png", "stability_margin.png"]
+    names = [
+        "fig12_front_rope_force.png",
+        "fig14a_cg_displacement.png",
+        "stability_margin.png",
+        "deck_motion.png",
+        "fatigue_spectra.png",
+    ]
     order = render.drawing_order(names)
-    assert order == ["deck_motion.png", "stability_margin.png", "fig12_front_rope_force.png", names[1]]
+    assert order == [names[4], names[3], names[2], names[0], names[1]]
 
 
 def test_stopped_renderers_write_nothing_afterwards(tmp_path):

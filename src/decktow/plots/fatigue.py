@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
+import math
+
 import matplotlib
 
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 from .limits import LEGEND_OUTSIDE  # noqa: E402
 from .names import FATIGUE_FILE as FILE  # noqa: E402
 
-__all__ = ["FILE", "TITLE", "exceedance", "spectra_figure"]
+__all__ = ["FILE", "TITLE", "exceedance", "spectra_figure", "cycle_axis"]
 
 TITLE = "Load spectra: rainflow cycles exceeding each load range"
 
@@ -24,6 +27,17 @@ def exceedance(counts: np.ndarray, edges: np.ndarray) -> tuple[np.ndarray, np.nd
     above = np.cumsum(per_range[::-1])[::-1]
     keep = above > 0.0
     return np.asarray(edges, dtype=float)[:-1][keep], above[keep]
+
+
+def cycle_axis(axis) -> None:
+    """Plain numbers on a logarithmic cycle axis: 0.5, 1, 2, 5, 10 ... when it spans fewer than three
+    decades, else the powers of ten; no labels on the minor ticks (the default labels them in
+    scientific notation when the axis spans about a decade, where they run into each other)."""
+    lo, hi = sorted(axis.get_view_interval())
+    decades = math.log10(hi / lo) if lo > 0.0 and hi > lo else 0.0
+    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0) if decades < 3.0 else (1.0,)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
 
 
 def spectra_figure(ds):
@@ -40,6 +54,7 @@ def spectra_figure(ds):
             if r.size:
                 ax.step(n, r / 1e3, where="post", label=name.split(".", 1)[1])
         ax.set_xscale("log")
+        cycle_axis(ax.xaxis)
         ax.set_xlabel("cycles exceeding (half cycles as 0.5)")
         ax.set_ylabel(f"{kind} range [kN]")
         ax.grid(True, which="both", alpha=0.3)
@@ -47,5 +62,6 @@ def spectra_figure(ds):
             ax.legend(**LEGEND_OUTSIDE)  # the figures' rule: outside the axes, never over the data
     start = ds.attrs.get("fatigue_start_s")
     fig.suptitle(TITLE + ("" if start is None else f" (from {float(start):g} s)"))
-    fig.tight_layout()
+    # room between the panels for the upper one's x label; the PNG's tight box trims the outer margins
+    fig.subplots_adjust(hspace=0.45)
     return fig

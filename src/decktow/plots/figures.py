@@ -572,8 +572,24 @@ def _rod_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
 
 def _plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
     """(file name, variables available, figure builder) of every figure, in order: the paper's set,
-    then the figures that element blocks declare with their outputs (``Output.figure``)."""
-    return _paper_plan(ds) + _declared_plan(ds)
+    then the figures that element blocks declare with their outputs (``Output.figure``); each figure
+    with :data:`TITLE_ROOM` above its panels (:func:`title_room`)."""
+    return [(name, available, _titled(build)) for name, available, build in _paper_plan(ds) + _declared_plan(ds)]
+
+
+#: The room between a figure's top edge and its top panel, for the title [in]. matplotlib's default is
+#: a fraction of the height (0.12): about this much on a one-panel figure, 1.4 in on the six deck panels.
+TITLE_ROOM = 0.5
+
+
+def title_room(fig, inches: float = TITLE_ROOM):
+    """Put the top panel of `fig` ``inches`` below its top edge (its title above); returns `fig`."""
+    fig.subplots_adjust(top=1.0 - inches / fig.get_figheight())
+    return fig
+
+
+def _titled(build: Callable[[], Any]) -> Callable[[], Any]:
+    return lambda: title_room(build())
 
 
 def _declared_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:

@@ -17,7 +17,13 @@ __all__ = ["paper_figures", "start_figures", "figure_names", "drawing_order", "P
 FIGURE_TIMEOUT_S = 120.0  # a forked renderer that takes longer is killed and the figures are drawn here
 #: the figures that take two to three times as long to draw as the others: handed to the renderers first, so
 #: that no renderer starts one of them when the others are almost done
-COSTLIEST = ("deck_motion.png", "fig7_euler_angles.png", "fig8_towbar_force.png", "stability_margin.png")
+COSTLIEST = (
+    "fatigue_spectra.png",
+    "deck_motion.png",
+    "fig7_euler_angles.png",
+    "fig8_towbar_force.png",
+    "stability_margin.png",
+)
 
 #: the Datasets being drawn by forked renderers, by token: a renderer forked after its Dataset was put here
 #: finds it in its copy of this process's memory (no copy of the Dataset sent with each figure)
@@ -128,9 +134,10 @@ def start_figures(ds: xr.Dataset, outdir: Path, workers: int = 1, dpi: float | N
 
 
 def drawing_order(names: list[str]) -> list[str]:
-    """The order the renderers are handed ``names``: the :data:`COSTLIEST` first, then the others, each in
-    the given order."""
-    return sorted(names, key=lambda name: name not in COSTLIEST)
+    """The order the renderers are handed ``names``: the :data:`COSTLIEST` first (costliest first), then
+    the others in the given order."""
+    rank = {name: i for i, name in enumerate(COSTLIEST)}
+    return sorted(names, key=lambda name: rank.get(name, len(COSTLIEST)))
 
 
 def figure_names() -> list[str]:
