@@ -46,7 +46,7 @@ def test_flags_are_shown_without_a_value(command):
 @pytest.mark.parametrize("command", ["study", "operability"])
 def test_bracketed_defaults_are_shown_literally(command):
     text = " ".join(_help([command]).split())
-    assert "local worker processes [default: all cores]" in text, text
+    assert "local worker processes [default: every usable CPU]" in text, text
     assert f"[default: ./decktow-{command}-NAME]" in text, text
 
 

@@ -28,7 +28,7 @@ from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, wait
 
 from .identity import IdentityRule, check_out, check_scenarios, code_fingerprint, keyed_differences, read_identity
-from .procs import keep_heap, local_pool, sigint_blocked, stop_workers, warm_kernel, worker_start
+from .procs import available_cpus, keep_heap, local_pool, sigint_blocked, stop_workers, warm_kernel, worker_start
 
 __all__ = [
     "Engine",
@@ -43,6 +43,7 @@ __all__ = [
     "read_identity",
     "keep_heap",
     "local_pool",
+    "available_cpus",
     "sigint_blocked",
     "stop_workers",
     "warm_kernel",

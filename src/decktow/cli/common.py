@@ -29,7 +29,7 @@ Overwrite = Annotated[
     typer.Option("--overwrite", help="write into an --out that holds files decktow did not write (none is replaced)"),
 ]
 Workers = Annotated[
-    int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: all cores]")
+    int | None, typer.Option("--workers", "-j", metavar="N", help="local worker processes  [default: every usable CPU]")
 ]
 Scheduler = Annotated[str | None, typer.Option(metavar="ADDRESS", help="address of a dask.distributed scheduler")]
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
 import time
 from pathlib import Path
 from typing import Annotated
@@ -91,10 +90,11 @@ def _write_run(result, folder, figures: bool, report: bool, dpi: float | None = 
     2 when one would replace a file decktow did not write, 130 on Ctrl-C (the files written until then
     stay)."""
     from ..io import OutFolderError, recording
+    from ..plots.names import figure_renderers
 
     try:
         with recording(folder):  # the report too, under the same lock and manifest
-            paths = result.to_files(folder, figures=figures, figure_workers=min(2, os.cpu_count() or 1), dpi=dpi)
+            paths = result.to_files(folder, figures=figures, figure_workers=figure_renderers(), dpi=dpi)
             if report:
                 from ..report import write_report
 

@@ -26,7 +26,6 @@ from __future__ import annotations
 import contextlib
 import json
 import math
-import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -35,6 +34,7 @@ from typing import Any
 from ..batch import (
     ForeignCode,
     IdentityRule,
+    available_cpus,
     check_out,
     check_scenarios,
     code_fingerprint,
@@ -347,7 +347,8 @@ def run_operability(
     Parameters
     ----------
     workers : int, optional
-        Local worker processes (default: all cores; 1 runs in this process). Ignored with a scheduler.
+        Local worker processes (default: one per CPU this process may use, :func:`decktow.batch.available_cpus`; 1
+        runs in this process). Ignored with a scheduler.
     scheduler, client :
         A dask.distributed scheduler address, or a Client. The scheduler is connected to (within
         ``connect_timeout`` s) before anything is written: OperabilityError when it does not answer.
@@ -396,7 +397,7 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
     # the finished realisations stay on disk: the folder rule removes what a run does not write again
     claim(out / rel for rel in sorted(folder.old) if rel.startswith(("realisations/", "timeseries/")))
     targets = {c.key: study.realisations for c in study.conditions}
-    n_workers = max(1, workers or os.cpu_count() or 1)
+    n_workers = max(1, workers or available_cpus())
     executor = None
     ran = 0
     try:

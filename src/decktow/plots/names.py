@@ -1,10 +1,11 @@
-"""The file names of a run's figures, without matplotlib: what a run claims in ``--out/figures`` before it
-simulates (:func:`figure_names`). The figures themselves are in :mod:`.figures`; ``tests/plots`` checks
-that these names are its plans' names."""
+"""What a run knows of its figures without matplotlib: their file names, which it claims in
+``--out/figures`` before it simulates (:func:`figure_names`), and how many processes draw them
+(:func:`figure_renderers`). The figures themselves are in :mod:`.figures`; ``tests/plots`` checks that
+these names are its plans' names."""
 
 from __future__ import annotations
 
-__all__ = ["WINCH_PAPER", "ROD_PAPER", "FATIGUE_FILE", "figure_names"]
+__all__ = ["WINCH_PAPER", "ROD_PAPER", "FATIGUE_FILE", "MAX_RENDERERS", "figure_names", "figure_renderers"]
 
 #: the winch paper's figure set (section 3), in the order :func:`decktow.plots.figures._paper_plan` draws it
 WINCH_PAPER = (
@@ -42,3 +43,15 @@ def figure_names() -> list[str]:
 
     declared = [o.figure[0] for blk in BLOCKS for o in blk.OUTPUTS if o.figure is not None]
     return sorted({*WINCH_PAPER, *ROD_PAPER, *declared, FATIGUE_FILE})
+
+
+#: the most processes that draw a run's figures (about a dozen figures of 0.1 to 0.35 s of CPU each)
+MAX_RENDERERS = 4
+
+
+def figure_renderers() -> int:
+    """The processes that draw a run's figures (``decktow run``, a run's report): one per CPU this process
+    can use (:func:`decktow.batch.procs.available_cpus`), at most :data:`MAX_RENDERERS`."""
+    from ..batch.procs import available_cpus
+
+    return min(MAX_RENDERERS, available_cpus())

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
 import tempfile
 from pathlib import Path
 
@@ -463,9 +462,10 @@ def figures_section(ds: xr.Dataset, figures_dir: Path | None) -> Section:
         folder = figures_dir
         if folder is None or not all((folder / n).is_file() for n in order):
             from ..plots import paper_figures
+            from ..plots.names import figure_renderers
 
             folder = Path(tmp)
-            paper_figures(ds, folder, workers=min(2, os.cpu_count() or 1))
+            paper_figures(ds, folder, workers=figure_renderers())
         parts = []
         for name in order:
             path = folder / name

@@ -20,7 +20,16 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any
 
-from ..batch import ForeignCode, IdentityRule, check_out, check_scenarios, code_fingerprint, engine, warm_kernel
+from ..batch import (
+    ForeignCode,
+    IdentityRule,
+    available_cpus,
+    check_out,
+    check_scenarios,
+    code_fingerprint,
+    engine,
+    warm_kernel,
+)
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
 from ..result import SAFETY_STOPS
 from .spec import Study
@@ -159,7 +168,8 @@ def run_study(
     Parameters
     ----------
     workers : int, optional
-        Local worker processes (default: all cores). Ignored with ``scheduler`` or ``client``.
+        Local worker processes (default: one per CPU this process may use, :func:`decktow.batch.available_cpus`).
+        Ignored with ``scheduler`` or ``client``.
     scheduler : str, optional
         Address of a running dask.distributed scheduler (``tcp://host:8786``).
     client : dask.distributed.Client, optional
@@ -372,7 +382,7 @@ def _run_cases(study, out, have, workers, client, progress, timeseries, fingerpr
 
     try:
         if todo:
-            n = max(1, min(workers or os.cpu_count() or 1, len(todo)))
+            n = max(1, min(workers or available_cpus(), len(todo)))
             jobs = ((run_case, (c.name, c.scenario.model_dump(), str(out), timeseries)) for c in todo)
             warm = functools.partial(warm_kernel, todo[0].scenario)
             runner = engine(workers=n, client=client, warm=warm, fingerprint=fingerprint)

@@ -398,8 +398,10 @@ def _check_cases(source: tuple, named: list, workers: int | None, progress) -> l
     import multiprocessing as mp
     import os
 
+    from ..batch.procs import available_cpus
+
     total, keep = len(named), len(named) <= KEEP_SCENARIOS
-    n = max(1, min(workers or os.cpu_count() or 1, total // _CHUNK))
+    n = max(1, min(workers or available_cpus(), total // _CHUNK))
     if keep or n == 1 or "fork" not in mp.get_all_start_methods():
         out, step = [], max(1, total // 100)
         for i, (name, overrides) in enumerate(named):
@@ -523,7 +525,8 @@ def load_study(
     progress : callable, optional
         Called as ``progress(checked, total)`` while the cases are validated (first with 0: the count).
     workers : int, optional
-        Processes that check a large study's cases (default: all cores; fewer than 1000 cases: this one).
+        Processes that check a large study's cases (default: one per CPU this process may use,
+        :func:`decktow.batch.available_cpus`; fewer than 1000 cases: this one).
 
     Raises
     ------
