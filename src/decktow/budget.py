@@ -1,4 +1,5 @@
-"""Work and memory budget of a run, checked before anything runs; size limits of input files.
+"""Work and memory budget of a run, checked before anything runs; size limits of input files; the
+CPUs a process may use (:func:`available_cpus`, which sizes every worker pool).
 
 A run needs ``nsteps`` RK4 steps and sample buffers of ``nsamples x bytes per sample``; both are known
 from the model before the first step. :func:`run_problems` compares them with the limits:
@@ -23,6 +24,8 @@ __all__ = [
     "parse_bytes",
     "format_bytes",
     "available_memory",
+    "available_cpus",
+    "cgroup_cpu_quota",
     "memory_limit",
     "steps_limit",
     "max_scenario_bytes",
@@ -95,6 +98,64 @@ def available_memory() -> int:
         return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):
         return 0
+
+
+def available_cpus(cgroup_root: str = "/sys/fs/cgroup", self_cgroup: str = "/proc/self/cgroup") -> int:
+    """The CPUs this process can use: the CPUs of its affinity mask (``taskset``, the cpuset of a
+    container or of a batch job's allocation), fewer when a cgroup CPU quota (``docker --cpus``,
+    Kubernetes limits) allows fewer (the quota in CPUs, rounded up); ``os.cpu_count()`` where neither is
+    known. ``os.cpu_count()`` counts the machine's CPUs, so that worker pools sized by it oversubscribe
+    a limited process."""
+    try:
+        n = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # no affinity on this platform
+        n = os.cpu_count() or 1
+    quota = cgroup_cpu_quota(cgroup_root, self_cgroup)
+    if quota is not None:
+        n = min(n, math.ceil(quota))
+    return max(1, n)
+
+
+def cgroup_cpu_quota(cgroup_root: str = "/sys/fs/cgroup", self_cgroup: str = "/proc/self/cgroup") -> float | None:
+    """This process's cgroup CPU limit [CPUs]: the smallest ``quota / period`` of its cgroup and the
+    cgroups above it (cgroup v2 ``cpu.max``; v1 ``cpu.cfs_quota_us`` and ``cpu.cfs_period_us`` of the
+    ``cpu`` controller); None when no limit is set or none can be read."""
+    try:
+        lines = open(self_cgroup, encoding="utf-8").read().splitlines()
+    except OSError:
+        return None
+    limits = []
+    for line in lines:
+        hierarchy, _, rest = line.partition(":")
+        controllers, _, path = rest.partition(":")
+        if hierarchy == "0" and controllers == "":
+            folder, files = cgroup_root, ("cpu.max",)
+        elif "cpu" in controllers.split(","):
+            folder, files = os.path.join(cgroup_root, controllers), ("cpu.cfs_quota_us", "cpu.cfs_period_us")
+            if not os.path.isdir(folder):  # mounted as cpu,cpuacct with cpu a link to it, or only cpu
+                folder = os.path.join(cgroup_root, "cpu")
+        else:
+            continue
+        parts = [p for p in path.strip().split("/") if p]
+        for depth in range(len(parts), -1, -1):  # the limits of the cgroups above apply too
+            limit = _cpu_limit(os.path.join(folder, *parts[:depth]), files)
+            if limit is not None:
+                limits.append(limit)
+    return min(limits) if limits else None
+
+
+def _cpu_limit(folder: str, files: tuple[str, ...]) -> float | None:
+    """quota / period of one cgroup folder, None for no limit (``max``, -1) or a file that is not there."""
+    try:
+        if len(files) == 1:  # v2: "<quota> <period>" or "max <period>"
+            quota, period = open(os.path.join(folder, files[0]), encoding="utf-8").read().split()[:2]
+        else:
+            quota, period = (open(os.path.join(folder, f), encoding="utf-8").read().strip() for f in files)
+        if quota == "max" or int(quota) <= 0 or int(period) <= 0:
+            return None
+        return int(quota) / int(period)
+    except (OSError, ValueError):
+        return None
 
 
 def memory_limit(given: str | None = None) -> tuple[int, str]:

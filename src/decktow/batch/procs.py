@@ -6,12 +6,13 @@ operability``; :func:`stop_workers` kills its workers (Ctrl-C, an error)."""
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import signal
 import sys
 import threading
 import time
+
+from ..budget import available_cpus  # noqa: F401 (the pools' size, importable from here)
 
 __all__ = [
     "available_cpus",
@@ -27,64 +28,6 @@ __all__ = [
 _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
 MMAP_THRESHOLD = 32 * 2**20  # the largest glibc accepts on 64-bit (HEAP_MAX_SIZE / 2)
 TRIM_THRESHOLD = 128 * 2**20
-
-
-def available_cpus(cgroup_root: str = "/sys/fs/cgroup", self_cgroup: str = "/proc/self/cgroup") -> int:
-    """The CPUs this process can use: the CPUs of its affinity mask (``taskset``, the cpuset of a
-    container or of a batch job's allocation), fewer when a cgroup CPU quota (``docker --cpus``,
-    Kubernetes limits) allows fewer (the quota in CPUs, rounded up); ``os.cpu_count()`` where neither is
-    known. ``os.cpu_count()`` counts the machine's CPUs, so that worker pools sized by it oversubscribe
-    a limited process."""
-    try:
-        n = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # no affinity on this platform
-        n = os.cpu_count() or 1
-    quota = cgroup_cpu_quota(cgroup_root, self_cgroup)
-    if quota is not None:
-        n = min(n, math.ceil(quota))
-    return max(1, n)
-
-
-def cgroup_cpu_quota(cgroup_root: str = "/sys/fs/cgroup", self_cgroup: str = "/proc/self/cgroup") -> float | None:
-    """This process's cgroup CPU limit [CPUs]: the smallest ``quota / period`` of its cgroup and the
-    cgroups above it (cgroup v2 ``cpu.max``; v1 ``cpu.cfs_quota_us`` and ``cpu.cfs_period_us`` of the
-    ``cpu`` controller); None when no limit is set or none can be read."""
-    try:
-        lines = open(self_cgroup, encoding="utf-8").read().splitlines()
-    except OSError:
-        return None
-    limits = []
-    for line in lines:
-        hierarchy, _, rest = line.partition(":")
-        controllers, _, path = rest.partition(":")
-        if hierarchy == "0" and controllers == "":
-            folder, files = cgroup_root, ("cpu.max",)
-        elif "cpu" in controllers.split(","):
-            folder, files = os.path.join(cgroup_root, controllers), ("cpu.cfs_quota_us", "cpu.cfs_period_us")
-            if not os.path.isdir(folder):  # mounted as cpu,cpuacct with cpu a link to it, or only cpu
-                folder = os.path.join(cgroup_root, "cpu")
-        else:
-            continue
-        parts = [p for p in path.strip().split("/") if p]
-        for depth in range(len(parts), -1, -1):  # the limits of the cgroups above apply too
-            limit = _cpu_limit(os.path.join(folder, *parts[:depth]), files)
-            if limit is not None:
-                limits.append(limit)
-    return min(limits) if limits else None
-
-
-def _cpu_limit(folder: str, files: tuple[str, ...]) -> float | None:
-    """quota / period of one cgroup folder, None for no limit (``max``, -1) or a file that is not there."""
-    try:
-        if len(files) == 1:  # v2: "<quota> <period>" or "max <period>"
-            quota, period = open(os.path.join(folder, files[0]), encoding="utf-8").read().split()[:2]
-        else:
-            quota, period = (open(os.path.join(folder, f), encoding="utf-8").read().strip() for f in files)
-        if quota == "max" or int(quota) <= 0 or int(period) <= 0:
-            return None
-        return int(quota) / int(period)
-    except (OSError, ValueError):
-        return None
 
 
 def keep_heap() -> bool:

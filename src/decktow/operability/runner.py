@@ -347,7 +347,7 @@ def run_operability(
     Parameters
     ----------
     workers : int, optional
-        Local worker processes (default: one per CPU this process may use, :func:`decktow.batch.available_cpus`; 1
+        Local worker processes (default: one per CPU this process may use, :func:`decktow.budget.available_cpus`; 1
         runs in this process). Ignored with a scheduler.
     scheduler, client :
         A dask.distributed scheduler address, or a Client. The scheduler is connected to (within

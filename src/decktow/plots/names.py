@@ -51,7 +51,7 @@ MAX_RENDERERS = 4
 
 def figure_renderers() -> int:
     """The processes that draw a run's figures (``decktow run``, a run's report): one per CPU this process
-    can use (:func:`decktow.batch.procs.available_cpus`), at most :data:`MAX_RENDERERS`."""
-    from ..batch.procs import available_cpus
+    can use (:func:`decktow.budget.available_cpus`), at most :data:`MAX_RENDERERS`."""
+    from ..budget import available_cpus
 
     return min(MAX_RENDERERS, available_cpus())

@@ -168,7 +168,7 @@ def run_study(
     Parameters
     ----------
     workers : int, optional
-        Local worker processes (default: one per CPU this process may use, :func:`decktow.batch.available_cpus`).
+        Local worker processes (default: one per CPU this process may use, :func:`decktow.budget.available_cpus`).
         Ignored with ``scheduler`` or ``client``.
     scheduler : str, optional
         Address of a running dask.distributed scheduler (``tcp://host:8786``).

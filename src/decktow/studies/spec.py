@@ -526,7 +526,7 @@ def load_study(
         Called as ``progress(checked, total)`` while the cases are validated (first with 0: the count).
     workers : int, optional
         Processes that check a large study's cases (default: one per CPU this process may use,
-        :func:`decktow.batch.available_cpus`; fewer than 1000 cases: this one).
+        :func:`decktow.budget.available_cpus`; fewer than 1000 cases: this one).
 
     Raises
     ------

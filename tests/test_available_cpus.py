@@ -10,8 +10,8 @@ import sys
 
 import pytest
 
-from decktow.batch import procs
-from decktow.batch.procs import available_cpus, cgroup_cpu_quota
+from decktow import budget
+from decktow.budget import available_cpus, cgroup_cpu_quota
 from decktow.plots import names
 
 
@@ -73,7 +73,7 @@ def test_a_process_pinned_to_one_cpu_counts_one():
 
 
 def test_figure_renderers_one_per_cpu_up_to_the_cap(monkeypatch):
-    monkeypatch.setattr(procs, "available_cpus", lambda: 16)
+    monkeypatch.setattr(budget, "available_cpus", lambda: 16)
     assert names.figure_renderers() == names.MAX_RENDERERS == 4
-    monkeypatch.setattr(procs, "available_cpus", lambda: 2)
+    monkeypatch.setattr(budget, "available_cpus", lambda: 2)
     assert names.figure_renderers() == 2
