@@ -1,5 +1,6 @@
-"""Tick labels that can be read: on every figure of a short winch run (its load spectra on a log axis
-included) and of the synthetic Dataset, no two visible tick labels of an axis overlap."""
+"""The layout of every figure of a short winch run (its load spectra on a log axis included) and of the
+synthetic Dataset: no two visible tick labels of an axis overlap; the title sits just above the top
+panel, not over it and not far above it."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ def winch_dataset():
 
 
 def _labels(axis, renderer):
-    ticks = axis.get_major_ticks() + axis.get_minor_ticks()
+    ticks = axis._update_ticks()  # the ticks drawn: those within the view (others keep stale positions)
     out = []
     for tick in ticks:
         for label in (tick.label1, tick.label2):
@@ -43,8 +44,22 @@ def overlapping_tick_labels(fig) -> list[tuple[str, str]]:
     return pairs
 
 
+def title_gap_in(fig) -> float:
+    """The blank height between the figure's title and the top of its highest panel (its frame and tick
+    labels; a long y label may reach higher, beside the title) [in]; negative when they overlap."""
+    fig.set_dpi(figures.DPI)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    title = fig._suptitle.get_window_extent(renderer)
+    tops = [ax.bbox.y1 for ax in fig.axes]
+    for ax in fig.axes:
+        tops += [box.y1 for _, box in _labels(ax.yaxis, renderer) + _labels(ax.xaxis, renderer)]
+    top = max(tops)
+    return (title.y0 - top) / fig.dpi
+
+
 @pytest.mark.parametrize("source", ["winch run", "synthetic"])
-def test_no_tick_labels_overlap(source, request):
+def test_no_tick_labels_overlap_and_the_title_sits_above_the_panels(source, request):
     ds = request.getfixturevalue("winch_dataset") if source == "winch run" else make_dataset(traction_start_s=1.0)
     names = []
     for name, available, build in figures._plan(ds):
@@ -53,6 +68,7 @@ def test_no_tick_labels_overlap(source, request):
         fig = build()
         try:
             assert not overlapping_tick_labels(fig), (name, overlapping_tick_labels(fig))
+            assert 0.0 < title_gap_in(fig) < 0.3, (name, title_gap_in(fig))
         finally:
             plt.close(fig)
         names.append(name)
