@@ -1,6 +1,7 @@
 """The layout of every figure of a short winch run (its load spectra on a log axis included) and of the
-synthetic Dataset: no two visible tick labels of an axis overlap; the title sits just above the top
-panel, not over it and not far above it."""
+synthetic Dataset, and of a chocked helicopter (the longest y label): no two visible tick labels of an
+axis overlap; the title sits just above the top panel, not over it and not far above it; no y label runs
+past its panel."""
 
 from __future__ import annotations
 
@@ -16,6 +17,13 @@ def winch_dataset():
     from decktow import load_scenario, simulate
 
     return simulate(load_scenario("three-winch", ['duration="16 s"'])).data
+
+
+@pytest.fixture(scope="module")
+def chocked_dataset():
+    from decktow import load_scenario, simulate
+
+    return simulate(load_scenario("chocked-helicopter", ['duration="4 s"'])).data
 
 
 def _labels(axis, renderer):
@@ -58,9 +66,24 @@ def title_gap_in(fig) -> float:
     return (title.y0 - top) / fig.dpi
 
 
-@pytest.mark.parametrize("source", ["winch run", "synthetic"])
+def ylabel_overrun_in(fig) -> float:
+    """How far the longest y label of `fig` runs past the height of its panel [in] (<= 0: it fits)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    return max(
+        (ax.yaxis.label.get_window_extent(renderer).height - ax.bbox.height) / fig.dpi
+        for ax in fig.axes
+        if ax.get_ylabel()
+    )
+
+
+SOURCES = {"winch run": "winch_dataset", "chocked run": "chocked_dataset", "synthetic": None}
+
+
+@pytest.mark.parametrize("source", list(SOURCES))
 def test_no_tick_labels_overlap_and_the_title_sits_above_the_panels(source, request):
-    ds = request.getfixturevalue("winch_dataset") if source == "winch run" else make_dataset(traction_start_s=1.0)
+    fixture = SOURCES[source]
+    ds = request.getfixturevalue(fixture) if fixture else make_dataset(traction_start_s=1.0)
     names = []
     for name, available, build in figures._plan(ds):
         if not available:
@@ -69,8 +92,11 @@ def test_no_tick_labels_overlap_and_the_title_sits_above_the_panels(source, requ
         try:
             assert not overlapping_tick_labels(fig), (name, overlapping_tick_labels(fig))
             assert 0.0 < title_gap_in(fig) < 0.3, (name, title_gap_in(fig))
+            assert ylabel_overrun_in(fig) <= 0.0, (name, [ax.get_ylabel() for ax in fig.axes])
         finally:
             plt.close(fig)
         names.append(name)
     if source == "winch run":
         assert "fatigue_spectra.png" in names
+    if source == "chocked run":
+        assert "chock_force.png" in names

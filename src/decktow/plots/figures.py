@@ -573,7 +573,8 @@ def _rod_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
 def _plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
     """(file name, variables available, figure builder) of every figure, in order: the paper's set,
     then the figures that element blocks declare with their outputs (``Output.figure``); each figure
-    with :data:`TITLE_ROOM` above its panels (:func:`title_room`)."""
+    with :data:`TITLE_ROOM` above its panels (:func:`title_room`) and y labels that fit their panels
+    (:func:`fit_ylabels`)."""
     return [(name, available, _titled(build)) for name, available, build in _paper_plan(ds) + _declared_plan(ds)]
 
 
@@ -588,8 +589,36 @@ def title_room(fig, inches: float = TITLE_ROOM):
     return fig
 
 
+def fit_ylabels(fig):
+    """Wrap each y label of `fig` that is longer than its panel is tall onto as many lines as it needs,
+    at spaces (its ``[unit]`` kept with the word before it), so that no label runs past its panel (a
+    long name, such as the landing-gear strut's, is longer than a one-panel figure is tall); returns
+    `fig`. The lengths are measured with the figure's renderer at its dpi."""
+    import textwrap
+
+    renderer = None
+    for ax in fig.axes:
+        label = ax.yaxis.label
+        text = label.get_text()
+        if not text or "\n" in text:
+            continue
+        renderer = renderer or fig.canvas.get_renderer()
+        room = ax.get_position().height * fig.get_figheight() * fig.dpi
+        length = label.get_window_extent(renderer).height
+        if length <= room:
+            continue
+        words = text.replace(" [", "\u00a0[")  # the unit stays with its word
+        width = max(8, int(len(text) * room / length))
+        while True:
+            label.set_text("\n".join(textwrap.wrap(words, width, break_long_words=False)))
+            if label.get_window_extent(renderer).height <= room or width <= 8:
+                break
+            width = max(8, int(width * 0.9))
+    return fig
+
+
 def _titled(build: Callable[[], Any]) -> Callable[[], Any]:
-    return lambda: title_room(build())
+    return lambda: fit_ylabels(title_room(build()))
 
 
 def _declared_plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
