@@ -311,7 +311,7 @@ json.dump({{"numba": "numba" in sys.modules, "status": r.status}}, open({path!r}
 def _run(tmp_path, scenario, overrides, name, **env):
     path = str(tmp_path / f"{name}.nc")
     code = RUN.format(scenario=scenario, overrides=overrides, path=path)
-    full_env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path), **env)
+    full_env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
     full_env.pop("DECKTOW_NATIVE", None)
     full_env.update(env)
     res = subprocess.run([sys.executable, "-c", code], env=full_env, capture_output=True, text=True, timeout=900)
@@ -334,6 +334,31 @@ def _same_both_ways(tmp_path, scenario, overrides):
 
 def test_a_run_without_numba_gives_numbas_bits(tmp_path):
     _same_both_ways(tmp_path, "three-winch", ["duration=14"])
+
+
+@pytest.mark.slow  # fresh interpreters on a copy of the package
+def test_a_read_only_installation_keeps_its_entries_in_numbas_user_wide_folder(tmp_path):
+    from decktow.physics import _cache
+
+    copy = tmp_path / "site" / "decktow"
+    shutil.copytree(Path(decktow.__file__).parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    # physics/__pycache__ cannot be made (a file is in its place; a read-only folder would not stop root)
+    (copy / "physics" / "__pycache__").write_text("")
+    cache = tmp_path / "cache"
+    user = _cache._user_wide_dir(copy / "physics", {"XDG_CACHE_HOME": str(cache)})
+    assert user.parent == cache / "numba"
+    # numba's cache of the same sources there, loaded instead of compiled (an entry is written from it)
+    user.mkdir(parents=True)
+    for f in native.cache_dir().iterdir():
+        if f.name == _cache.STAMP or (_cache._NUMBA_CACHE_FILE.match(f.name) and f.name.endswith((".nbi", ".nbc"))):
+            shutil.copy2(f, user / f.name)
+    env = {"PYTHONPATH": str(tmp_path / "site"), "XDG_CACHE_HOME": str(cache)}
+    first, a = _run(tmp_path, "three-winch", ["duration=14"], "read_only_first", **env)
+    second, b = _run(tmp_path, "three-winch", ["duration=14"], "read_only_second", **env)
+    assert first["numba"] and not second["numba"], "the second process imported numba: no entry was kept"
+    assert list(user.glob(f"{native.FILE_PREFIX}*{native.FILE_SUFFIX}"))
+    assert (copy / "physics" / "__pycache__").is_file()  # nothing went into the package
+    assert [v for v in a if a[v] != b[v]] == [] and sorted(a) == sorted(b)
 
 
 @pytest.mark.slow

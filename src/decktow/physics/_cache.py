@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import sys
 from pathlib import Path
 
 # numba colours its error messages with colorama when that is installed, and colorama's exit handler
@@ -37,11 +38,38 @@ def _numba_cache_subpath(source_dir: Path) -> str:
 
 
 def _cache_dirs(here: Path, environ=os.environ) -> list[Path]:
-    """Where numba caches the kernel in ``here``: its ``__pycache__``, and the folder in NUMBA_CACHE_DIR."""
+    """Where numba caches the kernel in ``here``: its ``__pycache__``, and the folder numba uses instead,
+    last (the native entries' folder): the one in NUMBA_CACHE_DIR when that is set, else numba's user-wide
+    folder when ``__pycache__`` cannot be written (a read-only installation)."""
     dirs = [here / "__pycache__"]
     if environ.get("NUMBA_CACHE_DIR"):
         dirs.append(Path(environ["NUMBA_CACHE_DIR"]) / _numba_cache_subpath(here))
+    elif not _writable(dirs[0]):
+        dirs.append(_user_wide_dir(here, environ))
     return dirs
+
+
+def _user_wide_dir(here: Path, environ=os.environ) -> Path:
+    """numba's user-wide cache folder for sources in ``here`` (``numba.core.caching.UserWideCacheLocator``,
+    numba's ``appdirs.user_cache_dir("numba")``: ``$XDG_CACHE_HOME/numba`` or ``~/.cache/numba``;
+    ``~/Library/Caches/numba`` on macOS; ``%LOCALAPPDATA%\\numba\\Cache`` on Windows), then the folder of
+    :func:`_numba_cache_subpath`."""
+    if sys.platform == "darwin":
+        base = Path(os.path.expanduser("~/Library/Caches")) / "numba"
+    elif sys.platform == "win32":
+        base = Path(environ.get("LOCALAPPDATA") or os.path.expanduser("~/AppData/Local")) / "numba" / "Cache"
+    else:
+        base = Path(environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache")) / "numba"
+    return base / _numba_cache_subpath(here)
+
+
+def _writable(folder: Path) -> bool:
+    """``folder`` exists or can be made, and files can be made in it (numba's test of a cache folder)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    return folder.is_dir() and os.access(folder, os.W_OK | os.X_OK)
 
 
 def _kernel_digest(here: Path) -> str:

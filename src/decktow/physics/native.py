@@ -32,8 +32,10 @@ error status raises RuntimeError (numba would have raised; the call is not run a
 written into its arrays): the physics functions raise nothing (numpy's error model, no ``raise``, no bounds
 checks), so their entries never do.
 
-Entries live where numba caches the kernel (``physics/__pycache__``, or the package's folder in
-``NUMBA_CACHE_DIR``); a change of the sources deletes them with numba's files (``physics/_cache``).
+Entries live where numba caches the kernel (``physics/__pycache__``; the package's folder in
+``NUMBA_CACHE_DIR`` when that is set; numba's user-wide folder, ``~/.cache/numba/...``, when
+``__pycache__`` cannot be written, as in a read-only installation); a change of the sources deletes them
+with numba's files (``physics/_cache``).
 """
 
 from __future__ import annotations
