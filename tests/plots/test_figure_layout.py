@@ -1,7 +1,7 @@
-"""The layout of every figure of a short winch run (its load spectra on a log axis included) and of the
-synthetic Dataset, and of a chocked helicopter (the longest y label): no two visible tick labels of an
-axis overlap; the title sits just above the top panel, not over it and not far above it; no y label runs
-past its panel."""
+"""The layout of every figure of a short winch run (its load spectra on a log axis included), of the
+tow-bar system, of a chocked helicopter (the longest y label) and of the synthetic Dataset: no two
+visible tick labels of an axis overlap; the title sits just above the top panel, not over it and not
+far above it; no y label runs past its panel."""
 
 from __future__ import annotations
 
@@ -17,6 +17,14 @@ def winch_dataset():
     from decktow import load_scenario, simulate
 
     return simulate(load_scenario("three-winch", ['duration="16 s"'])).data
+
+
+@pytest.fixture(scope="module")
+def rod_dataset():
+    from decktow import load_scenario, simulate
+
+    sc = load_scenario("rod-traction", ['duration="8 s"', 'traction_start="2 s"', 'steady_start="4 s"'])
+    return simulate(sc).data
 
 
 @pytest.fixture(scope="module")
@@ -77,10 +85,12 @@ def ylabel_overrun_in(fig) -> float:
     )
 
 
-SOURCES = {"winch run": "winch_dataset", "chocked run": "chocked_dataset", "synthetic": None}
+SOURCES = {"winch run": "winch_dataset", "chocked run": "chocked_dataset", "rod run": "rod_dataset", "synthetic": None}
 
 
-@pytest.mark.parametrize("source", list(SOURCES))
+@pytest.mark.parametrize(
+    "source", [pytest.param(s, marks=pytest.mark.slow) if s == "rod run" else s for s in SOURCES]
+)  # rod: a real 8 s run
 def test_no_tick_labels_overlap_and_the_title_sits_above_the_panels(source, request):
     fixture = SOURCES[source]
     ds = request.getfixturevalue(fixture) if fixture else make_dataset(traction_start_s=1.0)
