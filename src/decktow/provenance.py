@@ -26,6 +26,9 @@ from pathlib import Path
 __all__ = [
     "scenario_hash",
     "data_files",
+    "data_digests",
+    "OtherDataFiles",
+    "check_data_files",
     "file_digest",
     "provenance",
     "set_command_line",
@@ -61,11 +64,54 @@ def scenario_hash(scenario) -> str:
     data.pop("notes", None)
     data.pop("description", None)
     text = json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=True)
-    files = data_files(data)
-    if files:  # after the values' object: a scenario without data files keeps the hash of its values
-        digests = {key: [[str(f), file_digest(f)] for f in paths] for key, paths in files.items()}
+    digests = _digests(data)
+    if digests:  # after the values' object: a scenario without data files keeps the hash of its values
         text += json.dumps({"data_files": digests}, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def data_digests(scenario) -> dict[str, list[list[str]]]:
+    """``{key: [[path, SHA-256 of its bytes or "missing"], ...]}`` of the data files ``scenario`` names
+    (:func:`data_files`), as this process reads them; empty for a scenario that names none."""
+    return _digests(scenario.model_dump(mode="json"))
+
+
+def _digests(data: dict) -> dict[str, list[list[str]]]:
+    return {key: [[str(f), file_digest(f)] for f in paths] for key, paths in data_files(data).items()}
+
+
+class OtherDataFiles(RuntimeError):
+    """A worker reads other bytes for a scenario's data files than the process that sent it the job (another
+    copy of an RAO file on a cluster's machine, or a file edited while a study runs): it ran nothing."""
+
+
+def check_data_files(scenario, expected: dict, where: str) -> None:
+    """Raise :class:`OtherDataFiles`, naming each file that differs and ``where`` (the worker), when the
+    data files ``scenario`` names are not, here, those of ``expected`` (:func:`data_digests` in the
+    process that sent the job)."""
+    mine = data_digests(scenario)
+    if mine == expected:
+        return
+    shown = []
+    for key in sorted(set(mine) | set(expected)):
+        here, there = dict(map(tuple, mine.get(key, []))), dict(map(tuple, expected.get(key, [])))
+        for path in sorted(set(here) | set(there)):
+            if here.get(path) != there.get(path):
+                shown.append(
+                    f"{key} {path}: {_short(here.get(path))} on the worker, {_short(there.get(path))} where the "
+                    "study runs"
+                )
+    raise OtherDataFiles(
+        f"worker {where} reads other data files than the process running the study ({'; '.join(shown)}) and ran "
+        "none of the job; the rule is the same bytes everywhere: the same files on every worker (a shared folder "
+        "or a copy), none edited while the study runs"
+    )
+
+
+def _short(digest: str | None) -> str:
+    if digest is None:
+        return "not named"
+    return "missing" if digest == "missing" else f"sha256 {digest[:12]}"
 
 
 def data_files(data: dict) -> dict[str, list[Path]]:

@@ -35,6 +35,7 @@ __all__ = [
     "engine",
     "ForeignCode",
     "worker_fingerprint",
+    "worker_address",
     "IdentityRule",
     "check_out",
     "check_scenarios",
@@ -139,16 +140,23 @@ def worker_fingerprint() -> str:
     return _FINGERPRINT[0]
 
 
+def worker_address() -> str:
+    """Where this job runs, for messages: a dask worker's address, else ``local process <pid>``."""
+    import os
+
+    try:
+        from dask.distributed import get_worker
+
+        return get_worker().address
+    except (ImportError, ValueError):  # not in a dask worker
+        return f"local process {os.getpid()}"
+
+
 def _checked_job(expected: str, fn: Callable, *args):
     """A job on a cluster's worker: ``(its fingerprint, its address, fn(*args))`` when the worker's code is
     ``expected`` (the client's), else ``(its fingerprint, its address, None)`` with nothing run."""
     mine = worker_fingerprint()
-    try:
-        from dask.distributed import get_worker
-
-        where = get_worker().address
-    except (ImportError, ValueError):  # not in a dask worker
-        where = "(unknown address)"
+    where = worker_address()
     if mine != expected:
         return mine, where, None
     return mine, where, fn(*args)

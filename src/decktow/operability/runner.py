@@ -42,7 +42,7 @@ from ..batch import (
     read_identity,
 )
 from ..io import atomic_write_text, claim, writing
-from ..provenance import data_files, file_digest, scenario_hash
+from ..provenance import OtherDataFiles, check_data_files, data_digests, data_files, file_digest, scenario_hash
 from .seeds import condition_hash, realisation_seed
 from .spec import OperabilityStudy
 
@@ -123,6 +123,10 @@ def run_batch(task: dict) -> dict:
     from .realisation import run_realisation
 
     sc, model, criteria, rao, plan, digest = _condition(task)
+    if task.get("data_files"):  # the files as the parent read them: none of the batch runs on other bytes
+        from ..batch import worker_address
+
+        check_data_files(sc, task["data_files"], worker_address())
     path = Path(task["path"])
     records: list[dict] = []
     for index, seed in zip(task["indices"], task["seeds"], strict=True):
@@ -431,7 +435,7 @@ def _run(study, folder, workers, client, resume, keep_timeseries, batch, progres
                 remote = executor.remote  # a cluster's worker sets its own BLAS threads and heap (run_batch)
                 try:
                     executor.run(((run_batch, ({**t, "remote": remote},)) for t in tasks), finished)  # stops on error
-                except ForeignCode as exc:  # its batches were not run; those of workers with this code stay
+                except (ForeignCode, OtherDataFiles) as exc:  # its batches were not run; the others' stay
                     raise OperabilityError(
                         f"{exc}; the finished realisations stay in {out}/, --resume runs the rest"
                     ) from None
@@ -460,6 +464,7 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
     for c, missing in todo:
         dump = c.scenario.model_dump()
         scenario_id = scenario_hash(c.scenario)  # the worker's cache key: the values and the data files' bytes
+        files = data_digests(c.scenario)  # each worker checks that it reads these bytes
         folder = condition_folder(out, c.key)
         folder.mkdir(parents=True, exist_ok=True)
         ts = out / "timeseries" / c.name
@@ -475,6 +480,7 @@ def _tasks(study, out, todo, slots, batch, keep_timeseries):
                     "name": c.name,
                     "scenario": dump,
                     "scenario_id": scenario_id,
+                    "data_files": files,
                     "indices": idx,
                     "seeds": [realisation_seed(study.seed, c.key, i) for i in idx],
                     "path": str(folder / f"{idx[0]:06d}.json"),

@@ -31,6 +31,7 @@ from ..batch import (
     warm_kernel,
 )
 from ..io import atomic_write_text, claim, discard_temporaries, write_netcdf, writing
+from ..provenance import OtherDataFiles, data_digests
 from ..result import SAFETY_STOPS
 from .spec import Study
 from .store import FAILED, case_status, expected_timings, finished_cases, read_case, result_paths, write_tables
@@ -80,16 +81,26 @@ def _interrupted(exc: BaseException) -> bool:
     return False
 
 
-def run_case(case: str, scenario_dump: dict, out: str, timeseries: bool = True) -> dict[str, Any]:
+def run_case(
+    case: str, scenario_dump: dict, out: str, timeseries: bool = True, data_files: dict | None = None
+) -> dict[str, Any]:
     """Simulate one case and write its result files (``timeseries=False``: the summary .json only, no .nc).
     Runs in a worker; returns a small dict: ``case``, ``status`` (the run's: ``complete``, ``overturned``,
-    ``deck_penetration``, ``diverged``; ``error`` when it raised), ``ok`` (it ran to its end), ``message``."""
+    ``deck_penetration``, ``diverged``; ``error`` when it raised), ``ok`` (it ran to its end), ``message``.
+    ``data_files``: the digests of the scenario's data files where the study runs
+    (:func:`decktow.provenance.data_digests`); a worker that reads other bytes runs nothing and raises
+    :class:`decktow.provenance.OtherDataFiles`."""
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from ..scenario.schema import Scenario
     from ..simulate import simulate
 
     nc, js, err = result_paths(Path(out), case)
     t0 = time.perf_counter()
+    if data_files:
+        from ..batch import worker_address
+        from ..provenance import check_data_files
+
+        check_data_files(Scenario.model_validate(scenario_dump), data_files, worker_address())
     try:
         sc = Scenario.model_validate(scenario_dump)
         result = simulate(sc)
@@ -383,16 +394,19 @@ def _run_cases(study, out, have, workers, client, progress, timeseries, fingerpr
     try:
         if todo:
             n = max(1, min(workers or available_cpus(), len(todo)))
-            jobs = ((run_case, (c.name, c.scenario.model_dump(), str(out), timeseries)) for c in todo)
+            jobs = (
+                (run_case, (c.name, c.scenario.model_dump(), str(out), timeseries, data_digests(c.scenario)))
+                for c in todo
+            )
             warm = functools.partial(warm_kernel, todo[0].scenario)
             runner = engine(workers=n, client=client, warm=warm, fingerprint=fingerprint)
             runner.run(jobs, finished)  # stops its workers on any error or Ctrl-C
             runner.close()
-    except (StudyFailed, BrokenProcessPool, ForeignCode) as exc:
+    except (StudyFailed, BrokenProcessPool, ForeignCode, OtherDataFiles) as exc:
         _remove_unfinished(out, [c.name for c in todo if c.name not in set(done)])
         if isinstance(exc, StudyFailed):
             raise
-        if isinstance(exc, ForeignCode):  # its jobs were not run; those of workers with this code stay
+        if isinstance(exc, ForeignCode | OtherDataFiles):  # its jobs were not run; the other workers' stay
             raise StudyFailed(
                 f"{exc}; the {len(done)} case(s) finished now and the earlier ones stay in {out}/, --resume "
                 "runs the rest"
