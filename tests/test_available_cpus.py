@@ -56,6 +56,13 @@ def test_no_limit_or_none_readable_leaves_the_affinity(tmp_path, monkeypatch, se
     assert available_cpus(root, self_cg) == 3
 
 
+def test_a_cgroup_name_that_is_not_utf8_is_no_limit(tmp_path, monkeypatch):
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1})
+    (tmp_path / "self").write_bytes(b"0::/caf\xe9\n")
+    assert cgroup_cpu_quota(str(tmp_path), str(tmp_path / "self")) is None
+    assert available_cpus(str(tmp_path), str(tmp_path / "self")) == 2
+
+
 def test_without_an_affinity_call_the_cpu_count_is_used(tmp_path, monkeypatch):
     monkeypatch.delattr(os, "sched_getaffinity")
     monkeypatch.setattr(os, "cpu_count", lambda: 6)

@@ -75,9 +75,24 @@ def test_the_same_bytes_pass_and_other_bytes_are_named(folder):
     assert "worker tcp://10.0.0.7:4000" in text and "ship.rao" in text and "ship.nc" in text
     assert f"sha256 {mine['ship.rao'][0][1][:12]} on the worker" in text and "sha256 ffffffffffff where" in text
     assert str(pickle.loads(pickle.dumps(err.value))) == text  # sent back from a worker process
+    sent = {key: [tuple(pair) for pair in files] for key, files in mine.items()}  # another container, same bytes
+    check_data_files(sc, sent, "tcp://10.0.0.7:4000")
     (folder / "ship.nc").unlink()
     with pytest.raises(OtherDataFiles, match="missing on the worker"):
         check_data_files(sc, mine, "local process 1")
+
+
+def test_an_operability_worker_without_the_file_says_so_before_reading_it(folder):
+    from decktow.operability.runner import _tasks, run_batch
+
+    (folder / "op.toml").write_text(OPERABILITY, encoding="utf-8")
+    study = load_operability(folder / "op.toml")
+    (cond,) = study.conditions
+    (task,) = _tasks(study, folder / "out", [(cond, [0])], 1, None, 0)
+    (folder / "ship.nc").unlink()  # the worker's machine has no copy
+    with pytest.raises(OtherDataFiles, match=r"ship\.rao .*ship\.nc: missing on the worker"):
+        run_batch(task)
+    assert not list((folder / "out").rglob("*.json"))  # nothing ran
 
 
 def test_a_study_stops_when_a_worker_reads_other_bytes(folder, monkeypatch):

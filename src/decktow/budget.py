@@ -118,11 +118,12 @@ def available_cpus(cgroup_root: str = "/sys/fs/cgroup", self_cgroup: str = "/pro
 
 def cgroup_cpu_quota(cgroup_root: str = "/sys/fs/cgroup", self_cgroup: str = "/proc/self/cgroup") -> float | None:
     """This process's cgroup CPU limit [CPUs]: the smallest ``quota / period`` of its cgroup and the
-    cgroups above it (cgroup v2 ``cpu.max``; v1 ``cpu.cfs_quota_us`` and ``cpu.cfs_period_us`` of the
-    ``cpu`` controller); None when no limit is set or none can be read."""
+    cgroups above it that it sees (those inside its cgroup namespace, a container's own and below; cgroup
+    v2 ``cpu.max``; v1 ``cpu.cfs_quota_us`` and ``cpu.cfs_period_us`` of the ``cpu`` controller); None when
+    no limit is set or none can be read."""
     try:
         lines = open(self_cgroup, encoding="utf-8").read().splitlines()
-    except OSError:
+    except (OSError, ValueError):  # a cgroup's name need not be UTF-8
         return None
     limits = []
     for line in lines:

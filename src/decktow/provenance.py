@@ -90,8 +90,6 @@ def check_data_files(scenario, expected: dict, where: str) -> None:
     data files ``scenario`` names are not, here, those of ``expected`` (:func:`data_digests` in the
     process that sent the job)."""
     mine = data_digests(scenario)
-    if mine == expected:
-        return
     shown = []
     for key in sorted(set(mine) | set(expected)):
         here, there = dict(map(tuple, mine.get(key, []))), dict(map(tuple, expected.get(key, [])))
@@ -101,6 +99,8 @@ def check_data_files(scenario, expected: dict, where: str) -> None:
                     f"{key} {path}: {_short(here.get(path))} on the worker, {_short(there.get(path))} where the "
                     "study runs"
                 )
+    if not shown:  # the same files and bytes (in whatever containers they were sent)
+        return
     raise OtherDataFiles(
         f"worker {where} reads other data files than the process running the study ({'; '.join(shown)}) and ran "
         "none of the job; the rule is the same bytes everywhere: the same files on every worker (a shared folder "

@@ -336,6 +336,21 @@ def test_a_run_without_numba_gives_numbas_bits(tmp_path):
     _same_both_ways(tmp_path, "three-winch", ["duration=14"])
 
 
+@pytest.mark.parametrize("xdg", [None, "/tmp/xdg-cache", ""])
+def test_the_user_wide_folder_is_numbas(monkeypatch, xdg):
+    from numba.core.caching import UserWideCacheLocator
+
+    from decktow.physics import _cache
+
+    if xdg is None:
+        monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
+    else:
+        monkeypatch.setenv("XDG_CACHE_HOME", xdg)
+    py_func = I.rk4_span.py_func
+    numbas = UserWideCacheLocator(py_func, py_func.__code__.co_filename).get_cache_path()
+    assert str(_cache._user_wide_dir(Path(I.__file__).parent, os.environ)) == numbas
+
+
 @pytest.mark.slow  # fresh interpreters on a copy of the package
 def test_a_read_only_installation_keeps_its_entries_in_numbas_user_wide_folder(tmp_path):
     from decktow.physics import _cache

@@ -85,6 +85,24 @@ def ylabel_overrun_in(fig) -> float:
     )
 
 
+def test_a_tall_figure_keeps_its_title_just_above_its_panels():
+    import numpy as np
+    import xarray as xr
+
+    ds = make_dataset()
+    da = xr.DataArray(
+        np.zeros((ds.sizes["time"], 10)),
+        dims=("time", "part"),
+        coords={"time": ds["time"], "part": [f"p{i}" for i in range(10)]},
+        attrs={"long_name": "ten parts", "units": "N"},
+    )
+    fig = figures.title_room(figures._panels_figure(ds, da, "Ten panels"))
+    try:
+        assert fig.get_figheight() > 18 and 0.0 < title_gap_in(fig) < 0.3, title_gap_in(fig)
+    finally:
+        plt.close(fig)
+
+
 SOURCES = {"winch run": "winch_dataset", "chocked run": "chocked_dataset", "rod run": "rod_dataset", "synthetic": None}
 
 

@@ -105,7 +105,7 @@ def test_the_costliest_figures_are_handed_out_first():
         "fatigue_spectra.png",
     ]
     order = render.drawing_order(names)
-    assert order == [names[4], names[3], names[2], names[0], names[1]]
+    assert order == [names[3], names[2], names[4], names[0], names[1]]
 
 
 def test_stopped_renderers_write_nothing_afterwards(tmp_path):

@@ -122,11 +122,12 @@ def run_batch(task: dict) -> dict:
     from ..io import write_netcdf
     from .realisation import run_realisation
 
-    sc, model, criteria, rao, plan, digest = _condition(task)
-    if task.get("data_files"):  # the files as the parent read them: none of the batch runs on other bytes
+    if task.get("data_files"):  # the files as the parent read them, before any is read here (a missing copy too)
         from ..batch import worker_address
+        from ..scenario.schema import Scenario
 
-        check_data_files(sc, task["data_files"], worker_address())
+        check_data_files(Scenario.model_validate(task["scenario"]), task["data_files"], worker_address())
+    sc, model, criteria, rao, plan, digest = _condition(task)
     path = Path(task["path"])
     records: list[dict] = []
     for index, seed in zip(task["indices"], task["seeds"], strict=True):

@@ -59,7 +59,7 @@ def _user_wide_dir(here: Path, environ=os.environ) -> Path:
     elif sys.platform == "win32":
         base = Path(environ.get("LOCALAPPDATA") or os.path.expanduser("~/AppData/Local")) / "numba" / "Cache"
     else:
-        base = Path(environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache")) / "numba"
+        base = Path(environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache"))) / "numba"  # as numba: "" too
     return base / _numba_cache_subpath(here)
 
 

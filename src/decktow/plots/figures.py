@@ -583,9 +583,17 @@ def _plan(ds: xr.Dataset) -> list[tuple[str, bool, Callable[[], Any]]]:
 TITLE_ROOM = 0.5
 
 
+#: The title's top below the figure's top edge [in] (matplotlib's default is 2 % of the height).
+TITLE_TOP = 0.08
+
+
 def title_room(fig, inches: float = TITLE_ROOM):
-    """Put the top panel of `fig` ``inches`` below its top edge (its title above); returns `fig`."""
-    fig.subplots_adjust(top=1.0 - inches / fig.get_figheight())
+    """Put the top panel of `fig` ``inches`` below its top edge and its title's top :data:`TITLE_TOP`
+    below it, whatever the figure's height; returns `fig`."""
+    height = fig.get_figheight()
+    fig.subplots_adjust(top=1.0 - inches / height)
+    if fig._suptitle is not None:
+        fig._suptitle.set_y(1.0 - TITLE_TOP / height)
     return fig
 
 

@@ -18,11 +18,11 @@ FIGURE_TIMEOUT_S = 120.0  # a forked renderer that takes longer is killed and th
 #: the figures that take two to three times as long to draw as the others: handed to the renderers first, so
 #: that no renderer starts one of them when the others are almost done
 COSTLIEST = (
-    "fatigue_spectra.png",
     "deck_motion.png",
     "fig7_euler_angles.png",
     "fig8_towbar_force.png",
     "stability_margin.png",
+    "fatigue_spectra.png",
 )
 
 #: the Datasets being drawn by forked renderers, by token: a renderer forked after its Dataset was put here
@@ -134,8 +134,8 @@ def start_figures(ds: xr.Dataset, outdir: Path, workers: int = 1, dpi: float | N
 
 
 def drawing_order(names: list[str]) -> list[str]:
-    """The order the renderers are handed ``names``: the :data:`COSTLIEST` first (costliest first), then
-    the others in the given order."""
+    """The order the renderers are handed ``names``: the :data:`COSTLIEST` first, in its order, then the
+    others in the given order."""
     rank = {name: i for i, name in enumerate(COSTLIEST)}
     return sorted(names, key=lambda name: rank.get(name, len(COSTLIEST)))
 

@@ -395,8 +395,9 @@ def _run_cases(study, out, have, workers, client, progress, timeseries, fingerpr
         if todo:
             n = max(1, min(workers or available_cpus(), len(todo)))
             jobs = (
-                (run_case, (c.name, c.scenario.model_dump(), str(out), timeseries, data_digests(c.scenario)))
+                (run_case, (c.name, sc.model_dump(), str(out), timeseries, data_digests(sc)))
                 for c in todo
+                for sc in (c.scenario,)  # built once per case (a large study's cases are built on access)
             )
             warm = functools.partial(warm_kernel, todo[0].scenario)
             runner = engine(workers=n, client=client, warm=warm, fingerprint=fingerprint)
