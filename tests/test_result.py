@@ -302,7 +302,11 @@ def test_simulate_runs_a_compiled_model_as_its_scenario():
     model = compile_model(sc)
     assert model.scenario is sc
     by_model, by_scenario = decktow.simulate(model), decktow.simulate(sc)
-    assert by_model.summary == by_scenario.summary
+
+    def undated(summary):  # the two runs may fall in different seconds
+        return {**summary, "provenance": {k: v for k, v in summary["provenance"].items() if k != "date_created"}}
+
+    assert by_model.summary["provenance"]["date_created"] and undated(by_model.summary) == undated(by_scenario.summary)
     xr.testing.assert_identical(by_model.data.drop_attrs(), by_scenario.data.drop_attrs())
     with pytest.raises(ValueError, match="takes no overrides"):
         decktow.simulate(model, ['duration="2 s"'])
