@@ -27,8 +27,9 @@ import itertools
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, wait
 
+from ..budget import available_cpus
 from .identity import IdentityRule, check_out, check_scenarios, code_fingerprint, keyed_differences, read_identity
-from .procs import available_cpus, keep_heap, local_pool, sigint_blocked, stop_workers, warm_kernel, worker_start
+from .procs import keep_heap, local_pool, sigint_blocked, stop_workers, warm_kernel, worker_start
 
 __all__ = [
     "Engine",

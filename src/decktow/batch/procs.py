@@ -12,17 +12,7 @@ import sys
 import threading
 import time
 
-from ..budget import available_cpus  # noqa: F401 (the pools' size, importable from here)
-
-__all__ = [
-    "available_cpus",
-    "worker_start",
-    "local_pool",
-    "stop_workers",
-    "sigint_blocked",
-    "warm_kernel",
-    "keep_heap",
-]
+__all__ = ["worker_start", "local_pool", "stop_workers", "sigint_blocked", "warm_kernel", "keep_heap"]
 
 #: glibc mallopt parameters (malloc.h) and the values :func:`keep_heap` sets
 _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3

@@ -94,6 +94,10 @@ def _condition(task: dict):
         from .realisation import criteria_of
 
         sc = Scenario.model_validate(task["scenario"])
+        if task.get("data_files"):  # the bytes the parent read, checked before any file is read here (its
+            from ..batch import worker_address  # model is kept for the batches that follow: they use those bytes)
+
+            check_data_files(sc, task["data_files"], worker_address())
         # a RAO file by its path and its bytes: an edited file is read again by a worker that outlives a study
         source = str(sc.ship.rao) if sc.ship.rao is not None else json.dumps(sc.ship.model_dump(), default=str)
         files = data_files({"ship": {"rao": sc.ship.rao}}).get("ship.rao", [])
@@ -122,11 +126,6 @@ def run_batch(task: dict) -> dict:
     from ..io import write_netcdf
     from .realisation import run_realisation
 
-    if task.get("data_files"):  # the files as the parent read them, before any is read here (a missing copy too)
-        from ..batch import worker_address
-        from ..scenario.schema import Scenario
-
-        check_data_files(Scenario.model_validate(task["scenario"]), task["data_files"], worker_address())
     sc, model, criteria, rao, plan, digest = _condition(task)
     path = Path(task["path"])
     records: list[dict] = []

@@ -96,13 +96,13 @@ def run_case(
 
     nc, js, err = result_paths(Path(out), case)
     t0 = time.perf_counter()
-    if data_files:
-        from ..batch import worker_address
-        from ..provenance import check_data_files
-
-        check_data_files(Scenario.model_validate(scenario_dump), data_files, worker_address())
     try:
         sc = Scenario.model_validate(scenario_dump)
+        if data_files:
+            from ..batch import worker_address
+            from ..provenance import check_data_files
+
+            check_data_files(sc, data_files, worker_address())  # raised past the except below: nothing ran
         result = simulate(sc)
         if getattr(result, "status", None) == "interrupted":  # a run stopped by Ctrl-C is no result
             raise KeyboardInterrupt
@@ -127,6 +127,8 @@ def run_case(
         err.unlink(missing_ok=True)
         return {"case": case, "status": result.status, "ok": result.complete, "message": result.message}
     except Exception as exc:  # recorded, the study goes on
+        if isinstance(exc, OtherDataFiles):  # the study stops: this worker's files are not the study's
+            raise
         if _interrupted(exc):
             raise KeyboardInterrupt from None
         record = {

@@ -398,7 +398,7 @@ def _check_cases(source: tuple, named: list, workers: int | None, progress) -> l
     import multiprocessing as mp
     import os
 
-    from ..batch.procs import available_cpus
+    from ..budget import available_cpus
 
     total, keep = len(named), len(named) <= KEEP_SCENARIOS
     n = max(1, min(workers or available_cpus(), total // _CHUNK))
