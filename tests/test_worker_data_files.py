@@ -16,28 +16,7 @@ from decktow.scenario.load import load_scenario
 from decktow.sea.rao import packaged
 from decktow.studies import load_study, run_study
 from decktow.studies.run import StudyFailed
-
-BASE = """
-extends = "three-winch-irregular"
-duration = "2 s"
-traction_start = "1 s"
-steady_start = "1.5 s"
-
-[ship]
-rao = "ship.nc"
-"""
-
-STUDY = """
-name = "two"
-base = "base.toml"
-
-[[cases]]
-name = "a"
-
-[[cases]]
-name = "b"
-set = { "wind.speed" = "7 m/s" }
-"""
+from tiny_inputs import RAO_FILE_BASE, TWO_CASES_OF_BASE
 
 OPERABILITY = """
 name = "rao-file"
@@ -55,7 +34,7 @@ acceptance = 0.05
 @pytest.fixture
 def folder(tmp_path):
     shutil.copyfile(packaged("supply"), tmp_path / "ship.nc")
-    (tmp_path / "base.toml").write_text(BASE, encoding="utf-8")
+    (tmp_path / "base.toml").write_text(RAO_FILE_BASE, encoding="utf-8")
     return tmp_path
 
 
@@ -100,7 +79,7 @@ def test_a_study_stops_when_a_worker_reads_other_bytes(folder, monkeypatch):
 
     # the process running the study sends digests the worker's files do not have
     monkeypatch.setattr(R, "data_digests", lambda sc: _elsewhere(data_digests(sc)))
-    (folder / "two.toml").write_text(STUDY, encoding="utf-8")
+    (folder / "two.toml").write_text(TWO_CASES_OF_BASE, encoding="utf-8")
     out = folder / "out"
     with pytest.raises(StudyFailed) as err:
         run_study(load_study(folder / "two.toml"), out, workers=1, figures=False, timeseries=False)

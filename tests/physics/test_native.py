@@ -193,6 +193,18 @@ def test_a_changed_numba_setting_writes_no_entry(monkeypatch):
     assert native._unwritable
 
 
+def _fresh(code: str, timeout: float = 120, drop=(), **env) -> str:
+    """The standard output of ``code`` run by a fresh interpreter on this one's path, with ``env`` set and
+    the variables of ``drop`` unset; it must succeed."""
+    full_env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    for name in drop:
+        full_env.pop(name, None)
+    full_env.update(env)
+    res = subprocess.run([sys.executable, "-c", code], env=full_env, capture_output=True, text=True, timeout=timeout)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return res.stdout
+
+
 @pytest.mark.slow  # a fresh interpreter
 def test_every_kernel_module_is_imported_with_the_package():
     """Imported from the sources the package hashed: none later, from files changed since."""
@@ -200,11 +212,8 @@ def test_every_kernel_module_is_imported_with_the_package():
         "import json, sys, decktow.physics; "
         "print(json.dumps([m for m in sys.modules if m.startswith('decktow.physics.')]))"
     )
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, res.stderr[-2000:]
     kernel_modules = {p.stem for p in Path(I.__file__).parent.glob("*.py")} - {"__init__", "native"}
-    assert {m.rsplit(".", 1)[1] for m in json.loads(res.stdout)} >= kernel_modules
+    assert {m.rsplit(".", 1)[1] for m in json.loads(_fresh(code))} >= kernel_modules
 
 
 @pytest.mark.slow  # a fresh interpreter
@@ -213,11 +222,7 @@ def test_probing_a_kernel_for_attributes_imports_no_numba():
         "import sys, rich.pretty; from decktow.physics import integrate as I; rich.pretty.pretty_repr(I.rk4_span); "
         "print(hasattr(I.rk4_span, '_repr_html_'), 'numba' in sys.modules)"
     )
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    env.pop("DECKTOW_NATIVE", None)
-    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
-    assert res.returncode == 0, res.stderr[-2000:]
-    assert res.stdout.split() == ["False", "False"]
+    assert _fresh(code, drop=("DECKTOW_NATIVE",)).split() == ["False", "False"]
 
 
 def test_a_failed_call_does_not_count_as_loaded():
@@ -234,10 +239,8 @@ def test_numba_running_python_runs_the_kernels(tmp_path):
         "r = decktow.simulate(decktow.load_scenario('three-winch', ['duration=0.04', 'traction_start=0'])); "
         "print(r.status, r.kernel_compiled)"
     )
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path), NUMBA_DISABLE_JIT="1")
-    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr[-2000:]
-    assert res.stdout.split("\n")[:2] == ["(2.0, 3.0, 4.0)", "complete False"]
+    out = _fresh(code, timeout=300, NUMBA_DISABLE_JIT="1")
+    assert out.split("\n")[:2] == ["(2.0, 3.0, 4.0)", "complete False"]
 
 
 def test_a_numba_config_file_turns_entries_off(monkeypatch, tmp_path):
@@ -311,11 +314,7 @@ json.dump({{"numba": "numba" in sys.modules, "status": r.status}}, open({path!r}
 def _run(tmp_path, scenario, overrides, name, **env):
     path = str(tmp_path / f"{name}.nc")
     code = RUN.format(scenario=scenario, overrides=overrides, path=path)
-    full_env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    full_env.pop("DECKTOW_NATIVE", None)
-    full_env.update(env)
-    res = subprocess.run([sys.executable, "-c", code], env=full_env, capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stderr[-3000:]
+    _fresh(code, timeout=900, drop=("DECKTOW_NATIVE",), **env)
     with open(path + ".json") as f:
         info = json.load(f)
     with xr.open_dataset(path) as ds:

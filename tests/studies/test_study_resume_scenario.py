@@ -16,6 +16,7 @@ from decktow.provenance import scenario_hash
 from decktow.sea.rao import packaged
 from decktow.studies import StudyError, load_study, run_study
 from decktow.studies.store import result_paths
+from tiny_inputs import RAO_FILE_BASE, TWO_CASES_OF_BASE
 
 BASE = """
 extends = "three-winch"
@@ -25,28 +26,6 @@ steady_start = "1.5 s"
 
 [aircraft]
 mass = "13000 kg"
-"""
-
-STUDY = """
-name = "two"
-base = "base.toml"
-
-[[cases]]
-name = "a"
-
-[[cases]]
-name = "b"
-set = { "wind.speed" = "7 m/s" }
-"""
-
-IRREGULAR = """
-extends = "three-winch-irregular"
-duration = "2 s"
-traction_start = "1 s"
-steady_start = "1.5 s"
-
-[ship]
-rao = "ship.nc"
 """
 
 
@@ -70,7 +49,7 @@ def _refusal(study, out, **kw) -> str:
 @pytest.mark.slow  # two runs of two short cases
 def test_an_edited_base_scenario_is_refused_on_resume_naming_the_case(tmp_path):
     _write(tmp_path, "base.toml", BASE)
-    sweep = _write(tmp_path, "two.toml", STUDY)
+    sweep = _write(tmp_path, "two.toml", TWO_CASES_OF_BASE)
     out = tmp_path / "S"
     run_study(load_study(sweep), out, workers=1, figures=False)
     _drop(out, "b")
@@ -96,8 +75,8 @@ def test_an_edited_base_scenario_is_refused_on_resume_naming_the_case(tmp_path):
 @pytest.mark.slow  # a run of two short cases in an irregular sea
 def test_an_edited_rao_file_is_refused_on_resume(tmp_path):
     shutil.copyfile(packaged("supply"), tmp_path / "ship.nc")
-    _write(tmp_path, "base.toml", IRREGULAR)
-    sweep = _write(tmp_path, "two.toml", STUDY)
+    _write(tmp_path, "base.toml", RAO_FILE_BASE)
+    sweep = _write(tmp_path, "two.toml", TWO_CASES_OF_BASE)
     out = tmp_path / "R"
     run_study(load_study(sweep), out, workers=1, figures=False, timeseries=False)
     _drop(out, "b")
@@ -111,7 +90,7 @@ def test_the_scenario_hash_covers_the_bytes_of_the_files_it_names(tmp_path):
     from decktow.scenario.load import load_scenario
 
     shutil.copyfile(packaged("supply"), tmp_path / "ship.nc")
-    base = _write(tmp_path, "base.toml", IRREGULAR)
+    base = _write(tmp_path, "base.toml", RAO_FILE_BASE)
     before = scenario_hash(load_scenario(base))
     assert scenario_hash(load_scenario(base)) == before
     with open(tmp_path / "ship.nc", "ab") as f:
